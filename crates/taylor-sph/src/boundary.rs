@@ -1,0 +1,215 @@
+//! Essential boundary conditions at the ends of the bar and their load histories.
+//!
+//! With stress and velocity as unknowns only essential conditions are needed
+//! (paper, end of section 3.3): each end prescribes either the stress or the
+//! velocity as a function of time.
+
+use serde::{Deserialize, Serialize};
+
+/// Relative tolerance within which a time counts as the instant of a jump.
+const JUMP_TOLERANCE: f64 = 1e-9;
+
+/// A prescribed function of time.
+///
+/// At the instant of a jump a history takes the mean of both sides (`NOTES.md`,
+/// point 6, applied in time); within a relative 1e-9 of the jump counts as on it,
+/// so that step times carrying round-off land on the jump.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "shape", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum History {
+    /// `value` at all times.
+    Constant { value: f64 },
+    /// `amplitude` for 0 < t < `duration`, then 0: the paper's H(t0 - t).
+    Pulse { amplitude: f64, duration: f64 },
+    /// `amplitude * sin^4(pi t / duration)` on [0, `duration`], then 0: a C3 pulse
+    /// for convergence studies.
+    SmoothPulse { amplitude: f64, duration: f64 },
+    /// Piecewise linear through (`times[k]`, `values[k]`), constant beyond the ends.
+    Table { times: Vec<f64>, values: Vec<f64> },
+}
+
+impl History {
+    /// The value at time t, the mean of both sides at a jump.
+    pub fn value(&self, t: f64) -> f64 {
+        0.5 * (self.limit(t, Side::Before) + self.limit(t, Side::After))
+    }
+
+    /// The limit from after t (the value just after a jump at t).
+    pub fn value_after(&self, t: f64) -> f64 {
+        self.limit(t, Side::After)
+    }
+
+    /// The largest magnitude the history takes.
+    pub fn max_abs(&self) -> f64 {
+        match self {
+            History::Constant { value } => value.abs(),
+            History::Pulse { amplitude, .. } | History::SmoothPulse { amplitude, .. } => {
+                amplitude.abs()
+            }
+            History::Table { values, .. } => values.iter().fold(0.0, |m, v| v.abs().max(m)),
+        }
+    }
+
+    fn limit(&self, t: f64, side: Side) -> f64 {
+        match *self {
+            History::Constant { value } => value,
+            History::Pulse {
+                amplitude,
+                duration,
+            } => {
+                let tol = JUMP_TOLERANCE * duration;
+                let on = |jump: f64| (t - jump).abs() <= tol;
+                let inside = if on(0.0) {
+                    side == Side::After
+                } else if on(duration) {
+                    side == Side::Before
+                } else {
+                    t > 0.0 && t < duration
+                };
+                if inside {
+                    amplitude
+                } else {
+                    0.0
+                }
+            }
+            History::SmoothPulse {
+                amplitude,
+                duration,
+            } => {
+                if t <= 0.0 || t >= duration {
+                    0.0
+                } else {
+                    amplitude * (std::f64::consts::PI * t / duration).sin().powi(4)
+                }
+            }
+            History::Table {
+                ref times,
+                ref values,
+            } => table_value(times, values, t),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Side {
+    Before,
+    After,
+}
+
+/// Piecewise-linear interpolation through sorted `times`, constant beyond them.
+fn table_value(times: &[f64], values: &[f64], t: f64) -> f64 {
+    let k = times.partition_point(|&tk| tk <= t);
+    if k == 0 {
+        return values[0];
+    }
+    if k == times.len() {
+        return values[k - 1];
+    }
+    let (t0, t1) = (times[k - 1], times[k]);
+    let s = (t - t0) / (t1 - t0);
+    values[k - 1] + s * (values[k] - values[k - 1])
+}
+
+/// The condition at one end of the bar.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Boundary {
+    /// A free end: stress 0.
+    Free,
+    /// A fixed end: velocity 0.
+    Fixed,
+    /// Prescribed velocity (m/s).
+    Velocity { history: History },
+    /// Prescribed stress (Pa, tension positive).
+    Stress { history: History },
+}
+
+/// Which unknown an end prescribes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Prescribed {
+    Stress,
+    Velocity,
+}
+
+impl Boundary {
+    /// Which unknown this end prescribes.
+    pub fn prescribed(&self) -> Prescribed {
+        match self {
+            Boundary::Free | Boundary::Stress { .. } => Prescribed::Stress,
+            Boundary::Fixed | Boundary::Velocity { .. } => Prescribed::Velocity,
+        }
+    }
+
+    /// The prescribed value at time t (the mean of both sides at a jump).
+    pub fn value(&self, t: f64) -> f64 {
+        self.history().map_or(0.0, |h| h.value(t))
+    }
+
+    /// The prescribed value just after time t.
+    pub fn value_after(&self, t: f64) -> f64 {
+        self.history().map_or(0.0, |h| h.value_after(t))
+    }
+
+    /// The history of a loaded end; `None` for free and fixed ends.
+    pub fn history(&self) -> Option<&History> {
+        match self {
+            Boundary::Free | Boundary::Fixed => None,
+            Boundary::Velocity { history } | Boundary::Stress { history } => Some(history),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pulse_takes_the_mean_at_its_jumps_within_round_off() {
+        let p = History::Pulse {
+            amplitude: 2.0,
+            duration: 2.5e-3,
+        };
+        assert_eq!(p.value(-1e-3), 0.0);
+        assert_eq!(p.value(0.0), 1.0);
+        assert_eq!(p.value(1e-3), 2.0);
+        assert_eq!(p.value(25.0 * 1e-4), 1.0);
+        assert_eq!(p.value(2.5e-3 * (1.0 + 1e-15)), 1.0);
+        assert_eq!(p.value(2.6e-3), 0.0);
+        assert_eq!(p.value_after(0.0), 2.0);
+        assert_eq!(p.value_after(2.5e-3), 0.0);
+    }
+
+    #[test]
+    fn smooth_pulse_is_sin4_and_vanishes_outside() {
+        let p = History::SmoothPulse {
+            amplitude: 3.0,
+            duration: 2.0,
+        };
+        assert_eq!(p.value(0.0), 0.0);
+        assert!((p.value(1.0) - 3.0).abs() < 1e-15);
+        assert!((p.value(0.5) - 3.0 * 0.25).abs() < 1e-15);
+        assert_eq!(p.value(2.5), 0.0);
+    }
+
+    #[test]
+    fn table_interpolates_linearly_and_holds_its_end_values() {
+        let t = History::Table {
+            times: vec![0.0, 1.0, 3.0],
+            values: vec![0.0, 2.0, -2.0],
+        };
+        assert_eq!(t.value(-1.0), 0.0);
+        assert_eq!(t.value(0.5), 1.0);
+        assert_eq!(t.value(1.0), 2.0);
+        assert_eq!(t.value(2.0), 0.0);
+        assert_eq!(t.value(9.0), -2.0);
+        assert_eq!(t.max_abs(), 2.0);
+    }
+
+    #[test]
+    fn free_and_fixed_ends_prescribe_zero_stress_and_zero_velocity() {
+        assert_eq!(Boundary::Free.prescribed(), Prescribed::Stress);
+        assert_eq!(Boundary::Fixed.prescribed(), Prescribed::Velocity);
+        assert_eq!(Boundary::Free.value(1.0), 0.0);
+        assert_eq!(Boundary::Fixed.value_after(0.0), 0.0);
+    }
+}

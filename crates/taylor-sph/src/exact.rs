@@ -1,0 +1,195 @@
+//! Exact solution of the linear elastic bar by characteristics.
+//!
+//! With Z = rho c, the Riemann invariants z = sigma - Z v and w = sigma + Z v
+//! travel to the right and to the left at speed c (eq. 7 with S = 0). Each is
+//! traced back to the initial data or to an end of the bar, where the essential
+//! condition turns the arriving invariant into the leaving one:
+//!
+//! * prescribed velocity g: z = w - 2 Z g at x = 0, w = z + 2 Z g at x = L;
+//! * prescribed stress g:   z = 2 g - w at x = 0,   w = 2 g - z at x = L;
+//!
+//! as many times as there are reflections. Points on a jump take the mean of
+//! both sides (`NOTES.md`, point 6): interval ends, the jumps of a history, and
+//! the characteristics from the corners (x, t) = (0, 0) and (L, 0) where the
+//! initial data and the end condition meet.
+
+use crate::boundary::{Boundary, Prescribed};
+use crate::initial::{initial_state, Interval};
+
+/// Relative tolerance (of the bar length) within which a characteristic counts as
+/// leaving a corner of the space-time domain.
+const CORNER_TOLERANCE: f64 = 1e-9;
+
+/// The exact solution of the linear elastic bar of section 4 of the paper.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ElasticBarExact {
+    length: f64,
+    wave_speed: f64,
+    impedance: f64,
+    initial: Vec<Interval>,
+    left: Boundary,
+    right: Boundary,
+}
+
+/// Which invariant is being traced.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Invariant {
+    /// z = sigma - Z v, right-running.
+    Right,
+    /// w = sigma + Z v, left-running.
+    Left,
+}
+
+impl ElasticBarExact {
+    /// The exact solution for a bar of `length` with wave speed c and impedance
+    /// Z = rho c, initial intervals and end conditions.
+    pub fn new(
+        length: f64,
+        wave_speed: f64,
+        impedance: f64,
+        initial: Vec<Interval>,
+        left: Boundary,
+        right: Boundary,
+    ) -> Self {
+        Self {
+            length,
+            wave_speed,
+            impedance,
+            initial,
+            left,
+            right,
+        }
+    }
+
+    /// Stress (Pa) and velocity (m/s) at position x and time t >= 0.
+    pub fn state(&self, x: f64, t: f64) -> (f64, f64) {
+        let z = self.trace(Invariant::Right, x, t);
+        let w = self.trace(Invariant::Left, x, t);
+        (0.5 * (z + w), 0.5 * (w - z) / self.impedance)
+    }
+
+    fn initial_invariants(&self, x: f64) -> (f64, f64) {
+        let (sigma, v) = initial_state(&self.initial, self.length, x);
+        (sigma - self.impedance * v, sigma + self.impedance * v)
+    }
+
+    /// The invariant leaving an end, from the one arriving there and the end's
+    /// prescribed value g: leaving = sign * arriving + offset.
+    fn reflect(&self, end: &Boundary, at_left: bool, g: f64) -> (f64, f64) {
+        let zg = 2.0 * self.impedance * g;
+        match (end.prescribed(), at_left) {
+            (Prescribed::Velocity, true) => (1.0, -zg),
+            (Prescribed::Velocity, false) => (1.0, zg),
+            (Prescribed::Stress, _) => (-1.0, 2.0 * g),
+        }
+    }
+
+    /// The value of one invariant at (x, t): follows it back through any number of
+    /// reflections, accumulating the linear maps of the ends, in a loop.
+    fn trace(&self, invariant: Invariant, x: f64, t: f64) -> f64 {
+        let (c, l) = (self.wave_speed, self.length);
+        let tol = CORNER_TOLERANCE * l;
+        let (mut kind, mut x, mut t) = (invariant, x, t);
+        let (mut scale, mut offset) = (1.0, 0.0);
+        loop {
+            let (foot, end, at_left, wall) = match kind {
+                Invariant::Right => (x - c * t, &self.left, true, 0.0),
+                Invariant::Left => (x + c * t, &self.right, false, l),
+            };
+            let pick = |(z, w): (f64, f64)| if at_left { z } else { w };
+            let distance = if at_left { foot } else { l - foot };
+            if distance > tol {
+                return offset + scale * pick(self.initial_invariants(foot));
+            }
+            if distance >= -tol {
+                // From the corner: the mean of the initial data and of the end
+                // condition applied just after t = 0 to the initial data there.
+                let (z0, w0) = self.initial_invariants(wall);
+                let (arriving, from_initial) = if at_left { (w0, z0) } else { (z0, w0) };
+                let (s, o) = self.reflect(end, at_left, end.value_after(0.0));
+                return offset + scale * 0.5 * (from_initial + s * arriving + o);
+            }
+            let tau = t - (x - wall).abs() / c;
+            let (s, o) = self.reflect(end, at_left, end.value(tau));
+            offset += scale * o;
+            scale *= s;
+            kind = match kind {
+                Invariant::Right => Invariant::Left,
+                Invariant::Left => Invariant::Right,
+            };
+            x = wall;
+            t = tau;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::boundary::History;
+
+    /// Section 4.2: c = 200 m/s, Z = 4e5 Pa s/m, a 1 m/s pulse of 2.5 ms into a
+    /// bar of 1 m fixed at x = L.
+    fn stability_bar() -> ElasticBarExact {
+        ElasticBarExact::new(
+            1.0,
+            200.0,
+            4e5,
+            vec![],
+            Boundary::Velocity {
+                history: History::Pulse {
+                    amplitude: 1.0,
+                    duration: 2.5e-3,
+                },
+            },
+            Boundary::Fixed,
+        )
+    }
+
+    #[test]
+    fn incoming_pulse_keeps_its_amplitude_before_the_reflection() {
+        let e = stability_bar();
+        // At t = 2 ms the front is at 0.4 m.
+        assert_eq!(e.state(0.2, 2e-3), (-4e5, 1.0));
+        assert_eq!(e.state(0.6, 2e-3), (0.0, 0.0));
+        assert_eq!(e.state(0.4, 2e-3), (-2e5, 0.5));
+    }
+
+    #[test]
+    fn stress_doubles_at_the_fixed_end_and_velocity_reverses_after_reflection() {
+        let e = stability_bar();
+        // The pulse occupies [0.5, 1] at 5 ms; it reflects at 1 m from 5 ms on.
+        let (sigma, v) = e.state(1.0, 6e-3);
+        assert!((sigma + 8e5).abs() < 1e-9 && v.abs() < 1e-15);
+        // At 7.5 ms the reflected part occupies [0.5, 1] and moves left with v = -1.
+        let (sigma, v) = e.state(0.8, 7.5e-3);
+        assert!((sigma + 4e5).abs() < 1e-9 && (v + 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn free_end_reflects_tension_as_compression_many_times() {
+        // A bar free at both ends carrying a right-running tension pulse: after
+        // each crossing it comes back with the opposite sign; after two, as it was.
+        let z = 1.0;
+        let e = ElasticBarExact::new(
+            1.0,
+            1.0,
+            z,
+            vec![Interval {
+                from: 0.1,
+                to: 0.3,
+                velocity: -1.0,
+                stress: 1.0,
+            }],
+            Boundary::Free,
+            Boundary::Free,
+        );
+        for k in 0..50 {
+            let t = 2.0 * k as f64;
+            assert_eq!(e.state(0.2, t), (1.0, -1.0), "after {k} round trips");
+        }
+        // After one reflection at x = L (t = 1.6 the pulse is centred at 0.2 moving left).
+        let (sigma, _) = e.state(0.2, 1.6);
+        assert!((sigma + 1.0).abs() < 1e-12);
+    }
+}

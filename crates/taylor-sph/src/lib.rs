@@ -1,0 +1,25 @@
+//! Taylor-SPH: a meshless method for stress waves, yielding and damage in solids.
+//!
+//! The 1D bar of Idder & Mabssout (2015): stress and velocity on two interleaved
+//! particle sets, a two-step Taylor expansion in time and corrected SPH
+//! interpolation and gradients in space. The kernel, particle and operator layer
+//! is written once for 1, 2 and 3 dimensions.
+//!
+//! This crate does no I/O: the `tsph` binary reads scenario files and writes results.
+
+pub mod boundary;
+pub mod exact;
+pub mod initial;
+pub mod kernel;
+pub mod material;
+pub mod norms;
+pub mod operators;
+pub mod particles;
+pub mod problems;
+pub mod scenario;
+pub mod scheme;
+pub mod simulation;
+pub mod state;
+
+pub use scenario::{InputError, Plan, Scenario};
+pub use simulation::{Errors, Records, RunFailure, Sample, Simulation, Snapshot};

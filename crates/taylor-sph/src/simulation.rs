@@ -1,0 +1,316 @@
+//! A validated scenario ready to run: particles, operators, scheme and state,
+//! with the records a run produces.
+
+use crate::boundary::Prescribed;
+use crate::exact::ElasticBarExact;
+use crate::initial::initial_state;
+use crate::kernel::CubicBSpline;
+use crate::material::Material;
+use crate::norms::{relative_energy, relative_l2};
+use crate::operators::Stencils;
+use crate::particles::BarParticles;
+use crate::scenario::{first_step_at_or_after, InputError, Plan, Scenario};
+use crate::scheme::{SchemeError, TaylorScheme};
+use crate::state::BarState;
+
+/// Results beyond this multiple of the largest load count as runaway.
+const RUNAWAY_FACTOR: f64 = 1e6;
+
+/// One recorded point: time, position and the unknowns there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Time of the state (s).
+    pub t: f64,
+    /// Position of the real particle (m).
+    pub x: f64,
+    /// Stress (Pa).
+    pub sigma: f64,
+    /// Velocity (m/s).
+    pub v: f64,
+}
+
+/// Relative errors against the exact solution (eq. 35, 36).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Errors {
+    /// Relative L2 error of the velocity; `None` where the exact velocity vanishes.
+    pub l2_velocity: Option<f64>,
+    /// Relative energy-norm error of the stress; `None` where the exact stress vanishes.
+    pub energy: Option<f64>,
+}
+
+/// All real particles at one requested time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Snapshot {
+    /// The time asked for (s).
+    pub requested: f64,
+    /// The step recorded: the first at or after `requested`.
+    pub step: u64,
+    /// Its actual time (s).
+    pub time: f64,
+    /// One sample per real particle.
+    pub samples: Vec<Sample>,
+    /// Errors against the exact solution where it applies.
+    pub errors: Option<Errors>,
+}
+
+/// What a run recorded.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Records {
+    /// Probe histories: for each step from 0, one sample per probe.
+    pub probes: Vec<Sample>,
+    /// The snapshots reached, in time order.
+    pub snapshots: Vec<Snapshot>,
+}
+
+/// A run that stopped early: why, and what it had recorded up to the last good
+/// state (still held by the [`Simulation`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunFailure {
+    pub error: SchemeError,
+    pub records: Records,
+}
+
+/// A bar ready to run.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    scenario: Scenario,
+    plan: Plan,
+    particles: BarParticles,
+    scheme: TaylorScheme,
+    state: BarState,
+    probes: Vec<usize>,
+}
+
+impl Simulation {
+    /// Validates the scenario and builds particles, operators and the initial
+    /// state. A Courant number above 1 is refused unless `allow_unstable`.
+    pub fn new(scenario: &Scenario, allow_unstable: bool) -> Result<Self, InputError> {
+        let plan = scenario.plan(allow_unstable)?;
+        let particles = BarParticles::new(scenario.bar.length, scenario.bar.particles);
+        let h_over_dx = scenario.kernel.h_over_dx;
+        let h = h_over_dx * particles.dx;
+        let operators = |reason: crate::operators::OperatorError| InputError::Operators {
+            h_over_dx,
+            reason: reason.to_string(),
+        };
+        let real_to_virtual =
+            Stencils::build(&particles.virtual_, &particles.real, CubicBSpline, h)
+                .map_err(operators)?;
+        let virtual_to_real =
+            Stencils::build(&particles.real, &particles.virtual_, CubicBSpline, h)
+                .map_err(operators)?;
+        let material = &scenario.material;
+        let positions: Vec<f64> = particles.real.positions.iter().map(|p| p[0]).collect();
+        let state = initial_bar_state(scenario, &positions);
+        let z = material.impedance();
+        let load = load_scale(scenario, z);
+        let bounds = (RUNAWAY_FACTOR * load, RUNAWAY_FACTOR * load / z);
+        let scheme = TaylorScheme::new(
+            plan.dt,
+            material.density(),
+            material.young_modulus(),
+            (scenario.left.clone(), scenario.right.clone()),
+            positions.clone(),
+            real_to_virtual,
+            virtual_to_real,
+            bounds,
+        );
+        let probes = scenario
+            .output
+            .probes
+            .iter()
+            .map(|&x| nearest(&positions, x))
+            .collect();
+        Ok(Self {
+            scenario: scenario.clone(),
+            plan,
+            particles,
+            scheme,
+            state,
+            probes,
+        })
+    }
+
+    /// The scenario as given.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// The derived numbers: dx, dt, C, c, steps.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// The particle sets.
+    pub fn particles(&self) -> &BarParticles {
+        &self.particles
+    }
+
+    /// The scheme with its operators.
+    pub fn scheme(&self) -> &TaylorScheme {
+        &self.scheme
+    }
+
+    /// The current state (the last good one after a failure).
+    pub fn state(&self) -> &BarState {
+        &self.state
+    }
+
+    /// The real-particle indices of the probes.
+    pub fn probe_indices(&self) -> &[usize] {
+        &self.probes
+    }
+
+    /// The exact solution, where the scenario has one (a linear elastic bar).
+    pub fn exact(&self) -> Option<ElasticBarExact> {
+        let s = &self.scenario;
+        match &s.material {
+            Material::Elastic(_) => Some(ElasticBarExact::new(
+                s.bar.length,
+                s.material.wave_speed(),
+                s.material.impedance(),
+                s.initial.clone(),
+                s.left.clone(),
+                s.right.clone(),
+            )),
+        }
+    }
+
+    /// Advances one step.
+    pub fn step(&mut self) -> Result<(), SchemeError> {
+        self.scheme.step(&mut self.state).map(|_| ())
+    }
+
+    /// The samples of the real particles `indices` in the current state.
+    pub fn samples(&self, indices: impl IntoIterator<Item = usize>) -> Vec<Sample> {
+        let s = &self.state;
+        indices
+            .into_iter()
+            .map(|i| Sample {
+                t: s.time,
+                x: self.particles.real.positions[i][0],
+                sigma: s.sigma[i],
+                v: s.velocity[i],
+            })
+            .collect()
+    }
+
+    /// Relative errors of the current state against `exact` (eq. 35, 36).
+    pub fn errors(&self, exact: &ElasticBarExact) -> Errors {
+        let weights = self.particles.quadrature_weights();
+        let t = self.state.time;
+        let (sigma, v): (Vec<f64>, Vec<f64>) = self
+            .particles
+            .real
+            .positions
+            .iter()
+            .map(|p| exact.state(p[0], t))
+            .unzip();
+        Errors {
+            l2_velocity: relative_l2(&v, &self.state.velocity, &weights),
+            energy: relative_energy(&sigma, &self.state.sigma, &weights),
+        }
+    }
+
+    /// Runs to the end, recording probes at every step and the snapshots;
+    /// `progress(step, steps)` is called after every step.
+    pub fn run(&mut self, mut progress: impl FnMut(u64, u64)) -> Result<Records, RunFailure> {
+        let mut records = Records::default();
+        let exact = self.exact();
+        let mut pending: Vec<(f64, u64)> = self
+            .scenario
+            .output
+            .snapshots
+            .iter()
+            .map(|&t| (t, first_step_at_or_after(t, self.plan.dt)))
+            .collect();
+        pending.sort_by(|a, b| a.1.cmp(&b.1).then(a.0.total_cmp(&b.0)));
+        let mut next_snapshot = 0;
+        let steps = self.plan.steps;
+        loop {
+            records
+                .probes
+                .extend(self.samples(self.probes.iter().copied()));
+            while next_snapshot < pending.len() && pending[next_snapshot].1 <= self.state.step {
+                let requested = pending[next_snapshot].0;
+                records.snapshots.push(Snapshot {
+                    requested,
+                    step: self.state.step,
+                    time: self.state.time,
+                    samples: self.samples(0..self.state.sigma.len()),
+                    errors: exact.as_ref().map(|e| self.errors(e)),
+                });
+                next_snapshot += 1;
+            }
+            if self.state.step >= steps {
+                return Ok(records);
+            }
+            if let Err(error) = self.step() {
+                return Err(RunFailure { error, records });
+            }
+            progress(self.state.step, steps);
+        }
+    }
+}
+
+/// The index of the real particle nearest to x (the lower one on a tie).
+fn nearest(positions: &[f64], x: f64) -> usize {
+    let mut best = 0;
+    for (i, &p) in positions.iter().enumerate() {
+        if (p - x).abs() < (positions[best] - x).abs() {
+            best = i;
+        }
+    }
+    best
+}
+
+/// The largest stress the loads can produce, Z |v| or |sigma|, at least 1 Pa.
+fn load_scale(s: &Scenario, z: f64) -> f64 {
+    let mut scale: f64 = 1.0;
+    for iv in &s.initial {
+        scale = scale.max(iv.stress.abs()).max(z * iv.velocity.abs());
+    }
+    for end in [&s.left, &s.right] {
+        if let Some(h) = end.history() {
+            let factor = match end.prescribed() {
+                Prescribed::Stress => 1.0,
+                Prescribed::Velocity => z,
+            };
+            scale = scale.max(factor * h.max_abs());
+        }
+    }
+    scale
+}
+
+/// The initial state at the real particles.
+///
+/// Interior particles take the initial intervals. An end particle takes the mean
+/// of two states: the initial data there, and the state that the end condition
+/// makes of it just after t = 0 (the prescribed unknown from the history, the
+/// other from the invariant leaving the bar). Where the two agree this is the
+/// initial data; where they differ the end is a jump, and the mean is what keeps
+/// the scheme exact at C = 1 and matches the exact solution's convention.
+fn initial_bar_state(s: &Scenario, positions: &[f64]) -> BarState {
+    let n = positions.len();
+    let mut state = BarState::zeros(n);
+    for (i, &x) in positions.iter().enumerate() {
+        let (sigma, v) = initial_state(&s.initial, s.bar.length, x);
+        state.sigma[i] = sigma;
+        state.velocity[i] = v;
+    }
+    let z = s.material.impedance();
+    for (end, i, at_left) in [(&s.left, 0, true), (&s.right, n - 1, false)] {
+        let (sigma, v) = (state.sigma[i], state.velocity[i]);
+        // The invariant leaving the bar: w = sigma + Z v at x = 0, z = sigma - Z v at x = L.
+        let sign = if at_left { 1.0 } else { -1.0 };
+        let leaving = sigma + sign * z * v;
+        let g = end.value_after(0.0);
+        let (sigma_end, v_end) = match end.prescribed() {
+            Prescribed::Velocity => (leaving - sign * z * g, g),
+            Prescribed::Stress => (g, sign * (leaving - g) / z),
+        };
+        state.sigma[i] = 0.5 * (sigma + sigma_end);
+        state.velocity[i] = 0.5 * (v + v_end);
+    }
+    state
+}

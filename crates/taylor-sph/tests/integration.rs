@@ -1,0 +1,3 @@
+//! Verification of the Taylor-SPH bar against exact solutions.
+
+mod elastic_bar;

@@ -1,0 +1,103 @@
+//! Formats of the results, separate from where they go: each function turns
+//! records into the bytes of one file.
+
+use serde::Serialize;
+use taylor_sph::{Plan, Sample, Scenario, Snapshot};
+
+/// CSV with the header `t,x,sigma,v`, one row per sample.
+pub fn samples_csv<'a>(samples: impl IntoIterator<Item = &'a Sample>) -> anyhow::Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(["t", "x", "sigma", "v"])?;
+    for s in samples {
+        w.serialize((s.t, s.x, s.sigma, s.v))?;
+    }
+    Ok(w.into_inner()?)
+}
+
+/// The snapshots, one row per real particle per snapshot.
+pub fn snapshots_csv(snapshots: &[Snapshot]) -> anyhow::Result<Vec<u8>> {
+    samples_csv(snapshots.iter().flat_map(|s| &s.samples))
+}
+
+/// What `summary.json` says of a run.
+#[derive(Debug, Serialize)]
+pub struct Summary<'a> {
+    pub name: Option<&'a str>,
+    /// "completed" or "failed".
+    pub status: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    pub particles: usize,
+    pub virtual_particles: usize,
+    pub h_over_dx: f64,
+    pub dx: f64,
+    pub dt: f64,
+    pub courant: f64,
+    pub wave_speed: f64,
+    /// Steps taken (the planned number for a completed run).
+    pub steps: u64,
+    /// Time of the last state reached (s).
+    pub t_end: f64,
+    pub wall_seconds: f64,
+    pub probes: Vec<ProbeSummary>,
+    pub snapshots: Vec<SnapshotSummary>,
+    /// How errors treat points on a jump.
+    pub jump_convention: &'static str,
+}
+
+#[derive(Debug, Serialize)]
+pub struct ProbeSummary {
+    pub requested: f64,
+    pub x: f64,
+    pub particle: usize,
+}
+
+#[derive(Debug, Serialize)]
+pub struct SnapshotSummary {
+    pub requested: f64,
+    pub t: f64,
+    pub step: u64,
+    /// Relative L2 error of the velocity against the exact solution (eq. 35).
+    pub l2_velocity_error: Option<f64>,
+    /// Relative energy-norm error of the stress (eq. 36).
+    pub energy_error: Option<f64>,
+}
+
+impl<'a> Summary<'a> {
+    pub fn new(scenario: &'a Scenario, plan: &Plan, snapshots: &[Snapshot]) -> Self {
+        Summary {
+            name: scenario.name.as_deref(),
+            status: "completed",
+            error: None,
+            particles: scenario.bar.particles,
+            virtual_particles: scenario.bar.particles - 1,
+            h_over_dx: scenario.kernel.h_over_dx,
+            dx: plan.dx,
+            dt: plan.dt,
+            courant: plan.courant,
+            wave_speed: plan.wave_speed,
+            steps: plan.steps,
+            t_end: plan.t_end,
+            wall_seconds: 0.0,
+            probes: Vec::new(),
+            snapshots: snapshots
+                .iter()
+                .map(|s| SnapshotSummary {
+                    requested: s.requested,
+                    t: s.time,
+                    step: s.step,
+                    l2_velocity_error: s.errors.and_then(|e| e.l2_velocity),
+                    energy_error: s.errors.and_then(|e| e.energy),
+                })
+                .collect(),
+            jump_convention:
+                "a particle exactly on a jump of the exact solution takes the mean of both sides",
+        }
+    }
+
+    pub fn to_json(&self) -> anyhow::Result<Vec<u8>> {
+        let mut bytes = serde_json::to_vec_pretty(self)?;
+        bytes.push(b'\n');
+        Ok(bytes)
+    }
+}

@@ -1,0 +1,68 @@
+//! The output directory: files appear whole or not at all, and existing results
+//! are not overwritten unless asked.
+
+use crate::cli::BadInput;
+use anyhow::Context;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// A directory that results are written into, file by file, atomically.
+pub struct OutputDir {
+    path: PathBuf,
+}
+
+impl OutputDir {
+    /// Creates `path` if needed; a non-empty directory is refused unless `force`.
+    pub fn prepare(path: &Path, force: bool) -> anyhow::Result<Self> {
+        if path.exists() {
+            if !path.is_dir() {
+                return Err(
+                    BadInput(format!("{}: exists and is not a directory", path.display())).into(),
+                );
+            }
+            let non_empty = std::fs::read_dir(path)
+                .with_context(|| format!("cannot read {}", path.display()))?
+                .next()
+                .is_some();
+            if non_empty && !force {
+                return Err(BadInput(format!(
+                    "{}: the output directory is not empty; choose another, or pass --force to replace its results",
+                    path.display()
+                ))
+                .into());
+            }
+        } else {
+            std::fs::create_dir_all(path)
+                .with_context(|| format!("cannot create {}", path.display()))?;
+        }
+        Ok(Self {
+            path: path.to_path_buf(),
+        })
+    }
+
+    /// Writes `name` whole: into a temporary file beside it, then renamed.
+    pub fn write(&self, name: &str, bytes: &[u8]) -> anyhow::Result<()> {
+        let target = self.path.join(name);
+        let mut tmp = tempfile::Builder::new()
+            .prefix(&format!(".{name}."))
+            .tempfile_in(&self.path)
+            .with_context(|| format!("cannot create a file in {}", self.path.display()))?;
+        tmp.write_all(bytes)
+            .and_then(|_| tmp.as_file().sync_all())
+            .with_context(|| format!("cannot write {}", target.display()))?;
+        tmp.persist(&target)
+            .with_context(|| format!("cannot write {}", target.display()))?;
+        Ok(())
+    }
+
+    /// Removes `name` if a previous run left it.
+    pub fn remove_stale(&self, name: &str) -> anyhow::Result<()> {
+        let target = self.path.join(name);
+        match std::fs::remove_file(&target) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                Err(e).with_context(|| format!("cannot remove {}", target.display()))
+            }
+            _ => Ok(()),
+        }
+    }
+}

@@ -23,3 +23,8 @@ pub mod state;
 
 pub use scenario::{InputError, Plan, Scenario};
 pub use simulation::{Errors, Records, RunFailure, Sample, Simulation, Snapshot};
+
+/// The README's library example, compiled and run by `cargo test`.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+struct ReadmeExample;

@@ -7,8 +7,26 @@
 use crate::kernel::{norm, Kernel};
 use crate::particles::ParticleSet;
 use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use thiserror::Error;
+
+/// Which correction the interpolation carries.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Interpolation {
+    /// Shepard's zeroth-order correction, eq. 27-28: exact for constant fields.
+    /// On a stencil that is not symmetric (near the ends of a bar) it is first
+    /// order only, which limits the global accuracy to O(dx) on fine grids.
+    #[default]
+    Shepard,
+    /// First-order correction: weights Omega_J W_IJ (alpha + beta . (x_J - x_I))
+    /// with alpha, beta chosen so that linear fields are exact. Identical to
+    /// Shepard on a symmetric stencil; where the neighbours cannot fix a linear
+    /// field (a single neighbour, or all on one line in 2D), it falls back to
+    /// Shepard.
+    Linear,
+}
 
 /// Why a set of corrected weights could not be built.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -36,7 +54,8 @@ pub enum OperatorError {
 /// `neighbours[offsets[i]..offsets[i + 1]]`.
 ///
 /// * Interpolation, eq. 27-28: f_I = sum_J Omega_J f_J W~_IJ, with Shepard weights
-///   `value[k] = Omega_J W_IJ / sum_K Omega_K W_IK`.
+///   `value[k] = Omega_J W_IJ / sum_K Omega_K W_IK`, or linearly corrected ones
+///   ([`Interpolation::Linear`]).
 /// * Gradient, eq. 31-32 in D dimensions: grad f_I = sum_J g_IJ (f_J - f_I), with
 ///   `g_IJ = Omega_J B_I^{-1} grad W_IJ` and the correction matrix
 ///   `B_I = sum_J Omega_J grad W_IJ (x_J - x_I)^T`, so that the gradient of every
@@ -59,6 +78,7 @@ impl<const D: usize> Stencils<D> {
         sources: &ParticleSet<D>,
         kernel: K,
         h: f64,
+        interpolation: Interpolation,
     ) -> Result<Self, OperatorError> {
         let radius = kernel.support() * h;
         let grid = CellGrid::new(&sources.positions, radius);
@@ -76,6 +96,9 @@ impl<const D: usize> Stencils<D> {
             grid.neighbours_within(&sources.positions, x_i, radius, &mut found);
             found.sort_unstable();
             stencils.push_target(target, x_i, &found, sources, kernel, h, radius)?;
+            if interpolation == Interpolation::Linear {
+                stencils.correct_linearly(target, x_i, sources);
+            }
         }
         Ok(stencils)
     }
@@ -137,6 +160,42 @@ impl<const D: usize> Stencils<D> {
         self.self_gradient.push(self_weight.into());
         self.offsets.push(self.neighbours.len());
         Ok(())
+    }
+
+    /// Replaces the Shepard weights of `target` by first-order corrected ones,
+    /// phi_J = w_J (alpha + beta . d_J) with d_J = x_J - x_I and w_J the Shepard
+    /// weights: sum phi_J = 1 and sum phi_J d_J = 0 give, with the moments
+    /// m0 = sum w, m1 = sum w d, M2 = sum w d d^T,
+    /// alpha = 1 / (m0 - m1^T M2^-1 m1) and beta = -alpha M2^-1 m1.
+    fn correct_linearly(&mut self, target: usize, x_i: [f64; D], sources: &ParticleSet<D>) {
+        let range = self.offsets[target]..self.offsets[target + 1];
+        let offset = |k: usize| {
+            let x_j = sources.positions[self.neighbours[k] as usize];
+            SVector::<f64, D>::from(std::array::from_fn(|a| x_j[a] - x_i[a]))
+        };
+        let (mut m0, mut m1, mut m2) = (
+            0.0,
+            SVector::<f64, D>::zeros(),
+            SMatrix::<f64, D, D>::zeros(),
+        );
+        for k in range.clone() {
+            let (w, d) = (self.value[k], offset(k));
+            m0 += w;
+            m1 += d * w;
+            m2 += d * d.transpose() * w;
+        }
+        let Some(inverse) = m2.try_inverse().filter(|inv| inv.norm() * m2.norm() < 1e10) else {
+            return;
+        };
+        let schur = m0 - (m1.transpose() * inverse * m1)[0];
+        if !(schur > 1e-10 * m0) {
+            return;
+        }
+        let alpha = 1.0 / schur;
+        let beta = inverse * m1 * (-alpha);
+        for k in range {
+            self.value[k] *= alpha + beta.dot(&offset(k));
+        }
     }
 
     /// Number of target particles.
@@ -294,7 +353,14 @@ mod tests {
         // Both directions: sources -> targets and targets -> sources, the end
         // particles (lattice corners, whose stencils are one-sided) included.
         for (from, to) in [(&sources, &targets), (&targets, &sources)] {
-            let st = Stencils::build(to, from, CubicBSpline, h_over_dx * 0.1).unwrap();
+            let st = Stencils::build(
+                to,
+                from,
+                CubicBSpline,
+                h_over_dx * 0.1,
+                Interpolation::Shepard,
+            )
+            .unwrap();
             let f: Vec<f64> = from.positions.iter().map(|&x| linear(x)).collect();
             let ones = vec![1.0; from.len()];
             for (i, &x) in to.positions.iter().enumerate() {
@@ -336,7 +402,14 @@ mod tests {
     fn interpolation_reproduces_linear_fields_where_the_stencil_is_symmetric() {
         let (sources, targets) = staggered::<2>(9);
         // 2h = 0.12 reaches the four corners of each cell (0.0707 away) and no further (0.158).
-        let st = Stencils::build(&targets, &sources, CubicBSpline, 0.06).unwrap();
+        let st = Stencils::build(
+            &targets,
+            &sources,
+            CubicBSpline,
+            0.06,
+            Interpolation::Shepard,
+        )
+        .unwrap();
         let f: Vec<f64> = sources
             .positions
             .iter()
@@ -352,7 +425,14 @@ mod tests {
     fn a_support_that_reaches_no_source_is_an_error_not_a_nan() {
         let (sources, targets) = staggered::<1>(11);
         // 2h = 0.04 < 0.05, the distance to the nearest source.
-        let err = Stencils::build(&targets, &sources, CubicBSpline, 0.02).unwrap_err();
+        let err = Stencils::build(
+            &targets,
+            &sources,
+            CubicBSpline,
+            0.02,
+            Interpolation::Shepard,
+        )
+        .unwrap_err();
         assert!(
             matches!(err, OperatorError::NoNeighbours { target: 0, .. }),
             "{err}"
@@ -363,7 +443,14 @@ mod tests {
     fn a_lattice_corner_with_a_single_neighbour_cannot_correct_a_2d_gradient() {
         let (sources, targets) = staggered::<2>(9);
         // 2h = 0.12: the corner source (0, 0) sees only the target (0.05, 0.05).
-        let err = Stencils::build(&sources, &targets, CubicBSpline, 0.06).unwrap_err();
+        let err = Stencils::build(
+            &sources,
+            &targets,
+            CubicBSpline,
+            0.06,
+            Interpolation::Shepard,
+        )
+        .unwrap_err();
         assert!(
             matches!(
                 err,
@@ -381,7 +468,14 @@ mod tests {
     fn neighbours_on_one_line_cannot_correct_a_2d_gradient() {
         let sources = ParticleSet::<2>::lattice([0.0, 0.0], 0.1, [5, 1]);
         let targets = ParticleSet::<2>::lattice([0.2, 0.0], 0.1, [1, 1]);
-        let err = Stencils::build(&targets, &sources, CubicBSpline, 0.1).unwrap_err();
+        let err = Stencils::build(
+            &targets,
+            &sources,
+            CubicBSpline,
+            0.1,
+            Interpolation::Shepard,
+        )
+        .unwrap_err();
         assert!(
             matches!(err, OperatorError::SingularCorrection { .. }),
             "{err}"
@@ -392,7 +486,14 @@ mod tests {
     fn nearest_neighbour_stencils_of_the_bar_are_centred_differences() {
         let bar = crate::particles::BarParticles::new(1.0, 11);
         let dx = bar.dx;
-        let st = Stencils::build(&bar.virtual_, &bar.real, CubicBSpline, 0.7 * dx).unwrap();
+        let st = Stencils::build(
+            &bar.virtual_,
+            &bar.real,
+            CubicBSpline,
+            0.7 * dx,
+            Interpolation::Shepard,
+        )
+        .unwrap();
         assert_eq!(st.max_neighbours(), 2);
         let f: Vec<f64> = (0..11).map(|i| (i * i) as f64).collect();
         for i in 0..10 {

@@ -4,6 +4,7 @@
 use crate::boundary::{Boundary, History};
 use crate::initial::Interval;
 use crate::material::{Elastic, Material};
+use crate::operators::Interpolation;
 use crate::scenario::{BarSpec, KernelSpec, OutputSpec, Scenario, TimeSpec};
 
 /// Section 4.2: a 1 m bar (rho = 2000 kg/m^3, E = 8e7 Pa, c = 200 m/s) loaded at
@@ -16,7 +17,10 @@ pub fn stability_bar() -> Scenario {
             length: 1.0,
             particles: 51,
         },
-        kernel: KernelSpec { h_over_dx: 1.5 },
+        kernel: KernelSpec {
+            h_over_dx: 1.5,
+            interpolation: Interpolation::Shepard,
+        },
         material: Material::Elastic(Elastic {
             density: 2000.0,
             young_modulus: 8.0e7,
@@ -55,7 +59,10 @@ pub fn dyka_bar() -> Scenario {
             length: 0.1333,
             particles: 41,
         },
-        kernel: KernelSpec { h_over_dx: 0.6 },
+        kernel: KernelSpec {
+            h_over_dx: 0.6,
+            interpolation: Interpolation::Shepard,
+        },
         material: Material::Elastic(Elastic {
             density,
             young_modulus,
@@ -80,10 +87,11 @@ pub fn dyka_bar() -> Scenario {
     }
 }
 
-/// A smooth velocity pulse, `amplitude * sin^4(pi t / 2.5 ms)`, entering the
-/// section 4.2 bar at x = 0; it reflects at the fixed end x = L (from 5 ms) and
-/// again at x = 0, fixed once the pulse is over (from 10 ms). At 4 ms it lies on
-/// [0.3, 0.8] m before any reflection; at 15 ms on [0.5, 1] m after both.
+/// A smooth velocity pulse, `sin^4(pi t / 4 ms)` m/s, entering the section 4.2
+/// bar at x = 0: 0.8 m long, it lies on [0.1, 0.9] m at 4.5 ms, before any
+/// reflection; it reflects at the fixed end x = L (from 5 ms) and at x = 0, fixed
+/// once the pulse is over (from 10 ms), and lies on [0.1, 0.9] m again at 14.5 ms,
+/// moving right. For convergence studies: the solution is C3.
 pub fn smooth_pulse_bar(particles: usize, h_over_dx: f64, courant: f64) -> Scenario {
     Scenario {
         name: Some("smooth-pulse-bar".into()),
@@ -91,7 +99,10 @@ pub fn smooth_pulse_bar(particles: usize, h_over_dx: f64, courant: f64) -> Scena
             length: 1.0,
             particles,
         },
-        kernel: KernelSpec { h_over_dx },
+        kernel: KernelSpec {
+            h_over_dx,
+            interpolation: Interpolation::Shepard,
+        },
         material: Material::Elastic(Elastic {
             density: 2000.0,
             young_modulus: 8.0e7,
@@ -99,19 +110,19 @@ pub fn smooth_pulse_bar(particles: usize, h_over_dx: f64, courant: f64) -> Scena
         time: TimeSpec {
             courant: Some(courant),
             dt: None,
-            end: 15.0e-3,
+            end: 14.5e-3,
         },
         initial: vec![],
         left: Boundary::Velocity {
             history: History::SmoothPulse {
                 amplitude: 1.0,
-                duration: 2.5e-3,
+                duration: 4.0e-3,
             },
         },
         right: Boundary::Fixed,
         output: OutputSpec {
-            probes: vec![],
-            snapshots: vec![4.0e-3, 15.0e-3],
+            probes: vec![0.5],
+            snapshots: vec![4.5e-3, 14.5e-3],
         },
     }
 }

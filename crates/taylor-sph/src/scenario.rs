@@ -5,6 +5,7 @@
 use crate::boundary::{Boundary, History};
 use crate::initial::Interval;
 use crate::material::Material;
+use crate::operators::Interpolation;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -46,6 +47,9 @@ pub struct BarSpec {
 pub struct KernelSpec {
     /// Smoothing length h in units of the real-particle spacing dx; the support is 2h.
     pub h_over_dx: f64,
+    /// Correction of the interpolation: Shepard's (eq. 27-28, the paper's) or linear.
+    #[serde(default)]
+    pub interpolation: Interpolation,
 }
 
 /// The time step and the end of the run.

@@ -64,7 +64,8 @@ pub struct Records {
 
 /// A run that stopped early: why, and what it had recorded up to the last good
 /// state (still held by the [`Simulation`]).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{error}")]
 pub struct RunFailure {
     pub error: SchemeError,
     pub records: Records,
@@ -89,16 +90,27 @@ impl Simulation {
         let particles = BarParticles::new(scenario.bar.length, scenario.bar.particles);
         let h_over_dx = scenario.kernel.h_over_dx;
         let h = h_over_dx * particles.dx;
+        let interpolation = scenario.kernel.interpolation;
         let operators = |reason: crate::operators::OperatorError| InputError::Operators {
             h_over_dx,
             reason: reason.to_string(),
         };
-        let real_to_virtual =
-            Stencils::build(&particles.virtual_, &particles.real, CubicBSpline, h)
-                .map_err(operators)?;
-        let virtual_to_real =
-            Stencils::build(&particles.real, &particles.virtual_, CubicBSpline, h)
-                .map_err(operators)?;
+        let real_to_virtual = Stencils::build(
+            &particles.virtual_,
+            &particles.real,
+            CubicBSpline,
+            h,
+            interpolation,
+        )
+        .map_err(operators)?;
+        let virtual_to_real = Stencils::build(
+            &particles.real,
+            &particles.virtual_,
+            CubicBSpline,
+            h,
+            interpolation,
+        )
+        .map_err(operators)?;
         let material = &scenario.material;
         let positions: Vec<f64> = particles.real.positions.iter().map(|p| p[0]).collect();
         let state = initial_bar_state(scenario, &positions);

@@ -207,7 +207,10 @@ impl TaylorScheme {
             ("stress", &w.sigma_next, sigma_bound),
             ("velocity", &w.v_next, v_bound),
         ] {
-            if let Some(i) = values.iter().position(|x| !x.is_finite() || x.abs() > bound) {
+            if let Some(i) = values
+                .iter()
+                .position(|x| !x.is_finite() || x.abs() > bound)
+            {
                 return Err(SchemeError::Diverged {
                     step,
                     time: t_next,

@@ -1,3 +1,0 @@
-//! Verification of the Taylor-SPH bar against exact solutions.
-
-mod elastic_bar;

@@ -1,0 +1,46 @@
+//! Invalid scenarios are refused with the key at fault, never run into a NaN.
+
+use taylor_sph::problems::stability_bar;
+use taylor_sph::{InputError, Simulation};
+
+fn refused(edit: impl FnOnce(&mut taylor_sph::Scenario)) -> InputError {
+    let mut s = stability_bar();
+    edit(&mut s);
+    Simulation::new(&s, false).expect_err("scenario must be refused")
+}
+
+#[test]
+fn courant_above_one_is_refused_unless_allowed() {
+    let err = refused(|s| s.time.courant = Some(1.2));
+    assert!(matches!(err, InputError::Unstable { .. }), "{err}");
+    assert_eq!(err.key(), "time.courant");
+    let mut s = stability_bar();
+    s.time.courant = Some(1.2);
+    assert!(Simulation::new(&s, true).is_ok());
+}
+
+#[test]
+fn a_support_too_small_to_reach_the_other_set_names_h_over_dx() {
+    let err = refused(|s| s.kernel.h_over_dx = 0.25);
+    assert_eq!(err.key(), "kernel.h_over_dx");
+    assert!(err.to_string().contains("0.25"), "{err}");
+}
+
+#[test]
+fn out_of_range_values_name_their_keys() {
+    let cases: Vec<(&str, Box<dyn Fn(&mut taylor_sph::Scenario)>)> = vec![
+        ("bar.length", Box::new(|s| s.bar.length = -1.0)),
+        ("bar.particles", Box::new(|s| s.bar.particles = 2)),
+        ("time.end", Box::new(|s| s.time.end = 0.0)),
+        ("time", Box::new(|s| s.time.dt = Some(1e-5))),
+        ("output.probes[1]", Box::new(|s| s.output.probes[1] = 1.5)),
+        (
+            "output.snapshots[0]",
+            Box::new(|s| s.output.snapshots[0] = 1.0),
+        ),
+    ];
+    for (key, edit) in cases {
+        let err = refused(edit);
+        assert_eq!(err.key(), key, "{err}");
+    }
+}

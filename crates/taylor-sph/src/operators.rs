@@ -188,7 +188,7 @@ impl<const D: usize> Stencils<D> {
             return;
         };
         let schur = m0 - (m1.transpose() * inverse * m1)[0];
-        if !(schur > 1e-10 * m0) {
+        if schur.is_nan() || schur <= 1e-10 * m0 {
             return;
         }
         let alpha = 1.0 / schur;

@@ -1,7 +1,15 @@
 //! Invalid scenarios are refused with the key at fault, never run into a NaN.
 
+use taylor_sph::material::{Elastic, Material};
 use taylor_sph::problems::stability_bar;
 use taylor_sph::{InputError, Simulation};
+
+fn elastic(density: f64, young_modulus: f64) -> Material {
+    Material::Elastic(Elastic {
+        density,
+        young_modulus,
+    })
+}
 
 fn refused(edit: impl FnOnce(&mut taylor_sph::Scenario)) -> InputError {
     let mut s = stability_bar();

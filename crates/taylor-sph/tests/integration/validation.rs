@@ -36,19 +36,19 @@ fn a_support_too_small_to_reach_the_other_set_names_h_over_dx() {
 
 #[test]
 fn out_of_range_values_name_their_keys() {
-    let cases: Vec<(&str, Box<dyn Fn(&mut taylor_sph::Scenario)>)> = vec![
-        ("bar.length", Box::new(|s| s.bar.length = -1.0)),
-        ("bar.particles", Box::new(|s| s.bar.particles = 2)),
-        ("time.end", Box::new(|s| s.time.end = 0.0)),
-        ("time", Box::new(|s| s.time.dt = Some(1e-5))),
-        ("output.probes[1]", Box::new(|s| s.output.probes[1] = 1.5)),
-        (
-            "output.snapshots[0]",
-            Box::new(|s| s.output.snapshots[0] = 1.0),
-        ),
-    ];
-    for (key, edit) in cases {
-        let err = refused(edit);
-        assert_eq!(err.key(), key, "{err}");
-    }
+    let key = |edit: fn(&mut taylor_sph::Scenario)| refused(edit).key().to_string();
+    assert_eq!(key(|s| s.bar.length = -1.0), "bar.length");
+    assert_eq!(key(|s| s.bar.particles = 2), "bar.particles");
+    assert_eq!(key(|s| s.time.end = 0.0), "time.end");
+    assert_eq!(key(|s| s.time.dt = Some(1e-5)), "time");
+    assert_eq!(key(|s| s.output.probes[1] = 1.5), "output.probes[1]");
+    assert_eq!(key(|s| s.output.snapshots[0] = 1.0), "output.snapshots[0]");
+    assert_eq!(
+        key(|s| s.material = elastic(f64::NAN, 1.0)),
+        "material.density"
+    );
+    assert_eq!(
+        key(|s| s.material = elastic(1.0, 0.0)),
+        "material.young_modulus"
+    );
 }

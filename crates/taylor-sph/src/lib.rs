@@ -8,6 +8,7 @@
 //! This crate does no I/O: the `tsph` binary reads scenario files and writes results.
 
 pub mod boundary;
+pub mod energy;
 pub mod exact;
 pub mod initial;
 pub mod kernel;
@@ -22,7 +23,7 @@ pub mod simulation;
 pub mod state;
 
 pub use scenario::{InputError, Plan, Scenario};
-pub use simulation::{Errors, Records, RunFailure, Sample, Simulation, Snapshot};
+pub use simulation::{Errors, Event, Records, RunFailure, Sample, Simulation, Snapshot};
 
 /// The README's library example, compiled and run by `cargo test`.
 #[cfg(doctest)]

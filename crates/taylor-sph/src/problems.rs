@@ -3,7 +3,7 @@
 
 use crate::boundary::{Boundary, History};
 use crate::initial::Interval;
-use crate::material::{Elastic, Material};
+use crate::material::{Elastic, Material, ViscoplasticDamage, DEFAULT_CRITICAL_DAMAGE};
 use crate::operators::Interpolation;
 use crate::scenario::{BarSpec, KernelSpec, OutputSpec, Scenario, TimeSpec};
 
@@ -123,6 +123,123 @@ pub fn smooth_pulse_bar(particles: usize, h_over_dx: f64, courant: f64) -> Scena
         output: OutputSpec {
             probes: vec![0.5],
             snapshots: vec![4.5e-3, 14.5e-3],
+        },
+    }
+}
+
+/// The material of section 4.3: rho = 2400 kg/m^3, E = 36000 MPa, yield stress
+/// 10 MPa, H = -E/10, gamma = 5 1/s, N = 1, alpha = 5000, kappa0 = 1e-4.
+pub fn section_4_3_material() -> ViscoplasticDamage {
+    ViscoplasticDamage {
+        density: 2400.0,
+        young_modulus: 3.6e10,
+        yield_stress: 1.0e7,
+        hardening_modulus: -3.6e9,
+        fluidity: 5.0,
+        exponent: 1.0,
+        damage_alpha: 5000.0,
+        damage_threshold: 1.0e-4,
+        critical_damage: DEFAULT_CRITICAL_DAMAGE,
+    }
+}
+
+/// Section 4.3 exactly as the paper states it, with `NOTES.md` points 1-4: a 2 m
+/// bar hit at x = 0 by v = 1 m/s for t <= 0.5 ms, fixed at x = L; dx = 0.01 m
+/// (201 real particles), C = 1, h/dx = 0.6 (the paper does not state h), to 2 ms.
+pub fn damage_bar() -> Scenario {
+    Scenario {
+        name: Some("damage-bar".into()),
+        bar: BarSpec {
+            length: 2.0,
+            particles: 201,
+        },
+        kernel: KernelSpec {
+            h_over_dx: 0.6,
+            interpolation: Interpolation::Shepard,
+        },
+        material: Material::ViscoplasticDamage(section_4_3_material()),
+        time: TimeSpec {
+            courant: Some(1.0),
+            dt: None,
+            end: 2.0e-3,
+        },
+        initial: vec![],
+        left: Boundary::Velocity {
+            history: History::Pulse {
+                amplitude: 1.0,
+                duration: 5.0e-4,
+            },
+        },
+        right: Boundary::Fixed,
+        output: OutputSpec {
+            probes: vec![2.0, 1.9, 1.0],
+            snapshots: vec![
+                5.0e-4, 5.5e-4, 6.0e-4, 7.0e-4, 8.0e-4, 1.016e-3, 1.5e-3, 2.0e-3,
+            ],
+        },
+    }
+}
+
+/// The section 4.3 bar without damage: case (b) of Fig. 8.
+pub fn damage_bar_viscoplastic() -> Scenario {
+    let m = section_4_3_material().base();
+    Scenario {
+        name: Some("damage-bar-viscoplastic".into()),
+        material: Material::Viscoplastic(m),
+        ..damage_bar()
+    }
+}
+
+/// The section 4.3 bar, elastic: case (a) of Fig. 8.
+pub fn damage_bar_elastic() -> Scenario {
+    let m = section_4_3_material();
+    Scenario {
+        name: Some("damage-bar-elastic".into()),
+        material: Material::Elastic(Elastic {
+            density: m.density,
+            young_modulus: m.young_modulus,
+        }),
+        ..damage_bar()
+    }
+}
+
+/// A viscoplastic bar (the section 4.3 material without softening or damage,
+/// H = 0) loaded smoothly: v(0, t) ramps linearly from 0 to 1.5 m/s over 0.1 ms,
+/// holds to 0.4 ms and ramps back to 0 at 0.5 ms; the reflection at the fixed
+/// end drives the stress to 2 Z v = 27.9 MPa, well beyond the yield stress of
+/// 10 MPa. For convergence and energy studies: h/dx = 1.0 and
+/// dt = 2.5e-4 s / (N - 1) (C = 0.484 for every N), so that the snapshots at 0.6,
+/// 0.9 and 1.2 ms fall on step times at every resolution; to 1.2 ms.
+pub fn ramped_viscoplastic_bar(particles: usize) -> Scenario {
+    let mut m = section_4_3_material().base();
+    m.hardening_modulus = 0.0;
+    Scenario {
+        name: Some("ramped-viscoplastic-bar".into()),
+        bar: BarSpec {
+            length: 2.0,
+            particles,
+        },
+        kernel: KernelSpec {
+            h_over_dx: 1.0,
+            interpolation: Interpolation::Shepard,
+        },
+        material: Material::Viscoplastic(m),
+        time: TimeSpec {
+            courant: None,
+            dt: Some(2.5e-4 / (particles - 1) as f64),
+            end: 1.2e-3,
+        },
+        initial: vec![],
+        left: Boundary::Velocity {
+            history: History::Table {
+                times: vec![0.0, 1.0e-4, 4.0e-4, 5.0e-4],
+                values: vec![0.0, 1.5, 1.5, 0.0],
+            },
+        },
+        right: Boundary::Fixed,
+        output: OutputSpec {
+            probes: vec![2.0],
+            snapshots: vec![6.0e-4, 9.0e-4, 1.2e-3],
         },
     }
 }

@@ -103,6 +103,20 @@ pub enum InputError {
         courant: f64,
         dt_max: f64,
     },
+    /// The viscoplastic source relaxes faster than the time step resolves: the
+    /// explicit source term would go unstable.
+    #[error(
+        "`{key}` gives dt = {dt:.6e} s, longer than the shortest viscoplastic relaxation time \
+         {relaxation:.6e} s (fluidity, yield stress and damage of the material): the explicit source \
+         would go unstable; use dt <= {dt_max:.6e} s (more particles, a smaller `time.courant`), \
+         or a smaller `material.fluidity`"
+    )]
+    StiffSource {
+        key: String,
+        dt: f64,
+        relaxation: f64,
+        dt_max: f64,
+    },
     /// The kernel cannot build corrected operators on these particles.
     #[error("`kernel.h_over_dx` = {h_over_dx}: {reason}; use h/dx > 0.25 so that every support reaches a particle of the other set")]
     Operators { h_over_dx: f64, reason: String },
@@ -114,7 +128,8 @@ impl InputError {
         match self {
             InputError::OutOfRange { key, .. }
             | InputError::Invalid { key, .. }
-            | InputError::Unstable { key, .. } => key,
+            | InputError::Unstable { key, .. }
+            | InputError::StiffSource { key, .. } => key,
             InputError::Operators { .. } => "kernel.h_over_dx",
         }
     }
@@ -212,12 +227,7 @@ impl Scenario {
                 ),
             ));
         }
-        match &self.material {
-            Material::Elastic(m) => {
-                positive("material.density", m.density)?;
-                positive("material.young_modulus", m.young_modulus)?;
-            }
-        }
+        self.check_material()?;
         let dx = length / (self.bar.particles - 1) as f64;
         let c = self.material.wave_speed();
         let (dt, key) = match (self.time.courant, self.time.dt) {
@@ -242,6 +252,17 @@ impl Scenario {
                 key: key.into(),
                 courant,
                 dt_max: dx / c,
+            });
+        }
+        let relaxation_rate = self
+            .material
+            .relaxation_rate(2.0 * load_scale(self, self.material.impedance()));
+        if dt * relaxation_rate > 1.0 {
+            return Err(InputError::StiffSource {
+                key: key.into(),
+                dt,
+                relaxation: 1.0 / relaxation_rate,
+                dt_max: 1.0 / relaxation_rate,
             });
         }
         positive("time.end", self.time.end)?;
@@ -287,6 +308,48 @@ impl Scenario {
         })
     }
 
+    fn check_material(&self) -> Result<(), InputError> {
+        let key = |k: &str| format!("material.{k}");
+        positive(&key("density"), self.material.density())?;
+        positive(&key("young_modulus"), self.material.young_modulus())?;
+        let (yield_stress, hardening, fluidity, exponent) = match &self.material {
+            Material::Elastic(_) => return Ok(()),
+            Material::Viscoplastic(m) => {
+                (m.yield_stress, m.hardening_modulus, m.fluidity, m.exponent)
+            }
+            Material::ViscoplasticDamage(m) => {
+                positive(&key("damage_alpha"), m.damage_alpha)?;
+                if !(m.damage_threshold >= 0.0 && m.damage_threshold.is_finite()) {
+                    return Err(out_of_range(
+                        &key("damage_threshold"),
+                        m.damage_threshold,
+                        "must be a finite number >= 0 (kappa0 of eq. 9)",
+                    ));
+                }
+                if !(m.critical_damage > 0.0 && m.critical_damage <= 1.0) {
+                    return Err(out_of_range(
+                        &key("critical_damage"),
+                        m.critical_damage,
+                        "must lie in (0, 1]",
+                    ));
+                }
+                (m.yield_stress, m.hardening_modulus, m.fluidity, m.exponent)
+            }
+        };
+        positive(&key("yield_stress"), yield_stress)?;
+        finite(&key("hardening_modulus"), hardening)?;
+        positive(&key("fluidity"), fluidity)?;
+        if !(1.0..=20.0).contains(&exponent) {
+            return Err(out_of_range(
+                &key("exponent"),
+                exponent,
+                "must lie in [1, 20]: below 1 the flow function of eq. 4 has an infinite slope at \
+                 the yield stress, which no explicit scheme integrates",
+            ));
+        }
+        Ok(())
+    }
+
     fn check_initial(&self) -> Result<(), InputError> {
         let length = self.bar.length;
         for (k, iv) in self.initial.iter().enumerate() {
@@ -321,6 +384,26 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// The largest stress the loads can produce, Z |v| or |sigma|, at least 1 Pa.
+pub fn load_scale(s: &Scenario, impedance: f64) -> f64 {
+    let mut scale: f64 = 1.0;
+    for iv in &s.initial {
+        scale = scale
+            .max(iv.stress.abs())
+            .max(impedance * iv.velocity.abs());
+    }
+    for end in [&s.left, &s.right] {
+        if let Some(h) = end.history() {
+            let factor = match end.prescribed() {
+                crate::boundary::Prescribed::Stress => 1.0,
+                crate::boundary::Prescribed::Velocity => impedance,
+            };
+            scale = scale.max(factor * h.max_abs());
+        }
+    }
+    scale
 }
 
 fn check_history(key: &str, history: &History) -> Result<(), InputError> {

@@ -2,6 +2,7 @@
 //! with the records a run produces.
 
 use crate::boundary::Prescribed;
+use crate::energy::{EnergyAccount, EnergyMeter};
 use crate::exact::ElasticBarExact;
 use crate::initial::initial_state;
 use crate::kernel::CubicBSpline;
@@ -9,7 +10,7 @@ use crate::material::Material;
 use crate::norms::{relative_energy, relative_l2};
 use crate::operators::Stencils;
 use crate::particles::BarParticles;
-use crate::scenario::{first_step_at_or_after, InputError, Plan, Scenario};
+use crate::scenario::{first_step_at_or_after, load_scale, InputError, Plan, Scenario};
 use crate::scheme::{SchemeError, TaylorScheme};
 use crate::state::BarState;
 
@@ -27,6 +28,12 @@ pub struct Sample {
     pub sigma: f64,
     /// Velocity (m/s).
     pub v: f64,
+    /// Total strain.
+    pub eps: f64,
+    /// Accumulated viscoplastic strain.
+    pub kappa: f64,
+    /// Damage.
+    pub damage: f64,
 }
 
 /// Relative errors against the exact solution (eq. 35, 36).
@@ -53,6 +60,17 @@ pub struct Snapshot {
     pub errors: Option<Errors>,
 }
 
+/// Where and when something happened on the bar.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Event {
+    /// Time (s).
+    pub t: f64,
+    /// Position of the real particle (m).
+    pub x: f64,
+    /// The value (the damage, for the peak damage).
+    pub value: f64,
+}
+
 /// What a run recorded.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Records {
@@ -60,6 +78,13 @@ pub struct Records {
     pub probes: Vec<Sample>,
     /// The snapshots reached, in time order.
     pub snapshots: Vec<Snapshot>,
+    /// The largest damage reached at a real particle not failed before, with the
+    /// first time and place it was reached; `None` where no damage occurred.
+    pub peak_damage: Option<Event>,
+    /// The first particle to fail (value 1).
+    pub first_failure: Option<Event>,
+    /// The energy account at the last state.
+    pub energy: EnergyAccount,
 }
 
 /// A run that stopped early: why, and what it had recorded up to the last good
@@ -68,7 +93,7 @@ pub struct Records {
 #[error("{error}")]
 pub struct RunFailure {
     pub error: SchemeError,
-    pub records: Records,
+    pub records: Box<Records>,
 }
 
 /// A bar ready to run.
@@ -119,12 +144,10 @@ impl Simulation {
         let bounds = (RUNAWAY_FACTOR * load, RUNAWAY_FACTOR * load / z);
         let scheme = TaylorScheme::new(
             plan.dt,
-            material.density(),
-            material.young_modulus(),
+            material.clone(),
             (scenario.left.clone(), scenario.right.clone()),
             positions.clone(),
-            real_to_virtual,
-            virtual_to_real,
+            (real_to_virtual, virtual_to_real),
             bounds,
         );
         let probes = scenario
@@ -185,12 +208,13 @@ impl Simulation {
                 s.left.clone(),
                 s.right.clone(),
             )),
+            Material::Viscoplastic(_) | Material::ViscoplasticDamage(_) => None,
         }
     }
 
-    /// Advances one step.
-    pub fn step(&mut self) -> Result<(), SchemeError> {
-        self.scheme.step(&mut self.state).map(|_| ())
+    /// Advances one step; returns the particles that failed in it.
+    pub fn step(&mut self) -> Result<Vec<usize>, SchemeError> {
+        self.scheme.step(&mut self.state).map(|info| info.failed)
     }
 
     /// The samples of the real particles `indices` in the current state.
@@ -203,6 +227,9 @@ impl Simulation {
                 x: self.particles.real.positions[i][0],
                 sigma: s.sigma[i],
                 v: s.velocity[i],
+                eps: s.eps[i],
+                kappa: s.kappa[i],
+                damage: s.damage[i],
             })
             .collect()
     }
@@ -224,8 +251,9 @@ impl Simulation {
         }
     }
 
-    /// Runs to the end, recording probes at every step and the snapshots;
-    /// `progress(step, steps)` is called after every step.
+    /// Runs to the end, recording probes at every step, the snapshots, the peak
+    /// damage, the first failure and the energy account; `progress(step, steps)`
+    /// is called after every step.
     pub fn run(&mut self, mut progress: impl FnMut(u64, u64)) -> Result<Records, RunFailure> {
         let mut records = Records::default();
         let exact = self.exact();
@@ -239,10 +267,15 @@ impl Simulation {
         pending.sort_by(|a, b| a.1.cmp(&b.1).then(a.0.total_cmp(&b.0)));
         let mut next_snapshot = 0;
         let steps = self.plan.steps;
+        let material = self.scenario.material.clone();
+        let mut meter =
+            EnergyMeter::new(&material, &self.state, self.particles.quadrature_weights());
+        let mut previous = self.state.clone();
         loop {
             records
                 .probes
                 .extend(self.samples(self.probes.iter().copied()));
+            self.note_damage(&mut records);
             while next_snapshot < pending.len() && pending[next_snapshot].1 <= self.state.step {
                 let requested = pending[next_snapshot].0;
                 records.snapshots.push(Snapshot {
@@ -254,13 +287,50 @@ impl Simulation {
                 });
                 next_snapshot += 1;
             }
+            records.energy = meter.account();
             if self.state.step >= steps {
                 return Ok(records);
             }
-            if let Err(error) = self.step() {
-                return Err(RunFailure { error, records });
+            previous.clone_from(&self.state);
+            let failed = match self.step() {
+                Ok(failed) => failed,
+                Err(error) => {
+                    return Err(RunFailure {
+                        error,
+                        records: Box::new(records),
+                    })
+                }
+            };
+            if let (None, Some(&i)) = (records.first_failure, failed.first()) {
+                records.first_failure = Some(Event {
+                    t: self.state.time,
+                    x: self.particles.real.positions[i][0],
+                    value: 1.0,
+                });
             }
+            meter.step(&material, &previous, &self.state, self.plan.dt, &failed);
             progress(self.state.step, steps);
+        }
+    }
+
+    /// Updates the peak damage with the current state (failed particles count as
+    /// reaching D = 1 when they fail).
+    fn note_damage(&self, records: &mut Records) {
+        let s = &self.state;
+        let Some((i, &d)) = s
+            .damage
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)))
+        else {
+            return;
+        };
+        if d > 0.0 && records.peak_damage.is_none_or(|p| d > p.value) {
+            records.peak_damage = Some(Event {
+                t: s.time,
+                x: self.particles.real.positions[i][0],
+                value: d,
+            });
         }
     }
 }
@@ -274,24 +344,6 @@ fn nearest(positions: &[f64], x: f64) -> usize {
         }
     }
     best
-}
-
-/// The largest stress the loads can produce, Z |v| or |sigma|, at least 1 Pa.
-fn load_scale(s: &Scenario, z: f64) -> f64 {
-    let mut scale: f64 = 1.0;
-    for iv in &s.initial {
-        scale = scale.max(iv.stress.abs()).max(z * iv.velocity.abs());
-    }
-    for end in [&s.left, &s.right] {
-        if let Some(h) = end.history() {
-            let factor = match end.prescribed() {
-                Prescribed::Stress => 1.0,
-                Prescribed::Velocity => z,
-            };
-            scale = scale.max(factor * h.max_abs());
-        }
-    }
-    scale
 }
 
 /// The initial state at the real particles.

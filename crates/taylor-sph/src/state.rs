@@ -1,7 +1,8 @@
-//! The state of the bar at one time: the unknowns at the real particles.
+//! The state of the bar at one time: the unknowns and internal variables at the
+//! real particles.
 
-/// Stress, velocity and damage at the real particles at time `time`, after
-/// `step` steps. The integrator is separate: this can be saved and restored.
+/// The fields at the real particles at time `time`, after `step` steps. The
+/// integrator is separate: a state can be saved and restored.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BarState {
     /// Number of steps taken.
@@ -12,8 +13,14 @@ pub struct BarState {
     pub sigma: Vec<f64>,
     /// Velocity v (m/s).
     pub velocity: Vec<f64>,
+    /// Total strain eps (eps_t = v_x).
+    pub eps: Vec<f64>,
+    /// Accumulated viscoplastic strain kappa.
+    pub kappa: Vec<f64>,
     /// Damage D in [0, 1]; it scales the wave modulus E (1 - D) of eq. 14.
     pub damage: Vec<f64>,
+    /// Whether each particle has failed (D = 1, no stress, material state frozen).
+    pub failed: Vec<bool>,
 }
 
 impl BarState {
@@ -24,7 +31,10 @@ impl BarState {
             time: 0.0,
             sigma: vec![0.0; n],
             velocity: vec![0.0; n],
+            eps: vec![0.0; n],
+            kappa: vec![0.0; n],
             damage: vec![0.0; n],
+            failed: vec![false; n],
         }
     }
 }

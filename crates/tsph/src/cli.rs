@@ -40,6 +40,8 @@ struct Cli {
 enum Command {
     /// Run a scenario and write probes.csv, snapshots.csv and summary.json.
     ///
+    /// The CSV files have the columns t,x,sigma,v,eps,kappa,damage.
+    ///
     /// Example: tsph run scenarios/stability_bar.toml --out results/stability
     Run(RunArgs),
 }
@@ -88,9 +90,9 @@ fn run_scenario(args: RunArgs) -> anyhow::Result<()> {
     let wall_seconds = start.elapsed().as_secs_f64();
     let (records, failure) = match result {
         Ok(records) => (records, None),
-        Err(f) => (f.records, Some(f.error)),
+        Err(f) => (*f.records, Some(f.error)),
     };
-    let mut summary = Summary::new(&file.scenario, sim.plan(), &records.snapshots);
+    let mut summary = Summary::new(&file.scenario, sim.plan(), &records);
     summary.wall_seconds = wall_seconds;
     summary.probes = file
         .scenario

@@ -2,14 +2,18 @@
 //! records into the bytes of one file.
 
 use serde::Serialize;
-use taylor_sph::{Plan, Sample, Scenario, Snapshot};
+use taylor_sph::energy::EnergyAccount;
+use taylor_sph::{Event, Plan, Records, Sample, Scenario, Snapshot};
 
-/// CSV with the header `t,x,sigma,v`, one row per sample.
+/// The columns of every sample file.
+pub const COLUMNS: [&str; 7] = ["t", "x", "sigma", "v", "eps", "kappa", "damage"];
+
+/// CSV with the header `t,x,sigma,v,eps,kappa,damage`, one row per sample.
 pub fn samples_csv<'a>(samples: impl IntoIterator<Item = &'a Sample>) -> anyhow::Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record(["t", "x", "sigma", "v"])?;
+    w.write_record(COLUMNS)?;
     for s in samples {
-        w.serialize((s.t, s.x, s.sigma, s.v))?;
+        w.serialize((s.t, s.x, s.sigma, s.v, s.eps, s.kappa, s.damage))?;
     }
     Ok(w.into_inner()?)
 }
@@ -41,6 +45,12 @@ pub struct Summary<'a> {
     pub wall_seconds: f64,
     pub probes: Vec<ProbeSummary>,
     pub snapshots: Vec<SnapshotSummary>,
+    /// The largest damage reached, with where and when first reached.
+    pub peak_damage: Option<Event>,
+    /// The first particle to fail: time and place.
+    pub first_failure: Option<Event>,
+    /// Kinetic, stored elastic, dissipated energy and work through the ends (J/m^2).
+    pub energy: EnergyAccount,
     /// How errors treat points on a jump.
     pub jump_convention: &'static str,
 }
@@ -64,7 +74,8 @@ pub struct SnapshotSummary {
 }
 
 impl<'a> Summary<'a> {
-    pub fn new(scenario: &'a Scenario, plan: &Plan, snapshots: &[Snapshot]) -> Self {
+    pub fn new(scenario: &'a Scenario, plan: &Plan, records: &Records) -> Self {
+        let snapshots = &records.snapshots;
         Summary {
             name: scenario.name.as_deref(),
             status: "completed",
@@ -90,6 +101,9 @@ impl<'a> Summary<'a> {
                     energy_error: s.errors.and_then(|e| e.energy),
                 })
                 .collect(),
+            peak_damage: records.peak_damage,
+            first_failure: records.first_failure,
+            energy: records.energy,
             jump_convention:
                 "a particle exactly on a jump of the exact solution takes the mean of both sides",
         }

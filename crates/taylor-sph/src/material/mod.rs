@@ -1,14 +1,33 @@
 //! Constitutive models of one material point (paper, section 2.2).
 //!
-//! A model is a pure function of the point's state: it knows no particle index
-//! and owns no arrays. The serde-tagged [`Material`] enum selects it at run time
-//! by the scenario key `material.model`.
+//! A model is a pure function of the point's state (stress sigma, accumulated
+//! viscoplastic strain kappa, damage D): it knows no particle index and owns no
+//! arrays. The serde-tagged [`Material`] enum selects it at run time by the
+//! scenario key `material.model`, and a `match` dispatches it in the hot loop.
 
+mod damage;
 mod elastic;
+mod perzyna;
+pub mod point;
 
+pub use damage::{ViscoplasticDamage, DEFAULT_CRITICAL_DAMAGE};
 pub use elastic::Elastic;
+pub use perzyna::Perzyna;
 
 use serde::{Deserialize, Serialize};
+
+/// The rates of one material point: the source of eq. 14 and the internal variables.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Rates {
+    /// S_sigma, the source of the stress equation (Pa/s).
+    pub sigma: f64,
+    /// kappa_dot = |eps_vp_dot| (1/s).
+    pub kappa: f64,
+    /// eps_vp_dot, the viscoplastic strain rate (1/s).
+    pub eps_vp: f64,
+    /// D_dot (1/s).
+    pub damage: f64,
+}
 
 /// The material of the bar, selected by `model`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -16,6 +35,10 @@ use serde::{Deserialize, Serialize};
 pub enum Material {
     /// Linear elasticity: sigma_t = E v_x (eq. 7 without its source).
     Elastic(Elastic),
+    /// Perzyna viscoplasticity, von Mises, linear hardening or softening (eq. 2-6).
+    Viscoplastic(Perzyna),
+    /// Viscoplasticity with exponential isotropic damage (eq. 8-13).
+    ViscoplasticDamage(ViscoplasticDamage),
 }
 
 impl Material {
@@ -23,6 +46,8 @@ impl Material {
     pub fn density(&self) -> f64 {
         match self {
             Material::Elastic(m) => m.density,
+            Material::Viscoplastic(m) => m.density,
+            Material::ViscoplasticDamage(m) => m.density,
         }
     }
 
@@ -30,10 +55,12 @@ impl Material {
     pub fn young_modulus(&self) -> f64 {
         match self {
             Material::Elastic(m) => m.young_modulus,
+            Material::Viscoplastic(m) => m.young_modulus,
+            Material::ViscoplasticDamage(m) => m.young_modulus,
         }
     }
 
-    /// Elastic wave speed c = sqrt(E / rho) (m/s).
+    /// Elastic wave speed c = sqrt(E / rho) of the undamaged material (m/s).
     pub fn wave_speed(&self) -> f64 {
         (self.young_modulus() / self.density()).sqrt()
     }
@@ -41,5 +68,74 @@ impl Material {
     /// Acoustic impedance Z = rho c = sqrt(rho E) (Pa s/m).
     pub fn impedance(&self) -> f64 {
         (self.young_modulus() * self.density()).sqrt()
+    }
+
+    /// The rates of a point with stress `sigma`, accumulated viscoplastic strain
+    /// `kappa` and damage `damage` (zero for a failed point).
+    #[inline]
+    pub fn rates(&self, sigma: f64, kappa: f64, damage: f64) -> Rates {
+        match self {
+            Material::Elastic(_) => Rates::default(),
+            Material::Viscoplastic(m) => m.rates(sigma, kappa),
+            Material::ViscoplasticDamage(m) => m.rates(sigma, kappa, damage),
+        }
+    }
+
+    /// The damage D(kappa) (eq. 9); zero for the models without damage.
+    #[inline]
+    pub fn damage(&self, kappa: f64) -> f64 {
+        match self {
+            Material::ViscoplasticDamage(m) => m.damage(kappa),
+            _ => 0.0,
+        }
+    }
+
+    /// Whether a point of this state has failed: damage at or above
+    /// `critical_damage`, or a yield stress softened to zero.
+    #[inline]
+    pub fn has_failed(&self, kappa: f64, damage: f64) -> bool {
+        match self {
+            Material::Elastic(_) => false,
+            Material::Viscoplastic(m) => m.current_yield(kappa) <= 0.0,
+            Material::ViscoplasticDamage(m) => {
+                damage >= m.critical_damage || m.base().current_yield(kappa) <= 0.0
+            }
+        }
+    }
+
+    /// Whether any point can ever fail.
+    pub fn can_fail(&self) -> bool {
+        match self {
+            Material::Elastic(_) => false,
+            Material::Viscoplastic(m) => m.hardening_modulus < 0.0,
+            Material::ViscoplasticDamage(_) => true,
+        }
+    }
+
+    /// The fastest relaxation rate of the source, max |dS_sigma/dsigma| (1/s), over
+    /// undamaged states with |sigma| up to `sigma_max` (the stiffness that limits
+    /// an explicit source). Its inverse is the shortest relaxation time.
+    pub fn relaxation_rate(&self, sigma_max: f64) -> f64 {
+        let f0 = match self {
+            Material::Elastic(_) => return 0.0,
+            Material::Viscoplastic(m) => m.yield_stress,
+            Material::ViscoplasticDamage(m) => m.yield_stress,
+        };
+        let top = sigma_max.max(1.01 * f0);
+        let samples = 200;
+        let mut rate: f64 = 0.0;
+        for k in 0..=samples {
+            let sigma = f0 + (top - f0) * k as f64 / samples as f64;
+            // Just above the yield surface for k = 0.
+            let sigma = sigma.max(f0 * (1.0 + 1e-6));
+            let kappa = match self {
+                Material::ViscoplasticDamage(m) => m.damage_threshold,
+                _ => 0.0,
+            };
+            let delta = 1e-6 * sigma;
+            let s = |x: f64| self.rates(x, kappa, 0.0).sigma;
+            rate = rate.max(((s(sigma + delta) - s(sigma - delta)) / (2.0 * delta)).abs());
+        }
+        rate
     }
 }

@@ -2,7 +2,9 @@
 
 mod convergence;
 mod exactness;
+mod materials;
 mod operators;
 mod paper_bars;
 mod support;
 mod validation;
+mod viscoplastic_bar;

@@ -52,3 +52,54 @@ fn out_of_range_values_name_their_keys() {
         "material.young_modulus"
     );
 }
+
+#[test]
+fn a_source_that_relaxes_faster_than_the_step_is_refused_with_the_largest_stable_step() {
+    use taylor_sph::material::Material;
+    use taylor_sph::problems::{damage_bar, section_4_3_material};
+    let mut s = damage_bar();
+    assert!(Simulation::new(&s, false).is_ok());
+    s.material = Material::ViscoplasticDamage(taylor_sph::material::ViscoplasticDamage {
+        fluidity: 50.0,
+        ..section_4_3_material()
+    });
+    let err = Simulation::new(&s, false).unwrap_err();
+    let InputError::StiffSource { dt, dt_max, .. } = err else {
+        panic!("{err}")
+    };
+    assert!(dt_max < dt);
+    assert!(err.to_string().contains("material.fluidity"), "{err}");
+    // The named step passes the guard.
+    s.time.courant = None;
+    s.time.dt = Some(0.99 * dt_max);
+    assert!(Simulation::new(&s, false).is_ok());
+}
+
+#[test]
+fn keys_of_the_inelastic_models_are_checked() {
+    use taylor_sph::material::{Material, ViscoplasticDamage};
+    use taylor_sph::problems::{damage_bar, section_4_3_material};
+    let with = |edit: fn(&mut ViscoplasticDamage)| {
+        let mut m = section_4_3_material();
+        edit(&mut m);
+        let mut s = damage_bar();
+        s.material = Material::ViscoplasticDamage(m);
+        Simulation::new(&s, false).unwrap_err().key().to_string()
+    };
+    assert_eq!(with(|m| m.yield_stress = 0.0), "material.yield_stress");
+    assert_eq!(with(|m| m.fluidity = -1.0), "material.fluidity");
+    assert_eq!(with(|m| m.exponent = 0.5), "material.exponent");
+    assert_eq!(with(|m| m.damage_alpha = 0.0), "material.damage_alpha");
+    assert_eq!(
+        with(|m| m.damage_threshold = -1e-4),
+        "material.damage_threshold"
+    );
+    assert_eq!(
+        with(|m| m.critical_damage = 1.5),
+        "material.critical_damage"
+    );
+    assert_eq!(
+        with(|m| m.hardening_modulus = f64::INFINITY),
+        "material.hardening_modulus"
+    );
+}

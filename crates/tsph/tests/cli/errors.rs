@@ -139,3 +139,34 @@ fn a_missing_scenario_file_is_bad_input() {
         &["no_such_file.toml", "cannot read"],
     );
 }
+
+#[test]
+fn a_key_that_the_chosen_model_does_not_use_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = edited(
+        dir.path(),
+        "damage_bar_viscoplastic.toml",
+        "fluidity = 5.0",
+        "fluidity = 5.0\ndamage_alpha = 5000.0",
+    );
+    refused(
+        &file,
+        &[
+            "damage_bar_viscoplastic.toml:",
+            "unknown field `damage_alpha`",
+            "`fluidity`",
+        ],
+    );
+}
+
+#[test]
+fn a_stiff_viscoplastic_source_is_refused_with_the_largest_stable_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = edited(
+        dir.path(),
+        "damage_bar.toml",
+        "fluidity = 5.0 ",
+        "fluidity = 500.0 ",
+    );
+    refused(&file, &["damage_bar.toml:", "relaxation time", "use dt <="]);
+}

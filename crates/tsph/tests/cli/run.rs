@@ -25,12 +25,12 @@ fn run_writes_probes_snapshots_and_a_summary_with_the_exact_errors() {
         .assert()
         .success();
     let probes = lines(&out.join("probes.csv"));
-    assert_eq!(probes[0], "t,x,sigma,v");
+    assert_eq!(probes[0], "t,x,sigma,v,eps,kappa,damage");
     // Two probes at every one of the 75 steps and at t = 0.
     assert_eq!(probes.len(), 1 + 2 * 76);
-    assert_eq!(probes[1], "0.0,0.5,0.0,0.0");
+    assert_eq!(probes[1], "0.0,0.5,0.0,0.0,0.0,0.0,0.0");
     let snapshots = lines(&out.join("snapshots.csv"));
-    assert_eq!(snapshots[0], "t,x,sigma,v");
+    assert_eq!(snapshots[0], "t,x,sigma,v,eps,kappa,damage");
     assert_eq!(snapshots.len(), 1 + 4 * 51);
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
@@ -111,4 +111,36 @@ fn a_diverging_run_exits_1_says_when_and_where_and_keeps_the_last_finite_state()
         );
     }
     assert_eq!(lines(&out.join("last_state.csv")).len(), 1 + 51);
+}
+
+#[test]
+fn the_damage_bar_reports_its_first_failure_peak_damage_and_energy_account() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    tsph()
+        .args([
+            "run",
+            scenario("damage_bar.toml").to_str().unwrap(),
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["first_failure"]["x"], 2.0);
+    assert_eq!(summary["peak_damage"]["value"], 1.0);
+    for key in [
+        "kinetic",
+        "elastic",
+        "dissipated",
+        "boundary_work",
+        "relative_imbalance",
+    ] {
+        assert!(summary["energy"][key].is_f64(), "{key}");
+    }
+    // No exact solution for an inelastic bar.
+    assert!(summary["snapshots"][0]["l2_velocity_error"].is_null());
+    let probes = lines(&out.join("probes.csv"));
+    assert_eq!(probes.len(), 1 + 3 * 776);
 }

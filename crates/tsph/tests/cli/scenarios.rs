@@ -1,7 +1,10 @@
 //! The shipped scenario files are the library's test problems, key for key.
 
 use crate::scenario;
-use taylor_sph::problems::{dyka_bar, smooth_pulse_bar, stability_bar};
+use taylor_sph::problems::{
+    damage_bar, damage_bar_elastic, damage_bar_viscoplastic, dyka_bar, smooth_pulse_bar,
+    stability_bar,
+};
 use taylor_sph::Scenario;
 
 fn read(name: &str) -> Scenario {
@@ -16,4 +19,10 @@ fn shipped_scenarios_are_the_papers_problems() {
         read("smooth_pulse_bar.toml"),
         smooth_pulse_bar(201, 1.0, 0.5)
     );
+    assert_eq!(read("damage_bar.toml"), damage_bar());
+    assert_eq!(
+        read("damage_bar_viscoplastic.toml"),
+        damage_bar_viscoplastic()
+    );
+    assert_eq!(read("damage_bar_elastic.toml"), damage_bar_elastic());
 }

@@ -376,5 +376,10 @@ fn initial_bar_state(s: &Scenario, positions: &[f64]) -> BarState {
         state.sigma[i] = 0.5 * (sigma + sigma_end);
         state.velocity[i] = 0.5 * (v + v_end);
     }
+    // The initial total strain is the elastic strain of the initial stress.
+    let e = s.material.young_modulus();
+    for (eps, sigma) in state.eps.iter_mut().zip(&state.sigma) {
+        *eps = sigma / e;
+    }
     state
 }

@@ -23,7 +23,7 @@ pub mod simulation;
 pub mod state;
 
 pub use scenario::{InputError, Plan, Scenario};
-pub use simulation::{Errors, Event, Records, RunFailure, Sample, Simulation, Snapshot};
+pub use simulation::{Errors, Event, Records, RunError, RunFailure, Sample, Simulation, Snapshot};
 
 /// The README's library example, compiled and run by `cargo test`.
 #[cfg(doctest)]

@@ -213,6 +213,24 @@ impl<const D: usize> Stencils<D> {
         &self.neighbours[self.offsets[i]..self.offsets[i + 1]]
     }
 
+    /// The smallest number of neighbours of any target.
+    pub fn min_neighbours(&self) -> usize {
+        self.offsets
+            .windows(2)
+            .map(|w| w[1] - w[0])
+            .min()
+            .unwrap_or(0)
+    }
+
+    /// Bytes held on the heap by the stencils.
+    pub fn heap_bytes(&self) -> usize {
+        use std::mem::size_of;
+        self.offsets.capacity() * size_of::<usize>()
+            + self.neighbours.capacity() * size_of::<u32>()
+            + self.value.capacity() * size_of::<f64>()
+            + (self.gradient.capacity() + self.self_gradient.capacity()) * size_of::<[f64; D]>()
+    }
+
     /// The largest number of neighbours of any target.
     pub fn max_neighbours(&self) -> usize {
         self.offsets

@@ -13,6 +13,7 @@ use crate::particles::BarParticles;
 use crate::scenario::{first_step_at_or_after, load_scale, InputError, Plan, Scenario};
 use crate::scheme::{SchemeError, TaylorScheme};
 use crate::state::BarState;
+use std::ops::ControlFlow;
 
 /// Results beyond this multiple of the largest load count as runaway.
 const RUNAWAY_FACTOR: f64 = 1e6;
@@ -87,12 +88,23 @@ pub struct Records {
     pub energy: EnergyAccount,
 }
 
+/// Why a run stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunError {
+    /// The scheme diverged.
+    #[error(transparent)]
+    Diverged(#[from] SchemeError),
+    /// The caller asked to stop.
+    #[error("interrupted at step {step} of {steps} (t = {time:.6e} s)")]
+    Interrupted { step: u64, steps: u64, time: f64 },
+}
+
 /// A run that stopped early: why, and what it had recorded up to the last good
 /// state (still held by the [`Simulation`]).
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{error}")]
 pub struct RunFailure {
-    pub error: SchemeError,
+    pub error: RunError,
     pub records: Box<Records>,
 }
 
@@ -196,6 +208,20 @@ impl Simulation {
         &self.probes
     }
 
+    /// Bytes held on the heap by the solver: stencils, state and work arrays
+    /// (records of probes and snapshots not included).
+    pub fn solver_bytes(&self) -> usize {
+        let nr = self.particles.real.len();
+        let nv = self.particles.virtual_.len();
+        let state = nr * (6 * std::mem::size_of::<f64>() + 1);
+        self.scheme.real_to_virtual().heap_bytes()
+            + self.scheme.virtual_to_real().heap_bytes()
+            // particle sets, the state and its double, work arrays at both sets
+            + 2 * (nr + nv) * std::mem::size_of::<f64>()
+            + 3 * state
+            + (2 * nr + 6 * nv) * std::mem::size_of::<f64>()
+    }
+
     /// The exact solution, where the scenario has one (a linear elastic bar).
     pub fn exact(&self) -> Option<ElasticBarExact> {
         let s = &self.scenario;
@@ -255,6 +281,19 @@ impl Simulation {
     /// damage, the first failure and the energy account; `progress(step, steps)`
     /// is called after every step.
     pub fn run(&mut self, mut progress: impl FnMut(u64, u64)) -> Result<Records, RunFailure> {
+        self.run_until(|step, steps| {
+            progress(step, steps);
+            ControlFlow::Continue(())
+        })
+    }
+
+    /// As [`Simulation::run`], but `progress` may stop the run after any step by
+    /// returning `ControlFlow::Break`: the run then fails with
+    /// [`RunError::Interrupted`] and the last state is kept.
+    pub fn run_until(
+        &mut self,
+        mut progress: impl FnMut(u64, u64) -> ControlFlow<()>,
+    ) -> Result<Records, RunFailure> {
         let mut records = Records::default();
         let exact = self.exact();
         let mut pending: Vec<(f64, u64)> = self
@@ -296,7 +335,7 @@ impl Simulation {
                 Ok(failed) => failed,
                 Err(error) => {
                     return Err(RunFailure {
-                        error,
+                        error: error.into(),
                         records: Box::new(records),
                     })
                 }
@@ -309,7 +348,17 @@ impl Simulation {
                 });
             }
             meter.step(&material, &previous, &self.state, self.plan.dt, &failed);
-            progress(self.state.step, steps);
+            records.energy = meter.account();
+            if progress(self.state.step, steps).is_break() {
+                return Err(RunFailure {
+                    error: RunError::Interrupted {
+                        step: self.state.step,
+                        steps,
+                        time: self.state.time,
+                    },
+                    records: Box::new(records),
+                });
+            }
         }
     }
 

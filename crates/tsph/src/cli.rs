@@ -1,12 +1,7 @@
 //! Arguments and subcommands of `tsph`.
 
-use crate::export::{samples_csv, snapshots_csv, ProbeSummary, Summary};
-use crate::output::OutputDir;
-use crate::scenario_file::ScenarioFile;
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use std::path::PathBuf;
-use std::time::Instant;
-use taylor_sph::Simulation;
 
 /// Bad input: the message says what and where; exit code 2.
 #[derive(Debug, thiserror::Error)]
@@ -18,116 +13,155 @@ pub struct BadInput(pub String);
 #[error("{0}")]
 pub struct RunFailed(pub String);
 
-/// The exit code of an error: 2 for bad input, 1 for anything else.
+/// Ctrl-C: exit code 130, as a shell reports SIGINT.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct Interrupted(pub String);
+
+/// The exit code of an error: 2 for bad input, 130 for an interrupt, 1 otherwise.
 pub fn exit_code(err: &anyhow::Error) -> u8 {
     if err.downcast_ref::<BadInput>().is_some() {
         2
+    } else if err.downcast_ref::<Interrupted>().is_some() {
+        130
     } else {
         1
     }
 }
 
-/// Taylor-SPH for stress waves in bars: corrected SPH on two interleaved particle
-/// sets with a two-step Taylor scheme in time (Idder & Mabssout, 2015).
+const EXAMPLES: &str = "\
+Examples:
+  tsph check scenarios/damage_bar.toml
+  tsph run scenarios/stability_bar.toml --out results/stability --plot
+  tsph run scenarios/stability_bar.toml --out results/s06 --set kernel.h_over_dx=0.6
+  tsph sweep scenarios/stability_bar.toml --vary kernel.h_over_dx=0.3:1.25:0.05 --out results/table1
+  tsph plot results/stability
+
+Scenario keys: docs/scenario.md. Exit codes: 0 success, 1 failed run, 2 bad input, 130 interrupted.";
+
+/// Taylor-SPH for stress waves, yielding and damage in bars: corrected SPH on two
+/// interleaved particle sets with a two-step Taylor scheme in time (Idder &
+/// Mabssout, 2015).
 #[derive(Debug, Parser)]
-#[command(name = "tsph", version, about, long_about = None)]
-struct Cli {
+#[command(name = "tsph", version, about, after_help = EXAMPLES)]
+pub struct Cli {
     #[command(subcommand)]
-    command: Command,
+    pub command: Command,
 }
 
 #[derive(Debug, Subcommand)]
-enum Command {
-    /// Run a scenario and write probes.csv, snapshots.csv and summary.json.
+pub enum Command {
+    /// Validate a scenario and print what the run would be.
     ///
-    /// The CSV files have the columns t,x,sigma,v,eps,kappa,damage.
+    /// Prints dx, dt, the wave speed, the Courant number, the number of steps,
+    /// the particles in each stencil, a memory estimate and the stability verdict.
+    /// Exit code 2 if the scenario cannot run.
     ///
-    /// Example: tsph run scenarios/stability_bar.toml --out results/stability
+    /// Example: tsph check scenarios/damage_bar.toml --set time.courant=0.5
+    Check(CheckArgs),
+    /// Run a scenario and write probes.csv, snapshots.csv, summary.json.
+    ///
+    /// The CSV files have the columns t,x,sigma,v,eps,kappa,damage; summary.json has
+    /// dx, dt, C, the errors against the exact solution where it applies, the peak
+    /// damage, the first failure and the energy account. The scenario as run is
+    /// kept as scenario.toml.
+    ///
+    /// Example: tsph run scenarios/stability_bar.toml --out results/stability --plot
     Run(RunArgs),
+    /// Run the cartesian product of varied keys in parallel and tabulate the errors.
+    ///
+    /// Writes sweep.csv (one row per run: the varied values, status, dx, dt, C,
+    /// steps, wall time, and the relative L2 and energy errors at each snapshot
+    /// where the exact solution applies) and figures of the errors against each
+    /// varied key.
+    ///
+    /// Example: tsph sweep scenarios/stability_bar.toml --vary time.courant=0.1,0.6,0.8,1 --out results/table2
+    Sweep(SweepArgs),
+    /// Draw the figures (SVG and PNG) of a run or sweep directory.
+    ///
+    /// For a run: probe histories of stress and velocity (with the exact solution
+    /// dashed where it applies), snapshots of stress, velocity and damage along the
+    /// bar, and stress-strain at each probe. For a sweep: errors against each
+    /// varied key. Figures already in the directory are replaced.
+    ///
+    /// Example: tsph plot results/stability
+    Plot(PlotArgs),
 }
 
-#[derive(Debug, clap::Args)]
-struct RunArgs {
+/// The scenario and its overrides.
+#[derive(Debug, Args)]
+pub struct ScenarioArgs {
     /// The scenario file (TOML; keys in docs/scenario.md).
-    scenario: PathBuf,
-    /// Output directory; refused if it is not empty, unless --force.
-    #[arg(long, short)]
-    out: PathBuf,
-    /// Replace the results in a non-empty output directory.
-    #[arg(long)]
-    force: bool,
-    /// Run even with a Courant number above 1 (the scheme then diverges).
-    #[arg(long)]
-    allow_unstable: bool,
-    /// Override a key of the scenario, e.g. --set kernel.h_over_dx=0.8 (repeatable).
+    pub scenario: PathBuf,
+    /// Override a scenario key before validation, e.g. --set kernel.h_over_dx=0.8
+    /// (dotted keys; TOML values; a bare word is a string). Repeatable.
     #[arg(long = "set", value_name = "KEY=VALUE")]
-    overrides: Vec<String>,
+    pub overrides: Vec<String>,
+    /// Accept a Courant number above 1 (the scheme then diverges).
+    #[arg(long)]
+    pub allow_unstable: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Output directory, created if missing; refused if not empty, unless --force.
+    #[arg(long, short)]
+    pub out: PathBuf,
+    /// Replace the results of an earlier run in a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+    /// Also draw the figures of `tsph plot` into the output directory.
+    #[arg(long)]
+    pub plot: bool,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// A key and its values: key=v1,v2,... or key=start:stop:step (stop included).
+    /// Repeat for a cartesian product, e.g. --vary kernel.h_over_dx=0.6,1.0
+    /// --vary time.courant=0.5:1:0.25
+    #[arg(long, required = true, value_name = "KEY=VALUES")]
+    pub vary: Vec<String>,
+    /// Output directory, created if missing; refused if not empty, unless --force.
+    #[arg(long, short)]
+    pub out: PathBuf,
+    /// Replace the results of an earlier sweep in a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Number of runs at once (default: one per core).
+    #[arg(long, short)]
+    pub jobs: Option<usize>,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// A directory written by `tsph run` or `tsph sweep`.
+    pub dir: PathBuf,
 }
 
 /// Parses the arguments and runs the subcommand.
 pub fn run() -> anyhow::Result<()> {
     let cli = Cli::parse();
     match cli.command {
-        Command::Run(args) => run_scenario(args),
-    }
-}
-
-/// The files a run writes; a failed run writes `last_state.csv` too.
-const RESULT_FILES: [&str; 4] = [
-    "probes.csv",
-    "snapshots.csv",
-    "summary.json",
-    "last_state.csv",
-];
-
-fn run_scenario(args: RunArgs) -> anyhow::Result<()> {
-    let file = ScenarioFile::read(&args.scenario)?.with_overrides(&args.overrides)?;
-    let mut sim =
-        Simulation::new(&file.scenario, args.allow_unstable).map_err(|e| file.place(&e))?;
-    let out = OutputDir::prepare(&args.out, args.force)?;
-    let start = Instant::now();
-    let result = sim.run(|_, _| {});
-    let wall_seconds = start.elapsed().as_secs_f64();
-    let (records, failure) = match result {
-        Ok(records) => (records, None),
-        Err(f) => (*f.records, Some(f.error)),
-    };
-    let mut summary = Summary::new(&file.scenario, sim.plan(), &records);
-    summary.wall_seconds = wall_seconds;
-    summary.probes = file
-        .scenario
-        .output
-        .probes
-        .iter()
-        .zip(sim.probe_indices())
-        .map(|(&requested, &i)| ProbeSummary {
-            requested,
-            x: sim.particles().real.positions[i][0],
-            particle: i,
-        })
-        .collect();
-    for name in RESULT_FILES {
-        out.remove_stale(name)?;
-    }
-    out.write("probes.csv", &samples_csv(&records.probes)?)?;
-    out.write("snapshots.csv", &snapshots_csv(&records.snapshots)?)?;
-    if let Some(error) = &failure {
-        let state = sim.state();
-        summary.status = "failed";
-        summary.error = Some(error.to_string());
-        summary.steps = state.step;
-        summary.t_end = state.time;
-        let last = sim.samples(0..state.sigma.len());
-        out.write("last_state.csv", &samples_csv(&last)?)?;
-    }
-    out.write("summary.json", &summary.to_json()?)?;
-    match failure {
-        None => Ok(()),
-        Some(error) => Err(RunFailed(format!(
-            "{}: {error}; the last finite state is in {}",
-            file.path,
-            args.out.join("last_state.csv").display()
-        ))
-        .into()),
+        Command::Check(args) => crate::check::check(args),
+        Command::Run(args) => crate::run::run(args),
+        Command::Sweep(args) => crate::sweep::sweep(args),
+        Command::Plot(args) => crate::figures::plot_dir(&args.dir),
     }
 }

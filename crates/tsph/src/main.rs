@@ -1,11 +1,17 @@
-//! The `tsph` command: runs Taylor-SPH scenarios from TOML files.
+//! The `tsph` command: checks, runs, sweeps and plots Taylor-SPH scenarios.
 
 use std::process::ExitCode;
 
+mod check;
 mod cli;
 mod export;
+mod figures;
 mod output;
+mod plot;
+mod progress;
+mod run;
 mod scenario_file;
+mod sweep;
 
 fn main() -> ExitCode {
     match cli::run() {

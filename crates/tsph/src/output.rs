@@ -40,6 +40,18 @@ impl OutputDir {
         })
     }
 
+    /// An existing directory whose files may be replaced (figures, re-derived).
+    pub fn existing(path: &Path) -> Self {
+        Self {
+            path: path.to_path_buf(),
+        }
+    }
+
+    /// The directory.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
     /// Writes `name` whole: into a temporary file beside it, then renamed.
     pub fn write(&self, name: &str, bytes: &[u8]) -> anyhow::Result<()> {
         let target = self.path.join(name);

@@ -1,10 +1,10 @@
 //! Reading a scenario file: TOML into the library's typed [`Scenario`], with
 //! every error placed at its file, line and key.
 
-use crate::cli::BadInput;
+use crate::cli::{BadInput, ScenarioArgs};
 use std::ops::Range;
 use std::path::Path;
-use taylor_sph::{InputError, Scenario};
+use taylor_sph::{InputError, Scenario, Simulation};
 
 /// A scenario read from a file, with its text kept to place later errors.
 pub struct ScenarioFile {
@@ -32,6 +32,24 @@ impl ScenarioFile {
             text,
             scenario,
         })
+    }
+
+    /// Reads the scenario of `args`, applies its overrides and builds the simulation.
+    pub fn load(args: &ScenarioArgs) -> Result<(Self, Simulation), BadInput> {
+        let file = Self::read(&args.scenario)?.with_overrides(&args.overrides)?;
+        let sim =
+            Simulation::new(&file.scenario, args.allow_unstable).map_err(|e| file.place(&e))?;
+        Ok((file, sim))
+    }
+
+    /// A copy with further overrides.
+    pub fn clone_with_overrides(&self, overrides: &[String]) -> Result<Self, BadInput> {
+        Self {
+            path: self.path.clone(),
+            text: self.text.clone(),
+            scenario: self.scenario.clone(),
+        }
+        .with_overrides(overrides)
     }
 
     /// Applies `key=value` overrides (dotted keys) to the text and parses again.

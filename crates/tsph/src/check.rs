@@ -1,0 +1,103 @@
+//! `tsph check`: what a run would be, without running it.
+
+use crate::cli::CheckArgs;
+use crate::scenario_file::ScenarioFile;
+use taylor_sph::material::Material;
+use taylor_sph::operators::Interpolation;
+use taylor_sph::scenario::load_scale;
+
+pub fn check(args: CheckArgs) -> anyhow::Result<()> {
+    let (file, sim) = ScenarioFile::load(&args.scenario)?;
+    let s = &file.scenario;
+    let plan = sim.plan();
+    let m = &s.material;
+    let (model, z) = match m {
+        Material::Elastic(_) => ("elastic", m.impedance()),
+        Material::Viscoplastic(_) => ("viscoplastic (Perzyna)", m.impedance()),
+        Material::ViscoplasticDamage(_) => ("viscoplastic-damage", m.impedance()),
+    };
+    let rv = sim.scheme().real_to_virtual();
+    let vr = sim.scheme().virtual_to_real();
+    let interpolation = match s.kernel.interpolation {
+        Interpolation::Shepard => "Shepard (eq. 27)",
+        Interpolation::Linear => "linear",
+    };
+    let h = s.kernel.h_over_dx;
+    let probes = s.output.probes.len();
+    let record_bytes =
+        (plan.steps as usize + 1) * probes * 56 + s.output.snapshots.len() * s.bar.particles * 56;
+    let label = s
+        .name
+        .as_deref()
+        .map(|n| format!(" ({n})"))
+        .unwrap_or_default();
+    println!("scenario   {}{label}", file.path);
+    println!(
+        "material   {model}: rho = {} kg/m^3, E = {:e} Pa, c = {:.4} m/s, Z = {:.4e} Pa s/m",
+        m.density(),
+        m.young_modulus(),
+        plan.wave_speed,
+        z
+    );
+    println!(
+        "bar        L = {} m, {} real + {} virtual particles, dx = {:.6e} m",
+        s.bar.length,
+        s.bar.particles,
+        s.bar.particles - 1,
+        plan.dx
+    );
+    println!("kernel     cubic B-spline, h/dx = {h} (h = {:.6e} m, support 2h = {:.3} dx), {interpolation} interpolation",
+        h * plan.dx, 2.0 * h);
+    println!(
+        "stencils   real -> virtual: {} to {} neighbours; virtual -> real: {} to {} neighbours",
+        rv.min_neighbours(),
+        rv.max_neighbours(),
+        vr.min_neighbours(),
+        vr.max_neighbours()
+    );
+    println!(
+        "time       dt = {:.6e} s, C = {:.4}, {} steps to t = {:.6e} s",
+        plan.dt, plan.courant, plan.steps, plan.t_end
+    );
+    let rate = m.relaxation_rate(2.0 * load_scale(s, z));
+    if rate > 0.0 {
+        println!("source     shortest viscoplastic relaxation time {:.3e} s = {:.1} dt (refused below 1 dt)",
+            1.0 / rate, 1.0 / (rate * plan.dt));
+    }
+    println!(
+        "memory     about {} (solver {}, records {})",
+        bytes(sim.solver_bytes() + record_bytes),
+        bytes(sim.solver_bytes()),
+        bytes(record_bytes)
+    );
+    println!(
+        "output     {probes} probes at every step, {} snapshots",
+        s.output.snapshots.len()
+    );
+    let nearest = rv.max_neighbours() <= 2 && vr.max_neighbours() <= 2;
+    let verdict = if plan.courant > 1.0 + 1e-12 {
+        "UNSTABLE: C > 1 diverges (paper, section 4.2); accepted only because of --allow-unstable"
+            .to_string()
+    } else if (plan.courant - 1.0).abs() < 1e-12 && nearest && matches!(m, Material::Elastic(_)) {
+        "stable: C = 1 with nearest-neighbour stencils, exact for the elastic bar (docs/theory.md 9.1)".to_string()
+    } else {
+        format!(
+            "stable: C = {:.4} <= 1 (Taylor-SPH diverges for C > 1, paper section 4.2)",
+            plan.courant
+        )
+    };
+    println!("stability  {verdict}");
+    Ok(())
+}
+
+/// A byte count for people.
+fn bytes(n: usize) -> String {
+    let n = n as f64;
+    if n >= 1e9 {
+        format!("{:.2} GB", n / 1e9)
+    } else if n >= 1e6 {
+        format!("{:.1} MB", n / 1e6)
+    } else {
+        format!("{:.1} kB", n / 1e3)
+    }
+}

@@ -1,0 +1,290 @@
+//! `tsph sweep`: the cartesian product of varied keys, run in parallel, tabulated.
+
+use crate::cli::{BadInput, Interrupted, SweepArgs};
+use crate::output::OutputDir;
+use crate::progress::{catch_interrupts, interrupted, Progress};
+use crate::scenario_file::ScenarioFile;
+use rayon::prelude::*;
+use std::sync::Mutex;
+use std::time::Instant;
+use taylor_sph::{RunError, Simulation};
+
+/// One varied key and its values, as TOML text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vary {
+    pub key: String,
+    pub values: Vec<String>,
+}
+
+/// Parses `key=v1,v2,...` or `key=start:stop:step` (stop included).
+pub fn parse_vary(text: &str) -> Result<Vary, BadInput> {
+    let usage = || {
+        BadInput(format!(
+            "--vary {text}: write key=v1,v2,... or key=start:stop:step, e.g. --vary time.courant=0.1,0.6,1 \
+             or --vary kernel.h_over_dx=0.3:1.25:0.05"
+        ))
+    };
+    let (key, values) = text.split_once('=').ok_or_else(usage)?;
+    let key = key.trim();
+    if key.is_empty() {
+        return Err(usage());
+    }
+    let values = values.trim();
+    let parts: Vec<&str> = values.split(':').collect();
+    let values: Vec<String> = if parts.len() == 3 {
+        let num = |s: &str| s.trim().parse::<f64>().map_err(|_| usage());
+        let (start, stop, step) = (num(parts[0])?, num(parts[1])?, num(parts[2])?);
+        if !(step > 0.0 && stop >= start && start.is_finite() && stop.is_finite()) {
+            return Err(BadInput(format!(
+                "--vary {text}: the range needs start <= stop and a step > 0"
+            )));
+        }
+        let count = ((stop - start) / step * (1.0 + 1e-9) + 1e-9).floor() as usize + 1;
+        if count > 100_000 {
+            return Err(BadInput(format!(
+                "--vary {text}: {count} values; at most 100000"
+            )));
+        }
+        (0..count)
+            .map(|k| {
+                // 12 significant digits: 0.1 + 2 * 0.05 prints as 0.2.
+                let v: f64 = format!("{:.11e}", start + k as f64 * step)
+                    .parse()
+                    .unwrap_or(f64::NAN);
+                format!("{v:?}")
+            })
+            .collect()
+    } else if parts.len() == 1 {
+        values
+            .split(',')
+            .map(|v| v.trim().to_string())
+            .filter(|v| !v.is_empty())
+            .collect()
+    } else {
+        return Err(usage());
+    };
+    if values.is_empty() {
+        return Err(usage());
+    }
+    Ok(Vary {
+        key: key.to_string(),
+        values,
+    })
+}
+
+/// The result of one run of a sweep.
+struct Row {
+    values: Vec<String>,
+    status: String,
+    numbers: Vec<Option<f64>>,
+}
+
+/// The numeric columns after the varied keys and `status`.
+fn numeric_columns(snapshots: &[f64]) -> Vec<String> {
+    let mut columns: Vec<String> = ["dx", "dt", "courant", "steps", "wall_seconds"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    for t in snapshots {
+        columns.push(format!("l2_velocity_error@{t}"));
+        columns.push(format!("energy_error@{t}"));
+    }
+    for c in [
+        "peak_damage",
+        "first_failure_t",
+        "first_failure_x",
+        "energy_imbalance",
+    ] {
+        columns.push(c.to_string());
+    }
+    columns
+}
+
+pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
+    let varies: Vec<Vary> = args
+        .vary
+        .iter()
+        .map(|v| parse_vary(v))
+        .collect::<Result<_, _>>()?;
+    let base =
+        ScenarioFile::read(&args.scenario.scenario)?.with_overrides(&args.scenario.overrides)?;
+    // Every combination must parse: a misspelt key is bad input for the whole
+    // sweep, while a value the physics refuses (C > 1) is one refused run.
+    let combos = cartesian(&varies);
+    let files: Vec<ScenarioFile> = combos
+        .iter()
+        .map(|values| {
+            let overrides: Vec<String> = varies
+                .iter()
+                .zip(values)
+                .map(|(v, value)| format!("{}={value}", v.key))
+                .collect();
+            base.clone_with_overrides(&overrides)
+        })
+        .collect::<Result<_, _>>()?;
+    let out = OutputDir::prepare(&args.out, args.force)?;
+    catch_interrupts();
+    let progress = Mutex::new(Progress::new(files.len() as u64, "runs", args.quiet));
+    let snapshots = base.scenario.output.snapshots.clone();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()?;
+    let allow_unstable = args.scenario.allow_unstable;
+    let rows: Vec<Option<Row>> = pool.install(|| {
+        files
+            .par_iter()
+            .zip(&combos)
+            .map(|(file, values)| {
+                if interrupted() {
+                    return None;
+                }
+                let row = run_one(file, values.clone(), allow_unstable, &snapshots);
+                if let Ok(mut p) = progress.lock() {
+                    p.inc();
+                }
+                Some(row)
+            })
+            .collect()
+    });
+    if let Ok(p) = progress.lock() {
+        p.finish();
+    }
+    if interrupted() || rows.iter().any(Option::is_none) {
+        return Err(Interrupted("sweep interrupted; nothing was written".into()).into());
+    }
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header: Vec<String> = varies.iter().map(|v| v.key.clone()).collect();
+    header.push("status".into());
+    header.extend(numeric_columns(&snapshots));
+    w.write_record(&header)?;
+    for row in rows.into_iter().flatten() {
+        let mut record = row.values;
+        record.push(row.status);
+        record.extend(
+            row.numbers
+                .iter()
+                .map(|n| n.map(|v| format!("{v:?}")).unwrap_or_default()),
+        );
+        w.write_record(&record)?;
+    }
+    for name in ["sweep.csv", "sweep.json", "scenario.toml"] {
+        out.remove_stale(name)?;
+    }
+    out.write("scenario.toml", base.text.as_bytes())?;
+    let meta = serde_json::json!({
+        "scenario": base.path,
+        "varied": varies.iter().map(|v| &v.key).collect::<Vec<_>>(),
+        "runs": combos.len(),
+        "snapshots": snapshots,
+    });
+    out.write("sweep.json", &serde_json::to_vec_pretty(&meta)?)?;
+    out.write("sweep.csv", &w.into_inner()?)?;
+    crate::figures::plot_sweep(out.path())
+}
+
+fn run_one(
+    file: &ScenarioFile,
+    values: Vec<String>,
+    allow_unstable: bool,
+    snapshots: &[f64],
+) -> Row {
+    let columns = numeric_columns(snapshots).len();
+    let mut sim = match Simulation::new(&file.scenario, allow_unstable) {
+        Ok(sim) => sim,
+        Err(e) => {
+            return Row {
+                values,
+                status: format!("refused: {e}"),
+                numbers: vec![None; columns],
+            }
+        }
+    };
+    let start = Instant::now();
+    let result = sim.run(|_, _| {});
+    let wall = start.elapsed().as_secs_f64();
+    let plan = *sim.plan();
+    let (status, records) = match result {
+        Ok(r) => ("completed".to_string(), r),
+        Err(f) => match f.error {
+            RunError::Diverged(e) => (format!("diverged: {e}"), *f.records),
+            RunError::Interrupted { .. } => ("interrupted".to_string(), *f.records),
+        },
+    };
+    let mut numbers = vec![
+        Some(plan.dx),
+        Some(plan.dt),
+        Some(plan.courant),
+        Some(sim.state().step as f64),
+        Some(wall),
+    ];
+    for &t in snapshots {
+        let snap = records.snapshots.iter().find(|s| s.requested == t);
+        let errors = snap.and_then(|s| s.errors);
+        numbers.push(errors.and_then(|e| e.l2_velocity));
+        numbers.push(errors.and_then(|e| e.energy));
+    }
+    numbers.push(records.peak_damage.map(|p| p.value));
+    numbers.push(records.first_failure.map(|f| f.t));
+    numbers.push(records.first_failure.map(|f| f.x));
+    numbers.push(Some(records.energy.relative_imbalance));
+    Row {
+        values,
+        status,
+        numbers,
+    }
+}
+
+/// Every combination of the varied values, the last key varying fastest.
+fn cartesian(varies: &[Vary]) -> Vec<Vec<String>> {
+    let mut combos = vec![Vec::new()];
+    for v in varies {
+        combos = combos
+            .into_iter()
+            .flat_map(|c| {
+                v.values.iter().map(move |value| {
+                    let mut next = c.clone();
+                    next.push(value.clone());
+                    next
+                })
+            })
+            .collect();
+    }
+    combos
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_include_their_stop_and_print_round_numbers() {
+        let v = parse_vary("kernel.h_over_dx=0.3:0.5:0.05").unwrap();
+        assert_eq!(v.key, "kernel.h_over_dx");
+        assert_eq!(v.values, ["0.3", "0.35", "0.4", "0.45", "0.5"]);
+        let v = parse_vary("time.courant = 0.1, 0.6,1").unwrap();
+        assert_eq!(v.values, ["0.1", "0.6", "1"]);
+    }
+
+    #[test]
+    fn malformed_variations_are_bad_input() {
+        for bad in ["courant", "=1,2", "a=1:2", "a=2:1:0.5", "a=0:1:0", "a="] {
+            assert!(parse_vary(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn the_product_varies_the_last_key_fastest() {
+        let a = Vary {
+            key: "a".into(),
+            values: vec!["1".into(), "2".into()],
+        };
+        let b = Vary {
+            key: "b".into(),
+            values: vec!["x".into(), "y".into(), "z".into()],
+        };
+        let c = cartesian(&[a, b]);
+        assert_eq!(c.len(), 6);
+        assert_eq!(c[1], ["1", "y"]);
+        assert_eq!(c[3], ["2", "x"]);
+    }
+}

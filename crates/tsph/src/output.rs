@@ -55,8 +55,16 @@ impl OutputDir {
     /// Writes `name` whole: into a temporary file beside it, then renamed.
     pub fn write(&self, name: &str, bytes: &[u8]) -> anyhow::Result<()> {
         let target = self.path.join(name);
-        let mut tmp = tempfile::Builder::new()
-            .prefix(&format!(".{name}."))
+        let prefix = format!(".{name}.");
+        let mut builder = tempfile::Builder::new();
+        builder.prefix(&prefix);
+        // Results are ordinary files (rw-r--r-- less the umask), not private temporaries.
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            builder.permissions(std::fs::Permissions::from_mode(0o644));
+        }
+        let mut tmp = builder
             .tempfile_in(&self.path)
             .with_context(|| format!("cannot create a file in {}", self.path.display()))?;
         tmp.write_all(bytes)

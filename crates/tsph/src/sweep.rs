@@ -79,6 +79,9 @@ struct Row {
     numbers: Vec<Option<f64>>,
 }
 
+/// The position of `steps` among the numeric columns.
+const STEPS_COLUMN: usize = 3;
+
 /// The numeric columns after the varied keys and `status`.
 fn numeric_columns(snapshots: &[f64]) -> Vec<String> {
     let mut columns: Vec<String> = ["dx", "dt", "courant", "steps", "wall_seconds"]
@@ -160,11 +163,12 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     for row in rows.into_iter().flatten() {
         let mut record = row.values;
         record.push(row.status);
-        record.extend(
-            row.numbers
-                .iter()
-                .map(|n| n.map(|v| format!("{v:?}")).unwrap_or_default()),
-        );
+        record.extend(row.numbers.iter().enumerate().map(|(j, n)| match n {
+            // The step count is a whole number.
+            Some(v) if j == STEPS_COLUMN => format!("{}", *v as u64),
+            Some(v) => format!("{v:?}"),
+            None => String::new(),
+        }));
         w.write_record(&record)?;
     }
     for name in ["sweep.csv", "sweep.json", "scenario.toml"] {

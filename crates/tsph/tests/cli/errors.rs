@@ -170,3 +170,160 @@ fn a_stiff_viscoplastic_source_is_refused_with_the_largest_stable_step() {
     );
     refused(&file, &["damage_bar.toml:", "relaxation time", "use dt <="]);
 }
+
+/// One scenario line replaced: exit code 2, the line of the key, and the message.
+fn refused_edit(name: &str, find: &str, replace: &str, expected: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let file = edited(dir.path(), name, find, replace);
+    let at = format!("{name}:{}:", line_of(name, find));
+    let mut all = vec![at.as_str()];
+    all.extend_from_slice(expected);
+    refused(&file, &all);
+}
+
+#[test]
+fn every_class_of_physically_invalid_value_is_refused_with_its_key_and_range() {
+    let s = "stability_bar.toml";
+    refused_edit(
+        s,
+        "length = 1.0 ",
+        "length = 0.0 ",
+        &["`bar.length` = 0", "> 0"],
+    );
+    refused_edit(
+        s,
+        "particles = 51",
+        "particles = 2",
+        &["`bar.particles` = 2", "at least 3"],
+    );
+    refused_edit(
+        s,
+        "h_over_dx = 1.5",
+        "h_over_dx = 0.2",
+        &["`kernel.h_over_dx` = 0.2", "(0.25, 10]"],
+    );
+    refused_edit(
+        s,
+        "young_modulus = 8.0e7",
+        "young_modulus = 0.0",
+        &["`material.young_modulus` = 0"],
+    );
+    refused_edit(s, "end = 7.5e-3", "end = -1.0", &["`time.end` = -1", "> 0"]);
+    let dir = tempfile::tempdir().unwrap();
+    let both = edited(dir.path(), s, "courant = 1.0", "courant = 1.0\ndt = 1e-4");
+    let table = format!("{s}:{}:", line_of(s, "[time]"));
+    refused(&both, &[&table, "`time`", "exactly one of `courant`"]);
+    refused_edit(
+        s,
+        "probes = [0.5, 1.0]",
+        "probes = [0.5, 1.5]",
+        &["`output.probes[1]` = 1.5", "on the bar"],
+    );
+    refused_edit(
+        s,
+        "snapshots = [2.0e-3,",
+        "snapshots = [2.0e-2,",
+        &["`output.snapshots[0]`", "time.end"],
+    );
+    refused_edit(
+        s,
+        "history = { shape = \"pulse\", amplitude = 1.0, duration = 2.5e-3 }",
+        "history = { shape = \"pulse\", amplitude = 1.0, duration = 0.0 }",
+        &["`left.history.duration` = 0"],
+    );
+    refused_edit(
+        s,
+        "history = { shape = \"pulse\", amplitude = 1.0, duration = 2.5e-3 }",
+        "history = { shape = \"table\", times = [0.0, 2e-3, 1e-3], values = [0.0, 1.0, 0.0] }",
+        &["`left.history.times[2]` = 0.001", "increase strictly"],
+    );
+    refused_edit(
+        s,
+        "history = { shape = \"pulse\", amplitude = 1.0, duration = 2.5e-3 }",
+        "history = { shape = \"table\", times = [0.0, 2e-3], values = [0.0, 1.0, 0.0] }",
+        &[
+            "`left.history.values`",
+            "`times` has 2 entries and `values` 3",
+        ],
+    );
+    let d = "dyka_bar.toml";
+    refused_edit(
+        d,
+        "to = 0.033325",
+        "to = 0.2",
+        &["`initial[0].to` = 0.2", "(from = 0, 0.1333]"],
+    );
+}
+
+#[test]
+fn an_unknown_history_shape_lists_the_accepted_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = edited(
+        dir.path(),
+        "stability_bar.toml",
+        "shape = \"pulse\"",
+        "shape = \"ramp\"",
+    );
+    refused(
+        &file,
+        &[
+            "unknown variant `ramp`",
+            "constant",
+            "pulse",
+            "smooth-pulse",
+            "table",
+        ],
+    );
+}
+
+mod fuzz {
+    //! No input may cause a panic: numbers of a valid scenario replaced by
+    //! arbitrary values, including strings, and checked (not run, to bound the
+    //! work), give exit code 0 or 2 and a message.
+
+    use crate::{scenario, tsph};
+    use proptest::prelude::*;
+
+    fn value() -> impl Strategy<Value = String> {
+        prop_oneof![
+            any::<f64>().prop_map(|v| format!("{v:e}")),
+            (-1e3f64..1e3).prop_map(|v| format!("{v}")),
+            Just("0".to_string()),
+            Just("-1".to_string()),
+            Just("1e308".to_string()),
+            Just("\"text\"".to_string()),
+            Just("[]".to_string()),
+            Just("nan".to_string()),
+            Just("inf".to_string()),
+        ]
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        #[test]
+        fn mutated_scenarios_never_panic(
+            line in 0usize..200,
+            replacement in value(),
+        ) {
+            let text = std::fs::read_to_string(scenario("damage_bar.toml")).unwrap();
+            let lines: Vec<&str> = text.lines().collect();
+            // Replace the value of the k-th `key = value` line (the particle count
+            // is left alone: a valid huge bar is work, not an error).
+            let candidates: Vec<usize> = (0..lines.len())
+                .filter(|&i| lines[i].contains(" = ") && !lines[i].starts_with('#') && !lines[i].contains("particles"))
+                .collect();
+            let i = candidates[line % candidates.len()];
+            let key = lines[i].split(" = ").next().unwrap();
+            let mut mutated: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+            mutated[i] = format!("{key} = {replacement}");
+            let dir = tempfile::tempdir().unwrap();
+            let path = dir.path().join("fuzz.toml");
+            std::fs::write(&path, mutated.join("\n")).unwrap();
+            let out = tsph().arg("check").arg(&path).output().unwrap();
+            let stderr = String::from_utf8_lossy(&out.stderr);
+            prop_assert!(!stderr.contains("panicked"), "{}: {stderr}", mutated[i]);
+            let code = out.status.code();
+            prop_assert!(code == Some(0) || (code == Some(2) && stderr.starts_with("error: ")), "{}: {code:?} {stderr}", mutated[i]);
+        }
+    }
+}

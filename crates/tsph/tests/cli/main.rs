@@ -1,5 +1,6 @@
 //! The `tsph` command as a user runs it.
 
+mod commands;
 mod errors;
 mod run;
 mod scenarios;

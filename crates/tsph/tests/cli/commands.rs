@@ -1,0 +1,239 @@
+//! `tsph check`, `tsph sweep`, `tsph plot` and `tsph run --plot` as a user runs them.
+
+use crate::{scenario, tsph};
+use predicates::prelude::PredicateBooleanExt;
+use predicates::str::contains;
+use std::path::Path;
+
+fn has_figure(dir: &Path, stem: &str) {
+    for ext in ["svg", "png"] {
+        let path = dir.join(format!("{stem}.{ext}"));
+        let bytes =
+            std::fs::read(&path).unwrap_or_else(|_| panic!("{} is missing", path.display()));
+        assert!(bytes.len() > 1000, "{} is nearly empty", path.display());
+    }
+}
+
+#[test]
+fn check_prints_what_the_run_would_be() {
+    tsph()
+        .arg("check")
+        .arg(scenario("damage_bar.toml"))
+        .assert()
+        .success()
+        .stdout(
+            contains("dx = 1.000000e-2 m")
+                .and(contains("dt = 2.581989e-6 s, C = 1.0000, 775 steps"))
+                .and(contains("c = 3872.98"))
+                .and(contains(
+                    "real -> virtual: 2 to 2 neighbours; virtual -> real: 1 to 2 neighbours",
+                ))
+                .and(contains("memory"))
+                .and(contains("relaxation time"))
+                .and(contains("stability  stable")),
+        );
+}
+
+#[test]
+fn check_states_the_exactness_of_nearest_neighbour_stencils_at_courant_one() {
+    tsph()
+        .arg("check")
+        .arg(scenario("dyka_bar.toml"))
+        .assert()
+        .success()
+        .stdout(contains("exact for the elastic bar"));
+}
+
+#[test]
+fn check_refuses_courant_above_one_and_warns_when_allowed() {
+    let args = |extra: &[&str]| {
+        let mut cmd = tsph();
+        cmd.arg("check")
+            .arg(scenario("stability_bar.toml"))
+            .args(["--set", "time.courant=1.3"])
+            .args(extra);
+        cmd
+    };
+    args(&[])
+        .assert()
+        .code(2)
+        .stderr(contains("C = 1.3000 > 1"));
+    args(&["--allow-unstable"])
+        .assert()
+        .success()
+        .stdout(contains("UNSTABLE: C > 1 diverges"));
+}
+
+#[test]
+fn sweep_tabulates_every_combination_with_refused_runs_marked() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sweep");
+    tsph()
+        .arg("sweep")
+        .arg(scenario("stability_bar.toml"))
+        .args([
+            "--vary",
+            "kernel.h_over_dx=0.6,1.5",
+            "--vary",
+            "time.courant=0.5:1.5:0.5",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    assert!(lines[0].starts_with("kernel.h_over_dx,time.courant,status,dx,dt,courant,steps"));
+    assert!(lines[0].contains("l2_velocity_error@0.0075,energy_error@0.0075"));
+    assert_eq!(lines.len(), 1 + 6);
+    assert!(lines[1].starts_with("0.6,0.5,completed,"));
+    assert!(lines[3]
+        .starts_with("0.6,1.5,\"refused: `time.courant` gives a Courant number C = 1.5000 > 1"));
+    // h/dx = 0.6 at C = 1 is exact: the last column of errors is round-off.
+    let exact: Vec<&str> = lines[2].split(',').collect();
+    let l2: f64 = exact[exact.len() - 6].parse().unwrap();
+    assert!(l2 < 1e-10, "{}", lines[2]);
+    has_figure(&out, "sweep_kernel_h_over_dx");
+    has_figure(&out, "sweep_time_courant");
+}
+
+#[test]
+fn a_misspelt_sweep_key_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    tsph()
+        .arg("sweep")
+        .arg(scenario("stability_bar.toml"))
+        .args(["--vary", "kernel.h_over=0.6,1.0", "--out"])
+        .arg(dir.path().join("s"))
+        .assert()
+        .code(2)
+        .stderr(contains("unknown field `h_over`"));
+    tsph()
+        .arg("sweep")
+        .arg(scenario("stability_bar.toml"))
+        .args(["--vary", "kernel.h_over_dx=1:0.5:0.1", "--out"])
+        .arg(dir.path().join("s"))
+        .assert()
+        .code(2)
+        .stderr(contains("start <= stop"));
+}
+
+#[test]
+fn run_with_plot_draws_probes_snapshots_and_stress_strain() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    tsph()
+        .arg("run")
+        .arg(scenario("damage_bar.toml"))
+        .arg("--plot")
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success();
+    for stem in ["probes", "snapshots", "stress_strain"] {
+        has_figure(&out, stem);
+    }
+    let svg = std::fs::read_to_string(out.join("snapshots.svg")).unwrap();
+    assert!(svg.contains("damage D (-)") && svg.contains("x (m)") && svg.contains("stress (Pa)"));
+}
+
+#[test]
+fn plot_redraws_a_run_directory_with_the_exact_solution_overlaid() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    tsph()
+        .arg("run")
+        .arg(scenario("stability_bar.toml"))
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success();
+    assert!(!out.join("probes.svg").exists());
+    tsph().arg("plot").arg(&out).assert().success();
+    has_figure(&out, "probes");
+    let svg = std::fs::read_to_string(out.join("probes.svg")).unwrap();
+    assert!(svg.contains("exact") && svg.contains("t (s)") && svg.contains("velocity (m/s)"));
+}
+
+#[test]
+fn plot_of_a_directory_without_results_is_bad_input() {
+    let dir = tempfile::tempdir().unwrap();
+    tsph()
+        .arg("plot")
+        .arg(dir.path())
+        .assert()
+        .code(2)
+        .stderr(contains("neither probes.csv"));
+}
+
+#[test]
+fn help_explains_every_subcommand_with_an_example() {
+    for sub in ["check", "run", "sweep", "plot"] {
+        tsph()
+            .args([sub, "--help"])
+            .assert()
+            .success()
+            .stdout(contains("Example: tsph").and(contains("Usage: tsph")));
+    }
+    tsph()
+        .arg("--help")
+        .assert()
+        .success()
+        .stdout(contains("Examples:"));
+}
+
+#[test]
+fn no_progress_bar_is_drawn_when_stderr_is_not_a_terminal() {
+    let dir = tempfile::tempdir().unwrap();
+    // About two seconds of work.
+    tsph()
+        .arg("run")
+        .arg(scenario("smooth_pulse_bar.toml"))
+        .args(["--set", "bar.particles=3201", "--out"])
+        .arg(dir.path().join("r"))
+        .assert()
+        .success()
+        .stderr(predicates::str::is_empty());
+}
+
+#[cfg(unix)]
+#[test]
+fn ctrl_c_stops_a_run_and_leaves_nothing_written() {
+    use std::process::{Command, Stdio};
+    use std::time::{Duration, Instant};
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r");
+    let bin = assert_cmd::cargo::cargo_bin("tsph");
+    let child = Command::new(bin)
+        .arg("run")
+        .arg(scenario("smooth_pulse_bar.toml"))
+        .args(["--set", "bar.particles=100001", "--out"])
+        .arg(&out)
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until the run is under way (its output directory exists), then interrupt.
+    let start = Instant::now();
+    while !out.exists() && start.elapsed() < Duration::from_secs(30) {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    std::thread::sleep(Duration::from_millis(300));
+    let status = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let output = child.wait_with_output().unwrap();
+    assert_eq!(output.status.code(), Some(130));
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(
+        stderr.contains("interrupted") && stderr.contains("nothing was written"),
+        "{stderr}"
+    );
+    assert_eq!(
+        std::fs::read_dir(&out).unwrap().count(),
+        0,
+        "files were left in {}",
+        out.display()
+    );
+}

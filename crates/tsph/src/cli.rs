@@ -31,6 +31,7 @@ pub fn exit_code(err: &anyhow::Error) -> u8 {
 
 const EXAMPLES: &str = "\
 Examples:
+  tsph paper --out results/paper
   tsph check scenarios/damage_bar.toml
   tsph run scenarios/stability_bar.toml --out results/stability --plot
   tsph run scenarios/stability_bar.toml --out results/s06 --set kernel.h_over_dx=0.6
@@ -77,6 +78,24 @@ pub enum Command {
     ///
     /// Example: tsph sweep scenarios/stability_bar.toml --vary time.courant=0.1,0.6,0.8,1 --out results/table2
     Sweep(SweepArgs),
+    /// Reproduce every numerical result of section 4 of the paper, side by side.
+    ///
+    /// Runs the paper's cases (built in: no file needed), writes REPORT.md with
+    /// each figure and table next to the paper's claims, the figures as SVG and
+    /// PNG, and the data behind each figure in data/. With --docs DIR, also writes
+    /// DIR/paper-reproduction.md with small PNGs in DIR/img/paper/.
+    ///
+    /// Example: tsph paper --out results/paper
+    Paper(PaperArgs),
+    /// Find the value of one key that makes a recorded quantity hit a target.
+    ///
+    /// Samples the bracket at 9 values, then bisects the first sign change of
+    /// (quantity - target) to 1e-6 of the bracket. The quantity is a probe field
+    /// (sigma, v, eps, kappa, damage) at the particle nearest X, at the first step
+    /// at or after T. With --out, writes the fitted scenario and fit.json.
+    ///
+    /// Example: tsph fit scenarios/damage_bar.toml --target damage@2.0:1.5e-3=0.94 --free material.fluidity=0.3:1.5
+    Fit(FitArgs),
     /// Draw the figures (SVG and PNG) of a run or sweep directory.
     ///
     /// For a run: probe histories of stress and velocity (with the exact solution
@@ -150,6 +169,40 @@ pub struct SweepArgs {
 }
 
 #[derive(Debug, Args)]
+pub struct PaperArgs {
+    /// Output directory, created if missing; refused if not empty, unless --force.
+    #[arg(long, short, default_value = "results/paper")]
+    pub out: PathBuf,
+    /// Replace the results of an earlier reproduction in a non-empty directory.
+    #[arg(long)]
+    pub force: bool,
+    /// Also write DIR/paper-reproduction.md and DIR/img/paper/*.png (e.g. --docs docs).
+    #[arg(long, value_name = "DIR")]
+    pub docs: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct FitArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// FIELD@X:T=VALUE, e.g. damage@2.0:1.5e-3=0.94.
+    #[arg(long)]
+    pub target: String,
+    /// KEY=LO:HI, the key to vary and its bracket, e.g. material.fluidity=0.3:1.5.
+    #[arg(long)]
+    pub free: String,
+    /// Write the fitted scenario.toml and fit.json into this directory.
+    #[arg(long, short)]
+    pub out: Option<PathBuf>,
+    /// Replace the results in a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(Debug, Args)]
 pub struct PlotArgs {
     /// A directory written by `tsph run` or `tsph sweep`.
     pub dir: PathBuf,
@@ -162,6 +215,8 @@ pub fn run() -> anyhow::Result<()> {
         Command::Check(args) => crate::check::check(args),
         Command::Run(args) => crate::run::run(args),
         Command::Sweep(args) => crate::sweep::sweep(args),
+        Command::Paper(args) => crate::paper::paper(args),
+        Command::Fit(args) => crate::fit::fit_command(args),
         Command::Plot(args) => crate::figures::plot_dir(&args.dir),
     }
 }

@@ -63,32 +63,65 @@ const PANEL_HEIGHT: u32 = 380;
 impl Figure {
     /// Writes `dir/stem.svg` and `dir/stem.png`, each whole (temporary file, then rename).
     pub fn write(&self, dir: &Path, stem: &str) -> anyhow::Result<()> {
-        register_font();
-        let height = PANEL_HEIGHT * self.panels.len().max(1) as u32;
+        let out = crate::output::OutputDir::existing(dir);
+        out.write(&format!("{stem}.svg"), self.svg()?.as_bytes())?;
+        out.write(&format!("{stem}.png"), &self.png(WIDTH)?)
+    }
+
+    /// The figure as SVG text.
+    pub fn svg(&self) -> anyhow::Result<String> {
         let mut svg = String::new();
         {
-            let root = SVGBackend::with_string(&mut svg, (WIDTH, height)).into_drawing_area();
+            let root =
+                SVGBackend::with_string(&mut svg, (WIDTH, self.height(WIDTH))).into_drawing_area();
             self.draw(&root)?;
             root.present()
-                .map_err(|e| anyhow!("cannot draw {stem}.svg: {e}"))?;
+                .map_err(|e| anyhow!("cannot draw the SVG: {e}"))?;
         }
-        let mut pixels = vec![0u8; (WIDTH * height * 3) as usize];
+        Ok(svg)
+    }
+
+    /// The figure as PNG bytes, `width` pixels wide.
+    pub fn png(&self, width: u32) -> anyhow::Result<Vec<u8>> {
+        let height = self.height(width);
+        let mut pixels = vec![0u8; (width * height * 3) as usize];
         {
-            let root = BitMapBackend::with_buffer(&mut pixels, (WIDTH, height)).into_drawing_area();
+            let root = BitMapBackend::with_buffer(&mut pixels, (width, height)).into_drawing_area();
             self.draw(&root)?;
             root.present()
-                .map_err(|e| anyhow!("cannot draw {stem}.png: {e}"))?;
+                .map_err(|e| anyhow!("cannot draw the PNG: {e}"))?;
         }
-        let image = image_png(&pixels, WIDTH, height)?;
-        let out = crate::output::OutputDir::existing(dir);
-        out.write(&format!("{stem}.svg"), svg.as_bytes())?;
-        out.write(&format!("{stem}.png"), &image)
+        image_png(&pixels, width, height)
+    }
+
+    /// The data of every curve, as CSV with the columns `panel,series,x,y`.
+    pub fn data_csv(&self) -> anyhow::Result<Vec<u8>> {
+        let mut w = csv::Writer::from_writer(Vec::new());
+        w.write_record(["panel", "series", "x", "y"])?;
+        for p in &self.panels {
+            for s in &p.series {
+                for (x, y) in &s.points {
+                    w.write_record([
+                        p.title.as_str(),
+                        s.label.as_str(),
+                        &format!("{x:?}"),
+                        &format!("{y:?}"),
+                    ])?;
+                }
+            }
+        }
+        Ok(w.into_inner()?)
+    }
+
+    fn height(&self, width: u32) -> u32 {
+        PANEL_HEIGHT * width / WIDTH * self.panels.len().max(1) as u32
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
     where
         DB::ErrorType: 'static,
     {
+        register_font();
         root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
         let areas = root.split_evenly((self.panels.len().max(1), 1));
         for (panel, area) in self.panels.iter().zip(&areas) {

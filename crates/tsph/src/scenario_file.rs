@@ -42,6 +42,17 @@ impl ScenarioFile {
         Ok((file, sim))
     }
 
+    /// A scenario built in code, given a text (TOML) so that overrides apply.
+    pub fn from_scenario(path: &str, scenario: &Scenario) -> Result<Self, BadInput> {
+        let text = toml::to_string(scenario)
+            .map_err(|e| BadInput(format!("{path}: cannot write the scenario as TOML: {e}")))?;
+        Ok(Self {
+            path: path.to_string(),
+            text,
+            scenario: scenario.clone(),
+        })
+    }
+
     /// A copy with further overrides.
     pub fn clone_with_overrides(&self, overrides: &[String]) -> Result<Self, BadInput> {
         Self {

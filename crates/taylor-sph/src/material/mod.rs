@@ -103,6 +103,25 @@ impl Material {
         }
     }
 
+    /// Whether a point of this state fails within the next step of length dt: it
+    /// has failed already ([`Material::has_failed`]), or its damage rate would
+    /// carry it past `critical_damage` within dt. Near complete damage the damage
+    /// rate grows like the effective overstress sigma / (1 - D); an explicit step
+    /// cannot follow it there, and the point is at the end of its softening branch
+    /// within the step anyway: it fails now rather than overshoot.
+    #[inline]
+    pub fn fails_within(&self, sigma: f64, kappa: f64, damage: f64, dt: f64) -> bool {
+        if self.has_failed(kappa, damage) {
+            return true;
+        }
+        match self {
+            Material::ViscoplasticDamage(m) => {
+                damage + dt * m.rates(sigma, kappa, damage).damage >= m.critical_damage
+            }
+            _ => false,
+        }
+    }
+
     /// Whether any point can ever fail.
     pub fn can_fail(&self) -> bool {
         match self {

@@ -51,7 +51,7 @@ pub fn step(
     state.kappa += dt * half.kappa;
     state.damage = material.damage(state.kappa).max(state.damage);
     state.t += dt;
-    if material.has_failed(state.kappa, state.damage) {
+    if material.fails_within(state.sigma, state.kappa, state.damage, dt) {
         state.failed = true;
         state.sigma = 0.0;
         state.damage = 1.0;

@@ -242,7 +242,7 @@ impl TaylorScheme {
             let damage = material.damage(kappa).max(state.damage[i]);
             next.kappa[i] = kappa;
             next.damage[i] = damage;
-            next.failed[i] = material.has_failed(kappa, damage);
+            next.failed[i] = material.fails_within(next.sigma[i], kappa, damage, dt);
             if next.failed[i] {
                 next.sigma[i] = 0.0;
                 next.damage[i] = 1.0;

@@ -91,9 +91,9 @@ fn section_4_3_as_stated_runs_to_complete_failure_at_the_fixed_end() {
     let r = run(&s);
     let failure = r.first_failure.expect("the end fails");
     assert_eq!(failure.x, 2.0);
-    // Measured: step 239, t = 0.617 ms (NOTES.md: D reaches 1 near 0.64 ms).
+    // Measured: step 238, t = 0.6145 ms (NOTES.md: D reaches 1 near 0.64 ms).
     assert!(
-        (failure.t - 239.0 * 0.01 / s.material.wave_speed()).abs() < 1e-12,
+        (failure.t - 238.0 * 0.01 / s.material.wave_speed()).abs() < 1e-12,
         "{failure:?}"
     );
     let peak = r.peak_damage.unwrap();
@@ -117,4 +117,30 @@ fn section_4_3_as_stated_runs_to_complete_failure_at_the_fixed_end() {
         .iter()
         .filter(|s| s.damage == 1.0)
         .all(|s| s.sigma == 0.0));
+}
+
+#[test]
+fn complete_failure_stays_stable_and_energy_consistent_at_coarse_resolution() {
+    // Without predictive failure (a point fails when its damage rate would carry
+    // it past the critical damage within the step) the coarse bar blew up next to
+    // its failed particles: |v| of 280 m/s, a 99.9 % energy imbalance.
+    for (particles, bound) in [(101, 0.01), (201, 0.03), (401, 0.015)] {
+        let mut s = damage_bar();
+        s.bar.particles = particles;
+        let r = run(&s);
+        let imbalance = r.energy.relative_imbalance.abs();
+        // Measured: 0.67 %, 2.45 %, 1.10 %.
+        assert!(
+            imbalance < bound,
+            "N = {particles}: imbalance {imbalance:e}"
+        );
+        let vmax = r
+            .snapshots
+            .iter()
+            .flat_map(|s| &s.samples)
+            .map(|p| p.v.abs())
+            .fold(0.0, f64::max);
+        // The loads move at 1 m/s; doubled on reflection, measured 2.2.
+        assert!(vmax < 3.0, "N = {particles}: |v| up to {vmax}");
+    }
 }

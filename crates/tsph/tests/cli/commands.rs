@@ -237,3 +237,48 @@ fn ctrl_c_stops_a_run_and_leaves_nothing_written() {
         out.display()
     );
 }
+
+#[test]
+fn paper_reproduces_section_4_with_its_report_figures_and_data() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("paper");
+    tsph()
+        .args(["paper", "--quiet", "--out"])
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(contains("reproduced section 4 of the paper"));
+    let report = std::fs::read_to_string(out.join("REPORT.md")).unwrap();
+    for needle in [
+        "| paper's claim | paper | ours | agree? |",
+        "Table 1",
+        "Table 2",
+        "D_max = 0.94",
+        "fig11_stress_strain.png",
+    ] {
+        assert!(report.contains(needle), "REPORT.md lacks {needle}");
+    }
+    for stem in [
+        "fig03_dyka_c0606_stress",
+        "fig04_05_dyka_c1",
+        "fig06_table1_h",
+        "fig07_table2_courant",
+        "fig08_stress_at_l",
+        "fig09_damage_along_bar",
+        "fig10_damage_at_l",
+        "fig11_stress_strain",
+    ] {
+        has_figure(&out, stem);
+        let data = std::fs::read_to_string(out.join("data").join(format!("{stem}.csv"))).unwrap();
+        assert!(
+            data.starts_with("panel,series,x,y\n") && data.lines().count() > 10,
+            "{stem}.csv"
+        );
+    }
+    // A second run does not overwrite silently.
+    tsph()
+        .args(["paper", "--quiet", "--out"])
+        .arg(&out)
+        .assert()
+        .code(2);
+}

@@ -20,6 +20,7 @@ pub mod problems;
 pub mod scenario;
 pub mod scheme;
 pub mod simulation;
+pub mod stability;
 pub mod state;
 
 pub use scenario::{InputError, Plan, Scenario};

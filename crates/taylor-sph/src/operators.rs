@@ -291,6 +291,17 @@ impl<const D: usize> Stencils<D> {
 }
 
 impl Stencils<1> {
+    /// The interpolation and derivative weights of the k-th neighbour of target `i`.
+    pub fn weights(&self, i: usize, k: usize) -> (f64, f64) {
+        let at = self.offsets[i] + k;
+        (self.value[at], self.gradient[at][0])
+    }
+
+    /// The self weight s_I of the derivative of target `i`.
+    pub fn self_weight(&self, i: usize) -> f64 {
+        self.self_gradient[i][0]
+    }
+
     /// Corrected derivative d/dx at target `i` in 1D (eq. 31).
     #[inline]
     pub fn derivative_at(&self, i: usize, source: &[f64], at_target: f64) -> f64 {

@@ -6,6 +6,7 @@ use crate::initial::Interval;
 use crate::material::{Elastic, Material, ViscoplasticDamage, DEFAULT_CRITICAL_DAMAGE};
 use crate::operators::Interpolation;
 use crate::scenario::{BarSpec, KernelSpec, OutputSpec, Scenario, TimeSpec};
+use crate::scheme::SchemeKind;
 
 /// Section 4.2: a 1 m bar (rho = 2000 kg/m^3, E = 8e7 Pa, c = 200 m/s) loaded at
 /// x = 0 by a 1 m/s velocity pulse of 2.5 ms and fixed at x = L; 51 real
@@ -13,6 +14,7 @@ use crate::scenario::{BarSpec, KernelSpec, OutputSpec, Scenario, TimeSpec};
 pub fn stability_bar() -> Scenario {
     Scenario {
         name: Some("stability-bar".into()),
+        scheme: SchemeKind::Taylor,
         bar: BarSpec {
             length: 1.0,
             particles: 51,
@@ -55,6 +57,7 @@ pub fn dyka_bar() -> Scenario {
     let amplitude = 5.0 * f64::sqrt(density * young_modulus);
     Scenario {
         name: Some("dyka-bar".into()),
+        scheme: SchemeKind::Taylor,
         bar: BarSpec {
             length: 0.1333,
             particles: 41,
@@ -95,6 +98,7 @@ pub fn dyka_bar() -> Scenario {
 pub fn smooth_pulse_bar(particles: usize, h_over_dx: f64, courant: f64) -> Scenario {
     Scenario {
         name: Some("smooth-pulse-bar".into()),
+        scheme: SchemeKind::Taylor,
         bar: BarSpec {
             length: 1.0,
             particles,
@@ -149,6 +153,7 @@ pub fn section_4_3_material() -> ViscoplasticDamage {
 pub fn damage_bar() -> Scenario {
     Scenario {
         name: Some("damage-bar".into()),
+        scheme: SchemeKind::Taylor,
         bar: BarSpec {
             length: 2.0,
             particles: 201,
@@ -215,6 +220,7 @@ pub fn ramped_viscoplastic_bar(particles: usize) -> Scenario {
     m.hardening_modulus = 0.0;
     Scenario {
         name: Some("ramped-viscoplastic-bar".into()),
+        scheme: SchemeKind::Taylor,
         bar: BarSpec {
             length: 2.0,
             particles,

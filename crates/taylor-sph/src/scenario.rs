@@ -6,6 +6,7 @@ use crate::boundary::{Boundary, History};
 use crate::initial::Interval;
 use crate::material::Material;
 use crate::operators::Interpolation;
+use crate::scheme::SchemeKind;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -16,6 +17,9 @@ pub struct Scenario {
     /// Optional label.
     #[serde(default)]
     pub name: Option<String>,
+    /// The scheme: Taylor-SPH (default) or a classical collocated SPH baseline.
+    #[serde(default)]
+    pub scheme: SchemeKind,
     pub bar: BarSpec,
     pub kernel: KernelSpec,
     pub material: Material,

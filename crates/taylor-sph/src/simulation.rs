@@ -11,7 +11,7 @@ use crate::norms::{relative_energy, relative_l2};
 use crate::operators::Stencils;
 use crate::particles::BarParticles;
 use crate::scenario::{first_step_at_or_after, load_scale, InputError, Plan, Scenario};
-use crate::scheme::{SchemeError, TaylorScheme};
+use crate::scheme::{CollocatedScheme, RungeKutta, Scheme, SchemeError, SchemeKind, TaylorScheme};
 use crate::state::BarState;
 use std::ops::ControlFlow;
 
@@ -114,7 +114,7 @@ pub struct Simulation {
     scenario: Scenario,
     plan: Plan,
     particles: BarParticles,
-    scheme: TaylorScheme,
+    scheme: Scheme,
     state: BarState,
     probes: Vec<usize>,
 }
@@ -132,36 +132,67 @@ impl Simulation {
             h_over_dx,
             reason: reason.to_string(),
         };
-        let real_to_virtual = Stencils::build(
-            &particles.virtual_,
-            &particles.real,
-            CubicBSpline,
-            h,
-            interpolation,
-        )
-        .map_err(operators)?;
-        let virtual_to_real = Stencils::build(
-            &particles.real,
-            &particles.virtual_,
-            CubicBSpline,
-            h,
-            interpolation,
-        )
-        .map_err(operators)?;
         let material = &scenario.material;
         let positions: Vec<f64> = particles.real.positions.iter().map(|p| p[0]).collect();
         let state = initial_bar_state(scenario, &positions);
         let z = material.impedance();
         let load = load_scale(scenario, z);
         let bounds = (RUNAWAY_FACTOR * load, RUNAWAY_FACTOR * load / z);
-        let scheme = TaylorScheme::new(
-            plan.dt,
-            material.clone(),
-            (scenario.left.clone(), scenario.right.clone()),
-            positions.clone(),
-            (real_to_virtual, virtual_to_real),
-            bounds,
-        );
+        let ends = (scenario.left.clone(), scenario.right.clone());
+        let scheme = match scenario.scheme {
+            SchemeKind::Taylor => {
+                let real_to_virtual = Stencils::build(
+                    &particles.virtual_,
+                    &particles.real,
+                    CubicBSpline,
+                    h,
+                    interpolation,
+                )
+                .map_err(operators)?;
+                let virtual_to_real = Stencils::build(
+                    &particles.real,
+                    &particles.virtual_,
+                    CubicBSpline,
+                    h,
+                    interpolation,
+                )
+                .map_err(operators)?;
+                Scheme::Taylor(TaylorScheme::new(
+                    plan.dt,
+                    material.clone(),
+                    ends,
+                    positions.clone(),
+                    (real_to_virtual, virtual_to_real),
+                    bounds,
+                ))
+            }
+            SchemeKind::SphRk4 | SchemeKind::SphRk2 => {
+                // The particle itself is in its own support; its gradient weight
+                // vanishes. With h/dx <= 0.5 it is alone there: no gradient.
+                let real_to_real = Stencils::build(
+                    &particles.real,
+                    &particles.real,
+                    CubicBSpline,
+                    h,
+                    interpolation,
+                )
+                .map_err(operators)?;
+                let method = if scenario.scheme == SchemeKind::SphRk4 {
+                    RungeKutta::Classical4
+                } else {
+                    RungeKutta::Heun2
+                };
+                Scheme::Collocated(CollocatedScheme::new(
+                    plan.dt,
+                    method,
+                    material.clone(),
+                    ends,
+                    positions.clone(),
+                    real_to_real,
+                    bounds,
+                ))
+            }
+        };
         let probes = scenario
             .output
             .probes
@@ -194,7 +225,7 @@ impl Simulation {
     }
 
     /// The scheme with its operators.
-    pub fn scheme(&self) -> &TaylorScheme {
+    pub fn scheme(&self) -> &Scheme {
         &self.scheme
     }
 
@@ -214,8 +245,7 @@ impl Simulation {
         let nr = self.particles.real.len();
         let nv = self.particles.virtual_.len();
         let state = nr * (6 * std::mem::size_of::<f64>() + 1);
-        self.scheme.real_to_virtual().heap_bytes()
-            + self.scheme.virtual_to_real().heap_bytes()
+        self.scheme.stencils().iter().map(|(_, s)| s.heap_bytes()).sum::<usize>()
             // particle sets, the state and its double, work arrays at both sets
             + 2 * (nr + nv) * std::mem::size_of::<f64>()
             + 3 * state

@@ -16,8 +16,7 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
         Material::Viscoplastic(_) => ("viscoplastic (Perzyna)", m.impedance()),
         Material::ViscoplasticDamage(_) => ("viscoplastic-damage", m.impedance()),
     };
-    let rv = sim.scheme().real_to_virtual();
-    let vr = sim.scheme().virtual_to_real();
+    let stencils = sim.scheme().stencils();
     let interpolation = match s.kernel.interpolation {
         Interpolation::Shepard => "Shepard (eq. 27)",
         Interpolation::Linear => "linear",
@@ -48,13 +47,18 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
     );
     println!("kernel     cubic B-spline, h/dx = {h} (h = {:.6e} m, support 2h = {:.3} dx), {interpolation} interpolation",
         h * plan.dx, 2.0 * h);
-    println!(
-        "stencils   real -> virtual: {} to {} neighbours; virtual -> real: {} to {} neighbours",
-        rv.min_neighbours(),
-        rv.max_neighbours(),
-        vr.min_neighbours(),
-        vr.max_neighbours()
-    );
+    let counts: Vec<String> = stencils
+        .iter()
+        .map(|(name, st)| {
+            format!(
+                "{name}: {} to {} neighbours",
+                st.min_neighbours(),
+                st.max_neighbours()
+            )
+        })
+        .collect();
+    println!("scheme     {}", s.scheme.name());
+    println!("stencils   {}", counts.join("; "));
     println!(
         "time       dt = {:.6e} s, C = {:.4}, {} steps to t = {:.6e} s",
         plan.dt, plan.courant, plan.steps, plan.t_end
@@ -74,7 +78,8 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
         "output     {probes} probes at every step, {} snapshots",
         s.output.snapshots.len()
     );
-    let nearest = rv.max_neighbours() <= 2 && vr.max_neighbours() <= 2;
+    let nearest = s.scheme == taylor_sph::scheme::SchemeKind::Taylor
+        && stencils.iter().all(|(_, st)| st.max_neighbours() <= 2);
     let verdict = if plan.courant > 1.0 + 1e-12 {
         "UNSTABLE: C > 1 diverges (paper, section 4.2); accepted only because of --allow-unstable"
             .to_string()

@@ -36,6 +36,7 @@ Examples:
   tsph run scenarios/stability_bar.toml --out results/stability --plot
   tsph run scenarios/stability_bar.toml --out results/s06 --set kernel.h_over_dx=0.6
   tsph sweep scenarios/stability_bar.toml --vary kernel.h_over_dx=0.3:1.25:0.05 --out results/table1
+  tsph compare scenarios/dyka_bar.toml --out results/compare
   tsph plot results/stability
 
 Scenario keys: docs/scenario.md. Exit codes: 0 success, 1 failed run, 2 bad input, 130 interrupted.";
@@ -78,6 +79,15 @@ pub enum Command {
     ///
     /// Example: tsph sweep scenarios/stability_bar.toml --vary time.courant=0.1,0.6,0.8,1 --out results/table2
     Sweep(SweepArgs),
+    /// Run a scenario under every scheme: Taylor-SPH and the collocated SPH baselines.
+    ///
+    /// The same particles, kernel, material and end conditions with scheme =
+    /// taylor, sph-rk4 and sph-rk2; writes compare.csv and compare.md (errors
+    /// against the exact solution where it applies, the front width and overshoot
+    /// at the first probe, steps, wall time) and overlaid figures.
+    ///
+    /// Example: tsph compare scenarios/dyka_bar.toml --out results/compare
+    Compare(CompareArgs),
     /// Reproduce every numerical result of section 4 of the paper, side by side.
     ///
     /// Runs the paper's cases (built in: no file needed), writes REPORT.md with
@@ -169,6 +179,18 @@ pub struct SweepArgs {
 }
 
 #[derive(Debug, Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Output directory, created if missing; refused if not empty, unless --force.
+    #[arg(long, short)]
+    pub out: PathBuf,
+    /// Replace the results in a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(Debug, Args)]
 pub struct PaperArgs {
     /// Output directory, created if missing; refused if not empty, unless --force.
     #[arg(long, short, default_value = "results/paper")]
@@ -215,6 +237,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Check(args) => crate::check::check(args),
         Command::Run(args) => crate::run::run(args),
         Command::Sweep(args) => crate::sweep::sweep(args),
+        Command::Compare(args) => crate::compare::compare(args),
         Command::Paper(args) => crate::paper::paper(args),
         Command::Fit(args) => crate::fit::fit_command(args),
         Command::Plot(args) => crate::figures::plot_dir(&args.dir),

@@ -4,6 +4,7 @@ use std::process::ExitCode;
 
 mod check;
 mod cli;
+mod compare;
 mod export;
 mod figures;
 mod fit;

@@ -1,5 +1,66 @@
-//! Time integration of U_t + A(U) U_x = S(U) on the particle sets.
+//! Time integration of U_t + A(U) U_x = S(U) on the particle sets: the
+//! two-step Taylor scheme of the paper, and the classical collocated SPH
+//! baselines with Runge-Kutta integrators.
 
+mod collocated;
 mod taylor;
 
+pub use collocated::{CollocatedScheme, RungeKutta};
 pub use taylor::{SchemeError, StepInfo, TaylorScheme};
+
+use serde::{Deserialize, Serialize};
+
+/// Which scheme a scenario runs (scenario key `scheme`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SchemeKind {
+    /// Taylor-SPH: two particle sets, two-step Taylor expansion (the paper).
+    #[default]
+    Taylor,
+    /// Collocated corrected SPH on the real particles, classical RK4.
+    SphRk4,
+    /// Collocated corrected SPH on the real particles, Heun's RK2.
+    SphRk2,
+}
+
+impl SchemeKind {
+    /// Every scheme, Taylor-SPH first.
+    pub const ALL: [SchemeKind; 3] = [SchemeKind::Taylor, SchemeKind::SphRk4, SchemeKind::SphRk2];
+
+    /// The name used in scenario files.
+    pub fn name(self) -> &'static str {
+        match self {
+            SchemeKind::Taylor => "taylor",
+            SchemeKind::SphRk4 => "sph-rk4",
+            SchemeKind::SphRk2 => "sph-rk2",
+        }
+    }
+}
+
+/// A scheme ready to step a bar.
+#[derive(Debug, Clone)]
+pub enum Scheme {
+    Taylor(TaylorScheme),
+    Collocated(CollocatedScheme),
+}
+
+impl Scheme {
+    /// Advances `state` by one step, or leaves it untouched and says why not.
+    pub fn step(&mut self, state: &mut crate::state::BarState) -> Result<StepInfo, SchemeError> {
+        match self {
+            Scheme::Taylor(s) => s.step(state),
+            Scheme::Collocated(s) => s.step(state),
+        }
+    }
+
+    /// The stencils the scheme uses, with a name for each.
+    pub fn stencils(&self) -> Vec<(&'static str, &crate::operators::Stencils<1>)> {
+        match self {
+            Scheme::Taylor(s) => vec![
+                ("real -> virtual", s.real_to_virtual()),
+                ("virtual -> real", s.virtual_to_real()),
+            ],
+            Scheme::Collocated(s) => vec![("real -> real", s.real_to_real())],
+        }
+    }
+}

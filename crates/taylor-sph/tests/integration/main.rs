@@ -5,6 +5,7 @@ mod exactness;
 mod materials;
 mod operators;
 mod paper_bars;
+mod schemes;
 mod support;
 mod validation;
 mod viscoplastic_bar;

@@ -282,3 +282,42 @@ fn paper_reproduces_section_4_with_its_report_figures_and_data() {
         .assert()
         .code(2);
 }
+
+#[test]
+fn compare_runs_every_scheme_on_the_same_bar() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("cmp");
+    tsph()
+        .arg("compare")
+        .arg(scenario("dyka_bar.toml"))
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(
+            contains("| taylor | completed |").and(contains("| sph-rk2 | diverged at step 145 |")),
+        );
+    let csv = std::fs::read_to_string(out.join("compare.csv")).unwrap();
+    assert!(csv.starts_with("scheme,status,steps,wall_seconds,front_width,overshoot,snapshot_t,l2_velocity_error,energy_error\n"));
+    assert_eq!(
+        csv.lines()
+            .filter(|l| l.starts_with("sph-rk4,completed,152,"))
+            .count(),
+        4
+    );
+    has_figure(&out, "compare_probe");
+    has_figure(&out, "compare_snapshot");
+}
+
+#[test]
+fn an_unknown_scheme_lists_the_accepted_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    tsph()
+        .arg("run")
+        .arg(scenario("dyka_bar.toml"))
+        .args(["--set", "scheme=leapfrog", "--out"])
+        .arg(dir.path().join("r"))
+        .assert()
+        .code(2)
+        .stderr(contains("unknown variant `leapfrog`").and(contains("sph-rk4")));
+}

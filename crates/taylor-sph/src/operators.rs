@@ -61,14 +61,39 @@ pub enum OperatorError {
 ///   `B_I = sum_J Omega_J grad W_IJ (x_J - x_I)^T`, so that the gradient of every
 ///   linear field is exact. Written as `sum_J g_IJ f_J + s_I f_I`, the self weight is
 ///   `s_I = -sum_J g_IJ`.
+///
+/// On a uniform lattice the interior stencils are all alike: a contiguous range
+/// of targets whose stencils equal that of the middle target (same index shifts
+/// j - i, weights within a relative 1e-13) shares one stored copy, and only the
+/// targets outside it keep their own. This is what makes the memory of a bar
+/// O(1) per particle for the stencils, and its interior loops plain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Stencils<const D: usize> {
+    len: usize,
+    uniform: Option<Uniform<D>>,
+    /// The explicit stencils, of the targets outside the uniform range, in order.
     offsets: Vec<usize>,
     neighbours: Vec<u32>,
     value: Vec<f64>,
     gradient: Vec<[f64; D]>,
     self_gradient: Vec<[f64; D]>,
 }
+
+/// The stencil shared by the targets `lo..hi`: target i has the neighbours
+/// i + shift[k] with weights value[k] and gradient[k].
+#[derive(Debug, Clone, PartialEq)]
+struct Uniform<const D: usize> {
+    lo: usize,
+    hi: usize,
+    shift: Vec<isize>,
+    value: Vec<f64>,
+    gradient: Vec<[f64; D]>,
+    self_gradient: [f64; D],
+}
+
+/// Relative tolerance within which a stencil counts as the uniform one, beyond
+/// the round-off that positions carry (see `Stencils::build`).
+const UNIFORM_TOLERANCE: f64 = 1e-13;
 
 impl<const D: usize> Stencils<D> {
     /// Builds the corrected stencils of every target particle from the source
@@ -82,25 +107,199 @@ impl<const D: usize> Stencils<D> {
     ) -> Result<Self, OperatorError> {
         let radius = kernel.support() * h;
         let grid = CellGrid::new(&sources.positions, radius);
-        let mut stencils = Stencils {
-            offsets: Vec::with_capacity(targets.len() + 1),
+        let empty = || Stencils {
+            len: 0,
+            uniform: None,
+            offsets: vec![0],
             neighbours: Vec::new(),
             value: Vec::new(),
             gradient: Vec::new(),
-            self_gradient: Vec::with_capacity(targets.len()),
+            self_gradient: Vec::new(),
         };
-        stencils.offsets.push(0);
         let mut found = Vec::new();
-        for (target, &x_i) in targets.positions.iter().enumerate() {
+        let mut build_one = |st: &mut Stencils<D>, target: usize| -> Result<(), OperatorError> {
+            let x_i = targets.positions[target];
             found.clear();
             grid.neighbours_within(&sources.positions, x_i, radius, &mut found);
             found.sort_unstable();
-            stencils.push_target(target, x_i, &found, sources, kernel, h, radius)?;
+            st.push_target(target, x_i, &found, sources, kernel, h, radius)?;
             if interpolation == Interpolation::Linear {
-                stencils.correct_linearly(target, x_i, sources);
+                st.correct_linearly(x_i, sources);
+            }
+            Ok(())
+        };
+        // The candidate uniform stencil: that of the middle target.
+        let middle = targets.len() / 2;
+        let mut canonical = empty();
+        if targets.len() >= 16 {
+            build_one(&mut canonical, middle)?;
+        }
+        // Positions carry a round-off of eps |x|; their differences, which the
+        // weights depend on, carry it relative to the spacing. Stencils that differ
+        // by no more than that are the same stencil: 16 eps max|x| / r_min.
+        let x_max = targets
+            .positions
+            .iter()
+            .chain(&sources.positions)
+            .flatten()
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        let r_min = if targets.len() >= 16 {
+            let x_mid = targets.positions[middle];
+            canonical
+                .neighbours
+                .iter()
+                .map(|&j| {
+                    let y = sources.positions[j as usize];
+                    norm(std::array::from_fn::<f64, D, _>(|a| y[a] - x_mid[a]))
+                })
+                .filter(|r| *r > 0.0)
+                .fold(f64::INFINITY, f64::min)
+        } else {
+            f64::INFINITY
+        };
+        let tolerance = UNIFORM_TOLERANCE + 16.0 * f64::EPSILON * x_max / r_min;
+        let mut stencils = empty();
+        stencils.offsets.reserve(targets.len());
+        let mut range: Option<(usize, usize)> = None;
+        for target in 0..targets.len() {
+            build_one(&mut stencils, target)?;
+            let extends = match range {
+                None => true,
+                Some((_, hi)) => hi == target,
+            };
+            if targets.len() >= 16
+                && extends
+                && stencils.last_matches(target, &canonical, middle, tolerance)
+            {
+                stencils.pop_last();
+                range = Some(range.map_or((target, target + 1), |(lo, _)| (lo, target + 1)));
             }
         }
+        stencils.len = targets.len();
+        stencils.offsets.shrink_to_fit();
+        stencils.neighbours.shrink_to_fit();
+        stencils.value.shrink_to_fit();
+        stencils.gradient.shrink_to_fit();
+        stencils.self_gradient.shrink_to_fit();
+        if let Some((lo, hi)) = range {
+            let k = canonical.offsets[1];
+            stencils.uniform = Some(Uniform {
+                lo,
+                hi,
+                shift: canonical.neighbours[..k]
+                    .iter()
+                    .map(|&j| j as isize - middle as isize)
+                    .collect(),
+                value: canonical.value[..k].to_vec(),
+                gradient: canonical.gradient[..k].to_vec(),
+                self_gradient: canonical.self_gradient[0],
+            });
+        }
         Ok(stencils)
+    }
+
+    /// Whether the last explicit stencil, of `target`, equals the stencil of
+    /// `middle` in `canonical` up to the shift of indices.
+    fn last_matches(
+        &self,
+        target: usize,
+        canonical: &Stencils<D>,
+        middle: usize,
+        tolerance: f64,
+    ) -> bool {
+        let n = self.self_gradient.len();
+        let range = self.offsets[n - 1]..self.offsets[n];
+        let k = canonical.offsets[1];
+        if range.len() != k {
+            return false;
+        }
+        let scale = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let wscale = scale(&canonical.value[..k]);
+        let gscale = canonical.gradient[..k]
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        let close = |a: f64, b: f64, s: f64| (a - b).abs() <= tolerance * s;
+        for (m, at) in range.enumerate() {
+            let shift = self.neighbours[at] as isize - target as isize;
+            if shift != canonical.neighbours[m] as isize - middle as isize
+                || !close(self.value[at], canonical.value[m], wscale)
+                || (0..D).any(|a| !close(self.gradient[at][a], canonical.gradient[m][a], gscale))
+            {
+                return false;
+            }
+        }
+        (0..D).all(|a| {
+            close(
+                self.self_gradient[n - 1][a],
+                canonical.self_gradient[0][a],
+                gscale,
+            )
+        })
+    }
+
+    /// Removes the last explicit stencil.
+    fn pop_last(&mut self) {
+        let n = self.self_gradient.len();
+        let start = self.offsets[n - 1];
+        self.neighbours.truncate(start);
+        self.value.truncate(start);
+        self.gradient.truncate(start);
+        self.self_gradient.truncate(n - 1);
+        self.offsets.truncate(n);
+    }
+
+    /// The explicit index of target i, or `None` inside the uniform range.
+    #[inline]
+    fn explicit(&self, i: usize) -> Option<usize> {
+        match &self.uniform {
+            Some(u) if i >= u.lo && i < u.hi => None,
+            Some(u) if i >= u.hi => Some(i - (u.hi - u.lo)),
+            _ => Some(i),
+        }
+    }
+
+    /// Calls `f(j, w_ij, g_ij)` for every neighbour j of target i and returns the
+    /// self weight s_i of the gradient.
+    #[inline]
+    pub fn for_each_neighbour(
+        &self,
+        i: usize,
+        mut f: impl FnMut(usize, f64, &[f64; D]),
+    ) -> [f64; D] {
+        match self.explicit(i) {
+            None => {
+                let u = self.uniform.as_ref().expect("a uniform range");
+                for ((&shift, &w), g) in u.shift.iter().zip(&u.value).zip(&u.gradient) {
+                    f((i as isize + shift) as usize, w, g);
+                }
+                u.self_gradient
+            }
+            Some(e) => {
+                let range = self.offsets[e]..self.offsets[e + 1];
+                for ((&j, &w), g) in self.neighbours[range.clone()]
+                    .iter()
+                    .zip(&self.value[range.clone()])
+                    .zip(&self.gradient[range])
+                {
+                    f(j as usize, w, g);
+                }
+                self.self_gradient[e]
+            }
+        }
+    }
+
+    /// The stencil of target i: (neighbour, interpolation weight, gradient weight)
+    /// and the self weight of the gradient.
+    pub fn stencil(&self, i: usize) -> (Vec<(usize, f64, [f64; D])>, [f64; D]) {
+        let mut out = Vec::new();
+        let s = self.for_each_neighbour(i, |j, w, g| out.push((j, w, *g)));
+        (out, s)
+    }
+
+    /// The targets `lo..hi` that share one stored stencil, if any.
+    pub fn uniform_range(&self) -> Option<std::ops::Range<usize>> {
+        self.uniform.as_ref().map(|u| u.lo..u.hi)
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -167,8 +366,9 @@ impl<const D: usize> Stencils<D> {
     /// weights: sum phi_J = 1 and sum phi_J d_J = 0 give, with the moments
     /// m0 = sum w, m1 = sum w d, M2 = sum w d d^T,
     /// alpha = 1 / (m0 - m1^T M2^-1 m1) and beta = -alpha M2^-1 m1.
-    fn correct_linearly(&mut self, target: usize, x_i: [f64; D], sources: &ParticleSet<D>) {
-        let range = self.offsets[target]..self.offsets[target + 1];
+    fn correct_linearly(&mut self, x_i: [f64; D], sources: &ParticleSet<D>) {
+        let e = self.self_gradient.len() - 1;
+        let range = self.offsets[e]..self.offsets[e + 1];
         let offset = |k: usize| {
             let x_j = sources.positions[self.neighbours[k] as usize];
             SVector::<f64, D>::from(std::array::from_fn(|a| x_j[a] - x_i[a]))
@@ -200,26 +400,37 @@ impl<const D: usize> Stencils<D> {
 
     /// Number of target particles.
     pub fn len(&self) -> usize {
-        self.self_gradient.len()
+        self.len
     }
 
     /// Whether there is no target particle.
     pub fn is_empty(&self) -> bool {
-        self.self_gradient.is_empty()
+        self.len == 0
     }
 
-    /// Source indices in the stencil of target `i`.
-    pub fn neighbours(&self, i: usize) -> &[u32] {
-        &self.neighbours[self.offsets[i]..self.offsets[i + 1]]
+    fn counts(&self) -> impl Iterator<Item = usize> + '_ {
+        let explicit = self.offsets.windows(2).map(|w| w[1] - w[0]);
+        let uniform = self.uniform.iter().map(|u| u.shift.len());
+        explicit.chain(uniform)
     }
 
     /// The smallest number of neighbours of any target.
     pub fn min_neighbours(&self) -> usize {
-        self.offsets
-            .windows(2)
-            .map(|w| w[1] - w[0])
-            .min()
-            .unwrap_or(0)
+        self.counts().min().unwrap_or(0)
+    }
+
+    /// The largest number of neighbours of any target.
+    pub fn max_neighbours(&self) -> usize {
+        self.counts().max().unwrap_or(0)
+    }
+
+    /// Total number of (target, source) pairs.
+    pub fn pairs(&self) -> usize {
+        self.neighbours.len()
+            + self
+                .uniform
+                .as_ref()
+                .map_or(0, |u| u.shift.len() * (u.hi - u.lo))
     }
 
     /// Bytes held on the heap by the stencils.
@@ -231,29 +442,12 @@ impl<const D: usize> Stencils<D> {
             + (self.gradient.capacity() + self.self_gradient.capacity()) * size_of::<[f64; D]>()
     }
 
-    /// The largest number of neighbours of any target.
-    pub fn max_neighbours(&self) -> usize {
-        self.offsets
-            .windows(2)
-            .map(|w| w[1] - w[0])
-            .max()
-            .unwrap_or(0)
-    }
-
-    /// Total number of stored (target, source) pairs.
-    pub fn pairs(&self) -> usize {
-        self.neighbours.len()
-    }
-
     /// Corrected interpolation of a source field at the target `i` (eq. 27).
     #[inline]
     pub fn interpolate_at(&self, i: usize, source: &[f64]) -> f64 {
-        let range = self.offsets[i]..self.offsets[i + 1];
-        self.neighbours[range.clone()]
-            .iter()
-            .zip(&self.value[range])
-            .map(|(&j, &w)| w * source[j as usize])
-            .sum()
+        let mut sum = 0.0;
+        self.for_each_neighbour(i, |j, w, _| sum += w * source[j]);
+        sum
     }
 
     /// Corrected interpolation of a source field at every target (eq. 27).
@@ -267,16 +461,14 @@ impl<const D: usize> Stencils<D> {
     /// target itself is `at_target` (eq. 31).
     #[inline]
     pub fn gradient_at(&self, i: usize, source: &[f64], at_target: f64) -> [f64; D] {
-        let range = self.offsets[i]..self.offsets[i + 1];
-        let mut g = self.self_gradient[i].map(|s| s * at_target);
-        for (&j, w) in self.neighbours[range.clone()]
-            .iter()
-            .zip(&self.gradient[range])
-        {
-            let f = source[j as usize];
+        let mut g = [0.0; D];
+        let s = self.for_each_neighbour(i, |j, _, w| {
             for a in 0..D {
-                g[a] += w[a] * f;
+                g[a] += w[a] * source[j];
             }
+        });
+        for a in 0..D {
+            g[a] += s[a] * at_target;
         }
         g
     }
@@ -291,29 +483,12 @@ impl<const D: usize> Stencils<D> {
 }
 
 impl Stencils<1> {
-    /// The interpolation and derivative weights of the k-th neighbour of target `i`.
-    pub fn weights(&self, i: usize, k: usize) -> (f64, f64) {
-        let at = self.offsets[i] + k;
-        (self.value[at], self.gradient[at][0])
-    }
-
-    /// The self weight s_I of the derivative of target `i`.
-    pub fn self_weight(&self, i: usize) -> f64 {
-        self.self_gradient[i][0]
-    }
-
     /// Corrected derivative d/dx at target `i` in 1D (eq. 31).
     #[inline]
     pub fn derivative_at(&self, i: usize, source: &[f64], at_target: f64) -> f64 {
-        let range = self.offsets[i]..self.offsets[i + 1];
-        let mut g = self.self_gradient[i][0] * at_target;
-        for (&j, w) in self.neighbours[range.clone()]
-            .iter()
-            .zip(&self.gradient[range])
-        {
-            g += w[0] * source[j as usize];
-        }
-        g
+        let mut g = 0.0;
+        let s = self.for_each_neighbour(i, |j, _, w| g += w[0] * source[j]);
+        g + s[0] * at_target
     }
 }
 

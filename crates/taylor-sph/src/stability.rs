@@ -28,13 +28,13 @@ fn symbols(st: &Stencils<1>, i: usize, offset: impl Fn(usize) -> f64, theta: f64
     let mut w = C64::new(0.0, 0.0);
     let mut g = C64::new(0.0, 0.0);
     let probe_value = |j: usize| C64::from_polar(1.0, offset(j) * theta);
-    for (k, &j) in st.neighbours(i).iter().enumerate() {
-        let (wv, gv) = st.weights(i, k);
-        w += probe_value(j as usize) * wv;
-        g += probe_value(j as usize) * gv;
+    let (stencil, self_weight) = st.stencil(i);
+    for (j, wv, gv) in stencil {
+        w += probe_value(j) * wv;
+        g += probe_value(j) * gv[0];
     }
     // The self term of the gradient takes the interpolated value.
-    g += w * st.self_weight(i);
+    g += w * self_weight[0];
     (w, g)
 }
 

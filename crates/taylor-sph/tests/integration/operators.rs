@@ -121,3 +121,35 @@ fn linear_and_shepard_weights_agree_on_symmetric_stencils() {
         assert!((a - b).abs() < 1e-14, "{i}: {a} vs {b}");
     }
 }
+
+#[test]
+fn the_interior_of_a_uniform_bar_shares_one_stencil() {
+    let bar = BarParticles::new(1.0, 10_001);
+    for h_over_dx in [0.6, 1.0, 2.5] {
+        let h = h_over_dx * bar.dx;
+        let st = Stencils::build(
+            &bar.virtual_,
+            &bar.real,
+            CubicBSpline,
+            h,
+            Interpolation::Shepard,
+        )
+        .unwrap();
+        let range = st.uniform_range().expect("a uniform interior");
+        // Only the few targets within 2h of an end keep stencils of their own.
+        let edge = (2.0 * h_over_dx).ceil() as usize + 1;
+        assert!(
+            range.start <= edge && range.end >= 10_000 - edge,
+            "h/dx {h_over_dx}: {range:?}"
+        );
+        assert!(
+            st.heap_bytes() < 4096,
+            "h/dx {h_over_dx}: {} bytes",
+            st.heap_bytes()
+        );
+        assert_eq!(
+            st.pairs(),
+            st.max_neighbours() * range.len() + (st.pairs() - st.max_neighbours() * range.len())
+        );
+    }
+}

@@ -13,7 +13,9 @@
 //! counted as dissipated.
 
 use crate::material::Material;
+use crate::scheme::Failed;
 use crate::state::BarState;
+use rayon::prelude::*;
 use serde::Serialize;
 
 /// The energies (J per unit cross-section, i.e. J/m^2) at the end of a run.
@@ -60,25 +62,18 @@ impl EnergyMeter {
         meter
     }
 
-    /// Adds the step from `previous` to `state` (time step dt); `failed` are the
-    /// particles that failed in it.
-    pub fn step(
-        &mut self,
-        material: &Material,
-        previous: &BarState,
-        state: &BarState,
-        dt: f64,
-        failed: &[usize],
-    ) {
+    /// Adds the step to `state` (time step dt); `failed` are the particles that
+    /// failed in it, with their state before.
+    pub fn step(&mut self, material: &Material, state: &BarState, dt: f64, failed: &[Failed]) {
         let power = power(state);
         let dissipation = self.dissipation_rate(material, state);
         self.account.boundary_work += 0.5 * dt * (self.power + power);
         self.account.dissipated += 0.5 * dt * (self.dissipation + dissipation);
         let e = material.young_modulus();
-        for &i in failed {
-            let (s, d) = (previous.sigma[i], previous.damage[i]);
+        for f in failed {
+            let (s, d) = (f.sigma_before, f.damage_before);
             if d < 1.0 {
-                self.account.dissipated += self.weights[i] * s * s / (2.0 * e * (1.0 - d));
+                self.account.dissipated += self.weights[f.index] * s * s / (2.0 * e * (1.0 - d));
             }
         }
         self.power = power;
@@ -106,41 +101,55 @@ impl EnergyMeter {
     }
 
     fn dissipation_rate(&self, material: &Material, state: &BarState) -> f64 {
+        if matches!(material, Material::Elastic(_)) {
+            return 0.0;
+        }
         let e = material.young_modulus();
-        let mut total = 0.0;
-        for i in 0..state.sigma.len() {
+        sum_over(state.sigma.len(), |i| {
             if state.failed[i] {
-                continue;
+                return 0.0;
             }
             let (s, d) = (state.sigma[i], state.damage[i]);
             let r = material.rates(s, state.kappa[i], d);
             let intact = 1.0 - d;
-            total +=
-                self.weights[i] * (s * r.eps_vp + s * s * r.damage / (2.0 * e * intact * intact));
-        }
-        total
+            self.weights[i] * (s * r.eps_vp + s * s * r.damage / (2.0 * e * intact * intact))
+        })
+    }
+}
+
+/// Particles per partial sum: fixed, so that the sums do not depend on the
+/// number of threads.
+const CHUNK: usize = 1 << 12;
+
+/// The sum of f(i) over 0..n, in fixed chunks summed in order (deterministic),
+/// the chunks in parallel for long bars.
+fn sum_over(n: usize, f: impl Fn(usize) -> f64 + Sync) -> f64 {
+    let chunk = |c: usize| (c * CHUNK..((c + 1) * CHUNK).min(n)).map(&f).sum::<f64>();
+    let chunks = n.div_ceil(CHUNK);
+    if n >= 8 * CHUNK {
+        let partial: Vec<f64> = (0..chunks).into_par_iter().map(chunk).collect();
+        partial.iter().sum()
+    } else {
+        (0..chunks).map(chunk).sum()
     }
 }
 
 fn kinetic(weights: &[f64], material: &Material, state: &BarState) -> f64 {
     let rho = material.density();
-    state
-        .velocity
-        .iter()
-        .zip(weights)
-        .map(|(v, w)| 0.5 * w * rho * v * v)
-        .sum()
+    sum_over(state.velocity.len(), |i| {
+        0.5 * weights[i] * rho * state.velocity[i] * state.velocity[i]
+    })
 }
 
 fn elastic(weights: &[f64], material: &Material, state: &BarState) -> f64 {
     let e = material.young_modulus();
-    (0..state.sigma.len())
-        .filter(|&i| !state.failed[i])
-        .map(|i| {
-            let s = state.sigma[i];
-            weights[i] * s * s / (2.0 * e * (1.0 - state.damage[i]))
-        })
-        .sum()
+    sum_over(state.sigma.len(), |i| {
+        if state.failed[i] {
+            return 0.0;
+        }
+        let s = state.sigma[i];
+        weights[i] * s * s / (2.0 * e * (1.0 - state.damage[i]))
+    })
 }
 
 /// The power through the ends, sigma(L) v(L) - sigma(0) v(0).

@@ -91,6 +91,9 @@ struct Uniform<const D: usize> {
     self_gradient: [f64; D],
 }
 
+/// One neighbour of a stencil: source index, interpolation weight, gradient weight.
+pub type Neighbour<const D: usize> = (usize, f64, [f64; D]);
+
 /// Relative tolerance within which a stencil counts as the uniform one, beyond
 /// the round-off that positions carry (see `Stencils::build`).
 const UNIFORM_TOLERANCE: f64 = 1e-13;
@@ -291,7 +294,7 @@ impl<const D: usize> Stencils<D> {
 
     /// The stencil of target i: (neighbour, interpolation weight, gradient weight)
     /// and the self weight of the gradient.
-    pub fn stencil(&self, i: usize) -> (Vec<(usize, f64, [f64; D])>, [f64; D]) {
+    pub fn stencil(&self, i: usize) -> (Vec<Neighbour<D>>, [f64; D]) {
         let mut out = Vec::new();
         let s = self.for_each_neighbour(i, |j, w, g| out.push((j, w, *g)));
         (out, s)

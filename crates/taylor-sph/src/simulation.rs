@@ -11,7 +11,9 @@ use crate::norms::{relative_energy, relative_l2};
 use crate::operators::Stencils;
 use crate::particles::BarParticles;
 use crate::scenario::{first_step_at_or_after, load_scale, InputError, Plan, Scenario};
-use crate::scheme::{CollocatedScheme, RungeKutta, Scheme, SchemeError, SchemeKind, TaylorScheme};
+use crate::scheme::{
+    CollocatedScheme, Failed, RungeKutta, Scheme, SchemeError, SchemeKind, TaylorScheme,
+};
 use crate::state::BarState;
 use std::ops::ControlFlow;
 
@@ -269,7 +271,7 @@ impl Simulation {
     }
 
     /// Advances one step; returns the particles that failed in it.
-    pub fn step(&mut self) -> Result<Vec<usize>, SchemeError> {
+    pub fn step(&mut self) -> Result<Vec<Failed>, SchemeError> {
         self.scheme.step(&mut self.state).map(|info| info.failed)
     }
 
@@ -339,12 +341,14 @@ impl Simulation {
         let material = self.scenario.material.clone();
         let mut meter =
             EnergyMeter::new(&material, &self.state, self.particles.quadrature_weights());
-        let mut previous = self.state.clone();
+        let can_damage = matches!(material, Material::ViscoplasticDamage(_));
         loop {
             records
                 .probes
                 .extend(self.samples(self.probes.iter().copied()));
-            self.note_damage(&mut records);
+            if can_damage {
+                self.note_damage(&mut records);
+            }
             while next_snapshot < pending.len() && pending[next_snapshot].1 <= self.state.step {
                 let requested = pending[next_snapshot].0;
                 records.snapshots.push(Snapshot {
@@ -360,7 +364,6 @@ impl Simulation {
             if self.state.step >= steps {
                 return Ok(records);
             }
-            previous.clone_from(&self.state);
             let failed = match self.step() {
                 Ok(failed) => failed,
                 Err(error) => {
@@ -370,14 +373,14 @@ impl Simulation {
                     })
                 }
             };
-            if let (None, Some(&i)) = (records.first_failure, failed.first()) {
+            if let (None, Some(f)) = (records.first_failure, failed.first()) {
                 records.first_failure = Some(Event {
                     t: self.state.time,
-                    x: self.particles.real.positions[i][0],
+                    x: self.particles.real.positions[f.index][0],
                     value: 1.0,
                 });
             }
-            meter.step(&material, &previous, &self.state, self.plan.dt, &failed);
+            meter.step(&material, &self.state, self.plan.dt, &failed);
             records.energy = meter.account();
             if progress(self.state.step, steps).is_break() {
                 return Err(RunFailure {

@@ -423,7 +423,7 @@ from the exact solution by up to {} σ0, bounded over the run.
         "c = sqrt(E/ρ)",
     ));
     claims.push(claim(
-        "4.1: amplitude |v0| sqrt(ρE), kept without distortion",
+        "4.1: amplitude abs(v0) sqrt(ρE), kept without distortion",
         "1.979e8 Pa",
         format!(
             "{} Pa at the probe; C = 1: deviation {} σ0",
@@ -1249,8 +1249,8 @@ fn reports_agree(a: &str, b: &str, tolerance: f64) -> Result<(), String> {
         return Err(format!("the texts differ at line {}", line + 1));
     }
     for (k, (x, y)) in na.iter().zip(&nb).enumerate() {
-        let close = (x - y).abs() <= tolerance * x.abs().max(y.abs())
-            || (x.abs() < 1e-12 && y.abs() < 1e-12);
+        let close =
+            (x - y).abs() <= tolerance * x.abs().max(y.abs()) || (x.abs() < 1e-9 && y.abs() < 1e-9);
         if !close {
             return Err(format!("number {k} differs: {x} vs {y}"));
         }

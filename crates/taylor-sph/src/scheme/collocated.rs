@@ -12,7 +12,7 @@
 //! integrators" of the paper's introduction and of Idder, Mabssout & Herreros
 //! (2015), which compares against corrected SPH with RK4.
 
-use super::{SchemeError, StepInfo};
+use super::{Failed, SchemeError, StepInfo};
 use crate::boundary::{Boundary, Prescribed};
 use crate::material::Material;
 use crate::operators::Stencils;
@@ -202,7 +202,11 @@ impl CollocatedScheme {
                 next.failed[i] = true;
                 next.sigma[i] = 0.0;
                 next.damage[i] = 1.0;
-                newly_failed.push(i);
+                newly_failed.push(Failed {
+                    index: i,
+                    sigma_before: state.sigma[i],
+                    damage_before: state.damage[i],
+                });
             }
         }
         let step = state.step + 1;

@@ -6,7 +6,7 @@ mod collocated;
 mod taylor;
 
 pub use collocated::{CollocatedScheme, RungeKutta};
-pub use taylor::{SchemeError, StepInfo, TaylorScheme};
+pub use taylor::{Failed, SchemeError, StepInfo, TaylorScheme};
 
 use serde::{Deserialize, Serialize};
 

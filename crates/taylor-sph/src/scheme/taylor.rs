@@ -21,7 +21,14 @@ use crate::boundary::{Boundary, Prescribed};
 use crate::material::Material;
 use crate::operators::Stencils;
 use crate::state::BarState;
+use rayon::prelude::*;
 use thiserror::Error;
+
+/// Below this many particles a pass runs on the calling thread: the work of a
+/// step is then shorter than handing it to other threads.
+const PARALLEL_MIN: usize = 1 << 15;
+/// Particles per parallel task.
+const CHUNK: usize = 1 << 12;
 
 /// What one step did.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,7 +38,15 @@ pub struct StepInfo {
     /// Time reached (s).
     pub time: f64,
     /// Real particles that failed during this step.
-    pub failed: Vec<usize>,
+    pub failed: Vec<Failed>,
+}
+
+/// A real particle that failed in a step, with its stress and damage before it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Failed {
+    pub index: usize,
+    pub sigma_before: f64,
+    pub damage_before: f64,
 }
 
 /// Why a step failed. The state passed to [`TaylorScheme::step`] is left as it
@@ -70,22 +85,55 @@ pub struct TaylorScheme {
     work: Work,
 }
 
+/// The half-step fields of one virtual particle (eq. 33), kept together: the
+/// second step gathers them from its neighbours.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Half {
+    sigma: f64,
+    v: f64,
+    damage: f64,
+    source: f64,
+    kappa_rate: f64,
+    /// v_x at t^n, for the A^n - A^{n+1/2} term.
+    dv: f64,
+}
+
+/// The new values of one real particle.
+#[derive(Debug, Clone, Copy, Default)]
+struct Real {
+    sigma: f64,
+    v: f64,
+    eps: f64,
+    kappa: f64,
+    damage: f64,
+    failed: bool,
+}
+
 /// Work arrays of one step, allocated once.
 #[derive(Debug, Clone)]
 struct Work {
-    /// Rates at t^n at the real particles: S_sigma and kappa_dot.
+    /// Rates at t^n at the real particles: S_sigma and kappa_dot (inelastic only).
     source_now: Vec<f64>,
     kappa_rate_now: Vec<f64>,
     /// Half-step fields at the virtual particles.
-    sigma_half: Vec<f64>,
-    v_half: Vec<f64>,
-    damage_half: Vec<f64>,
-    source_half: Vec<f64>,
-    kappa_rate_half: Vec<f64>,
-    /// v_x at t^n at the virtual particles, for the A^n - A^{n+1/2} term.
-    dv_now: Vec<f64>,
+    half: Vec<Half>,
     /// The next state at the real particles.
     next: BarState,
+}
+
+/// Runs `f(i, &mut item)` over a slice, on the rayon pool of the caller when it
+/// is long, in order on the calling thread when short. Every item is written by
+/// its own index only, so the bits do not depend on the number of threads.
+fn for_each_mut<T: Send>(items: &mut [T], f: impl Fn(usize, &mut T) + Sync + Send) {
+    if items.len() >= PARALLEL_MIN {
+        items
+            .par_iter_mut()
+            .with_min_len(CHUNK)
+            .enumerate()
+            .for_each(|(i, x)| f(i, x));
+    } else {
+        items.iter_mut().enumerate().for_each(|(i, x)| f(i, x));
+    }
 }
 
 impl TaylorScheme {
@@ -102,15 +150,12 @@ impl TaylorScheme {
     ) -> Self {
         let nv = real_to_virtual.len();
         let nr = virtual_to_real.len();
+        let inelastic = !matches!(material, Material::Elastic(_));
+        let rates = if inelastic { nr } else { 0 };
         let work = Work {
-            source_now: vec![0.0; nr],
-            kappa_rate_now: vec![0.0; nr],
-            sigma_half: vec![0.0; nv],
-            v_half: vec![0.0; nv],
-            damage_half: vec![0.0; nv],
-            source_half: vec![0.0; nv],
-            kappa_rate_half: vec![0.0; nv],
-            dv_now: vec![0.0; nv],
+            source_now: vec![0.0; rates],
+            kappa_rate_now: vec![0.0; rates],
+            half: vec![Half::default(); nv],
             next: BarState::zeros(nr),
         };
         Self {
@@ -141,52 +186,110 @@ impl TaylorScheme {
         &self.virtual_to_real
     }
 
+    /// Bytes of the work arrays.
+    pub fn work_bytes(&self) -> usize {
+        let w = &self.work;
+        (w.source_now.capacity() + w.kappa_rate_now.capacity()) * 8
+            + w.half.capacity() * std::mem::size_of::<Half>()
+            + w.next.sigma.capacity() * (5 * 8 + 1)
+    }
+
     /// Advances `state` by one step, or leaves it untouched and says why not.
     pub fn step(&mut self, state: &mut BarState) -> Result<StepInfo, SchemeError> {
+        if matches!(self.material, Material::Elastic(_)) {
+            self.step_with::<false>(state)
+        } else {
+            self.step_with::<true>(state)
+        }
+    }
+
+    /// One step; `INELASTIC = false` leaves out the source, the damage and the
+    /// internal variables, which vanish for the elastic material: the arithmetic
+    /// of the rest is the same, so an inelastic bar below its yield stress gives
+    /// the elastic bits.
+    fn step_with<const INELASTIC: bool>(
+        &mut self,
+        state: &mut BarState,
+    ) -> Result<StepInfo, SchemeError> {
         let dt = self.dt;
         let material = &self.material;
         let inv_rho = 1.0 / material.density();
         let e = material.young_modulus();
         let t_next = (state.step + 1) as f64 * dt;
-        let w = &mut self.work;
+        let Work {
+            source_now,
+            kappa_rate_now,
+            half,
+            next,
+        } = &mut self.work;
 
         // Rates at t^n at the real particles (zero where failed).
-        for i in 0..state.sigma.len() {
-            let r = if state.failed[i] {
-                Default::default()
-            } else {
-                material.rates(state.sigma[i], state.kappa[i], state.damage[i])
-            };
-            w.source_now[i] = r.sigma;
-            w.kappa_rate_now[i] = r.kappa;
+        if INELASTIC {
+            let rates: &mut [f64] = source_now;
+            for_each_mut(rates, |i, s| {
+                *s = if state.failed[i] {
+                    0.0
+                } else {
+                    material
+                        .rates(state.sigma[i], state.kappa[i], state.damage[i])
+                        .sigma
+                };
+            });
+            for_each_mut(kappa_rate_now, |i, k| {
+                *k = if state.failed[i] {
+                    0.0
+                } else {
+                    material
+                        .rates(state.sigma[i], state.kappa[i], state.damage[i])
+                        .kappa
+                };
+            });
         }
+        let (source_now, kappa_rate_now) = (&*source_now, &*kappa_rate_now);
 
         // First step, eq. 19 and 33: U^{n+1/2} at the virtual particles.
         let rv = &self.real_to_virtual;
-        for k in 0..rv.len() {
-            let sigma = rv.interpolate_at(k, &state.sigma);
-            let v = rv.interpolate_at(k, &state.velocity);
-            let damage = rv.interpolate_at(k, &state.damage);
-            let kappa = rv.interpolate_at(k, &state.kappa);
-            let source = rv.interpolate_at(k, &w.source_now);
-            let kappa_rate = rv.interpolate_at(k, &w.kappa_rate_now);
-            let dsigma = rv.derivative_at(k, &state.sigma, sigma);
-            let dv = rv.derivative_at(k, &state.velocity, v);
-            let sigma_half = sigma + 0.5 * dt * (source + e * (1.0 - damage) * dv);
-            let kappa_half = kappa + 0.5 * dt * kappa_rate;
-            let damage_half = material.damage(kappa_half).max(damage).min(1.0);
-            let r = if material.has_failed(kappa_half, damage_half) {
-                Default::default()
+        for_each_mut(half, |k, out| {
+            let (mut sigma, mut v, mut dsigma, mut dv) = (0.0, 0.0, 0.0, 0.0);
+            let (mut damage, mut kappa, mut source, mut kappa_rate) = (0.0, 0.0, 0.0, 0.0);
+            let self_weight = rv.for_each_neighbour(k, |j, w, g| {
+                let (sj, vj) = (state.sigma[j], state.velocity[j]);
+                sigma += w * sj;
+                v += w * vj;
+                dsigma += g[0] * sj;
+                dv += g[0] * vj;
+                if INELASTIC {
+                    damage += w * state.damage[j];
+                    kappa += w * state.kappa[j];
+                    source += w * source_now[j];
+                    kappa_rate += w * kappa_rate_now[j];
+                }
+            })[0];
+            dsigma += self_weight * sigma;
+            dv += self_weight * v;
+            if INELASTIC {
+                let sigma_half = sigma + 0.5 * dt * (source + e * (1.0 - damage) * dv);
+                let kappa_half = kappa + 0.5 * dt * kappa_rate;
+                let damage_half = material.damage(kappa_half).max(damage).min(1.0);
+                let r = if material.has_failed(kappa_half, damage_half) {
+                    Default::default()
+                } else {
+                    material.rates(sigma_half, kappa_half, damage_half)
+                };
+                *out = Half {
+                    sigma: sigma_half,
+                    v: v + 0.5 * dt * inv_rho * dsigma,
+                    damage: damage_half,
+                    source: r.sigma,
+                    kappa_rate: r.kappa,
+                    dv,
+                };
             } else {
-                material.rates(sigma_half, kappa_half, damage_half)
-            };
-            w.sigma_half[k] = sigma_half;
-            w.v_half[k] = v + 0.5 * dt * inv_rho * dsigma;
-            w.damage_half[k] = damage_half;
-            w.source_half[k] = r.sigma;
-            w.kappa_rate_half[k] = r.kappa;
-            w.dv_now[k] = dv;
-        }
+                out.sigma = sigma + 0.5 * dt * (e * dv);
+                out.v = v + 0.5 * dt * inv_rho * dsigma;
+            }
+        });
+        let half = &*half;
 
         // Boundary values over the step: the prescribed unknown of each end,
         // centred in time between t^n and t^{n+1} (exact at C = 1, NOTES.md).
@@ -205,48 +308,126 @@ impl TaylorScheme {
 
         // Second step, eq. 23 and 34: U^{n+1} at the real particles.
         let vr = &self.virtual_to_real;
-        let next = &mut w.next;
-        let mut newly_failed = Vec::new();
-        for i in 0..vr.len() {
-            let mut sigma_self = vr.interpolate_at(i, &w.sigma_half);
-            let mut v_self = vr.interpolate_at(i, &w.v_half);
-            for &(j, (which, value)) in &ends {
-                if i == j {
-                    match which {
-                        Prescribed::Stress => sigma_self = value,
-                        Prescribed::Velocity => v_self = value,
+        let real = |i: usize| -> Real {
+            let (mut sigma_self, mut v_self, mut dsigma_half, mut dv_half) = (0.0, 0.0, 0.0, 0.0);
+            let (mut dv_now, mut damage_half, mut source_half, mut kappa_rate_half) =
+                (0.0, 0.0, 0.0, 0.0);
+            let self_weight = vr.for_each_neighbour(i, |j, w, g| {
+                let h = &half[j];
+                sigma_self += w * h.sigma;
+                v_self += w * h.v;
+                dsigma_half += g[0] * h.sigma;
+                dv_half += g[0] * h.v;
+                if INELASTIC {
+                    dv_now += w * h.dv;
+                    damage_half += w * h.damage;
+                    source_half += w * h.source;
+                    kappa_rate_half += w * h.kappa_rate;
+                }
+            })[0];
+            if i == 0 || i == last {
+                for &(j, (which, value)) in &ends {
+                    if i == j {
+                        match which {
+                            Prescribed::Stress => sigma_self = value,
+                            Prescribed::Velocity => v_self = value,
+                        }
                     }
                 }
             }
-            let dsigma_half = vr.derivative_at(i, &w.sigma_half, sigma_self);
-            let dv_half = vr.derivative_at(i, &w.v_half, v_self);
-            next.velocity[i] = state.velocity[i] + dt * inv_rho * dsigma_half;
-            if state.failed[i] {
-                next.sigma[i] = 0.0;
-                next.eps[i] = state.eps[i];
-                next.kappa[i] = state.kappa[i];
-                next.damage[i] = 1.0;
-                next.failed[i] = true;
-                continue;
+            dsigma_half += self_weight * sigma_self;
+            dv_half += self_weight * v_self;
+            let v = state.velocity[i] + dt * inv_rho * dsigma_half;
+            if !INELASTIC {
+                return Real {
+                    sigma: state.sigma[i] + dt * (e * dv_half),
+                    v,
+                    eps: state.eps[i] + dt * dv_half,
+                    ..Default::default()
+                };
             }
-            let dv_now = vr.interpolate_at(i, &w.dv_now);
+            if state.failed[i] {
+                return Real {
+                    sigma: 0.0,
+                    v,
+                    eps: state.eps[i],
+                    kappa: state.kappa[i],
+                    damage: 1.0,
+                    failed: true,
+                };
+            }
             let modulus_now = e * (1.0 - state.damage[i]);
-            let modulus_half = e * (1.0 - vr.interpolate_at(i, &w.damage_half));
-            let source_half = vr.interpolate_at(i, &w.source_half);
-            next.sigma[i] = state.sigma[i]
+            let modulus_half = e * (1.0 - damage_half);
+            let sigma = state.sigma[i]
                 + dt * (source_half
                     + (modulus_half - modulus_now) * dv_now
                     + modulus_now * dv_half);
-            next.eps[i] = state.eps[i] + dt * dv_half;
-            let kappa = state.kappa[i] + dt * vr.interpolate_at(i, &w.kappa_rate_half);
+            let kappa = state.kappa[i] + dt * kappa_rate_half;
             let damage = material.damage(kappa).max(state.damage[i]);
-            next.kappa[i] = kappa;
-            next.damage[i] = damage;
-            next.failed[i] = material.fails_within(next.sigma[i], kappa, damage, dt);
-            if next.failed[i] {
-                next.sigma[i] = 0.0;
-                next.damage[i] = 1.0;
-                newly_failed.push(i);
+            let failed = material.fails_within(sigma, kappa, damage, dt);
+            Real {
+                sigma: if failed { 0.0 } else { sigma },
+                v,
+                eps: state.eps[i] + dt * dv_half,
+                kappa,
+                damage: if failed { 1.0 } else { damage },
+                failed,
+            }
+        };
+        let n = state.sigma.len();
+        let store = |i: usize,
+                     (s, v, e, k, d, f): (
+            &mut f64,
+            &mut f64,
+            &mut f64,
+            &mut f64,
+            &mut f64,
+            &mut bool,
+        )| {
+            let r = real(i);
+            *s = r.sigma;
+            *v = r.v;
+            *e = r.eps;
+            if INELASTIC {
+                *k = r.kappa;
+                *d = r.damage;
+                *f = r.failed;
+            }
+        };
+        let fields = (
+            &mut next.sigma[..],
+            &mut next.velocity[..],
+            &mut next.eps[..],
+            &mut next.kappa[..],
+            &mut next.damage[..],
+            &mut next.failed[..],
+        );
+        if n >= PARALLEL_MIN {
+            (
+                fields.0.par_iter_mut(),
+                fields.1.par_iter_mut(),
+                fields.2.par_iter_mut(),
+                fields.3.par_iter_mut(),
+                fields.4.par_iter_mut(),
+                fields.5.par_iter_mut(),
+            )
+                .into_par_iter()
+                .with_min_len(CHUNK)
+                .enumerate()
+                .for_each(|(i, x)| store(i, x));
+        } else {
+            for (i, x) in fields
+                .0
+                .iter_mut()
+                .zip(fields.1.iter_mut())
+                .zip(fields.2.iter_mut())
+                .zip(fields.3.iter_mut())
+                .zip(fields.4.iter_mut())
+                .zip(fields.5.iter_mut())
+                .map(|(((((s, v), e), k), d), f)| (s, v, e, k, d, f))
+                .enumerate()
+            {
+                store(i, x);
             }
         }
 
@@ -267,10 +448,14 @@ impl TaylorScheme {
             ("strain", &next.eps, f64::MAX),
             ("kappa", &next.kappa, f64::MAX),
         ] {
-            if let Some(i) = values
-                .iter()
-                .position(|x| !x.is_finite() || x.abs() > bound)
-            {
+            let bad = |x: &f64| !x.is_finite() || x.abs() > bound;
+            let any = if n >= PARALLEL_MIN {
+                values.par_iter().with_min_len(CHUNK).any(bad)
+            } else {
+                values.iter().any(bad)
+            };
+            if any {
+                let i = values.iter().position(bad).unwrap_or(0);
                 return Err(SchemeError::Diverged {
                     step,
                     time: t_next,
@@ -282,6 +467,18 @@ impl TaylorScheme {
                 });
             }
         }
+        let newly_failed = if INELASTIC {
+            (0..n)
+                .filter(|&i| next.failed[i] && !state.failed[i])
+                .map(|i| Failed {
+                    index: i,
+                    sigma_before: state.sigma[i],
+                    damage_before: state.damage[i],
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
         next.step = step;
         next.time = t_next;
         std::mem::swap(state, next);

@@ -1,6 +1,7 @@
 //! Verification of the Taylor-SPH bar against exact solutions.
 
 mod convergence;
+mod determinism;
 mod exactness;
 mod materials;
 mod operators;

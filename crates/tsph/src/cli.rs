@@ -131,6 +131,18 @@ pub struct ScenarioArgs {
     pub allow_unstable: bool,
 }
 
+/// Where results go.
+#[derive(Debug, Args)]
+pub struct OutputArgs {
+    /// Output directory, created if missing; refused if not empty, unless --force.
+    #[arg(long, short)]
+    pub out: PathBuf,
+    /// Replace the results of an earlier run in a non-empty output directory
+    /// (other files in it are left alone).
+    #[arg(long)]
+    pub force: bool,
+}
+
 #[derive(Debug, Args)]
 pub struct CheckArgs {
     #[command(flatten)]
@@ -141,12 +153,8 @@ pub struct CheckArgs {
 pub struct RunArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// Output directory, created if missing; refused if not empty, unless --force.
-    #[arg(long, short)]
-    pub out: PathBuf,
-    /// Replace the results of an earlier run in a non-empty output directory.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
     /// Also draw the figures of `tsph plot` into the output directory.
     #[arg(long)]
     pub plot: bool,
@@ -164,12 +172,8 @@ pub struct SweepArgs {
     /// --vary time.courant=0.5:1:0.25
     #[arg(long, required = true, value_name = "KEY=VALUES")]
     pub vary: Vec<String>,
-    /// Output directory, created if missing; refused if not empty, unless --force.
-    #[arg(long, short)]
-    pub out: PathBuf,
-    /// Replace the results of an earlier sweep in a non-empty output directory.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
@@ -182,12 +186,8 @@ pub struct SweepArgs {
 pub struct CompareArgs {
     #[command(flatten)]
     pub scenario: ScenarioArgs,
-    /// Output directory, created if missing; refused if not empty, unless --force.
-    #[arg(long, short)]
-    pub out: PathBuf,
-    /// Replace the results in a non-empty output directory.
-    #[arg(long)]
-    pub force: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 #[derive(Debug, Args)]

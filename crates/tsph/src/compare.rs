@@ -239,7 +239,7 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
         ScenarioFile::read(&args.scenario.scenario)?.with_overrides(&args.scenario.overrides)?;
     // The scenario must be valid for Taylor-SPH; a baseline may still refuse.
     Simulation::new(&file.scenario, args.scenario.allow_unstable).map_err(|e| file.place(&e))?;
-    let out = OutputDir::prepare(&args.out, args.force)?;
+    let out = OutputDir::prepare(&args.output.out, args.output.force)?;
     let outcomes: Vec<Outcome> = SchemeKind::ALL
         .iter()
         .map(|&k| run_scheme(&file.scenario, k, args.scenario.allow_unstable))

@@ -20,7 +20,7 @@ pub const RESULT_FILES: [&str; 5] = [
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let (file, mut sim) = ScenarioFile::load(&args.scenario)?;
-    let out = OutputDir::prepare(&args.out, args.force)?;
+    let out = OutputDir::prepare(&args.output.out, args.output.force)?;
     catch_interrupts();
     let mut progress = Progress::new(sim.plan().steps, "steps", args.quiet);
     let start = Instant::now();
@@ -82,7 +82,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         Some(error) => Err(RunFailed(format!(
             "{}: {error}; the last finite state is in {}",
             file.path,
-            args.out.join("last_state.csv").display()
+            args.output.out.join("last_state.csv").display()
         ))
         .into()),
     }

@@ -125,7 +125,7 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
             base.clone_with_overrides(&overrides)
         })
         .collect::<Result<_, _>>()?;
-    let out = OutputDir::prepare(&args.out, args.force)?;
+    let out = OutputDir::prepare(&args.output.out, args.output.force)?;
     catch_interrupts();
     let progress = Mutex::new(Progress::new(files.len() as u64, "runs", args.quiet));
     let snapshots = base.scenario.output.snapshots.clone();

@@ -12,8 +12,9 @@
 //! integrators" of the paper's introduction and of Idder, Mabssout & Herreros
 //! (2015), which compares against corrected SPH with RK4.
 
+use super::taylor::{check_finite, impose_ends};
 use super::{Failed, SchemeError, StepInfo};
-use crate::boundary::{Boundary, Prescribed};
+use crate::boundary::Boundary;
 use crate::material::Material;
 use crate::operators::Stencils;
 use crate::state::BarState;
@@ -117,18 +118,6 @@ impl CollocatedScheme {
         self.dt
     }
 
-    /// Sets the prescribed unknown of each end to its history at time t.
-    fn impose(left: &Boundary, right: &Boundary, state: &mut BarState, t: f64) {
-        let last = state.sigma.len() - 1;
-        for (end, i) in [(left, 0), (right, last)] {
-            let value = end.value(t);
-            match end.prescribed() {
-                Prescribed::Stress => state.sigma[i] = value,
-                Prescribed::Velocity => state.velocity[i] = value,
-            }
-        }
-    }
-
     /// The rates of `state` (the semi-discrete right-hand side).
     fn rhs(material: &Material, op: &Stencils<1>, state: &BarState, out: &mut Rates) {
         let e = material.young_modulus();
@@ -170,7 +159,7 @@ impl CollocatedScheme {
                     }
                 }
             }
-            Self::impose(&self.left, &self.right, &mut self.stage, t + nodes[k] * dt);
+            impose_ends(&self.left, &self.right, &mut self.stage, t + nodes[k] * dt);
             let (done, rest) = self.rates.split_at_mut(k);
             let _ = done;
             Self::rhs(
@@ -211,29 +200,14 @@ impl CollocatedScheme {
         }
         let step = state.step + 1;
         let t_next = step as f64 * dt;
-        Self::impose(&self.left, &self.right, next, t_next);
-        let (sigma_bound, v_bound) = self.bounds;
-        for (quantity, values, bound) in [
-            ("stress", &next.sigma, sigma_bound),
-            ("velocity", &next.velocity, v_bound),
-            ("strain", &next.eps, f64::MAX),
-            ("kappa", &next.kappa, f64::MAX),
-        ] {
-            if let Some(i) = values
-                .iter()
-                .position(|x| !x.is_finite() || x.abs() > bound)
-            {
-                return Err(SchemeError::Diverged {
-                    step,
-                    time: t_next,
-                    last_time: state.time,
-                    x: self.positions[i],
-                    quantity,
-                    value: values[i],
-                    bound,
-                });
-            }
-        }
+        impose_ends(&self.left, &self.right, next, t_next);
+        check_finite(
+            next,
+            &self.positions,
+            self.bounds,
+            (step, t_next),
+            state.time,
+        )?;
         next.step = step;
         next.time = t_next;
         std::mem::swap(state, next);

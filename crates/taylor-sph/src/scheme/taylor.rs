@@ -121,6 +121,55 @@ struct Work {
     next: BarState,
 }
 
+/// Sets the prescribed unknown of each end of `state` to its history at time t.
+pub(crate) fn impose_ends(left: &Boundary, right: &Boundary, state: &mut BarState, t: f64) {
+    let last = state.sigma.len() - 1;
+    for (end, i) in [(left, 0), (right, last)] {
+        let value = end.value(t);
+        match end.prescribed() {
+            Prescribed::Stress => state.sigma[i] = value,
+            Prescribed::Velocity => state.velocity[i] = value,
+        }
+    }
+}
+
+/// The divergence check of a new state `next` at step `step`, time `time` (from
+/// the state at `last_time`): the first value that is non-finite or beyond its bound.
+pub(crate) fn check_finite(
+    next: &BarState,
+    positions: &[f64],
+    (sigma_bound, v_bound): (f64, f64),
+    (step, time): (u64, f64),
+    last_time: f64,
+) -> Result<(), SchemeError> {
+    for (quantity, values, bound) in [
+        ("stress", &next.sigma, sigma_bound),
+        ("velocity", &next.velocity, v_bound),
+        ("strain", &next.eps, f64::MAX),
+        ("kappa", &next.kappa, f64::MAX),
+    ] {
+        let bad = |x: &f64| !x.is_finite() || x.abs() > bound;
+        let any = if values.len() >= PARALLEL_MIN {
+            values.par_iter().with_min_len(CHUNK).any(bad)
+        } else {
+            values.iter().any(bad)
+        };
+        if any {
+            let i = values.iter().position(bad).unwrap_or(0);
+            return Err(SchemeError::Diverged {
+                step,
+                time,
+                last_time,
+                x: positions[i],
+                quantity,
+                value: values[i],
+                bound,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Runs `f(i, &mut item)` over a slice, on the rayon pool of the caller when it
 /// is long, in order on the calling thread when short. Every item is written by
 /// its own index only, so the bits do not depend on the number of threads.
@@ -432,41 +481,16 @@ impl TaylorScheme {
         }
 
         // Essential conditions at t^{n+1}.
-        for (end, i) in [(&self.left, 0), (&self.right, last)] {
-            let value = end.value(t_next);
-            match end.prescribed() {
-                Prescribed::Stress => next.sigma[i] = value,
-                Prescribed::Velocity => next.velocity[i] = value,
-            }
-        }
+        impose_ends(&self.left, &self.right, next, t_next);
 
         let step = state.step + 1;
-        let (sigma_bound, v_bound) = self.bounds;
-        for (quantity, values, bound) in [
-            ("stress", &next.sigma, sigma_bound),
-            ("velocity", &next.velocity, v_bound),
-            ("strain", &next.eps, f64::MAX),
-            ("kappa", &next.kappa, f64::MAX),
-        ] {
-            let bad = |x: &f64| !x.is_finite() || x.abs() > bound;
-            let any = if n >= PARALLEL_MIN {
-                values.par_iter().with_min_len(CHUNK).any(bad)
-            } else {
-                values.iter().any(bad)
-            };
-            if any {
-                let i = values.iter().position(bad).unwrap_or(0);
-                return Err(SchemeError::Diverged {
-                    step,
-                    time: t_next,
-                    last_time: state.time,
-                    x: self.positions[i],
-                    quantity,
-                    value: values[i],
-                    bound,
-                });
-            }
-        }
+        check_finite(
+            next,
+            &self.positions,
+            self.bounds,
+            (step, t_next),
+            state.time,
+        )?;
         let newly_failed = if INELASTIC {
             (0..n)
                 .filter(|&i| next.failed[i] && !state.failed[i])

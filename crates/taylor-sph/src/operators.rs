@@ -86,6 +86,10 @@ struct Uniform<const D: usize> {
     lo: usize,
     hi: usize,
     shift: Vec<isize>,
+    /// The first shift when the shifts are consecutive (a window of sources).
+    window: Option<isize>,
+    /// The first gradient component of each neighbour, contiguous.
+    gradient_x: Vec<f64>,
     value: Vec<f64>,
     gradient: Vec<[f64; D]>,
     self_gradient: [f64; D],
@@ -186,13 +190,21 @@ impl<const D: usize> Stencils<D> {
         stencils.self_gradient.shrink_to_fit();
         if let Some((lo, hi)) = range {
             let k = canonical.offsets[1];
+            let shift: Vec<isize> = canonical.neighbours[..k]
+                .iter()
+                .map(|&j| j as isize - middle as isize)
+                .collect();
+            let window = shift
+                .windows(2)
+                .all(|p| p[1] == p[0] + 1)
+                .then(|| shift.first().copied())
+                .flatten();
             stencils.uniform = Some(Uniform {
                 lo,
                 hi,
-                shift: canonical.neighbours[..k]
-                    .iter()
-                    .map(|&j| j as isize - middle as isize)
-                    .collect(),
+                window,
+                gradient_x: canonical.gradient[..k].iter().map(|g| g[0]).collect(),
+                shift,
                 value: canonical.value[..k].to_vec(),
                 gradient: canonical.gradient[..k].to_vec(),
                 self_gradient: canonical.self_gradient[0],
@@ -486,6 +498,19 @@ impl<const D: usize> Stencils<D> {
 }
 
 impl Stencils<1> {
+    /// For a target in the uniform range whose sources are consecutive: the first
+    /// source index, the interpolation and derivative weights of the window of
+    /// sources that starts there, and the self weight. `None` elsewhere.
+    #[inline]
+    pub fn window(&self, i: usize) -> Option<(usize, &[f64], &[f64], f64)> {
+        let u = self.uniform.as_ref()?;
+        if i < u.lo || i >= u.hi {
+            return None;
+        }
+        let start = (i as isize + u.window?) as usize;
+        Some((start, &u.value, &u.gradient_x, u.self_gradient[0]))
+    }
+
     /// Corrected derivative d/dx at target `i` in 1D (eq. 31).
     #[inline]
     pub fn derivative_at(&self, i: usize, source: &[f64], at_target: f64) -> f64 {

@@ -159,14 +159,14 @@ impl Simulation {
                     interpolation,
                 )
                 .map_err(operators)?;
-                Scheme::Taylor(TaylorScheme::new(
+                Scheme::Taylor(Box::new(TaylorScheme::new(
                     plan.dt,
                     material.clone(),
                     ends,
                     positions.clone(),
                     (real_to_virtual, virtual_to_real),
                     bounds,
-                ))
+                )))
             }
             SchemeKind::SphRk4 | SchemeKind::SphRk2 => {
                 // The particle itself is in its own support; its gradient weight
@@ -184,7 +184,7 @@ impl Simulation {
                 } else {
                     RungeKutta::Heun2
                 };
-                Scheme::Collocated(CollocatedScheme::new(
+                Scheme::Collocated(Box::new(CollocatedScheme::new(
                     plan.dt,
                     method,
                     material.clone(),
@@ -192,7 +192,7 @@ impl Simulation {
                     positions.clone(),
                     real_to_real,
                     bounds,
-                ))
+                )))
             }
         };
         let probes = scenario

@@ -52,7 +52,13 @@ impl Perzyna {
         if f <= f0 {
             return 0.0;
         }
-        let phi = ((f - f0) / f0).powf(self.exponent);
+        let ratio = (f - f0) / f0;
+        // pow(x, 1) is x exactly: the common N = 1 skips the power.
+        let phi = if self.exponent == 1.0 {
+            ratio
+        } else {
+            ratio.powf(self.exponent)
+        };
         self.fluidity * phi * sigma.signum()
     }
 

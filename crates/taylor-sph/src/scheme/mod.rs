@@ -40,8 +40,8 @@ impl SchemeKind {
 /// A scheme ready to step a bar.
 #[derive(Debug, Clone)]
 pub enum Scheme {
-    Taylor(TaylorScheme),
-    Collocated(CollocatedScheme),
+    Taylor(Box<TaylorScheme>),
+    Collocated(Box<CollocatedScheme>),
 }
 
 impl Scheme {

@@ -98,6 +98,33 @@ struct Half {
     dv: f64,
 }
 
+/// The half-step fields at the virtual particles (structure of arrays).
+#[derive(Debug, Clone, Default)]
+struct HalfFields {
+    sigma: Vec<f64>,
+    v: Vec<f64>,
+    damage: Vec<f64>,
+    source: Vec<f64>,
+    kappa_rate: Vec<f64>,
+    dv: Vec<f64>,
+}
+
+/// Fills two arrays with f(i), in parallel for long ones.
+fn fill2(a: &mut [f64], b: &mut [f64], f: impl Fn(usize) -> (f64, f64) + Sync + Send) {
+    let store = |(i, (x, y)): (usize, (&mut f64, &mut f64))| {
+        (*x, *y) = f(i);
+    };
+    if a.len() >= PARALLEL_MIN {
+        (a.par_iter_mut(), b.par_iter_mut())
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .enumerate()
+            .for_each(store);
+    } else {
+        a.iter_mut().zip(b.iter_mut()).enumerate().for_each(store);
+    }
+}
+
 /// The new values of one real particle.
 #[derive(Debug, Clone, Copy, Default)]
 struct Real {
@@ -115,8 +142,9 @@ struct Work {
     /// Rates at t^n at the real particles: S_sigma and kappa_dot (inelastic only).
     source_now: Vec<f64>,
     kappa_rate_now: Vec<f64>,
-    /// Half-step fields at the virtual particles.
-    half: Vec<Half>,
+    /// Half-step fields at the virtual particles, one array each (the inelastic
+    /// ones empty for an elastic bar).
+    half: HalfFields,
     /// The next state at the real particles.
     next: BarState,
 }
@@ -170,21 +198,6 @@ pub(crate) fn check_finite(
     Ok(())
 }
 
-/// Runs `f(i, &mut item)` over a slice, on the rayon pool of the caller when it
-/// is long, in order on the calling thread when short. Every item is written by
-/// its own index only, so the bits do not depend on the number of threads.
-fn for_each_mut<T: Send>(items: &mut [T], f: impl Fn(usize, &mut T) + Sync + Send) {
-    if items.len() >= PARALLEL_MIN {
-        items
-            .par_iter_mut()
-            .with_min_len(CHUNK)
-            .enumerate()
-            .for_each(|(i, x)| f(i, x));
-    } else {
-        items.iter_mut().enumerate().for_each(|(i, x)| f(i, x));
-    }
-}
-
 impl TaylorScheme {
     /// A scheme of time step `dt` for a bar of real-particle `positions` and
     /// `material`, with ends `left` and `right` and the corrected stencils between
@@ -204,7 +217,14 @@ impl TaylorScheme {
         let work = Work {
             source_now: vec![0.0; rates],
             kappa_rate_now: vec![0.0; rates],
-            half: vec![Half::default(); nv],
+            half: HalfFields {
+                sigma: vec![0.0; nv],
+                v: vec![0.0; nv],
+                damage: vec![0.0; if inelastic { nv } else { 0 }],
+                source: vec![0.0; if inelastic { nv } else { 0 }],
+                kappa_rate: vec![0.0; if inelastic { nv } else { 0 }],
+                dv: vec![0.0; if inelastic { nv } else { 0 }],
+            },
             next: BarState::zeros(nr),
         };
         Self {
@@ -239,7 +259,17 @@ impl TaylorScheme {
     pub fn work_bytes(&self) -> usize {
         let w = &self.work;
         (w.source_now.capacity() + w.kappa_rate_now.capacity()) * 8
-            + w.half.capacity() * std::mem::size_of::<Half>()
+            + [
+                &w.half.sigma,
+                &w.half.v,
+                &w.half.damage,
+                &w.half.source,
+                &w.half.kappa_rate,
+                &w.half.dv,
+            ]
+            .iter()
+            .map(|a| a.capacity() * 8)
+            .sum::<usize>()
             + w.next.sigma.capacity() * (5 * 8 + 1)
     }
 
@@ -274,70 +304,135 @@ impl TaylorScheme {
 
         // Rates at t^n at the real particles (zero where failed).
         if INELASTIC {
-            let rates: &mut [f64] = source_now;
-            for_each_mut(rates, |i, s| {
-                *s = if state.failed[i] {
-                    0.0
+            fill2(source_now, kappa_rate_now, |i| {
+                if state.failed[i] {
+                    (0.0, 0.0)
                 } else {
-                    material
-                        .rates(state.sigma[i], state.kappa[i], state.damage[i])
-                        .sigma
-                };
-            });
-            for_each_mut(kappa_rate_now, |i, k| {
-                *k = if state.failed[i] {
-                    0.0
-                } else {
-                    material
-                        .rates(state.sigma[i], state.kappa[i], state.damage[i])
-                        .kappa
-                };
+                    let r = material.rates(state.sigma[i], state.kappa[i], state.damage[i]);
+                    (r.sigma, r.kappa)
+                }
             });
         }
         let (source_now, kappa_rate_now) = (&*source_now, &*kappa_rate_now);
 
         // First step, eq. 19 and 33: U^{n+1/2} at the virtual particles.
         let rv = &self.real_to_virtual;
-        for_each_mut(half, |k, out| {
+        let virtual_at = |k: usize| -> Half {
             let (mut sigma, mut v, mut dsigma, mut dv) = (0.0, 0.0, 0.0, 0.0);
             let (mut damage, mut kappa, mut source, mut kappa_rate) = (0.0, 0.0, 0.0, 0.0);
-            let self_weight = rv.for_each_neighbour(k, |j, w, g| {
-                let (sj, vj) = (state.sigma[j], state.velocity[j]);
-                sigma += w * sj;
-                v += w * vj;
-                dsigma += g[0] * sj;
-                dv += g[0] * vj;
-                if INELASTIC {
-                    damage += w * state.damage[j];
-                    kappa += w * state.kappa[j];
-                    source += w * source_now[j];
-                    kappa_rate += w * kappa_rate_now[j];
+            let self_weight = if let Some((start, ws, gs, sw)) = rv.window(k) {
+                // The interior: a window of consecutive real particles.
+                let end = start + ws.len();
+                let (ss, vs) = (&state.sigma[start..end], &state.velocity[start..end]);
+                for (((&w, &g), &sj), &vj) in ws.iter().zip(gs).zip(ss).zip(vs) {
+                    sigma += w * sj;
+                    v += w * vj;
+                    dsigma += g * sj;
+                    dv += g * vj;
                 }
-            })[0];
+                if INELASTIC {
+                    let (ds, ks) = (&state.damage[start..end], &state.kappa[start..end]);
+                    let (sn, kn) = (&source_now[start..end], &kappa_rate_now[start..end]);
+                    for ((((&w, &dj), &kj), &sj), &rj) in ws.iter().zip(ds).zip(ks).zip(sn).zip(kn)
+                    {
+                        damage += w * dj;
+                        kappa += w * kj;
+                        source += w * sj;
+                        kappa_rate += w * rj;
+                    }
+                }
+                sw
+            } else {
+                rv.for_each_neighbour(k, |j, w, g| {
+                    let (sj, vj) = (state.sigma[j], state.velocity[j]);
+                    sigma += w * sj;
+                    v += w * vj;
+                    dsigma += g[0] * sj;
+                    dv += g[0] * vj;
+                    if INELASTIC {
+                        damage += w * state.damage[j];
+                        kappa += w * state.kappa[j];
+                        source += w * source_now[j];
+                        kappa_rate += w * kappa_rate_now[j];
+                    }
+                })[0]
+            };
             dsigma += self_weight * sigma;
             dv += self_weight * v;
-            if INELASTIC {
-                let sigma_half = sigma + 0.5 * dt * (source + e * (1.0 - damage) * dv);
-                let kappa_half = kappa + 0.5 * dt * kappa_rate;
-                let damage_half = material.damage(kappa_half).max(damage).min(1.0);
-                let r = if material.has_failed(kappa_half, damage_half) {
-                    Default::default()
-                } else {
-                    material.rates(sigma_half, kappa_half, damage_half)
+            let v_half = v + 0.5 * dt * inv_rho * dsigma;
+            if !INELASTIC {
+                return Half {
+                    sigma: sigma + 0.5 * dt * (e * dv),
+                    v: v_half,
+                    ..Default::default()
                 };
-                *out = Half {
-                    sigma: sigma_half,
-                    v: v + 0.5 * dt * inv_rho * dsigma,
-                    damage: damage_half,
-                    source: r.sigma,
-                    kappa_rate: r.kappa,
-                    dv,
-                };
-            } else {
-                out.sigma = sigma + 0.5 * dt * (e * dv);
-                out.v = v + 0.5 * dt * inv_rho * dsigma;
             }
-        });
+            let sigma_half = sigma + 0.5 * dt * (source + e * (1.0 - damage) * dv);
+            let kappa_half = kappa + 0.5 * dt * kappa_rate;
+            let damage_half = material.damage(kappa_half).max(damage).min(1.0);
+            let r = if material.has_failed(kappa_half, damage_half) {
+                Default::default()
+            } else {
+                material.rates(sigma_half, kappa_half, damage_half)
+            };
+            Half {
+                sigma: sigma_half,
+                v: v_half,
+                damage: damage_half,
+                source: r.sigma,
+                kappa_rate: r.kappa,
+                dv,
+            }
+        };
+        if INELASTIC {
+            let out = &mut *half;
+            let nv = out.sigma.len();
+            let all = (
+                &mut out.sigma[..],
+                &mut out.v[..],
+                &mut out.damage[..],
+                &mut out.source[..],
+                &mut out.kappa_rate[..],
+                &mut out.dv[..],
+            );
+            let store = |(k, (a, b, c, d, e2, f)): (
+                usize,
+                (&mut f64, &mut f64, &mut f64, &mut f64, &mut f64, &mut f64),
+            )| {
+                let h = virtual_at(k);
+                (*a, *b, *c, *d, *e2, *f) = (h.sigma, h.v, h.damage, h.source, h.kappa_rate, h.dv);
+            };
+            if nv >= PARALLEL_MIN {
+                (
+                    all.0.par_iter_mut(),
+                    all.1.par_iter_mut(),
+                    all.2.par_iter_mut(),
+                    all.3.par_iter_mut(),
+                    all.4.par_iter_mut(),
+                    all.5.par_iter_mut(),
+                )
+                    .into_par_iter()
+                    .with_min_len(CHUNK)
+                    .enumerate()
+                    .for_each(store);
+            } else {
+                all.0
+                    .iter_mut()
+                    .zip(all.1.iter_mut())
+                    .zip(all.2.iter_mut())
+                    .zip(all.3.iter_mut())
+                    .zip(all.4.iter_mut())
+                    .zip(all.5.iter_mut())
+                    .map(|(((((a, b), c), d), e2), f)| (a, b, c, d, e2, f))
+                    .enumerate()
+                    .for_each(store);
+            }
+        } else {
+            fill2(&mut half.sigma, &mut half.v, |k| {
+                let h = virtual_at(k);
+                (h.sigma, h.v)
+            });
+        }
         let half = &*half;
 
         // Boundary values over the step: the prescribed unknown of each end,
@@ -361,19 +456,42 @@ impl TaylorScheme {
             let (mut sigma_self, mut v_self, mut dsigma_half, mut dv_half) = (0.0, 0.0, 0.0, 0.0);
             let (mut dv_now, mut damage_half, mut source_half, mut kappa_rate_half) =
                 (0.0, 0.0, 0.0, 0.0);
-            let self_weight = vr.for_each_neighbour(i, |j, w, g| {
-                let h = &half[j];
-                sigma_self += w * h.sigma;
-                v_self += w * h.v;
-                dsigma_half += g[0] * h.sigma;
-                dv_half += g[0] * h.v;
-                if INELASTIC {
-                    dv_now += w * h.dv;
-                    damage_half += w * h.damage;
-                    source_half += w * h.source;
-                    kappa_rate_half += w * h.kappa_rate;
+            let self_weight = if let Some((start, ws, gs, sw)) = vr.window(i) {
+                let end = start + ws.len();
+                let (hs, hv) = (&half.sigma[start..end], &half.v[start..end]);
+                for (((&w, &g), &sj), &vj) in ws.iter().zip(gs).zip(hs).zip(hv) {
+                    sigma_self += w * sj;
+                    v_self += w * vj;
+                    dsigma_half += g * sj;
+                    dv_half += g * vj;
                 }
-            })[0];
+                if INELASTIC {
+                    let (hd, hdam) = (&half.dv[start..end], &half.damage[start..end]);
+                    let (hsrc, hk) = (&half.source[start..end], &half.kappa_rate[start..end]);
+                    for ((((&w, &a), &b), &c), &d) in ws.iter().zip(hd).zip(hdam).zip(hsrc).zip(hk)
+                    {
+                        dv_now += w * a;
+                        damage_half += w * b;
+                        source_half += w * c;
+                        kappa_rate_half += w * d;
+                    }
+                }
+                sw
+            } else {
+                vr.for_each_neighbour(i, |j, w, g| {
+                    let (sj, vj) = (half.sigma[j], half.v[j]);
+                    sigma_self += w * sj;
+                    v_self += w * vj;
+                    dsigma_half += g[0] * sj;
+                    dv_half += g[0] * vj;
+                    if INELASTIC {
+                        dv_now += w * half.dv[j];
+                        damage_half += w * half.damage[j];
+                        source_half += w * half.source[j];
+                        kappa_rate_half += w * half.kappa_rate[j];
+                    }
+                })[0]
+            };
             if i == 0 || i == last {
                 for &(j, (which, value)) in &ends {
                     if i == j {

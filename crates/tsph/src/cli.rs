@@ -106,6 +106,15 @@ pub enum Command {
     ///
     /// Example: tsph fit scenarios/damage_bar.toml --target damage@2.0:1.5e-3=0.94 --free material.fluidity=0.3:1.5
     Fit(FitArgs),
+    /// Measure real-particle steps per second and memory per particle.
+    ///
+    /// The elastic bar and the damage bar at N = 1e3, 1e4, ... up to
+    /// --max-particles, with h/dx = 0.6 and 1.0, on 1 and 2 threads; the resident
+    /// memory added by each bar, per real particle (Linux). Criterion benchmarks:
+    /// `cargo bench -p taylor-sph` (docs/performance.md).
+    ///
+    /// Example: tsph bench --max-particles 1000000 --json
+    Bench(BenchArgs),
     /// Draw the figures (SVG and PNG) of a run or sweep directory.
     ///
     /// For a run: probe histories of stress and velocity (with the exact solution
@@ -225,6 +234,19 @@ pub struct FitArgs {
 }
 
 #[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// The largest bar measured (real particles).
+    #[arg(long, default_value_t = 10_000_000)]
+    pub max_particles: usize,
+    /// Steps per measurement (default: about 3e7 particle-steps, at least 5).
+    #[arg(long)]
+    pub steps: Option<u64>,
+    /// Print the measurements as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
 pub struct PlotArgs {
     /// A directory written by `tsph run` or `tsph sweep`.
     pub dir: PathBuf,
@@ -240,6 +262,7 @@ pub fn run() -> anyhow::Result<()> {
         Command::Compare(args) => crate::compare::compare(args),
         Command::Paper(args) => crate::paper::paper(args),
         Command::Fit(args) => crate::fit::fit_command(args),
+        Command::Bench(args) => crate::bench::bench(args),
         Command::Plot(args) => crate::figures::plot_dir(&args.dir),
     }
 }

@@ -321,3 +321,20 @@ fn an_unknown_scheme_lists_the_accepted_ones() {
         .code(2)
         .stderr(contains("unknown variant `leapfrog`").and(contains("sph-rk4")));
 }
+
+#[test]
+fn bench_reports_steps_per_second_and_memory_as_json() {
+    let out = tsph()
+        .args(["bench", "--max-particles", "1000", "--steps", "5", "--json"])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let rows: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = rows.as_array().unwrap();
+    // Elastic and damage, h/dx = 0.6 and 1.0, 1 and 2 threads, N = 1001.
+    assert_eq!(rows.len(), 8);
+    for r in rows {
+        assert_eq!(r["particles"], 1001);
+        assert!(r["particle_steps_per_second"].as_f64().unwrap() > 0.0);
+    }
+}

@@ -521,20 +521,34 @@ impl Stencils<1> {
 }
 
 /// A uniform grid of cells of the kernel radius over the source particles, to find
-/// neighbours in O(1) per particle.
+/// neighbours in O(1) per particle. In 1D, sources sorted along x (a bar) need no
+/// grid: a binary search finds the window of the support.
 struct CellGrid<const D: usize> {
     cell: f64,
     cells: HashMap<[i64; D], Vec<u32>>,
+    /// The 1D sources are sorted: search them directly.
+    sorted: bool,
 }
 
 impl<const D: usize> CellGrid<D> {
     fn new(points: &[[f64; D]], cell: f64) -> Self {
+        if D == 1 && points.windows(2).all(|p| p[0][0] <= p[1][0]) {
+            return Self {
+                cell,
+                cells: HashMap::new(),
+                sorted: true,
+            };
+        }
         let mut cells: HashMap<[i64; D], Vec<u32>> = HashMap::new();
         for (j, &x) in points.iter().enumerate() {
             let j = u32::try_from(j).expect("particle sets hold fewer than 2^32 particles");
             cells.entry(Self::key(x, cell)).or_default().push(j);
         }
-        Self { cell, cells }
+        Self {
+            cell,
+            cells,
+            sorted: false,
+        }
     }
 
     fn key(x: [f64; D], cell: f64) -> [i64; D] {
@@ -542,6 +556,19 @@ impl<const D: usize> CellGrid<D> {
     }
 
     fn neighbours_within(&self, points: &[[f64; D]], x: [f64; D], radius: f64, out: &mut Vec<u32>) {
+        if self.sorted {
+            let first = points.partition_point(|p| p[0] <= x[0] - radius);
+            for (j, y) in points.iter().enumerate().skip(first) {
+                let r = (x[0] - y[0]).abs();
+                if y[0] >= x[0] + radius {
+                    break;
+                }
+                if r < radius {
+                    out.push(j as u32);
+                }
+            }
+            return;
+        }
         let centre = Self::key(x, self.cell);
         let count = 3usize.pow(D as u32);
         for flat in 0..count {

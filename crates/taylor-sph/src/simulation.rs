@@ -246,12 +246,17 @@ impl Simulation {
     pub fn solver_bytes(&self) -> usize {
         let nr = self.particles.real.len();
         let nv = self.particles.virtual_.len();
-        let state = nr * (6 * std::mem::size_of::<f64>() + 1);
-        self.scheme.stencils().iter().map(|(_, s)| s.heap_bytes()).sum::<usize>()
-            // particle sets, the state and its double, work arrays at both sets
-            + 2 * (nr + nv) * std::mem::size_of::<f64>()
-            + 3 * state
-            + (2 * nr + 6 * nv) * std::mem::size_of::<f64>()
+        // sigma, v, eps, kappa, damage and the failed flag.
+        let state = nr * (5 * std::mem::size_of::<f64>() + 1);
+        let stencils: usize = self
+            .scheme
+            .stencils()
+            .iter()
+            .map(|(_, s)| s.heap_bytes())
+            .sum();
+        // Positions and volumes of both sets, and the scheme's copy of the positions.
+        let particles = (2 * (nr + nv) + nr) * std::mem::size_of::<f64>();
+        stencils + particles + state + self.scheme.work_bytes()
     }
 
     /// The exact solution, where the scenario has one (a linear elastic bar).

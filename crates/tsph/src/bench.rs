@@ -100,7 +100,7 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
                         .unwrap_or(((3e7 / particles as f64) as u64).clamp(5, 20_000));
                     let m = measure(case, particles, h_over_dx, threads, steps)?;
                     if !args.json {
-                        println!(
+                        say!(
                             "{:8} N = {:>9}  h/dx = {:.1}  {} thread{}  {:>10.3e} particle-steps/s  build {:.3} s{}",
                             case,
                             particles,
@@ -118,7 +118,7 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
         }
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&results)?);
+        say!("{}", serde_json::to_string_pretty(&results)?);
     }
     Ok(())
 }

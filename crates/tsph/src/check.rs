@@ -30,22 +30,22 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
         .as_deref()
         .map(|n| format!(" ({n})"))
         .unwrap_or_default();
-    println!("scenario   {}{label}", file.path);
-    println!(
+    say!("scenario   {}{label}", file.path);
+    say!(
         "material   {model}: rho = {} kg/m^3, E = {:e} Pa, c = {:.4} m/s, Z = {:.4e} Pa s/m",
         m.density(),
         m.young_modulus(),
         plan.wave_speed,
         z
     );
-    println!(
+    say!(
         "bar        L = {} m, {} real + {} virtual particles, dx = {:.6e} m",
         s.bar.length,
         s.bar.particles,
         s.bar.particles - 1,
         plan.dx
     );
-    println!("kernel     cubic B-spline, h/dx = {h} (h = {:.6e} m, support 2h = {:.3} dx), {interpolation} interpolation",
+    say!("kernel     cubic B-spline, h/dx = {h} (h = {:.6e} m, support 2h = {:.3} dx), {interpolation} interpolation",
         h * plan.dx, 2.0 * h);
     let counts: Vec<String> = stencils
         .iter()
@@ -57,24 +57,27 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
             )
         })
         .collect();
-    println!("scheme     {}", s.scheme.name());
-    println!("stencils   {}", counts.join("; "));
-    println!(
+    say!("scheme     {}", s.scheme.name());
+    say!("stencils   {}", counts.join("; "));
+    say!(
         "time       dt = {:.6e} s, C = {:.4}, {} steps to t = {:.6e} s",
-        plan.dt, plan.courant, plan.steps, plan.t_end
+        plan.dt,
+        plan.courant,
+        plan.steps,
+        plan.t_end
     );
     let rate = m.relaxation_rate(2.0 * load_scale(s, z));
     if rate > 0.0 {
-        println!("source     shortest viscoplastic relaxation time {:.3e} s = {:.1} dt (refused below 1 dt)",
+        say!("source     shortest viscoplastic relaxation time {:.3e} s = {:.1} dt (refused below 1 dt)",
             1.0 / rate, 1.0 / (rate * plan.dt));
     }
-    println!(
+    say!(
         "memory     about {} (solver {}, records {})",
         bytes(sim.solver_bytes() + record_bytes),
         bytes(sim.solver_bytes()),
         bytes(record_bytes)
     );
-    println!(
+    say!(
         "output     {probes} probes at every step, {} snapshots",
         s.output.snapshots.len()
     );
@@ -91,7 +94,7 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
             plan.courant
         )
     };
-    println!("stability  {verdict}");
+    say!("stability  {verdict}");
     Ok(())
 }
 

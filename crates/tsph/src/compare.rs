@@ -291,6 +291,6 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
     let (probe, snapshot) = figures(&file.scenario, &outcomes, exact.as_ref());
     probe.write(out.path(), "compare_probe")?;
     snapshot.write(out.path(), "compare_snapshot")?;
-    print!("{}", table(&outcomes, true));
+    say!("{}", table(&outcomes, true).trim_end());
     Ok(())
 }

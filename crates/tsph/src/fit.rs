@@ -215,7 +215,7 @@ pub fn fit_command(args: FitArgs) -> anyhow::Result<()> {
         .map(|d| OutputDir::prepare(d, args.force))
         .transpose()?;
     let result = fit(&base, &target, &free)?;
-    println!(
+    say!(
         "{} = {:.6e} gives {}@{}:{} = {:.6e} (target {:.6e}) after {} runs",
         free.key,
         result.value,
@@ -227,10 +227,10 @@ pub fn fit_command(args: FitArgs) -> anyhow::Result<()> {
         result.runs
     );
     for (p, q) in &result.samples {
-        println!("  {} = {p:.6e}: {} = {q:.6e}", free.key, target.field);
+        say!("  {} = {p:.6e}: {} = {q:.6e}", free.key, target.field);
     }
     if result.jump {
-        println!("note: the response jumps across the target at this value: it is reached only to within the jump");
+        say!("note: the response jumps across the target at this value: it is reached only to within the jump");
     }
     if let Some(out) = out {
         let fitted = base.clone_with_overrides(&[format!("{}={:?}", free.key, result.value)])?;

@@ -216,7 +216,7 @@ pub fn paper(args: PaperArgs) -> anyhow::Result<()> {
             markdown(&report, "img/paper/").as_bytes(),
         )?;
     }
-    println!(
+    say!(
         "reproduced section 4 of the paper in {:.2} s: {}",
         start.elapsed().as_secs_f64(),
         args.out.join("REPORT.md").display()

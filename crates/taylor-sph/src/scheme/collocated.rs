@@ -113,6 +113,12 @@ impl CollocatedScheme {
         &self.real_to_real
     }
 
+    /// Bytes of the work arrays: a stage state, the next state, the stage rates.
+    pub fn work_bytes(&self) -> usize {
+        let n = self.positions.len();
+        2 * n * (5 * 8 + 1) + self.rates.len() * 4 * n * 8
+    }
+
     /// The time step (s).
     pub fn dt(&self) -> f64 {
         self.dt

@@ -53,6 +53,14 @@ impl Scheme {
         }
     }
 
+    /// Bytes of the scheme's work arrays (the state it is given not included).
+    pub fn work_bytes(&self) -> usize {
+        match self {
+            Scheme::Taylor(s) => s.work_bytes(),
+            Scheme::Collocated(s) => s.work_bytes(),
+        }
+    }
+
     /// The stencils the scheme uses, with a name for each.
     pub fn stencils(&self) -> Vec<(&'static str, &crate::operators::Stencils<1>)> {
         match self {

@@ -122,15 +122,6 @@ impl Material {
         }
     }
 
-    /// Whether any point can ever fail.
-    pub fn can_fail(&self) -> bool {
-        match self {
-            Material::Elastic(_) => false,
-            Material::Viscoplastic(m) => m.hardening_modulus < 0.0,
-            Material::ViscoplasticDamage(_) => true,
-        }
-    }
-
     /// The fastest relaxation rate of the source, max |dS_sigma/dsigma| (1/s), over
     /// undamaged states with |sigma| up to `sigma_max` (the stiffness that limits
     /// an explicit source). Its inverse is the shortest relaxation time.

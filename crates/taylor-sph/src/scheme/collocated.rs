@@ -197,11 +197,7 @@ impl CollocatedScheme {
                 next.failed[i] = true;
                 next.sigma[i] = 0.0;
                 next.damage[i] = 1.0;
-                newly_failed.push(Failed {
-                    index: i,
-                    sigma_before: state.sigma[i],
-                    damage_before: state.damage[i],
-                });
+                newly_failed.push(Failed::of(state, i));
             }
         }
         let step = state.step + 1;

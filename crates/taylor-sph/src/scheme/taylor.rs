@@ -49,6 +49,17 @@ pub struct Failed {
     pub damage_before: f64,
 }
 
+impl Failed {
+    /// Particle `index` of `before`, the state before the step in which it failed.
+    pub fn of(before: &BarState, index: usize) -> Self {
+        Self {
+            index,
+            sigma_before: before.sigma[index],
+            damage_before: before.damage[index],
+        }
+    }
+}
+
 /// Why a step failed. The state passed to [`TaylorScheme::step`] is left as it
 /// was before the step: the last good state.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -612,11 +623,7 @@ impl TaylorScheme {
         let newly_failed = if INELASTIC {
             (0..n)
                 .filter(|&i| next.failed[i] && !state.failed[i])
-                .map(|i| Failed {
-                    index: i,
-                    sigma_before: state.sigma[i],
-                    damage_before: state.damage[i],
-                })
+                .map(|i| Failed::of(state, i))
                 .collect()
         } else {
             Vec::new()

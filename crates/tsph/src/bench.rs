@@ -1,23 +1,59 @@
-//! `tsph bench`: real-particle steps per second of the elastic and the damage
-//! bar over a range of sizes, smoothing lengths and thread counts, and the
-//! resident memory per real particle.
+//! `tsph bench`: the memory bandwidth of the machine (a STREAM-like triad), the
+//! time of the paper's section 4.3 run, and real-particle steps per second of
+//! the elastic and the damage bar over a range of sizes, smoothing lengths and
+//! thread counts, with the resident memory per real particle.
 
 use crate::cli::BenchArgs;
+use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
 use taylor_sph::problems::{damage_bar, smooth_pulse_bar};
 use taylor_sph::{Scenario, Simulation};
 
-/// One measurement.
+/// Everything `tsph bench` measures.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    pub triad: Vec<Triad>,
+    pub section_4_3: Section43,
+    pub bars: Vec<Measurement>,
+}
+
+/// The triad a = b + s c over arrays far larger than the caches.
+#[derive(Debug, Clone, Serialize)]
+pub struct Triad {
+    pub threads: usize,
+    /// Elements per array.
+    pub elements: usize,
+    /// Bytes per second, counting 24 bytes per element as STREAM does (the
+    /// write-allocate of `a` not counted); the best of the passes.
+    pub bytes_per_second: f64,
+}
+
+/// The paper's section 4.3 run (`problems::damage_bar`), on one thread.
+#[derive(Debug, Clone, Serialize)]
+pub struct Section43 {
+    pub particles: usize,
+    pub steps: u64,
+    /// Median time of the steps alone (s).
+    pub solver_seconds: f64,
+    /// Median time of the whole run: building the bar, the steps, and the records
+    /// (probes at every step, snapshots, peak damage, energy account) (s).
+    pub run_seconds: f64,
+}
+
+/// One bar measurement.
 #[derive(Debug, Clone, Serialize)]
 pub struct Measurement {
     pub case: &'static str,
     pub particles: usize,
     pub h_over_dx: f64,
     pub threads: usize,
+    /// Steps per timed repetition.
     pub steps: u64,
     pub build_seconds: f64,
+    /// Median time of a repetition (s).
     pub step_seconds: f64,
+    /// Real-particle steps per second of the median repetition.
     pub particle_steps_per_second: f64,
     /// Resident memory added by the simulation, per real particle (Linux only).
     pub bytes_per_particle: Option<f64>,
@@ -28,6 +64,76 @@ fn resident_bytes() -> Option<f64> {
     let statm = std::fs::read_to_string("/proc/self/statm").ok()?;
     let pages: f64 = statm.split_whitespace().nth(1)?.parse().ok()?;
     Some(pages * 4096.0)
+}
+
+fn median(mut xs: Vec<f64>) -> f64 {
+    xs.sort_by(f64::total_cmp);
+    xs[xs.len() / 2]
+}
+
+fn pool(threads: usize) -> anyhow::Result<rayon::ThreadPool> {
+    Ok(rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?)
+}
+
+/// The triad on `threads` threads over arrays of `elements` doubles.
+fn triad(elements: usize, threads: usize, passes: usize) -> anyhow::Result<Triad> {
+    let best = pool(threads)?.install(|| {
+        let b = vec![1.0f64; elements];
+        let c = vec![2.0f64; elements];
+        let mut a = vec![0.0f64; elements];
+        let chunk = 1 << 14;
+        let mut best = f64::INFINITY;
+        for pass in 0..passes {
+            let s = 3.0 + pass as f64;
+            let start = Instant::now();
+            a.par_chunks_mut(chunk)
+                .zip(b.par_chunks(chunk))
+                .zip(c.par_chunks(chunk))
+                .for_each(|((a, b), c)| {
+                    for ((a, b), c) in a.iter_mut().zip(b).zip(c) {
+                        *a = b + s * c;
+                    }
+                });
+            best = best.min(start.elapsed().as_secs_f64());
+        }
+        std::hint::black_box(&a);
+        best
+    });
+    Ok(Triad {
+        threads,
+        elements,
+        bytes_per_second: 24.0 * elements as f64 / best,
+    })
+}
+
+/// Section 4.3 on one thread, `repeat` times.
+fn section_4_3(repeat: usize) -> anyhow::Result<Section43> {
+    let s = damage_bar();
+    pool(1)?.install(|| {
+        let (mut solver, mut run) = (Vec::new(), Vec::new());
+        let mut steps = 0;
+        for _ in 0..repeat {
+            let mut sim = Simulation::new(&s, false)?;
+            steps = sim.plan().steps;
+            let start = Instant::now();
+            for _ in 0..steps {
+                sim.step()?;
+            }
+            solver.push(start.elapsed().as_secs_f64());
+            let start = Instant::now();
+            let mut sim = Simulation::new(&s, false)?;
+            std::hint::black_box(sim.run(|_, _| {}).map_err(|f| f.error)?);
+            run.push(start.elapsed().as_secs_f64());
+        }
+        Ok(Section43 {
+            particles: s.bar.particles,
+            steps,
+            solver_seconds: median(solver),
+            run_seconds: median(run),
+        })
+    })
 }
 
 fn scenario(case: &str, particles: usize, h_over_dx: f64) -> Scenario {
@@ -42,29 +148,32 @@ fn scenario(case: &str, particles: usize, h_over_dx: f64) -> Scenario {
     s
 }
 
+/// One bar: built, warmed up, then `repeat` timed repetitions of `steps` steps.
 fn measure(
     case: &'static str,
-    particles: usize,
-    h_over_dx: f64,
-    threads: usize,
+    (particles, h_over_dx, threads): (usize, f64, usize),
     steps: u64,
+    repeat: usize,
 ) -> anyhow::Result<Measurement> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()?;
-    pool.install(|| {
+    pool(threads)?.install(|| {
         let before = resident_bytes();
         let start = Instant::now();
         let mut sim = Simulation::new(&scenario(case, particles, h_over_dx), false)
             .map_err(|e| anyhow::anyhow!("{case}, {particles} particles: {e}"))?;
         let build_seconds = start.elapsed().as_secs_f64();
-        sim.step()?;
-        let after = resident_bytes();
-        let start = Instant::now();
-        for _ in 0..steps {
+        for _ in 0..(steps / 10).max(2) {
             sim.step()?;
         }
-        let step_seconds = start.elapsed().as_secs_f64();
+        let after = resident_bytes();
+        let mut times = Vec::new();
+        for _ in 0..repeat {
+            let start = Instant::now();
+            for _ in 0..steps {
+                sim.step()?;
+            }
+            times.push(start.elapsed().as_secs_f64());
+        }
+        let step_seconds = median(times);
         Ok(Measurement {
             case,
             particles,
@@ -82,23 +191,48 @@ fn measure(
 }
 
 pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
+    let repeat = args.repeat.max(1);
+    let mut triads = Vec::new();
+    for threads in [1, 2] {
+        let t = triad(args.triad_elements, threads, 5 * repeat)?;
+        if !args.json {
+            say!(
+                "triad    {:>9} elements  {} thread{}  {:>8.2} GB/s",
+                t.elements,
+                threads,
+                if threads == 1 { " " } else { "s" },
+                t.bytes_per_second / 1e9
+            );
+        }
+        triads.push(t);
+    }
+    let section = section_4_3(5 * repeat)?;
+    if !args.json {
+        say!(
+            "section 4.3  {} particles, {} steps, 1 thread:  solver {:.3} ms, whole run with records {:.3} ms",
+            section.particles,
+            section.steps,
+            1e3 * section.solver_seconds,
+            1e3 * section.run_seconds
+        );
+    }
     let mut sizes = Vec::new();
     let mut n = 1_000usize;
     while n <= args.max_particles {
         sizes.push(n + 1);
         n *= 10;
     }
-    let mut results = Vec::new();
+    let mut bars = Vec::new();
     // Largest first, so that the memory of a bar is measured on a fresh heap.
     for &particles in sizes.iter().rev() {
         for case in ["elastic", "damage"] {
             for h_over_dx in [0.6, 1.0] {
                 for threads in [1, 2] {
-                    // About 3e7 particle-steps per measurement, at least 5 steps.
+                    // About 3e7 particle-steps per repetition, at least 5 steps.
                     let steps = args
                         .steps
                         .unwrap_or(((3e7 / particles as f64) as u64).clamp(5, 20_000));
-                    let m = measure(case, particles, h_over_dx, threads, steps)?;
+                    let m = measure(case, (particles, h_over_dx, threads), steps, repeat)?;
                     if !args.json {
                         say!(
                             "{:8} N = {:>9}  h/dx = {:.1}  {} thread{}  {:>10.3e} particle-steps/s  build {:.3} s{}",
@@ -112,13 +246,18 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
                             m.bytes_per_particle.map(|b| format!("  {b:.0} B/particle")).unwrap_or_default()
                         );
                     }
-                    results.push(m);
+                    bars.push(m);
                 }
             }
         }
     }
     if args.json {
-        say!("{}", serde_json::to_string_pretty(&results)?);
+        let report = Report {
+            triad: triads,
+            section_4_3: section,
+            bars,
+        };
+        say!("{}", serde_json::to_string_pretty(&report)?);
     }
     Ok(())
 }

@@ -238,9 +238,16 @@ pub struct BenchArgs {
     /// The largest bar measured (real particles).
     #[arg(long, default_value_t = 10_000_000)]
     pub max_particles: usize,
-    /// Steps per measurement (default: about 3e7 particle-steps, at least 5).
+    /// Steps per timed repetition (default: about 3e7 particle-steps, at least 5).
     #[arg(long)]
     pub steps: Option<u64>,
+    /// Timed repetitions per bar; the median is reported (section 4.3 and the
+    /// triad take five times as many).
+    #[arg(long, default_value_t = 3)]
+    pub repeat: usize,
+    /// Elements per array of the triad (three arrays of doubles).
+    #[arg(long, default_value_t = 1 << 25)]
+    pub triad_elements: usize,
     /// Print the measurements as JSON.
     #[arg(long)]
     pub json: bool,

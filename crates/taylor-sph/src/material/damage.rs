@@ -87,7 +87,12 @@ impl ViscoplasticDamage {
         if f0 <= 0.0 || intact <= 0.0 {
             return Rates::default();
         }
-        let eps_vp = base.flow_rate(sigma / intact, f0);
+        // sigma / 1 is sigma: an undamaged point needs no division.
+        let effective = if damage == 0.0 { sigma } else { sigma / intact };
+        let eps_vp = base.flow_rate(effective, f0);
+        if eps_vp == 0.0 {
+            return Rates::default();
+        }
         let kappa_rate = eps_vp.abs();
         let damage_slope = if kappa >= self.damage_threshold {
             self.damage_alpha

@@ -3,6 +3,7 @@
 //! baselines with Runge-Kutta integrators.
 
 mod collocated;
+mod gather;
 mod taylor;
 
 pub use collocated::{CollocatedScheme, RungeKutta};

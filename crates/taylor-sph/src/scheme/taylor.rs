@@ -16,19 +16,33 @@
 //! variables follow the same two steps: kappa^{n+1/2} = kappa^n + dt/2 kappa_dot^n
 //! and kappa^{n+1} = kappa^n + dt kappa_dot^{n+1/2}, eps likewise with v_x; the
 //! damage is D(kappa) (eq. 9) at each stage.
+//!
+//! A step is fused over blocks of real particles: a block gathers, at the
+//! virtual particles its real particles read, the fields at t^n and takes the
+//! half step there, then gathers those at its real particles and takes the full
+//! step, so that nothing at the virtual particles leaves the core's cache. Each
+//! gather and each pointwise update is a plain loop over a block. The virtual
+//! particles next to a block's edges are computed by both neighbouring blocks,
+//! from the same data: the result does not depend on the blocks, nor on the
+//! threads that run them.
 
+use super::gather::{value, value_and_gradient};
 use crate::boundary::{Boundary, Prescribed};
 use crate::material::Material;
 use crate::operators::Stencils;
 use crate::state::BarState;
 use rayon::prelude::*;
+use std::ops::Range;
 use thiserror::Error;
 
-/// Below this many particles a pass runs on the calling thread: the work of a
-/// step is then shorter than handing it to other threads.
+/// Below this many real particles a step runs on the calling thread: its work
+/// is then shorter than handing it to other threads.
 const PARALLEL_MIN: usize = 1 << 15;
-/// Particles per parallel task.
+/// Particles per parallel task of the divergence check.
 const CHUNK: usize = 1 << 12;
+/// Real particles per block of the fused step: a block's fields at its virtual
+/// particles (up to 13 arrays of about BLOCK values) stay in the core's cache.
+const BLOCK: usize = 1024;
 
 /// What one step did.
 #[derive(Debug, Clone, PartialEq)]
@@ -96,68 +110,459 @@ pub struct TaylorScheme {
     work: Work,
 }
 
-/// The half-step fields of one virtual particle (eq. 33), kept together: the
-/// second step gathers them from its neighbours.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-struct Half {
-    sigma: f64,
-    v: f64,
-    damage: f64,
-    source: f64,
-    kappa_rate: f64,
-    /// v_x at t^n, for the A^n - A^{n+1/2} term.
-    dv: f64,
+/// A block of real particles advanced together, with the virtual particles
+/// its second step reads and the real particles their first step reads.
+#[derive(Debug, Clone, PartialEq)]
+struct Block {
+    reals: Range<usize>,
+    virtuals: Range<usize>,
+    sources: Range<usize>,
 }
 
-/// The half-step fields at the virtual particles (structure of arrays).
+/// The work arrays of one worker, reused block after block, step after step
+/// (the inelastic ones empty for an elastic bar).
 #[derive(Debug, Clone, Default)]
-struct HalfFields {
+struct Scratch {
+    /// At the block's sources, the rates at t^n: S_sigma and kappa_dot.
+    source_now: Vec<f64>,
+    kappa_rate_now: Vec<f64>,
+    /// At its virtual particles: U^n and U_x^n interpolated (eq. 33; dv is also
+    /// the v_x^n of the A^n - A^{n+1/2} term), D^n, kappa^n and the rates at t^n
+    /// interpolated, and the half-step fields.
     sigma: Vec<f64>,
     v: Vec<f64>,
+    dsigma: Vec<f64>,
+    dv: Vec<f64>,
+    damage: Vec<f64>,
+    kappa: Vec<f64>,
+    source: Vec<f64>,
+    kappa_rate: Vec<f64>,
+    sigma_half: Vec<f64>,
+    v_half: Vec<f64>,
+    damage_half: Vec<f64>,
+    source_half: Vec<f64>,
+    kappa_rate_half: Vec<f64>,
+    /// At its real particles, the half-step fields interpolated (eq. 34).
+    at_real: AtReal,
+}
+
+/// The gathers of the second step at a block's real particles.
+#[derive(Debug, Clone, Default)]
+struct AtReal {
+    sigma: Vec<f64>,
+    v: Vec<f64>,
+    dsigma: Vec<f64>,
+    dv: Vec<f64>,
+    dv_now: Vec<f64>,
     damage: Vec<f64>,
     source: Vec<f64>,
     kappa_rate: Vec<f64>,
-    dv: Vec<f64>,
 }
 
-/// Fills two arrays with f(i), in parallel for long ones.
-fn fill2(a: &mut [f64], b: &mut [f64], f: impl Fn(usize) -> (f64, f64) + Sync + Send) {
-    let store = |(i, (x, y)): (usize, (&mut f64, &mut f64))| {
-        (*x, *y) = f(i);
-    };
-    if a.len() >= PARALLEL_MIN {
-        (a.par_iter_mut(), b.par_iter_mut())
-            .into_par_iter()
-            .with_min_len(CHUNK)
-            .enumerate()
-            .for_each(store);
-    } else {
-        a.iter_mut().zip(b.iter_mut()).enumerate().for_each(store);
+impl Scratch {
+    fn new(inelastic: bool, (sources, virtuals, reals): (usize, usize, usize)) -> Self {
+        let some = |n: usize| vec![0.0; if inelastic { n } else { 0 }];
+        Self {
+            source_now: some(sources),
+            kappa_rate_now: some(sources),
+            sigma: vec![0.0; virtuals],
+            v: vec![0.0; virtuals],
+            dsigma: vec![0.0; virtuals],
+            dv: vec![0.0; virtuals],
+            damage: some(virtuals),
+            kappa: some(virtuals),
+            source: some(virtuals),
+            kappa_rate: some(virtuals),
+            sigma_half: vec![0.0; virtuals],
+            v_half: vec![0.0; virtuals],
+            damage_half: some(virtuals),
+            source_half: some(virtuals),
+            kappa_rate_half: some(virtuals),
+            at_real: AtReal {
+                sigma: vec![0.0; reals],
+                v: vec![0.0; reals],
+                dsigma: vec![0.0; reals],
+                dv: vec![0.0; reals],
+                dv_now: some(reals),
+                damage: some(reals),
+                source: some(reals),
+                kappa_rate: some(reals),
+            },
+        }
+    }
+
+    fn bytes(&self) -> usize {
+        let r = &self.at_real;
+        [
+            &self.source_now,
+            &self.kappa_rate_now,
+            &self.sigma,
+            &self.v,
+            &self.dsigma,
+            &self.dv,
+            &self.damage,
+            &self.kappa,
+            &self.source,
+            &self.kappa_rate,
+            &self.sigma_half,
+            &self.v_half,
+            &self.damage_half,
+            &self.source_half,
+            &self.kappa_rate_half,
+            &r.sigma,
+            &r.v,
+            &r.dsigma,
+            &r.dv,
+            &r.dv_now,
+            &r.damage,
+            &r.source,
+            &r.kappa_rate,
+        ]
+        .iter()
+        .map(|a| a.capacity() * 8)
+        .sum()
     }
 }
 
-/// The new values of one real particle.
+/// What the checks of one block found in its new values.
 #[derive(Debug, Clone, Copy, Default)]
-struct Real {
-    sigma: f64,
-    v: f64,
-    eps: f64,
-    kappa: f64,
-    damage: f64,
-    failed: bool,
+struct Outcome {
+    /// All finite and within bounds.
+    finite: bool,
+    /// A particle failed in this step.
+    failures: bool,
 }
 
-/// Work arrays of one step, allocated once.
+/// Work arrays of the steps, allocated once.
 #[derive(Debug, Clone)]
 struct Work {
-    /// Rates at t^n at the real particles: S_sigma and kappa_dot (inelastic only).
-    source_now: Vec<f64>,
-    kappa_rate_now: Vec<f64>,
-    /// Half-step fields at the virtual particles, one array each (the inelastic
-    /// ones empty for an elastic bar).
-    half: HalfFields,
+    blocks: Vec<Block>,
+    /// The longest source, virtual and real ranges of a block.
+    scratch_len: (usize, usize, usize),
+    /// One per worker.
+    scratch: Vec<Scratch>,
+    outcomes: Vec<Outcome>,
     /// The next state at the real particles.
     next: BarState,
+}
+
+/// A worker's scratch with its contiguous run of blocks: their parts of the
+/// next state, the blocks and their outcomes.
+type Group<'a, 'b> = (
+    ((&'a mut Scratch, &'a mut [Out<'b>]), &'a [Block]),
+    &'a mut [Outcome],
+);
+
+/// The next state of one block's real particles.
+struct Out<'a> {
+    sigma: &'a mut [f64],
+    v: &'a mut [f64],
+    eps: &'a mut [f64],
+    kappa: &'a mut [f64],
+    damage: &'a mut [f64],
+    failed: &'a mut [bool],
+}
+
+/// `next` cut into the blocks' parts.
+fn cut(next: &mut BarState) -> Vec<Out<'_>> {
+    let BarState {
+        sigma,
+        velocity,
+        eps,
+        kappa,
+        damage,
+        failed,
+        ..
+    } = next;
+    sigma
+        .chunks_mut(BLOCK)
+        .zip(velocity.chunks_mut(BLOCK))
+        .zip(eps.chunks_mut(BLOCK))
+        .zip(kappa.chunks_mut(BLOCK))
+        .zip(damage.chunks_mut(BLOCK))
+        .zip(failed.chunks_mut(BLOCK))
+        .map(|(((((sigma, v), eps), kappa), damage), failed)| Out {
+            sigma,
+            v,
+            eps,
+            kappa,
+            damage,
+            failed,
+        })
+        .collect()
+}
+
+/// The smallest range of sources that holds every neighbour of `targets`.
+fn span(stencils: &Stencils<1>, targets: Range<usize>) -> Range<usize> {
+    let (mut lo, mut hi) = (usize::MAX, 0);
+    for i in targets {
+        stencils.for_each_neighbour(i, |j, _, _| {
+            lo = lo.min(j);
+            hi = hi.max(j + 1);
+        });
+    }
+    if lo < hi {
+        lo..hi
+    } else {
+        0..0
+    }
+}
+
+/// The blocks of `nr` real particles.
+fn blocks(nr: usize, real_to_virtual: &Stencils<1>, virtual_to_real: &Stencils<1>) -> Vec<Block> {
+    (0..nr)
+        .step_by(BLOCK)
+        .map(|a| {
+            let reals = a..(a + BLOCK).min(nr);
+            let virtuals = span(virtual_to_real, reals.clone());
+            let sources = span(real_to_virtual, virtuals.clone());
+            Block {
+                reals,
+                virtuals,
+                sources,
+            }
+        })
+        .collect()
+}
+
+/// What every block of one step reads.
+struct StepContext<'a> {
+    dt: f64,
+    inv_rho: f64,
+    e: f64,
+    material: &'a Material,
+    real_to_virtual: &'a Stencils<1>,
+    virtual_to_real: &'a Stencils<1>,
+    state: &'a BarState,
+    /// For each end: its real particle, its prescribed unknown and that
+    /// unknown's value centred over the step.
+    ends: [(usize, Prescribed, f64); 2],
+    bounds: (f64, f64),
+}
+
+impl StepContext<'_> {
+    /// Both steps for the real particles of `block`, into `out`. `INELASTIC =
+    /// false` leaves out the source, the damage and the internal variables,
+    /// which vanish for the elastic material; the arithmetic of the rest is the
+    /// same, so an inelastic bar below its yield stress gives the elastic bits.
+    ///
+    /// The pointwise updates read up to nine arrays at one index: index loops
+    /// over slices of the block's length read more plainly than nine-way zips.
+    #[allow(clippy::needless_range_loop)]
+    fn advance<const INELASTIC: bool>(
+        &self,
+        block: &Block,
+        scratch: &mut Scratch,
+        out: &mut Out<'_>,
+    ) -> Outcome {
+        let Self {
+            dt,
+            inv_rho,
+            e,
+            material,
+            state,
+            ..
+        } = *self;
+        let sources = block.sources.clone();
+        let (s0, ns) = (sources.start, sources.len());
+        let (v0, nv) = (block.virtuals.start, block.virtuals.len());
+        let (a, nr) = (block.reals.start, block.reals.len());
+        let rv = self.real_to_virtual;
+        let vr = self.virtual_to_real;
+        let half_dt = 0.5 * dt;
+
+        // First step, eq. 19 and 33: U^{n+1/2} at the virtual particles.
+        let virtuals = block.virtuals.clone();
+        let (sigma, v) = (&mut scratch.sigma[..nv], &mut scratch.v[..nv]);
+        let (dsigma, dv) = (&mut scratch.dsigma[..nv], &mut scratch.dv[..nv]);
+        value_and_gradient(
+            rv,
+            virtuals.clone(),
+            s0,
+            &state.sigma[sources.clone()],
+            sigma,
+            dsigma,
+        );
+        value_and_gradient(
+            rv,
+            virtuals.clone(),
+            s0,
+            &state.velocity[sources.clone()],
+            v,
+            dv,
+        );
+        let (sigma_half, v_half) = (&mut scratch.sigma_half[..nv], &mut scratch.v_half[..nv]);
+        if INELASTIC {
+            // Rates at t^n at the sources (zero where failed).
+            let (source_now, kappa_rate_now) = (
+                &mut scratch.source_now[..ns],
+                &mut scratch.kappa_rate_now[..ns],
+            );
+            for ((i, s), k) in sources
+                .clone()
+                .zip(source_now.iter_mut())
+                .zip(kappa_rate_now.iter_mut())
+            {
+                (*s, *k) = if state.failed[i] {
+                    (0.0, 0.0)
+                } else {
+                    let r = material.rates(state.sigma[i], state.kappa[i], state.damage[i]);
+                    (r.sigma, r.kappa)
+                };
+            }
+            let damage = &mut scratch.damage[..nv];
+            let kappa = &mut scratch.kappa[..nv];
+            let source = &mut scratch.source[..nv];
+            let kappa_rate = &mut scratch.kappa_rate[..nv];
+            value(
+                rv,
+                virtuals.clone(),
+                s0,
+                &state.damage[sources.clone()],
+                damage,
+            );
+            value(
+                rv,
+                virtuals.clone(),
+                s0,
+                &state.kappa[sources.clone()],
+                kappa,
+            );
+            value(rv, virtuals.clone(), s0, source_now, source);
+            value(rv, virtuals.clone(), s0, kappa_rate_now, kappa_rate);
+            let damage_half = &mut scratch.damage_half[..nv];
+            let source_half = &mut scratch.source_half[..nv];
+            let kappa_rate_half = &mut scratch.kappa_rate_half[..nv];
+            for k in 0..nv {
+                sigma_half[k] = sigma[k] + half_dt * (source[k] + e * (1.0 - damage[k]) * dv[k]);
+                v_half[k] = v[k] + half_dt * inv_rho * dsigma[k];
+                let kappa_half = kappa[k] + half_dt * kappa_rate[k];
+                let d = material.damage(kappa_half).max(damage[k]).min(1.0);
+                let r = if material.has_failed(kappa_half, d) {
+                    Default::default()
+                } else {
+                    material.rates(sigma_half[k], kappa_half, d)
+                };
+                damage_half[k] = d;
+                source_half[k] = r.sigma;
+                kappa_rate_half[k] = r.kappa;
+            }
+        } else {
+            for k in 0..nv {
+                sigma_half[k] = sigma[k] + half_dt * (e * dv[k]);
+                v_half[k] = v[k] + half_dt * inv_rho * dsigma[k];
+            }
+        }
+
+        // Second step, eq. 23 and 34: U^{n+1} at the real particles.
+        let reals = block.reals.clone();
+        let r = &mut scratch.at_real;
+        let (sigma_self, v_self) = (&mut r.sigma[..nr], &mut r.v[..nr]);
+        let (dsigma_half, dv_half) = (&mut r.dsigma[..nr], &mut r.dv[..nr]);
+        value_and_gradient(vr, reals.clone(), v0, sigma_half, sigma_self, dsigma_half);
+        value_and_gradient(vr, reals.clone(), v0, v_half, v_self, dv_half);
+        // At an end, the prescribed unknown's self-value in its gradient is its
+        // value centred over the step.
+        for &(i, which, centred) in &self.ends {
+            if reals.contains(&i) {
+                let (mut ds, mut dvv) = (0.0, 0.0);
+                let s = vr.for_each_neighbour(i, |j, _, g| {
+                    ds += g[0] * sigma_half[j - v0];
+                    dvv += g[0] * v_half[j - v0];
+                })[0];
+                let m = i - a;
+                match which {
+                    Prescribed::Stress => sigma_self[m] = centred,
+                    Prescribed::Velocity => v_self[m] = centred,
+                }
+                dsigma_half[m] = ds + s * sigma_self[m];
+                dv_half[m] = dvv + s * v_self[m];
+            }
+        }
+        let now = (
+            &state.sigma[reals.clone()],
+            &state.velocity[reals.clone()],
+            &state.eps[reals.clone()],
+        );
+        for m in 0..nr {
+            out.v[m] = now.1[m] + dt * inv_rho * dsigma_half[m];
+            out.eps[m] = now.2[m] + dt * dv_half[m];
+        }
+        if INELASTIC {
+            let (dv_now, damage_half) = (&mut r.dv_now[..nr], &mut r.damage[..nr]);
+            let (source_half, kappa_rate_half) = (&mut r.source[..nr], &mut r.kappa_rate[..nr]);
+            value(vr, reals.clone(), v0, &scratch.dv[..nv], dv_now);
+            value(
+                vr,
+                reals.clone(),
+                v0,
+                &scratch.damage_half[..nv],
+                damage_half,
+            );
+            value(
+                vr,
+                reals.clone(),
+                v0,
+                &scratch.source_half[..nv],
+                source_half,
+            );
+            value(
+                vr,
+                reals.clone(),
+                v0,
+                &scratch.kappa_rate_half[..nv],
+                kappa_rate_half,
+            );
+            let failed_now = &state.failed[reals.clone()];
+            let kappa_now = &state.kappa[reals.clone()];
+            let damage_now = &state.damage[reals.clone()];
+            for m in 0..nr {
+                if failed_now[m] {
+                    out.sigma[m] = 0.0;
+                    out.kappa[m] = kappa_now[m];
+                    out.damage[m] = 1.0;
+                    out.failed[m] = true;
+                    continue;
+                }
+                let modulus_now = e * (1.0 - damage_now[m]);
+                let modulus_half = e * (1.0 - damage_half[m]);
+                let sigma = now.0[m]
+                    + dt * (source_half[m]
+                        + (modulus_half - modulus_now) * dv_now[m]
+                        + modulus_now * dv_half[m]);
+                let kappa = kappa_now[m] + dt * kappa_rate_half[m];
+                let damage = material.damage(kappa).max(damage_now[m]);
+                let failed = material.fails_within(sigma, kappa, damage, dt);
+                out.sigma[m] = if failed { 0.0 } else { sigma };
+                out.kappa[m] = kappa;
+                out.damage[m] = if failed { 1.0 } else { damage };
+                out.failed[m] = failed;
+            }
+        } else {
+            for m in 0..nr {
+                out.sigma[m] = now.0[m] + dt * (e * dv_half[m]);
+            }
+        }
+
+        // The checks, while the block's values are in cache.
+        let (sigma_bound, v_bound) = self.bounds;
+        let within = |values: &[f64], bound: f64| {
+            values
+                .iter()
+                .fold(true, |ok, x| ok & x.is_finite() & (x.abs() <= bound))
+        };
+        let finite = within(out.sigma, sigma_bound)
+            & within(out.v, v_bound)
+            & within(out.eps, f64::MAX)
+            & (!INELASTIC || within(out.kappa, f64::MAX));
+        let failures = INELASTIC
+            && out
+                .failed
+                .iter()
+                .zip(&state.failed[reals])
+                .any(|(&now, &before)| now && !before);
+        Outcome { finite, failures }
+    }
 }
 
 /// Sets the prescribed unknown of each end of `state` to its history at time t.
@@ -221,21 +626,21 @@ impl TaylorScheme {
         (real_to_virtual, virtual_to_real): (Stencils<1>, Stencils<1>),
         bounds: (f64, f64),
     ) -> Self {
-        let nv = real_to_virtual.len();
         let nr = virtual_to_real.len();
+        let blocks = blocks(nr, &real_to_virtual, &virtual_to_real);
+        let scratch_len = blocks.iter().fold((0, 0, 0), |(s, v, r), b| {
+            (
+                s.max(b.sources.len()),
+                v.max(b.virtuals.len()),
+                r.max(b.reals.len()),
+            )
+        });
         let inelastic = !matches!(material, Material::Elastic(_));
-        let rates = if inelastic { nr } else { 0 };
         let work = Work {
-            source_now: vec![0.0; rates],
-            kappa_rate_now: vec![0.0; rates],
-            half: HalfFields {
-                sigma: vec![0.0; nv],
-                v: vec![0.0; nv],
-                damage: vec![0.0; if inelastic { nv } else { 0 }],
-                source: vec![0.0; if inelastic { nv } else { 0 }],
-                kappa_rate: vec![0.0; if inelastic { nv } else { 0 }],
-                dv: vec![0.0; if inelastic { nv } else { 0 }],
-            },
+            outcomes: vec![Outcome::default(); blocks.len()],
+            blocks,
+            scratch_len,
+            scratch: vec![Scratch::new(inelastic, scratch_len)],
             next: BarState::zeros(nr),
         };
         Self {
@@ -266,22 +671,15 @@ impl TaylorScheme {
         &self.virtual_to_real
     }
 
-    /// Bytes of the work arrays.
+    /// Bytes of the work arrays: the next state, and the scratch of one worker
+    /// per thread of the current pool.
     pub fn work_bytes(&self) -> usize {
         let w = &self.work;
-        (w.source_now.capacity() + w.kappa_rate_now.capacity()) * 8
-            + [
-                &w.half.sigma,
-                &w.half.v,
-                &w.half.damage,
-                &w.half.source,
-                &w.half.kappa_rate,
-                &w.half.dv,
-            ]
-            .iter()
-            .map(|a| a.capacity() * 8)
-            .sum::<usize>()
-            + w.next.sigma.capacity() * (5 * 8 + 1)
+        let workers = rayon::current_num_threads().max(w.scratch.len());
+        w.next.sigma.capacity() * (5 * 8 + 1)
+            + workers * w.scratch[0].bytes()
+            + w.blocks.capacity() * std::mem::size_of::<Block>()
+            + w.outcomes.capacity() * std::mem::size_of::<Outcome>()
     }
 
     /// Advances `state` by one step, or leaves it untouched and says why not.
@@ -293,334 +691,87 @@ impl TaylorScheme {
         }
     }
 
-    /// One step; `INELASTIC = false` leaves out the source, the damage and the
-    /// internal variables, which vanish for the elastic material: the arithmetic
-    /// of the rest is the same, so an inelastic bar below its yield stress gives
-    /// the elastic bits.
+    /// One step, block by block: on the calling thread for short bars, else in
+    /// contiguous groups of blocks on the caller's rayon pool.
     fn step_with<const INELASTIC: bool>(
         &mut self,
         state: &mut BarState,
     ) -> Result<StepInfo, SchemeError> {
         let dt = self.dt;
-        let material = &self.material;
-        let inv_rho = 1.0 / material.density();
-        let e = material.young_modulus();
         let t_next = (state.step + 1) as f64 * dt;
-        let Work {
-            source_now,
-            kappa_rate_now,
-            half,
-            next,
-        } = &mut self.work;
-
-        // Rates at t^n at the real particles (zero where failed).
-        if INELASTIC {
-            fill2(source_now, kappa_rate_now, |i| {
-                if state.failed[i] {
-                    (0.0, 0.0)
-                } else {
-                    let r = material.rates(state.sigma[i], state.kappa[i], state.damage[i]);
-                    (r.sigma, r.kappa)
-                }
-            });
-        }
-        let (source_now, kappa_rate_now) = (&*source_now, &*kappa_rate_now);
-
-        // First step, eq. 19 and 33: U^{n+1/2} at the virtual particles.
-        let rv = &self.real_to_virtual;
-        let virtual_at = |k: usize| -> Half {
-            let (mut sigma, mut v, mut dsigma, mut dv) = (0.0, 0.0, 0.0, 0.0);
-            let (mut damage, mut kappa, mut source, mut kappa_rate) = (0.0, 0.0, 0.0, 0.0);
-            let self_weight = if let Some((start, ws, gs, sw)) = rv.window(k) {
-                // The interior: a window of consecutive real particles.
-                let end = start + ws.len();
-                let (ss, vs) = (&state.sigma[start..end], &state.velocity[start..end]);
-                for (((&w, &g), &sj), &vj) in ws.iter().zip(gs).zip(ss).zip(vs) {
-                    sigma += w * sj;
-                    v += w * vj;
-                    dsigma += g * sj;
-                    dv += g * vj;
-                }
-                if INELASTIC {
-                    let (ds, ks) = (&state.damage[start..end], &state.kappa[start..end]);
-                    let (sn, kn) = (&source_now[start..end], &kappa_rate_now[start..end]);
-                    for ((((&w, &dj), &kj), &sj), &rj) in ws.iter().zip(ds).zip(ks).zip(sn).zip(kn)
-                    {
-                        damage += w * dj;
-                        kappa += w * kj;
-                        source += w * sj;
-                        kappa_rate += w * rj;
-                    }
-                }
-                sw
-            } else {
-                rv.for_each_neighbour(k, |j, w, g| {
-                    let (sj, vj) = (state.sigma[j], state.velocity[j]);
-                    sigma += w * sj;
-                    v += w * vj;
-                    dsigma += g[0] * sj;
-                    dv += g[0] * vj;
-                    if INELASTIC {
-                        damage += w * state.damage[j];
-                        kappa += w * state.kappa[j];
-                        source += w * source_now[j];
-                        kappa_rate += w * kappa_rate_now[j];
-                    }
-                })[0]
-            };
-            dsigma += self_weight * sigma;
-            dv += self_weight * v;
-            let v_half = v + 0.5 * dt * inv_rho * dsigma;
-            if !INELASTIC {
-                return Half {
-                    sigma: sigma + 0.5 * dt * (e * dv),
-                    v: v_half,
-                    ..Default::default()
-                };
-            }
-            let sigma_half = sigma + 0.5 * dt * (source + e * (1.0 - damage) * dv);
-            let kappa_half = kappa + 0.5 * dt * kappa_rate;
-            let damage_half = material.damage(kappa_half).max(damage).min(1.0);
-            let r = if material.has_failed(kappa_half, damage_half) {
-                Default::default()
-            } else {
-                material.rates(sigma_half, kappa_half, damage_half)
-            };
-            Half {
-                sigma: sigma_half,
-                v: v_half,
-                damage: damage_half,
-                source: r.sigma,
-                kappa_rate: r.kappa,
-                dv,
-            }
-        };
-        if INELASTIC {
-            let out = &mut *half;
-            let nv = out.sigma.len();
-            let all = (
-                &mut out.sigma[..],
-                &mut out.v[..],
-                &mut out.damage[..],
-                &mut out.source[..],
-                &mut out.kappa_rate[..],
-                &mut out.dv[..],
-            );
-            let store = |(k, (a, b, c, d, e2, f)): (
-                usize,
-                (&mut f64, &mut f64, &mut f64, &mut f64, &mut f64, &mut f64),
-            )| {
-                let h = virtual_at(k);
-                (*a, *b, *c, *d, *e2, *f) = (h.sigma, h.v, h.damage, h.source, h.kappa_rate, h.dv);
-            };
-            if nv >= PARALLEL_MIN {
-                (
-                    all.0.par_iter_mut(),
-                    all.1.par_iter_mut(),
-                    all.2.par_iter_mut(),
-                    all.3.par_iter_mut(),
-                    all.4.par_iter_mut(),
-                    all.5.par_iter_mut(),
-                )
-                    .into_par_iter()
-                    .with_min_len(CHUNK)
-                    .enumerate()
-                    .for_each(store);
-            } else {
-                all.0
-                    .iter_mut()
-                    .zip(all.1.iter_mut())
-                    .zip(all.2.iter_mut())
-                    .zip(all.3.iter_mut())
-                    .zip(all.4.iter_mut())
-                    .zip(all.5.iter_mut())
-                    .map(|(((((a, b), c), d), e2), f)| (a, b, c, d, e2, f))
-                    .enumerate()
-                    .for_each(store);
-            }
-        } else {
-            fill2(&mut half.sigma, &mut half.v, |k| {
-                let h = virtual_at(k);
-                (h.sigma, h.v)
-            });
-        }
-        let half = &*half;
-
+        let n = state.sigma.len();
+        let last = n - 1;
         // Boundary values over the step: the prescribed unknown of each end,
         // centred in time between t^n and t^{n+1} (exact at C = 1, NOTES.md).
-        let last = state.sigma.len() - 1;
         let centred = |end: &Boundary, i: usize| {
             let now = match end.prescribed() {
                 Prescribed::Stress => state.sigma[i],
                 Prescribed::Velocity => state.velocity[i],
             };
-            (end.prescribed(), 0.5 * (now + end.value(t_next)))
+            (i, end.prescribed(), 0.5 * (now + end.value(t_next)))
         };
-        let ends = [
-            (0, centred(&self.left, 0)),
-            (last, centred(&self.right, last)),
-        ];
-
-        // Second step, eq. 23 and 34: U^{n+1} at the real particles.
-        let vr = &self.virtual_to_real;
-        let real = |i: usize| -> Real {
-            let (mut sigma_self, mut v_self, mut dsigma_half, mut dv_half) = (0.0, 0.0, 0.0, 0.0);
-            let (mut dv_now, mut damage_half, mut source_half, mut kappa_rate_half) =
-                (0.0, 0.0, 0.0, 0.0);
-            let self_weight = if let Some((start, ws, gs, sw)) = vr.window(i) {
-                let end = start + ws.len();
-                let (hs, hv) = (&half.sigma[start..end], &half.v[start..end]);
-                for (((&w, &g), &sj), &vj) in ws.iter().zip(gs).zip(hs).zip(hv) {
-                    sigma_self += w * sj;
-                    v_self += w * vj;
-                    dsigma_half += g * sj;
-                    dv_half += g * vj;
-                }
-                if INELASTIC {
-                    let (hd, hdam) = (&half.dv[start..end], &half.damage[start..end]);
-                    let (hsrc, hk) = (&half.source[start..end], &half.kappa_rate[start..end]);
-                    for ((((&w, &a), &b), &c), &d) in ws.iter().zip(hd).zip(hdam).zip(hsrc).zip(hk)
-                    {
-                        dv_now += w * a;
-                        damage_half += w * b;
-                        source_half += w * c;
-                        kappa_rate_half += w * d;
-                    }
-                }
-                sw
-            } else {
-                vr.for_each_neighbour(i, |j, w, g| {
-                    let (sj, vj) = (half.sigma[j], half.v[j]);
-                    sigma_self += w * sj;
-                    v_self += w * vj;
-                    dsigma_half += g[0] * sj;
-                    dv_half += g[0] * vj;
-                    if INELASTIC {
-                        dv_now += w * half.dv[j];
-                        damage_half += w * half.damage[j];
-                        source_half += w * half.source[j];
-                        kappa_rate_half += w * half.kappa_rate[j];
-                    }
-                })[0]
-            };
-            if i == 0 || i == last {
-                for &(j, (which, value)) in &ends {
-                    if i == j {
-                        match which {
-                            Prescribed::Stress => sigma_self = value,
-                            Prescribed::Velocity => v_self = value,
-                        }
-                    }
-                }
-            }
-            dsigma_half += self_weight * sigma_self;
-            dv_half += self_weight * v_self;
-            let v = state.velocity[i] + dt * inv_rho * dsigma_half;
-            if !INELASTIC {
-                return Real {
-                    sigma: state.sigma[i] + dt * (e * dv_half),
-                    v,
-                    eps: state.eps[i] + dt * dv_half,
-                    ..Default::default()
-                };
-            }
-            if state.failed[i] {
-                return Real {
-                    sigma: 0.0,
-                    v,
-                    eps: state.eps[i],
-                    kappa: state.kappa[i],
-                    damage: 1.0,
-                    failed: true,
-                };
-            }
-            let modulus_now = e * (1.0 - state.damage[i]);
-            let modulus_half = e * (1.0 - damage_half);
-            let sigma = state.sigma[i]
-                + dt * (source_half
-                    + (modulus_half - modulus_now) * dv_now
-                    + modulus_now * dv_half);
-            let kappa = state.kappa[i] + dt * kappa_rate_half;
-            let damage = material.damage(kappa).max(state.damage[i]);
-            let failed = material.fails_within(sigma, kappa, damage, dt);
-            Real {
-                sigma: if failed { 0.0 } else { sigma },
-                v,
-                eps: state.eps[i] + dt * dv_half,
-                kappa,
-                damage: if failed { 1.0 } else { damage },
-                failed,
-            }
+        let context = StepContext {
+            dt,
+            inv_rho: 1.0 / self.material.density(),
+            e: self.material.young_modulus(),
+            material: &self.material,
+            real_to_virtual: &self.real_to_virtual,
+            virtual_to_real: &self.virtual_to_real,
+            state,
+            ends: [centred(&self.left, 0), centred(&self.right, last)],
+            bounds: self.bounds,
         };
-        let n = state.sigma.len();
-        let store = |i: usize,
-                     (s, v, e, k, d, f): (
-            &mut f64,
-            &mut f64,
-            &mut f64,
-            &mut f64,
-            &mut f64,
-            &mut bool,
-        )| {
-            let r = real(i);
-            *s = r.sigma;
-            *v = r.v;
-            *e = r.eps;
-            if INELASTIC {
-                *k = r.kappa;
-                *d = r.damage;
-                *f = r.failed;
-            }
-        };
-        let fields = (
-            &mut next.sigma[..],
-            &mut next.velocity[..],
-            &mut next.eps[..],
-            &mut next.kappa[..],
-            &mut next.damage[..],
-            &mut next.failed[..],
-        );
-        if n >= PARALLEL_MIN {
-            (
-                fields.0.par_iter_mut(),
-                fields.1.par_iter_mut(),
-                fields.2.par_iter_mut(),
-                fields.3.par_iter_mut(),
-                fields.4.par_iter_mut(),
-                fields.5.par_iter_mut(),
-            )
-                .into_par_iter()
-                .with_min_len(CHUNK)
-                .enumerate()
-                .for_each(|(i, x)| store(i, x));
+        let Work {
+            blocks,
+            scratch_len,
+            scratch,
+            outcomes,
+            next,
+        } = &mut self.work;
+        let mut outs = cut(next);
+        let groups = if n >= PARALLEL_MIN {
+            (4 * rayon::current_num_threads()).min(blocks.len())
         } else {
-            for (i, x) in fields
-                .0
-                .iter_mut()
-                .zip(fields.1.iter_mut())
-                .zip(fields.2.iter_mut())
-                .zip(fields.3.iter_mut())
-                .zip(fields.4.iter_mut())
-                .zip(fields.5.iter_mut())
-                .map(|(((((s, v), e), k), d), f)| (s, v, e, k, d, f))
-                .enumerate()
-            {
-                store(i, x);
-            }
+            1
+        };
+        let per_group = blocks.len().div_ceil(groups);
+        while scratch.len() < blocks.len().div_ceil(per_group) {
+            scratch.push(Scratch::new(INELASTIC, *scratch_len));
         }
+        let advance = |(((scratch, outs), blocks), outcomes): Group<'_, '_>| {
+            for ((out, block), outcome) in outs.iter_mut().zip(blocks).zip(outcomes) {
+                *outcome = context.advance::<INELASTIC>(block, scratch, out);
+            }
+        };
+        if groups > 1 {
+            scratch
+                .par_iter_mut()
+                .zip(outs.par_chunks_mut(per_group))
+                .zip(blocks.par_chunks(per_group))
+                .zip(outcomes.par_chunks_mut(per_group))
+                .for_each(advance);
+        } else {
+            advance((
+                ((&mut scratch[0], &mut outs[..]), &blocks[..]),
+                &mut outcomes[..],
+            ));
+        }
+        drop(outs);
 
         // Essential conditions at t^{n+1}.
         impose_ends(&self.left, &self.right, next, t_next);
 
         let step = state.step + 1;
-        check_finite(
-            next,
-            &self.positions,
-            self.bounds,
-            (step, t_next),
-            state.time,
-        )?;
-        let newly_failed = if INELASTIC {
+        if outcomes.iter().any(|o| !o.finite) {
+            check_finite(
+                next,
+                &self.positions,
+                self.bounds,
+                (step, t_next),
+                state.time,
+            )?;
+        }
+        let newly_failed = if INELASTIC && outcomes.iter().any(|o| o.failures) {
             (0..n)
                 .filter(|&i| next.failed[i] && !state.failed[i])
                 .map(|i| Failed::of(state, i))

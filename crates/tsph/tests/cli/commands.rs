@@ -323,14 +323,36 @@ fn an_unknown_scheme_lists_the_accepted_ones() {
 }
 
 #[test]
-fn bench_reports_steps_per_second_and_memory_as_json() {
+fn bench_reports_bandwidth_section_4_3_steps_per_second_and_memory_as_json() {
     let out = tsph()
-        .args(["bench", "--max-particles", "1000", "--steps", "5", "--json"])
+        .args([
+            "bench",
+            "--max-particles",
+            "1000",
+            "--steps",
+            "5",
+            "--repeat",
+            "1",
+            "--triad-elements",
+            "100000",
+            "--json",
+        ])
         .output()
         .unwrap();
     assert!(out.status.success());
-    let rows: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let rows = rows.as_array().unwrap();
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let triad = report["triad"].as_array().unwrap();
+    assert_eq!(triad.len(), 2);
+    assert!(triad
+        .iter()
+        .all(|t| t["bytes_per_second"].as_f64().unwrap() > 0.0));
+    let section = &report["section_4_3"];
+    assert_eq!(section["particles"], 201);
+    assert_eq!(section["steps"], 775);
+    for key in ["solver_seconds", "run_seconds"] {
+        assert!(section[key].as_f64().unwrap() > 0.0);
+    }
+    let rows = report["bars"].as_array().unwrap();
     // Elastic and damage, h/dx = 0.6 and 1.0, 1 and 2 threads, N = 1001.
     assert_eq!(rows.len(), 8);
     for r in rows {

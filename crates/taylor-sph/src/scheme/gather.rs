@@ -1,0 +1,211 @@
+//! The gathers of a step in 1D: for each target of a range, the interpolated
+//! value of a field (eq. 27) and, where asked, its corrected gradient (eq. 31),
+//! from the sources of the target's stencil, into slices.
+//!
+//! The interior targets of a uniform bar share one stencil over a window of W
+//! consecutive sources; there W is made a compile-time constant, so the sums are
+//! unrolled, free of bounds checks and of index loads, and the loop over the
+//! targets is a plain one the compiler can vectorise. Both paths add the terms
+//! in the order of the stencil, so they give the same bits.
+
+use crate::operators::Stencils;
+use std::ops::Range;
+
+/// Runs `$body` with `$w` a constant equal to `$len` for the widths of the
+/// common smoothing lengths (h/dx up to 3), else `$fallback`.
+macro_rules! with_width {
+    ($len:expr, $w:ident => $body:expr, _ => $fallback:expr) => {
+        with_width!(@ $len, $w, $body, $fallback, 1 2 3 4 5 6 7 8 9 10 11 12)
+    };
+    (@ $len:expr, $w:ident, $body:expr, $fallback:expr, $($n:literal)*) => {
+        match $len {
+            $($n => {
+                const $w: usize = $n;
+                $body
+            })*
+            _ => $fallback,
+        }
+    };
+}
+
+/// The part of `targets` that reads a window of consecutive sources through the
+/// shared stencil: `(lo, hi)`, empty (`lo == hi == targets.end`) if none.
+fn windowed(stencils: &Stencils<1>, targets: &Range<usize>) -> (usize, usize) {
+    match stencils.uniform_range() {
+        Some(u) if stencils.window(u.start).is_some() => {
+            let lo = u.start.clamp(targets.start, targets.end);
+            let hi = u.end.clamp(lo, targets.end);
+            (lo, hi)
+        }
+        _ => (targets.end, targets.end),
+    }
+}
+
+/// For the targets `targets`: `value[i - targets.start] = sum_j w_ij f_j` and
+/// `gradient[i - targets.start] = sum_j g_ij f_j + s_i value_i`, with f_j =
+/// `field[j - base]`. Every neighbour of the targets must lie in `field`.
+pub(super) fn value_and_gradient(
+    stencils: &Stencils<1>,
+    targets: Range<usize>,
+    base: usize,
+    field: &[f64],
+    value: &mut [f64],
+    gradient: &mut [f64],
+) {
+    let t0 = targets.start;
+    let explicit = |i: usize, value: &mut [f64], gradient: &mut [f64]| {
+        let (mut a, mut b) = (0.0, 0.0);
+        let s = stencils.for_each_neighbour(i, |j, w, g| {
+            a += w * field[j - base];
+            b += g[0] * field[j - base];
+        })[0];
+        value[i - t0] = a;
+        gradient[i - t0] = b + s * a;
+    };
+    let (lo, hi) = windowed(stencils, &targets);
+    for i in t0..lo {
+        explicit(i, value, gradient);
+    }
+    if lo < hi {
+        let (start, w, g, s) = stencils.window(lo).expect("a window");
+        let source = &field[start - base..];
+        let (value_part, gradient_part) = (
+            &mut value[lo - t0..hi - t0],
+            &mut gradient[lo - t0..hi - t0],
+        );
+        with_width!(w.len(), W => window_value_and_gradient::<W>(
+                w.try_into().expect("width"),
+                g.try_into().expect("width"),
+                s,
+                source,
+                value_part,
+                gradient_part,
+            ),
+            _ => for i in lo..hi {
+                explicit(i, value, gradient);
+            }
+        );
+    }
+    for i in hi..targets.end {
+        explicit(i, value, gradient);
+    }
+}
+
+/// For the targets `targets`: `value[i - targets.start] = sum_j w_ij f_j`, with
+/// f_j = `field[j - base]`. Every neighbour of the targets must lie in `field`.
+pub(super) fn value(
+    stencils: &Stencils<1>,
+    targets: Range<usize>,
+    base: usize,
+    field: &[f64],
+    value: &mut [f64],
+) {
+    let t0 = targets.start;
+    let explicit = |i: usize, value: &mut [f64]| {
+        let mut a = 0.0;
+        stencils.for_each_neighbour(i, |j, w, _| a += w * field[j - base]);
+        value[i - t0] = a;
+    };
+    let (lo, hi) = windowed(stencils, &targets);
+    for i in t0..lo {
+        explicit(i, value);
+    }
+    if lo < hi {
+        let (start, w, _, _) = stencils.window(lo).expect("a window");
+        let source = &field[start - base..];
+        let part = &mut value[lo - t0..hi - t0];
+        with_width!(w.len(), W => window_value::<W>(w.try_into().expect("width"), source, part),
+            _ => for i in lo..hi {
+                explicit(i, value);
+            }
+        );
+    }
+    for i in hi..targets.end {
+        explicit(i, value);
+    }
+}
+
+/// The interior: target t reads `source[t..t + W]`.
+#[inline(always)]
+fn window_value_and_gradient<const W: usize>(
+    w: &[f64; W],
+    g: &[f64; W],
+    s: f64,
+    source: &[f64],
+    value: &mut [f64],
+    gradient: &mut [f64],
+) {
+    let n = value.len().min(gradient.len());
+    let source = &source[..n + W - 1];
+    for t in 0..n {
+        let (mut a, mut b) = (0.0, 0.0);
+        for m in 0..W {
+            a += w[m] * source[t + m];
+            b += g[m] * source[t + m];
+        }
+        value[t] = a;
+        gradient[t] = b + s * a;
+    }
+}
+
+/// The interior: target t reads `source[t..t + W]`.
+#[inline(always)]
+fn window_value<const W: usize>(w: &[f64; W], source: &[f64], value: &mut [f64]) {
+    let n = value.len();
+    let source = &source[..n + W - 1];
+    for (t, out) in value.iter_mut().enumerate() {
+        let mut a = 0.0;
+        for m in 0..W {
+            a += w[m] * source[t + m];
+        }
+        *out = a;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::CubicBSpline;
+    use crate::operators::Interpolation;
+    use crate::particles::BarParticles;
+
+    /// The windowed and the explicit paths give the same bits, over a range that
+    /// crosses both, with any base.
+    #[test]
+    fn both_paths_give_the_same_bits() {
+        for h_over_dx in [0.6, 1.0, 1.5, 3.5] {
+            let bar = BarParticles::new(1.0, 41);
+            let s = Stencils::build(
+                &bar.virtual_,
+                &bar.real,
+                CubicBSpline,
+                h_over_dx * bar.dx,
+                Interpolation::Shepard,
+            )
+            .unwrap();
+            let field: Vec<f64> = (0..41).map(|j| (0.3 * j as f64).sin() + 2.0).collect();
+            let nv = bar.virtual_.len();
+            let (mut v, mut g, mut v2) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
+            value_and_gradient(&s, 0..nv, 0, &field, &mut v, &mut g);
+            value(&s, 0..nv, 0, &field, &mut v2);
+            for k in 0..nv {
+                let mut a = 0.0;
+                let mut b = 0.0;
+                let sw = s.for_each_neighbour(k, |j, w, gj| {
+                    a += w * field[j];
+                    b += gj[0] * field[j];
+                })[0];
+                assert_eq!(v[k].to_bits(), a.to_bits(), "h/dx {h_over_dx}, target {k}");
+                assert_eq!(v2[k].to_bits(), a.to_bits());
+                assert_eq!(g[k].to_bits(), (b + sw * a).to_bits());
+            }
+            // A part of the range, reading a field that starts at source 3.
+            let (mut v3, mut g3) = (vec![0.0; 20], vec![0.0; 20]);
+            let (lo, hi) = (10, 30);
+            let start = 3;
+            value_and_gradient(&s, lo..hi, start, &field[start..], &mut v3, &mut g3);
+            assert_eq!(v3, v[lo..hi]);
+            assert_eq!(g3, g[lo..hi]);
+        }
+    }
+}

@@ -29,6 +29,82 @@ pub struct Rates {
     pub damage: f64,
 }
 
+/// One material point's constitutive model, as the schemes call it. Each model
+/// implements it, so that a step can be compiled for one model, with no
+/// dispatch per point; [`Material`] dispatches it by a `match`.
+pub trait Model: Sync {
+    /// The rates of a point with stress `sigma`, accumulated viscoplastic strain
+    /// `kappa` and damage `damage` (zero for a failed point).
+    fn rates(&self, sigma: f64, kappa: f64, damage: f64) -> Rates;
+
+    /// The damage D(kappa) (eq. 9); zero for the models without damage.
+    fn damage(&self, _kappa: f64) -> f64 {
+        0.0
+    }
+
+    /// Whether a point of this state has failed: damage at or above
+    /// `critical_damage`, or a yield stress softened to zero.
+    fn has_failed(&self, kappa: f64, damage: f64) -> bool;
+
+    /// Whether a point of this state fails within the next step of length dt: it
+    /// has failed already ([`Model::has_failed`]), or its damage rate would
+    /// carry it past `critical_damage` within dt. Near complete damage the damage
+    /// rate grows like the effective overstress sigma / (1 - D); an explicit step
+    /// cannot follow it there, and the point is at the end of its softening branch
+    /// within the step anyway: it fails now rather than overshoot.
+    fn fails_within(&self, _sigma: f64, kappa: f64, damage: f64, _dt: f64) -> bool {
+        self.has_failed(kappa, damage)
+    }
+}
+
+impl Model for Elastic {
+    #[inline]
+    fn rates(&self, _sigma: f64, _kappa: f64, _damage: f64) -> Rates {
+        Rates::default()
+    }
+
+    #[inline]
+    fn has_failed(&self, _kappa: f64, _damage: f64) -> bool {
+        false
+    }
+}
+
+impl Model for Perzyna {
+    #[inline]
+    fn rates(&self, sigma: f64, kappa: f64, _damage: f64) -> Rates {
+        Perzyna::rates(self, sigma, kappa)
+    }
+
+    #[inline]
+    fn has_failed(&self, kappa: f64, _damage: f64) -> bool {
+        self.current_yield(kappa) <= 0.0
+    }
+}
+
+impl Model for ViscoplasticDamage {
+    #[inline]
+    fn rates(&self, sigma: f64, kappa: f64, damage: f64) -> Rates {
+        ViscoplasticDamage::rates(self, sigma, kappa, damage)
+    }
+
+    #[inline]
+    fn damage(&self, kappa: f64) -> f64 {
+        ViscoplasticDamage::damage(self, kappa)
+    }
+
+    #[inline]
+    fn has_failed(&self, kappa: f64, damage: f64) -> bool {
+        damage >= self.critical_damage || self.base().current_yield(kappa) <= 0.0
+    }
+
+    #[inline]
+    fn fails_within(&self, sigma: f64, kappa: f64, damage: f64, dt: f64) -> bool {
+        self.has_failed(kappa, damage)
+            || damage + dt * ViscoplasticDamage::rates(self, sigma, kappa, damage).damage
+                >= self.critical_damage
+    }
+}
+
 /// The material of the bar, selected by `model`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "model", rename_all = "kebab-case")]
@@ -75,9 +151,9 @@ impl Material {
     #[inline]
     pub fn rates(&self, sigma: f64, kappa: f64, damage: f64) -> Rates {
         match self {
-            Material::Elastic(_) => Rates::default(),
-            Material::Viscoplastic(m) => m.rates(sigma, kappa),
-            Material::ViscoplasticDamage(m) => m.rates(sigma, kappa, damage),
+            Material::Elastic(m) => m.rates(sigma, kappa, damage),
+            Material::Viscoplastic(m) => Model::rates(m, sigma, kappa, damage),
+            Material::ViscoplasticDamage(m) => Model::rates(m, sigma, kappa, damage),
         }
     }
 
@@ -85,40 +161,30 @@ impl Material {
     #[inline]
     pub fn damage(&self, kappa: f64) -> f64 {
         match self {
-            Material::ViscoplasticDamage(m) => m.damage(kappa),
-            _ => 0.0,
+            Material::Elastic(m) => m.damage(kappa),
+            Material::Viscoplastic(m) => Model::damage(m, kappa),
+            Material::ViscoplasticDamage(m) => Model::damage(m, kappa),
         }
     }
 
-    /// Whether a point of this state has failed: damage at or above
-    /// `critical_damage`, or a yield stress softened to zero.
+    /// Whether a point of this state has failed ([`Model::has_failed`]).
     #[inline]
     pub fn has_failed(&self, kappa: f64, damage: f64) -> bool {
         match self {
-            Material::Elastic(_) => false,
-            Material::Viscoplastic(m) => m.current_yield(kappa) <= 0.0,
-            Material::ViscoplasticDamage(m) => {
-                damage >= m.critical_damage || m.base().current_yield(kappa) <= 0.0
-            }
+            Material::Elastic(m) => m.has_failed(kappa, damage),
+            Material::Viscoplastic(m) => m.has_failed(kappa, damage),
+            Material::ViscoplasticDamage(m) => m.has_failed(kappa, damage),
         }
     }
 
-    /// Whether a point of this state fails within the next step of length dt: it
-    /// has failed already ([`Material::has_failed`]), or its damage rate would
-    /// carry it past `critical_damage` within dt. Near complete damage the damage
-    /// rate grows like the effective overstress sigma / (1 - D); an explicit step
-    /// cannot follow it there, and the point is at the end of its softening branch
-    /// within the step anyway: it fails now rather than overshoot.
+    /// Whether a point of this state fails within the next step of length dt
+    /// ([`Model::fails_within`]).
     #[inline]
     pub fn fails_within(&self, sigma: f64, kappa: f64, damage: f64, dt: f64) -> bool {
-        if self.has_failed(kappa, damage) {
-            return true;
-        }
         match self {
-            Material::ViscoplasticDamage(m) => {
-                damage + dt * m.rates(sigma, kappa, damage).damage >= m.critical_damage
-            }
-            _ => false,
+            Material::Elastic(m) => m.fails_within(sigma, kappa, damage, dt),
+            Material::Viscoplastic(m) => m.fails_within(sigma, kappa, damage, dt),
+            Material::ViscoplasticDamage(m) => m.fails_within(sigma, kappa, damage, dt),
         }
     }
 

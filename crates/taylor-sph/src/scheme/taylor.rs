@@ -28,7 +28,7 @@
 
 use super::gather::{value, value_and_gradient};
 use crate::boundary::{Boundary, Prescribed};
-use crate::material::Material;
+use crate::material::{Material, Model};
 use crate::operators::Stencils;
 use crate::state::BarState;
 use rayon::prelude::*;
@@ -326,11 +326,11 @@ fn blocks(nr: usize, real_to_virtual: &Stencils<1>, virtual_to_real: &Stencils<1
 }
 
 /// What every block of one step reads.
-struct StepContext<'a> {
+struct StepContext<'a, M> {
     dt: f64,
     inv_rho: f64,
     e: f64,
-    material: &'a Material,
+    material: &'a M,
     real_to_virtual: &'a Stencils<1>,
     virtual_to_real: &'a Stencils<1>,
     state: &'a BarState,
@@ -340,7 +340,7 @@ struct StepContext<'a> {
     bounds: (f64, f64),
 }
 
-impl StepContext<'_> {
+impl<M: Model> StepContext<'_, M> {
     /// Both steps for the real particles of `block`, into `out`. `INELASTIC =
     /// false` leaves out the source, the damage and the internal variables,
     /// which vanish for the elastic material; the arithmetic of the rest is the
@@ -684,17 +684,19 @@ impl TaylorScheme {
 
     /// Advances `state` by one step, or leaves it untouched and says why not.
     pub fn step(&mut self, state: &mut BarState) -> Result<StepInfo, SchemeError> {
-        if matches!(self.material, Material::Elastic(_)) {
-            self.step_with::<false>(state)
-        } else {
-            self.step_with::<true>(state)
+        match self.material {
+            Material::Elastic(m) => self.step_with::<false, _>(&m, state),
+            Material::Viscoplastic(m) => self.step_with::<true, _>(&m, state),
+            Material::ViscoplasticDamage(m) => self.step_with::<true, _>(&m, state),
         }
     }
 
-    /// One step, block by block: on the calling thread for short bars, else in
-    /// contiguous groups of blocks on the caller's rayon pool.
-    fn step_with<const INELASTIC: bool>(
+    /// One step with the model `material` (that of the bar), block by block: on
+    /// the calling thread for short bars, else in contiguous groups of blocks on
+    /// the caller's rayon pool.
+    fn step_with<const INELASTIC: bool, M: Model>(
         &mut self,
+        material: &M,
         state: &mut BarState,
     ) -> Result<StepInfo, SchemeError> {
         let dt = self.dt;
@@ -714,7 +716,7 @@ impl TaylorScheme {
             dt,
             inv_rho: 1.0 / self.material.density(),
             e: self.material.young_modulus(),
-            material: &self.material,
+            material,
             real_to_virtual: &self.real_to_virtual,
             virtual_to_real: &self.virtual_to_real,
             state,

@@ -4,6 +4,7 @@
 //! thread counts, with the resident memory per real particle.
 
 use crate::cli::BenchArgs;
+use crate::plot::{Figure, Panel, Series, Stroke};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
@@ -190,6 +191,47 @@ fn measure(
     })
 }
 
+/// Nanoseconds per real-particle step against log10 N, one panel per bar.
+fn scaling_figure(bars: &[Measurement]) -> Figure {
+    let panels = ["elastic", "damage"]
+        .iter()
+        .map(|&case| {
+            let mut series = Vec::new();
+            for h_over_dx in [0.6, 1.0] {
+                for threads in [1, 2] {
+                    let mut points: Vec<(f64, f64)> = bars
+                        .iter()
+                        .filter(|m| {
+                            m.case == case && m.h_over_dx == h_over_dx && m.threads == threads
+                        })
+                        .map(|m| {
+                            (
+                                (m.particles as f64).log10(),
+                                1e9 / m.particle_steps_per_second,
+                            )
+                        })
+                        .collect();
+                    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    series.push(Series {
+                        label: format!("h/dx = {h_over_dx}, {threads} thread(s)"),
+                        points,
+                        stroke: Stroke::Points,
+                        colour: None,
+                    });
+                }
+            }
+            Panel {
+                title: format!("{case} bar: time per real-particle step"),
+                x_label: "log10 N (real particles)".into(),
+                y_label: "ns per particle-step".into(),
+                series,
+                log_y: false,
+            }
+        })
+        .collect();
+    Figure { panels }
+}
+
 pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
     let repeat = args.repeat.max(1);
     let mut triads = Vec::new();
@@ -249,6 +291,14 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
                     bars.push(m);
                 }
             }
+        }
+    }
+    if let Some(dir) = &args.plot {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", dir.display()))?;
+        scaling_figure(&bars).write(dir, "bench_scaling")?;
+        if !args.json {
+            say!("wrote {}", dir.join("bench_scaling.png").display());
         }
     }
     if args.json {

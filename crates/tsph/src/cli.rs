@@ -248,6 +248,10 @@ pub struct BenchArgs {
     /// Elements per array of the triad (three arrays of doubles).
     #[arg(long, default_value_t = 1 << 25)]
     pub triad_elements: usize,
+    /// Also draw the time per particle-step against N into this directory
+    /// (bench_scaling.svg and .png).
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
     /// Print the measurements as JSON.
     #[arg(long)]
     pub json: bool,

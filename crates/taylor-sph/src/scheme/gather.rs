@@ -44,6 +44,7 @@ fn windowed(stencils: &Stencils<1>, targets: &Range<usize>) -> (usize, usize) {
 /// For the targets `targets`: `value[i - targets.start] = sum_j w_ij f_j` and
 /// `gradient[i - targets.start] = sum_j g_ij f_j + s_i value_i`, with f_j =
 /// `field[j - base]`. Every neighbour of the targets must lie in `field`.
+#[inline(always)]
 pub(super) fn value_and_gradient(
     stencils: &Stencils<1>,
     targets: Range<usize>,
@@ -93,6 +94,7 @@ pub(super) fn value_and_gradient(
 
 /// For the targets `targets`: `value[i - targets.start] = sum_j w_ij f_j`, with
 /// f_j = `field[j - base]`. Every neighbour of the targets must lie in `field`.
+#[inline(always)]
 pub(super) fn value(
     stencils: &Stencils<1>,
     targets: Range<usize>,

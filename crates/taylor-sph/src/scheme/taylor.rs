@@ -348,27 +348,44 @@ impl<M: Model> StepContext<'_, M> {
     ///
     /// The pointwise updates read up to nine arrays at one index: index loops
     /// over slices of the block's length read more plainly than nine-way zips.
-    #[allow(clippy::needless_range_loop)]
+    #[inline(always)]
     fn advance<const INELASTIC: bool>(
         &self,
         block: &Block,
         scratch: &mut Scratch,
         out: &mut Out<'_>,
     ) -> Outcome {
-        let Self {
+        advance::<INELASTIC, M>(self, block, scratch, out)
+    }
+}
+
+/// [`StepContext::advance`]. Compiled also for x86-64 with AVX2 and chosen at
+/// run time where the processor has it: the gathers then run four lanes wide.
+/// Rust never fuses a multiply and an add, so both versions give the same bits.
+#[multiversion::multiversion(targets("x86_64+avx2"))]
+#[allow(clippy::needless_range_loop)]
+fn advance<const INELASTIC: bool, M: Model>(
+    context: &StepContext<'_, M>,
+    block: &Block,
+    scratch: &mut Scratch,
+    out: &mut Out<'_>,
+) -> Outcome {
+    {
+        let StepContext {
             dt,
             inv_rho,
             e,
             material,
             state,
             ..
-        } = *self;
+        } = *context;
+        let this = context;
         let sources = block.sources.clone();
         let (s0, ns) = (sources.start, sources.len());
         let (v0, nv) = (block.virtuals.start, block.virtuals.len());
         let (a, nr) = (block.reals.start, block.reals.len());
-        let rv = self.real_to_virtual;
-        let vr = self.virtual_to_real;
+        let rv = this.real_to_virtual;
+        let vr = this.virtual_to_real;
         let half_dt = 0.5 * dt;
 
         // First step, eq. 19 and 33: U^{n+1/2} at the virtual particles.
@@ -463,7 +480,7 @@ impl<M: Model> StepContext<'_, M> {
         value_and_gradient(vr, reals.clone(), v0, v_half, v_self, dv_half);
         // At an end, the prescribed unknown's self-value in its gradient is its
         // value centred over the step.
-        for &(i, which, centred) in &self.ends {
+        for &(i, which, centred) in &this.ends {
             if reals.contains(&i) {
                 let (mut ds, mut dvv) = (0.0, 0.0);
                 let s = vr.for_each_neighbour(i, |j, _, g| {
@@ -518,6 +535,8 @@ impl<M: Model> StepContext<'_, M> {
             let damage_now = &state.damage[reals.clone()];
             for m in 0..nr {
                 if failed_now[m] {
+                    // A failed particle's material state, its strain with it, is frozen.
+                    out.eps[m] = now.2[m];
                     out.sigma[m] = 0.0;
                     out.kappa[m] = kappa_now[m];
                     out.damage[m] = 1.0;
@@ -545,7 +564,7 @@ impl<M: Model> StepContext<'_, M> {
         }
 
         // The checks, while the block's values are in cache.
-        let (sigma_bound, v_bound) = self.bounds;
+        let (sigma_bound, v_bound) = this.bounds;
         let within = |values: &[f64], bound: f64| {
             values
                 .iter()

@@ -120,6 +120,25 @@ fn section_4_3_as_stated_runs_to_complete_failure_at_the_fixed_end() {
 }
 
 #[test]
+fn a_failed_particles_material_state_and_strain_stay_frozen() {
+    let mut sim = Simulation::new(&damage_bar(), false).unwrap();
+    let mut frozen: Vec<Option<(f64, f64)>> = vec![None; sim.state().sigma.len()];
+    for _ in 0..sim.plan().steps {
+        for f in sim.step().unwrap() {
+            let s = sim.state();
+            frozen[f.index] = Some((s.eps[f.index], s.kappa[f.index]));
+        }
+    }
+    let s = sim.state();
+    let failed: Vec<usize> = (0..frozen.len()).filter(|&i| frozen[i].is_some()).collect();
+    assert!(!failed.is_empty());
+    for i in failed {
+        assert!(s.failed[i] && s.damage[i] == 1.0 && s.sigma[i] == 0.0);
+        assert_eq!(Some((s.eps[i], s.kappa[i])), frozen[i], "particle {i}");
+    }
+}
+
+#[test]
 fn complete_failure_stays_stable_and_energy_consistent_at_coarse_resolution() {
     // Without predictive failure (a point fails when its damage rate would carry
     // it past the critical damage within the step) the coarse bar blew up next to

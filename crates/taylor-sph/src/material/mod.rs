@@ -99,9 +99,11 @@ impl Model for ViscoplasticDamage {
 
     #[inline]
     fn fails_within(&self, sigma: f64, kappa: f64, damage: f64, dt: f64) -> bool {
+        // Below the damage threshold the damage rate vanishes.
         self.has_failed(kappa, damage)
-            || damage + dt * ViscoplasticDamage::rates(self, sigma, kappa, damage).damage
-                >= self.critical_damage
+            || (kappa >= self.damage_threshold
+                && damage + dt * ViscoplasticDamage::rates(self, sigma, kappa, damage).damage
+                    >= self.critical_damage)
     }
 }
 

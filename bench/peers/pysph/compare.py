@@ -29,12 +29,12 @@ def one_thread():
     return env
 
 
-def run_pysph(particles, courant, repeat):
+def run_pysph(particles, courant, hdx, repeat):
     best = None
     for _ in range(repeat):
         out = subprocess.run(
             [sys.executable, str(HERE / "dyka_bar.py"), "--particles", str(particles),
-             "--courant", str(courant)],
+             "--courant", str(courant), "--hdx", str(hdx)],
             check=True, capture_output=True, text=True, env=one_thread(),
         ).stdout
         r = json.loads(out.strip().splitlines()[-1])
@@ -88,28 +88,44 @@ def main():
     parser.add_argument("--tsph", required=True, help="the tsph binary")
     parser.add_argument("--particles", type=int, nargs="+", default=[41, 161, 641, 2561])
     parser.add_argument("--courant", type=float, default=1.0)
+    parser.add_argument(
+        "--pysph-hdx", type=float, nargs="+", default=[1.3, 2.0],
+        help="PySPH's h/dx: 1.3 is its usual; at 2.0 its kernel gradient is exact "
+        "for linear fields on a uniform lattice, at 1.3 it is 2.2 %% too large",
+    )
     parser.add_argument("--repeat", type=int, default=3, help="best of this many runs")
     parser.add_argument("--out", type=Path, default=Path("peer.json"))
     args = parser.parse_args()
     rows = []
     for n in args.particles:
-        for r in (run_tsph(args.tsph, n, args.courant, args.repeat),
-                  run_pysph(n, args.courant, args.repeat)):
+        runs = [run_tsph(args.tsph, n, args.courant, args.repeat)]
+        runs += [run_pysph(n, args.courant, hdx, args.repeat) for hdx in args.pysph_hdx]
+        for r in runs:
             rows.append(r)
             print(json.dumps(r), file=sys.stderr)
     args.out.write_text(json.dumps(rows, indent=2) + "\n")
-    print("| N | steps | tsph s / particle-step | PySPH s / particle-step | ratio "
-          "| tsph L2 error (v) | PySPH L2 error (v) |")
-    print("|---|---|---|---|---|---|---|")
+
+    def pysph(n, hdx):
+        return next(r for r in rows if r["code"] == "pysph" and r["particles"] == n
+                    and r["h_over_dx"] == hdx)
+
+    head = ["N", "steps", "tsph s / particle-step"]
+    head += [f"PySPH h = {h} dx, s / particle-step (ratio)" for h in args.pysph_hdx]
+    head += ["tsph L2 error (v)"] + [f"PySPH h = {h} dx, L2 error (v)" for h in args.pysph_hdx]
+    print("| " + " | ".join(head) + " |")
+    print("|" + "---|" * len(head))
     for n in args.particles:
         a = next(r for r in rows if r["code"] == "tsph" and r["particles"] == n)
-        b = next(r for r in rows if r["code"] == "pysph" and r["particles"] == n)
-        ratio = b["seconds_per_particle_step"] / a["seconds_per_particle_step"]
-        pe = b["l2_velocity_error"]
-        print(f"| {n} | {a['steps']} / {b['steps']} | {a['seconds_per_particle_step']:.2e} "
-              f"| {b['seconds_per_particle_step']:.2e} | {ratio:.0f} "
-              f"| {a['l2_velocity_error']:.1e} | {'diverged' if pe is None else f'{pe:.3f}'} |")
-
+        cells = [str(n), str(a["steps"]), f"{a['seconds_per_particle_step']:.2e}"]
+        for h in args.pysph_hdx:
+            b = pysph(n, h)
+            ratio = b["seconds_per_particle_step"] / a["seconds_per_particle_step"]
+            cells.append(f"{b['seconds_per_particle_step']:.2e} ({ratio:.0f})")
+        cells.append(f"{a['l2_velocity_error']:.1e}")
+        for h in args.pysph_hdx:
+            e = pysph(n, h)["l2_velocity_error"]
+            cells.append("diverged" if e is None else f"{e:.3f}")
+        print("| " + " | ".join(cells) + " |")
 
 if __name__ == "__main__":
     main()

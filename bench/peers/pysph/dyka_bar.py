@@ -8,9 +8,14 @@ fixed at x = L; to t = 1e-4 s with the time step given.
 
 What PySPH is given, and why:
 * ElasticSolidsScheme(dim=1) with its defaults (Monaghan artificial viscosity
-  alpha = beta = 1, artificial stress eps = 0.3, XSPH eps = 0.5), the cubic
-  spline with h = 1.3 dx (PySPH's usual), the EPEC integrator (two evaluations
-  of the accelerations per step).
+  alpha = beta = 1, XSPH eps = 0.5; its artificial stress acts only with a
+  kernel-correction spacing `wdeltap` > 0, which it leaves at -1, i.e. off), the
+  cubic spline with h = 1.3 dx (PySPH's usual; --hdx), the EPEC integrator (two
+  evaluations of the accelerations per step). Without the artificial viscosity
+  the bar blows up.
+* PySPH's gradients are not corrected: on a uniform lattice the SPH derivative
+  of a linear field, sum_b dx (x_b - x_a) dW/dx_a, is 1.0224 for h = 1.3 dx (and
+  exactly 1 for h = dx and 2 dx), so its waves run 2.2 % fast at every N.
 * nu = 0: its stress is -p + s with p = c0^2 (rho - rho0), c0^2 = K / rho0, and
   a deviatoric rate 2 G (eps_dot - tr/3); in 1D the wave modulus is K + 4 G / 3,
   which is E only for nu = 0. The initial tension sigma0 is then p = -sigma0/3

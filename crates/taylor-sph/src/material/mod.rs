@@ -55,6 +55,14 @@ pub trait Model: Sync {
     fn fails_within(&self, _sigma: f64, kappa: f64, damage: f64, _dt: f64) -> bool {
         self.has_failed(kappa, damage)
     }
+
+    /// Whether a point of this state is certainly at rest, so that a scheme may
+    /// skip the model: D(kappa) = 0 and `damage` = 0, the point has not failed and
+    /// does not fail within a step, and [`Model::rates`] returns
+    /// `Rates::default()`, to the bit. `false` is always correct (the default).
+    fn at_rest(&self, _sigma: f64, _kappa: f64, _damage: f64) -> bool {
+        false
+    }
 }
 
 impl Model for Elastic {
@@ -70,6 +78,14 @@ impl Model for Elastic {
 }
 
 impl Model for Perzyna {
+    /// A positive yield stress not exceeded: `rates` then returns zero rates.
+    #[inline]
+    fn at_rest(&self, sigma: f64, kappa: f64, _damage: f64) -> bool {
+        let f0 = self.current_yield(kappa);
+        // `&`, not `&&`: no branches, so that a loop over points vectorises.
+        (f0 > 0.0) & (sigma.abs() <= f0)
+    }
+
     #[inline]
     fn rates(&self, sigma: f64, kappa: f64, _damage: f64) -> Rates {
         Perzyna::rates(self, sigma, kappa)
@@ -82,6 +98,16 @@ impl Model for Perzyna {
 }
 
 impl Model for ViscoplasticDamage {
+    /// Undamaged, below the damage threshold, with a positive yield stress not
+    /// exceeded: `rates` then takes its early return, `damage` is 0 and
+    /// `fails_within` is false.
+    #[inline]
+    fn at_rest(&self, sigma: f64, kappa: f64, damage: f64) -> bool {
+        let f0 = self.base().current_yield(kappa);
+        // `&`, not `&&`: no branches, so that a loop over points vectorises.
+        (damage == 0.0) & (kappa < self.damage_threshold) & (f0 > 0.0) & (sigma.abs() <= f0)
+    }
+
     #[inline]
     fn rates(&self, sigma: f64, kappa: f64, damage: f64) -> Rates {
         ViscoplasticDamage::rates(self, sigma, kappa, damage)

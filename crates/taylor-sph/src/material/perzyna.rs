@@ -69,6 +69,10 @@ impl Perzyna {
             return Rates::default();
         }
         let eps_vp = self.flow_rate(sigma, f0);
+        if eps_vp == 0.0 {
+            // No flow: all rates zero (and S_sigma +0, not -E 0 = -0).
+            return Rates::default();
+        }
         Rates {
             sigma: -self.young_modulus * eps_vp,
             kappa: eps_vp.abs(),

@@ -92,38 +92,51 @@ pub(super) fn value_and_gradient(
     }
 }
 
-/// For the targets `targets`: `value[i - targets.start] = sum_j w_ij f_j`, with
-/// f_j = `field[j - base]`. Every neighbour of the targets must lie in `field`.
+/// For the targets `targets` and each of F fields: `values[f][i - targets.start]
+/// = sum_j w_ij f_j`, with f_j = `fields[f][j - base]`; one pass for all F. Every
+/// neighbour of the targets must lie in each field.
 #[inline(always)]
-pub(super) fn value(
+pub(super) fn values<const F: usize>(
     stencils: &Stencils<1>,
     targets: Range<usize>,
     base: usize,
-    field: &[f64],
-    value: &mut [f64],
+    fields: [&[f64]; F],
+    mut values: [&mut [f64]; F],
 ) {
     let t0 = targets.start;
-    let explicit = |i: usize, value: &mut [f64]| {
-        let mut a = 0.0;
-        stencils.for_each_neighbour(i, |j, w, _| a += w * field[j - base]);
-        value[i - t0] = a;
+    let explicit = |i: usize, values: &mut [&mut [f64]; F]| {
+        let mut a = [0.0; F];
+        stencils.for_each_neighbour(i, |j, w, _| {
+            for (a, field) in a.iter_mut().zip(&fields) {
+                *a += w * field[j - base];
+            }
+        });
+        for (value, a) in values.iter_mut().zip(a) {
+            value[i - t0] = a;
+        }
     };
     let (lo, hi) = windowed(stencils, &targets);
     for i in t0..lo {
-        explicit(i, value);
+        explicit(i, &mut values);
     }
     if lo < hi {
         let (start, w, _, _) = stencils.window(lo).expect("a window");
-        let source = &field[start - base..];
-        let part = &mut value[lo - t0..hi - t0];
-        with_width!(w.len(), W => window_value::<W>(w.try_into().expect("width"), source, part),
+        let sources = fields.map(|f| &f[start - base..]);
+        with_width!(w.len(), W => {
+            let n = hi - lo;
+            let sources = sources.map(|f| &f[..n + W - 1]);
+            let w: &[f64; W] = w.try_into().expect("width");
+            for (value, source) in values.iter_mut().zip(sources) {
+                window_value::<W>(w, source, &mut value[lo - t0..hi - t0]);
+            }
+        },
             _ => for i in lo..hi {
-                explicit(i, value);
+                explicit(i, &mut values);
             }
         );
     }
     for i in hi..targets.end {
-        explicit(i, value);
+        explicit(i, &mut values);
     }
 }
 
@@ -189,7 +202,7 @@ mod tests {
             let nv = bar.virtual_.len();
             let (mut v, mut g, mut v2) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
             value_and_gradient(&s, 0..nv, 0, &field, &mut v, &mut g);
-            value(&s, 0..nv, 0, &field, &mut v2);
+            values(&s, 0..nv, 0, [&field], [&mut v2]);
             for k in 0..nv {
                 let mut a = 0.0;
                 let mut b = 0.0;

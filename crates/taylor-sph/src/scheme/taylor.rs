@@ -26,7 +26,7 @@
 //! from the same data: the result does not depend on the blocks, nor on the
 //! threads that run them.
 
-use super::gather::{value, value_and_gradient};
+use super::gather::{value_and_gradient, values};
 use crate::boundary::{Boundary, Prescribed};
 use crate::material::{Material, Model};
 use crate::operators::Stencils;
@@ -144,6 +144,8 @@ struct Scratch {
     kappa_rate_half: Vec<f64>,
     /// At its real particles, the half-step fields interpolated (eq. 34).
     at_real: AtReal,
+    /// Which points of a pass are at rest (`Model::at_rest`): 1, else 0.
+    rest: Vec<u8>,
 }
 
 /// The gathers of the second step at a block's real particles.
@@ -188,6 +190,14 @@ impl Scratch {
                 source: some(reals),
                 kappa_rate: some(reals),
             },
+            rest: vec![
+                0;
+                if inelastic {
+                    sources.max(virtuals).max(reals)
+                } else {
+                    0
+                }
+            ],
         }
     }
 
@@ -220,7 +230,8 @@ impl Scratch {
         ]
         .iter()
         .map(|a| a.capacity() * 8)
-        .sum()
+        .sum::<usize>()
+            + self.rest.capacity()
     }
 }
 
@@ -290,6 +301,28 @@ fn cut(next: &mut BarState) -> Vec<Out<'_>> {
             failed,
         })
         .collect()
+}
+
+/// Calls `f(k)` for every k with `rest[k] == 0`, in order, skipping eight
+/// points at rest at a time.
+fn for_each_moving(rest: &[u8], mut f: impl FnMut(usize)) {
+    const ALL_AT_REST: u64 = u64::from_ne_bytes([1; 8]);
+    let mut chunks = rest.chunks_exact(8);
+    for (c, chunk) in chunks.by_ref().enumerate() {
+        if u64::from_ne_bytes(chunk.try_into().expect("eight")) != ALL_AT_REST {
+            for (j, &r) in chunk.iter().enumerate() {
+                if r == 0 {
+                    f(8 * c + j);
+                }
+            }
+        }
+    }
+    let start = rest.len() - chunks.remainder().len();
+    for (j, &r) in chunks.remainder().iter().enumerate() {
+        if r == 0 {
+            f(start + j);
+        }
+    }
 }
 
 /// The smallest range of sources that holds every neighbour of `targets`.
@@ -415,55 +448,66 @@ fn advance<const INELASTIC: bool, M: Model>(
                 &mut scratch.source_now[..ns],
                 &mut scratch.kappa_rate_now[..ns],
             );
-            for ((i, s), k) in sources
-                .clone()
-                .zip(source_now.iter_mut())
-                .zip(kappa_rate_now.iter_mut())
-            {
-                (*s, *k) = if state.failed[i] {
-                    (0.0, 0.0)
-                } else {
-                    let r = material.rates(state.sigma[i], state.kappa[i], state.damage[i]);
-                    (r.sigma, r.kappa)
-                };
+            // In two plain loops: the points at rest (or failed) have no rates;
+            // the few others call the model.
+            let rest = &mut scratch.rest[..ns];
+            let (sigma_s, kappa_s) = (&state.sigma[sources.clone()], &state.kappa[sources.clone()]);
+            let (damage_s, failed_s) = (
+                &state.damage[sources.clone()],
+                &state.failed[sources.clone()],
+            );
+            for m in 0..ns {
+                rest[m] =
+                    u8::from(failed_s[m] | material.at_rest(sigma_s[m], kappa_s[m], damage_s[m]));
+                source_now[m] = 0.0;
+                kappa_rate_now[m] = 0.0;
             }
+            for_each_moving(rest, |m| {
+                let r = material.rates(sigma_s[m], kappa_s[m], damage_s[m]);
+                (source_now[m], kappa_rate_now[m]) = (r.sigma, r.kappa);
+            });
             let damage = &mut scratch.damage[..nv];
             let kappa = &mut scratch.kappa[..nv];
             let source = &mut scratch.source[..nv];
             let kappa_rate = &mut scratch.kappa_rate[..nv];
-            value(
+            values(
                 rv,
                 virtuals.clone(),
                 s0,
-                &state.damage[sources.clone()],
-                damage,
+                [
+                    &state.damage[sources.clone()],
+                    &state.kappa[sources.clone()],
+                    source_now,
+                    kappa_rate_now,
+                ],
+                [&mut *damage, &mut *kappa, &mut *source, &mut *kappa_rate],
             );
-            value(
-                rv,
-                virtuals.clone(),
-                s0,
-                &state.kappa[sources.clone()],
-                kappa,
-            );
-            value(rv, virtuals.clone(), s0, source_now, source);
-            value(rv, virtuals.clone(), s0, kappa_rate_now, kappa_rate);
             let damage_half = &mut scratch.damage_half[..nv];
             let source_half = &mut scratch.source_half[..nv];
             let kappa_rate_half = &mut scratch.kappa_rate_half[..nv];
+            // kappa becomes kappa^{n+1/2}.
+            let rest = &mut scratch.rest[..nv];
             for k in 0..nv {
                 sigma_half[k] = sigma[k] + half_dt * (source[k] + e * (1.0 - damage[k]) * dv[k]);
                 v_half[k] = v[k] + half_dt * inv_rho * dsigma[k];
-                let kappa_half = kappa[k] + half_dt * kappa_rate[k];
-                let d = material.damage(kappa_half).max(damage[k]).min(1.0);
-                let r = if material.has_failed(kappa_half, d) {
+                kappa[k] += half_dt * kappa_rate[k];
+                // At rest D(kappa) = 0 and the rates vanish.
+                rest[k] = u8::from(material.at_rest(sigma_half[k], kappa[k], damage[k]));
+                damage_half[k] = 0.0f64.max(damage[k]).min(1.0);
+                source_half[k] = 0.0;
+                kappa_rate_half[k] = 0.0;
+            }
+            for_each_moving(rest, |k| {
+                let d = material.damage(kappa[k]).max(damage[k]).min(1.0);
+                let r = if material.has_failed(kappa[k], d) {
                     Default::default()
                 } else {
-                    material.rates(sigma_half[k], kappa_half, d)
+                    material.rates(sigma_half[k], kappa[k], d)
                 };
                 damage_half[k] = d;
                 source_half[k] = r.sigma;
                 kappa_rate_half[k] = r.kappa;
-            }
+            });
         } else {
             for k in 0..nv {
                 sigma_half[k] = sigma[k] + half_dt * (e * dv[k]);
@@ -508,41 +552,30 @@ fn advance<const INELASTIC: bool, M: Model>(
         if INELASTIC {
             let (dv_now, damage_half) = (&mut r.dv_now[..nr], &mut r.damage[..nr]);
             let (source_half, kappa_rate_half) = (&mut r.source[..nr], &mut r.kappa_rate[..nr]);
-            value(vr, reals.clone(), v0, &scratch.dv[..nv], dv_now);
-            value(
+            values(
                 vr,
                 reals.clone(),
                 v0,
-                &scratch.damage_half[..nv],
-                damage_half,
-            );
-            value(
-                vr,
-                reals.clone(),
-                v0,
-                &scratch.source_half[..nv],
-                source_half,
-            );
-            value(
-                vr,
-                reals.clone(),
-                v0,
-                &scratch.kappa_rate_half[..nv],
-                kappa_rate_half,
+                [
+                    &scratch.dv[..nv],
+                    &scratch.damage_half[..nv],
+                    &scratch.source_half[..nv],
+                    &scratch.kappa_rate_half[..nv],
+                ],
+                [
+                    &mut *dv_now,
+                    &mut *damage_half,
+                    &mut *source_half,
+                    &mut *kappa_rate_half,
+                ],
             );
             let failed_now = &state.failed[reals.clone()];
             let kappa_now = &state.kappa[reals.clone()];
             let damage_now = &state.damage[reals.clone()];
+            // First every particle as if at rest (D(kappa) = 0 and no failure
+            // there), then the others: failed ones frozen, the rest through the model.
+            let rest = &mut scratch.rest[..nr];
             for m in 0..nr {
-                if failed_now[m] {
-                    // A failed particle's material state, its strain with it, is frozen.
-                    out.eps[m] = now.2[m];
-                    out.sigma[m] = 0.0;
-                    out.kappa[m] = kappa_now[m];
-                    out.damage[m] = 1.0;
-                    out.failed[m] = true;
-                    continue;
-                }
                 let modulus_now = e * (1.0 - damage_now[m]);
                 let modulus_half = e * (1.0 - damage_half[m]);
                 let sigma = now.0[m]
@@ -550,13 +583,29 @@ fn advance<const INELASTIC: bool, M: Model>(
                         + (modulus_half - modulus_now) * dv_now[m]
                         + modulus_now * dv_half[m]);
                 let kappa = kappa_now[m] + dt * kappa_rate_half[m];
+                rest[m] = u8::from(!failed_now[m] & material.at_rest(sigma, kappa, damage_now[m]));
+                out.sigma[m] = sigma;
+                out.kappa[m] = kappa;
+                out.damage[m] = 0.0f64.max(damage_now[m]);
+                out.failed[m] = false;
+            }
+            for_each_moving(rest, |m| {
+                if failed_now[m] {
+                    // A failed particle's material state, its strain with it, is frozen.
+                    out.eps[m] = now.2[m];
+                    out.sigma[m] = 0.0;
+                    out.kappa[m] = kappa_now[m];
+                    out.damage[m] = 1.0;
+                    out.failed[m] = true;
+                    return;
+                }
+                let (sigma, kappa) = (out.sigma[m], out.kappa[m]);
                 let damage = material.damage(kappa).max(damage_now[m]);
                 let failed = material.fails_within(sigma, kappa, damage, dt);
                 out.sigma[m] = if failed { 0.0 } else { sigma };
-                out.kappa[m] = kappa;
                 out.damage[m] = if failed { 1.0 } else { damage };
                 out.failed[m] = failed;
-            }
+            });
         } else {
             for m in 0..nr {
                 out.sigma[m] = now.0[m] + dt * (e * dv_half[m]);

@@ -143,3 +143,39 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// Where a model says a point is at rest, skipping it is exact: its rates are
+    /// zero to the bit (+0), D(kappa) = 0, and it neither has failed nor fails
+    /// within a step. Stresses, strains and damages around the yield stress, the
+    /// damage threshold and zero, hardening and softening.
+    #[test]
+    fn a_point_at_rest_has_zero_rates_no_damage_and_does_not_fail(
+        sigma in -30e6f64..30e6,
+        kappa in prop_oneof![Just(0.0), 0.0f64..3e-3],
+        damage in prop_oneof![Just(0.0), Just(-0.0), 0.0f64..1.0],
+        hardening in prop_oneof![Just(0.0), -2e10f64..2e10],
+        dt in 1e-8f64..1e-5,
+    ) {
+        use taylor_sph::material::{Model, Rates};
+        let zero = |r: Rates| [r.sigma, r.kappa, r.eps_vp, r.damage].iter().all(|x| x.to_bits() == 0);
+        let damaging = ViscoplasticDamage {
+            hardening_modulus: hardening,
+            ..section_4_3_material()
+        };
+        if damaging.at_rest(sigma, kappa, damage) {
+            prop_assert!(zero(Model::rates(&damaging, sigma, kappa, damage)));
+            prop_assert_eq!(Model::damage(&damaging, kappa), 0.0);
+            prop_assert!(!damaging.has_failed(kappa, 0.0f64.max(damage)));
+            prop_assert!(!damaging.fails_within(sigma, kappa, 0.0f64.max(damage), dt));
+        }
+        let plastic = Perzyna { hardening_modulus: hardening, ..damaging.base() };
+        if plastic.at_rest(sigma, kappa, damage) {
+            prop_assert!(zero(Model::rates(&plastic, sigma, kappa, damage)));
+            prop_assert!(!plastic.has_failed(kappa, damage));
+            prop_assert!(!plastic.fails_within(sigma, kappa, damage, dt));
+        }
+    }
+}

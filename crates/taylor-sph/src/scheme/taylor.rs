@@ -275,7 +275,7 @@ struct Out<'a> {
 }
 
 /// `next` cut into the blocks' parts.
-fn cut(next: &mut BarState) -> Vec<Out<'_>> {
+fn cut(next: &mut BarState) -> impl Iterator<Item = Out<'_>> {
     let BarState {
         sigma,
         velocity,
@@ -300,7 +300,6 @@ fn cut(next: &mut BarState) -> Vec<Out<'_>> {
             damage,
             failed,
         })
-        .collect()
 }
 
 /// Calls `f(k)` for every k with `rest[k] == 0`, in order, skipping eight
@@ -373,28 +372,16 @@ struct StepContext<'a, M> {
     bounds: (f64, f64),
 }
 
-impl<M: Model> StepContext<'_, M> {
-    /// Both steps for the real particles of `block`, into `out`. `INELASTIC =
-    /// false` leaves out the source, the damage and the internal variables,
-    /// which vanish for the elastic material; the arithmetic of the rest is the
-    /// same, so an inelastic bar below its yield stress gives the elastic bits.
-    ///
-    /// The pointwise updates read up to nine arrays at one index: index loops
-    /// over slices of the block's length read more plainly than nine-way zips.
-    #[inline(always)]
-    fn advance<const INELASTIC: bool>(
-        &self,
-        block: &Block,
-        scratch: &mut Scratch,
-        out: &mut Out<'_>,
-    ) -> Outcome {
-        advance::<INELASTIC, M>(self, block, scratch, out)
-    }
-}
-
-/// [`StepContext::advance`]. Compiled also for x86-64 with AVX2 and chosen at
-/// run time where the processor has it: the gathers then run four lanes wide.
-/// Rust never fuses a multiply and an add, so both versions give the same bits.
+/// Both steps for the real particles of `block`, into `out`. `INELASTIC =
+/// false` leaves out the source, the damage and the internal variables, which
+/// vanish for the elastic material; the arithmetic of the rest is the same, so
+/// an inelastic bar below its yield stress gives the elastic bits.
+///
+/// Compiled also for x86-64 with AVX2 and chosen at run time where the
+/// processor has it: the plain loops then run four lanes wide. Rust never fuses
+/// a multiply and an add, so both versions give the same bits. The pointwise
+/// updates read up to nine arrays at one index: index loops over slices of the
+/// block's length read more plainly than nine-way zips.
 #[multiversion::multiversion(targets("x86_64+avx2"))]
 #[allow(clippy::needless_range_loop)]
 fn advance<const INELASTIC: bool, M: Model>(
@@ -403,234 +390,230 @@ fn advance<const INELASTIC: bool, M: Model>(
     scratch: &mut Scratch,
     out: &mut Out<'_>,
 ) -> Outcome {
-    {
-        let StepContext {
-            dt,
-            inv_rho,
-            e,
-            material,
-            state,
-            ..
-        } = *context;
-        let this = context;
-        let sources = block.sources.clone();
-        let (s0, ns) = (sources.start, sources.len());
-        let (v0, nv) = (block.virtuals.start, block.virtuals.len());
-        let (a, nr) = (block.reals.start, block.reals.len());
-        let rv = this.real_to_virtual;
-        let vr = this.virtual_to_real;
-        let half_dt = 0.5 * dt;
+    let StepContext {
+        dt,
+        inv_rho,
+        e,
+        material,
+        state,
+        ..
+    } = *context;
+    let sources = block.sources.clone();
+    let (s0, ns) = (sources.start, sources.len());
+    let (v0, nv) = (block.virtuals.start, block.virtuals.len());
+    let (a, nr) = (block.reals.start, block.reals.len());
+    let rv = context.real_to_virtual;
+    let vr = context.virtual_to_real;
+    let half_dt = 0.5 * dt;
 
-        // First step, eq. 19 and 33: U^{n+1/2} at the virtual particles.
-        let virtuals = block.virtuals.clone();
-        let (sigma, v) = (&mut scratch.sigma[..nv], &mut scratch.v[..nv]);
-        let (dsigma, dv) = (&mut scratch.dsigma[..nv], &mut scratch.dv[..nv]);
-        value_and_gradient(
+    // First step, eq. 19 and 33: U^{n+1/2} at the virtual particles.
+    let virtuals = block.virtuals.clone();
+    let (sigma, v) = (&mut scratch.sigma[..nv], &mut scratch.v[..nv]);
+    let (dsigma, dv) = (&mut scratch.dsigma[..nv], &mut scratch.dv[..nv]);
+    value_and_gradient(
+        rv,
+        virtuals.clone(),
+        s0,
+        &state.sigma[sources.clone()],
+        sigma,
+        dsigma,
+    );
+    value_and_gradient(
+        rv,
+        virtuals.clone(),
+        s0,
+        &state.velocity[sources.clone()],
+        v,
+        dv,
+    );
+    let (sigma_half, v_half) = (&mut scratch.sigma_half[..nv], &mut scratch.v_half[..nv]);
+    if INELASTIC {
+        // Rates at t^n at the sources (zero where failed).
+        let (source_now, kappa_rate_now) = (
+            &mut scratch.source_now[..ns],
+            &mut scratch.kappa_rate_now[..ns],
+        );
+        // In two plain loops: the points at rest (or failed) have no rates;
+        // the few others call the model.
+        let rest = &mut scratch.rest[..ns];
+        let (sigma_s, kappa_s) = (&state.sigma[sources.clone()], &state.kappa[sources.clone()]);
+        let (damage_s, failed_s) = (
+            &state.damage[sources.clone()],
+            &state.failed[sources.clone()],
+        );
+        for m in 0..ns {
+            rest[m] = u8::from(failed_s[m] | material.at_rest(sigma_s[m], kappa_s[m], damage_s[m]));
+            source_now[m] = 0.0;
+            kappa_rate_now[m] = 0.0;
+        }
+        for_each_moving(rest, |m| {
+            let r = material.rates(sigma_s[m], kappa_s[m], damage_s[m]);
+            (source_now[m], kappa_rate_now[m]) = (r.sigma, r.kappa);
+        });
+        let damage = &mut scratch.damage[..nv];
+        let kappa = &mut scratch.kappa[..nv];
+        let source = &mut scratch.source[..nv];
+        let kappa_rate = &mut scratch.kappa_rate[..nv];
+        values(
             rv,
             virtuals.clone(),
             s0,
-            &state.sigma[sources.clone()],
-            sigma,
-            dsigma,
-        );
-        value_and_gradient(
-            rv,
-            virtuals.clone(),
-            s0,
-            &state.velocity[sources.clone()],
-            v,
-            dv,
-        );
-        let (sigma_half, v_half) = (&mut scratch.sigma_half[..nv], &mut scratch.v_half[..nv]);
-        if INELASTIC {
-            // Rates at t^n at the sources (zero where failed).
-            let (source_now, kappa_rate_now) = (
-                &mut scratch.source_now[..ns],
-                &mut scratch.kappa_rate_now[..ns],
-            );
-            // In two plain loops: the points at rest (or failed) have no rates;
-            // the few others call the model.
-            let rest = &mut scratch.rest[..ns];
-            let (sigma_s, kappa_s) = (&state.sigma[sources.clone()], &state.kappa[sources.clone()]);
-            let (damage_s, failed_s) = (
+            [
                 &state.damage[sources.clone()],
-                &state.failed[sources.clone()],
-            );
-            for m in 0..ns {
-                rest[m] =
-                    u8::from(failed_s[m] | material.at_rest(sigma_s[m], kappa_s[m], damage_s[m]));
-                source_now[m] = 0.0;
-                kappa_rate_now[m] = 0.0;
-            }
-            for_each_moving(rest, |m| {
-                let r = material.rates(sigma_s[m], kappa_s[m], damage_s[m]);
-                (source_now[m], kappa_rate_now[m]) = (r.sigma, r.kappa);
-            });
-            let damage = &mut scratch.damage[..nv];
-            let kappa = &mut scratch.kappa[..nv];
-            let source = &mut scratch.source[..nv];
-            let kappa_rate = &mut scratch.kappa_rate[..nv];
-            values(
-                rv,
-                virtuals.clone(),
-                s0,
-                [
-                    &state.damage[sources.clone()],
-                    &state.kappa[sources.clone()],
-                    source_now,
-                    kappa_rate_now,
-                ],
-                [&mut *damage, &mut *kappa, &mut *source, &mut *kappa_rate],
-            );
-            let damage_half = &mut scratch.damage_half[..nv];
-            let source_half = &mut scratch.source_half[..nv];
-            let kappa_rate_half = &mut scratch.kappa_rate_half[..nv];
-            // kappa becomes kappa^{n+1/2}.
-            let rest = &mut scratch.rest[..nv];
-            for k in 0..nv {
-                sigma_half[k] = sigma[k] + half_dt * (source[k] + e * (1.0 - damage[k]) * dv[k]);
-                v_half[k] = v[k] + half_dt * inv_rho * dsigma[k];
-                kappa[k] += half_dt * kappa_rate[k];
-                // At rest D(kappa) = 0 and the rates vanish.
-                rest[k] = u8::from(material.at_rest(sigma_half[k], kappa[k], damage[k]));
-                damage_half[k] = 0.0f64.max(damage[k]).min(1.0);
-                source_half[k] = 0.0;
-                kappa_rate_half[k] = 0.0;
-            }
-            for_each_moving(rest, |k| {
-                let d = material.damage(kappa[k]).max(damage[k]).min(1.0);
-                let r = if material.has_failed(kappa[k], d) {
-                    Default::default()
-                } else {
-                    material.rates(sigma_half[k], kappa[k], d)
-                };
-                damage_half[k] = d;
-                source_half[k] = r.sigma;
-                kappa_rate_half[k] = r.kappa;
-            });
-        } else {
-            for k in 0..nv {
-                sigma_half[k] = sigma[k] + half_dt * (e * dv[k]);
-                v_half[k] = v[k] + half_dt * inv_rho * dsigma[k];
-            }
-        }
-
-        // Second step, eq. 23 and 34: U^{n+1} at the real particles.
-        let reals = block.reals.clone();
-        let r = &mut scratch.at_real;
-        let (sigma_self, v_self) = (&mut r.sigma[..nr], &mut r.v[..nr]);
-        let (dsigma_half, dv_half) = (&mut r.dsigma[..nr], &mut r.dv[..nr]);
-        value_and_gradient(vr, reals.clone(), v0, sigma_half, sigma_self, dsigma_half);
-        value_and_gradient(vr, reals.clone(), v0, v_half, v_self, dv_half);
-        // At an end, the prescribed unknown's self-value in its gradient is its
-        // value centred over the step.
-        for &(i, which, centred) in &this.ends {
-            if reals.contains(&i) {
-                let (mut ds, mut dvv) = (0.0, 0.0);
-                let s = vr.for_each_neighbour(i, |j, _, g| {
-                    ds += g[0] * sigma_half[j - v0];
-                    dvv += g[0] * v_half[j - v0];
-                })[0];
-                let m = i - a;
-                match which {
-                    Prescribed::Stress => sigma_self[m] = centred,
-                    Prescribed::Velocity => v_self[m] = centred,
-                }
-                dsigma_half[m] = ds + s * sigma_self[m];
-                dv_half[m] = dvv + s * v_self[m];
-            }
-        }
-        let now = (
-            &state.sigma[reals.clone()],
-            &state.velocity[reals.clone()],
-            &state.eps[reals.clone()],
+                &state.kappa[sources.clone()],
+                source_now,
+                kappa_rate_now,
+            ],
+            [&mut *damage, &mut *kappa, &mut *source, &mut *kappa_rate],
         );
-        for m in 0..nr {
-            out.v[m] = now.1[m] + dt * inv_rho * dsigma_half[m];
-            out.eps[m] = now.2[m] + dt * dv_half[m];
+        let damage_half = &mut scratch.damage_half[..nv];
+        let source_half = &mut scratch.source_half[..nv];
+        let kappa_rate_half = &mut scratch.kappa_rate_half[..nv];
+        // kappa becomes kappa^{n+1/2}.
+        let rest = &mut scratch.rest[..nv];
+        for k in 0..nv {
+            sigma_half[k] = sigma[k] + half_dt * (source[k] + e * (1.0 - damage[k]) * dv[k]);
+            v_half[k] = v[k] + half_dt * inv_rho * dsigma[k];
+            kappa[k] += half_dt * kappa_rate[k];
+            // At rest D(kappa) = 0 and the rates vanish.
+            rest[k] = u8::from(material.at_rest(sigma_half[k], kappa[k], damage[k]));
+            damage_half[k] = 0.0f64.max(damage[k]).min(1.0);
+            source_half[k] = 0.0;
+            kappa_rate_half[k] = 0.0;
         }
-        if INELASTIC {
-            let (dv_now, damage_half) = (&mut r.dv_now[..nr], &mut r.damage[..nr]);
-            let (source_half, kappa_rate_half) = (&mut r.source[..nr], &mut r.kappa_rate[..nr]);
-            values(
-                vr,
-                reals.clone(),
-                v0,
-                [
-                    &scratch.dv[..nv],
-                    &scratch.damage_half[..nv],
-                    &scratch.source_half[..nv],
-                    &scratch.kappa_rate_half[..nv],
-                ],
-                [
-                    &mut *dv_now,
-                    &mut *damage_half,
-                    &mut *source_half,
-                    &mut *kappa_rate_half,
-                ],
-            );
-            let failed_now = &state.failed[reals.clone()];
-            let kappa_now = &state.kappa[reals.clone()];
-            let damage_now = &state.damage[reals.clone()];
-            // First every particle as if at rest (D(kappa) = 0 and no failure
-            // there), then the others: failed ones frozen, the rest through the model.
-            let rest = &mut scratch.rest[..nr];
-            for m in 0..nr {
-                let modulus_now = e * (1.0 - damage_now[m]);
-                let modulus_half = e * (1.0 - damage_half[m]);
-                let sigma = now.0[m]
-                    + dt * (source_half[m]
-                        + (modulus_half - modulus_now) * dv_now[m]
-                        + modulus_now * dv_half[m]);
-                let kappa = kappa_now[m] + dt * kappa_rate_half[m];
-                rest[m] = u8::from(!failed_now[m] & material.at_rest(sigma, kappa, damage_now[m]));
-                out.sigma[m] = sigma;
-                out.kappa[m] = kappa;
-                out.damage[m] = 0.0f64.max(damage_now[m]);
-                out.failed[m] = false;
-            }
-            for_each_moving(rest, |m| {
-                if failed_now[m] {
-                    // A failed particle's material state, its strain with it, is frozen.
-                    out.eps[m] = now.2[m];
-                    out.sigma[m] = 0.0;
-                    out.kappa[m] = kappa_now[m];
-                    out.damage[m] = 1.0;
-                    out.failed[m] = true;
-                    return;
-                }
-                let (sigma, kappa) = (out.sigma[m], out.kappa[m]);
-                let damage = material.damage(kappa).max(damage_now[m]);
-                let failed = material.fails_within(sigma, kappa, damage, dt);
-                out.sigma[m] = if failed { 0.0 } else { sigma };
-                out.damage[m] = if failed { 1.0 } else { damage };
-                out.failed[m] = failed;
-            });
-        } else {
-            for m in 0..nr {
-                out.sigma[m] = now.0[m] + dt * (e * dv_half[m]);
-            }
+        for_each_moving(rest, |k| {
+            let d = material.damage(kappa[k]).max(damage[k]).min(1.0);
+            let r = if material.has_failed(kappa[k], d) {
+                Default::default()
+            } else {
+                material.rates(sigma_half[k], kappa[k], d)
+            };
+            damage_half[k] = d;
+            source_half[k] = r.sigma;
+            kappa_rate_half[k] = r.kappa;
+        });
+    } else {
+        for k in 0..nv {
+            sigma_half[k] = sigma[k] + half_dt * (e * dv[k]);
+            v_half[k] = v[k] + half_dt * inv_rho * dsigma[k];
         }
-
-        // The checks, while the block's values are in cache.
-        let (sigma_bound, v_bound) = this.bounds;
-        let within = |values: &[f64], bound: f64| {
-            values
-                .iter()
-                .fold(true, |ok, x| ok & x.is_finite() & (x.abs() <= bound))
-        };
-        let finite = within(out.sigma, sigma_bound)
-            & within(out.v, v_bound)
-            & within(out.eps, f64::MAX)
-            & (!INELASTIC || within(out.kappa, f64::MAX));
-        let failures = INELASTIC
-            && out
-                .failed
-                .iter()
-                .zip(&state.failed[reals])
-                .any(|(&now, &before)| now && !before);
-        Outcome { finite, failures }
     }
+
+    // Second step, eq. 23 and 34: U^{n+1} at the real particles.
+    let reals = block.reals.clone();
+    let r = &mut scratch.at_real;
+    let (sigma_self, v_self) = (&mut r.sigma[..nr], &mut r.v[..nr]);
+    let (dsigma_half, dv_half) = (&mut r.dsigma[..nr], &mut r.dv[..nr]);
+    value_and_gradient(vr, reals.clone(), v0, sigma_half, sigma_self, dsigma_half);
+    value_and_gradient(vr, reals.clone(), v0, v_half, v_self, dv_half);
+    // At an end, the prescribed unknown's self-value in its gradient is its
+    // value centred over the step.
+    for &(i, which, centred) in &context.ends {
+        if reals.contains(&i) {
+            let (mut ds, mut dvv) = (0.0, 0.0);
+            let s = vr.for_each_neighbour(i, |j, _, g| {
+                ds += g[0] * sigma_half[j - v0];
+                dvv += g[0] * v_half[j - v0];
+            })[0];
+            let m = i - a;
+            match which {
+                Prescribed::Stress => sigma_self[m] = centred,
+                Prescribed::Velocity => v_self[m] = centred,
+            }
+            dsigma_half[m] = ds + s * sigma_self[m];
+            dv_half[m] = dvv + s * v_self[m];
+        }
+    }
+    let now = (
+        &state.sigma[reals.clone()],
+        &state.velocity[reals.clone()],
+        &state.eps[reals.clone()],
+    );
+    for m in 0..nr {
+        out.v[m] = now.1[m] + dt * inv_rho * dsigma_half[m];
+        out.eps[m] = now.2[m] + dt * dv_half[m];
+    }
+    if INELASTIC {
+        let (dv_now, damage_half) = (&mut r.dv_now[..nr], &mut r.damage[..nr]);
+        let (source_half, kappa_rate_half) = (&mut r.source[..nr], &mut r.kappa_rate[..nr]);
+        values(
+            vr,
+            reals.clone(),
+            v0,
+            [
+                &scratch.dv[..nv],
+                &scratch.damage_half[..nv],
+                &scratch.source_half[..nv],
+                &scratch.kappa_rate_half[..nv],
+            ],
+            [
+                &mut *dv_now,
+                &mut *damage_half,
+                &mut *source_half,
+                &mut *kappa_rate_half,
+            ],
+        );
+        let failed_now = &state.failed[reals.clone()];
+        let kappa_now = &state.kappa[reals.clone()];
+        let damage_now = &state.damage[reals.clone()];
+        // First every particle as if at rest (D(kappa) = 0 and no failure
+        // there), then the others: failed ones frozen, the rest through the model.
+        let rest = &mut scratch.rest[..nr];
+        for m in 0..nr {
+            let modulus_now = e * (1.0 - damage_now[m]);
+            let modulus_half = e * (1.0 - damage_half[m]);
+            let sigma = now.0[m]
+                + dt * (source_half[m]
+                    + (modulus_half - modulus_now) * dv_now[m]
+                    + modulus_now * dv_half[m]);
+            let kappa = kappa_now[m] + dt * kappa_rate_half[m];
+            rest[m] = u8::from(!failed_now[m] & material.at_rest(sigma, kappa, damage_now[m]));
+            out.sigma[m] = sigma;
+            out.kappa[m] = kappa;
+            out.damage[m] = 0.0f64.max(damage_now[m]);
+            out.failed[m] = false;
+        }
+        for_each_moving(rest, |m| {
+            if failed_now[m] {
+                // A failed particle's material state, its strain with it, is frozen.
+                out.eps[m] = now.2[m];
+                out.sigma[m] = 0.0;
+                out.kappa[m] = kappa_now[m];
+                out.damage[m] = 1.0;
+                out.failed[m] = true;
+                return;
+            }
+            let (sigma, kappa) = (out.sigma[m], out.kappa[m]);
+            let damage = material.damage(kappa).max(damage_now[m]);
+            let failed = material.fails_within(sigma, kappa, damage, dt);
+            out.sigma[m] = if failed { 0.0 } else { sigma };
+            out.damage[m] = if failed { 1.0 } else { damage };
+            out.failed[m] = failed;
+        });
+    } else {
+        for m in 0..nr {
+            out.sigma[m] = now.0[m] + dt * (e * dv_half[m]);
+        }
+    }
+
+    // The checks, while the block's values are in cache.
+    let (sigma_bound, v_bound) = context.bounds;
+    let within = |values: &[f64], bound: f64| {
+        values
+            .iter()
+            .fold(true, |ok, x| ok & x.is_finite() & (x.abs() <= bound))
+    };
+    let finite = within(out.sigma, sigma_bound)
+        & within(out.v, v_bound)
+        & within(out.eps, f64::MAX)
+        & (!INELASTIC || within(out.kappa, f64::MAX));
+    let failures = INELASTIC
+        && out
+            .failed
+            .iter()
+            .zip(&state.failed[reals])
+            .any(|(&now, &before)| now && !before);
+    Outcome { finite, failures }
 }
 
 /// Sets the prescribed unknown of each end of `state` to its history at time t.
@@ -798,35 +781,33 @@ impl TaylorScheme {
             outcomes,
             next,
         } = &mut self.work;
-        let mut outs = cut(next);
         let groups = if n >= PARALLEL_MIN {
             (4 * rayon::current_num_threads()).min(blocks.len())
         } else {
             1
         };
-        let per_group = blocks.len().div_ceil(groups);
-        while scratch.len() < blocks.len().div_ceil(per_group) {
-            scratch.push(Scratch::new(INELASTIC, *scratch_len));
-        }
-        let advance = |(((scratch, outs), blocks), outcomes): Group<'_, '_>| {
-            for ((out, block), outcome) in outs.iter_mut().zip(blocks).zip(outcomes) {
-                *outcome = context.advance::<INELASTIC>(block, scratch, out);
-            }
-        };
         if groups > 1 {
+            let per_group = blocks.len().div_ceil(groups);
+            while scratch.len() < blocks.len().div_ceil(per_group) {
+                scratch.push(Scratch::new(INELASTIC, *scratch_len));
+            }
+            let mut outs: Vec<Out<'_>> = cut(next).collect();
             scratch
                 .par_iter_mut()
                 .zip(outs.par_chunks_mut(per_group))
                 .zip(blocks.par_chunks(per_group))
                 .zip(outcomes.par_chunks_mut(per_group))
-                .for_each(advance);
+                .for_each(|(((scratch, outs), blocks), outcomes): Group<'_, '_>| {
+                    for ((out, block), outcome) in outs.iter_mut().zip(blocks).zip(outcomes) {
+                        *outcome = advance::<INELASTIC, M>(&context, block, scratch, out);
+                    }
+                });
         } else {
-            advance((
-                ((&mut scratch[0], &mut outs[..]), &blocks[..]),
-                &mut outcomes[..],
-            ));
+            for ((mut out, block), outcome) in cut(next).zip(blocks.iter()).zip(outcomes.iter_mut())
+            {
+                *outcome = advance::<INELASTIC, M>(&context, block, &mut scratch[0], &mut out);
+            }
         }
-        drop(outs);
 
         // Essential conditions at t^{n+1}.
         impose_ends(&self.left, &self.right, next, t_next);

@@ -35,6 +35,7 @@ exact solution by characteristics.
 import argparse
 import json
 import math
+import tempfile
 import time
 
 import numpy as np
@@ -111,14 +112,13 @@ def relative_l2(x, v, t):
 
 
 class DykaBar(Application):
-    def __init__(self, particles, dt, hdx, t_end, artificial_stress):
+    def __init__(self, particles, dt, hdx, t_end, output_dir):
         self.n = particles
-        self.artificial_stress = artificial_stress
         self.t_end = t_end
         self.fixed_dt = dt
         self.hdx = hdx
-        self.times = []
-        super().__init__(fname=f"dyka_bar_{particles}")
+        # PySPH writes its log there even with --disable-output.
+        super().__init__(fname=f"dyka_bar_{particles}", output_dir=output_dir)
 
     def create_particles(self):
         dx = LENGTH / (self.n - 1)
@@ -151,12 +151,7 @@ class DykaBar(Application):
         return [pa]
 
     def create_scheme(self):
-        return ElasticSolidsScheme(
-            elastic_solids=["bar"],
-            solids=[],
-            dim=1,
-            artificial_stress_eps=self.artificial_stress,
-        )
+        return ElasticSolidsScheme(elastic_solids=["bar"], solids=[], dim=1)
 
     def configure_scheme(self):
         self.scheme.configure_solver(
@@ -175,18 +170,18 @@ def main():
     parser.add_argument("--courant", type=float, default=1.0)
     parser.add_argument("--hdx", type=float, default=1.3)
     parser.add_argument("--t-end", type=float, default=T_END)
-    parser.add_argument(
-        "--artificial-stress", type=float, default=0.3, help="the scheme's eps"
-    )
     parser.add_argument("--dump", action="store_true", help="print x, v, exact v")
     args = parser.parse_args()
     dx = LENGTH / (args.particles - 1)
     dt = args.courant * dx / C
-    app = DykaBar(args.particles, dt, args.hdx, args.t_end, args.artificial_stress)
-    app.setup(["--disable-output", "-q"])
-    start = time.perf_counter()
-    app.solver.solve(show_progress=False)
-    seconds = time.perf_counter() - start
+    with tempfile.TemporaryDirectory() as output_dir:
+        app = DykaBar(
+            args.particles, dt, args.hdx, args.t_end, output_dir
+        )
+        app.setup(["--disable-output", "-q"])
+        start = time.perf_counter()
+        app.solver.solve(show_progress=False)
+        seconds = time.perf_counter() - start
     pa = app.particles[0]
     steps = app.solver.count
     t = app.solver.t
@@ -202,7 +197,6 @@ def main():
                 particles=args.particles,
                 courant=args.courant,
                 h_over_dx=args.hdx,
-                artificial_stress=args.artificial_stress,
                 steps=steps,
                 t_end=t,
                 solver_seconds=seconds,

@@ -15,6 +15,7 @@ pub mod kernel;
 pub mod material;
 pub mod norms;
 pub mod operators;
+pub mod parallel;
 pub mod particles;
 pub mod problems;
 pub mod scenario;

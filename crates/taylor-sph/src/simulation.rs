@@ -327,7 +327,23 @@ impl Simulation {
     /// As [`Simulation::run`], but `progress` may stop the run after any step by
     /// returning `ControlFlow::Break`: the run then fails with
     /// [`RunError::Interrupted`] and the last state is kept.
+    ///
+    /// A bar long enough for parallel steps keeps the other workers of the
+    /// caller's rayon pool awake for the whole run
+    /// ([`crate::parallel::with_workers_awake`]).
     pub fn run_until(
+        &mut self,
+        progress: impl FnMut(u64, u64) -> ControlFlow<()>,
+    ) -> Result<Records, RunFailure> {
+        if self.state.sigma.len() >= crate::scheme::PARALLEL_MIN {
+            crate::parallel::with_workers_awake(|| self.run_steps(progress))
+        } else {
+            self.run_steps(progress)
+        }
+    }
+
+    /// The loop of [`Simulation::run_until`].
+    fn run_steps(
         &mut self,
         mut progress: impl FnMut(u64, u64) -> ControlFlow<()>,
     ) -> Result<Records, RunFailure> {

@@ -8,6 +8,7 @@ use crate::plot::{Figure, Panel, Series, Stroke};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
+use taylor_sph::parallel::with_workers_awake;
 use taylor_sph::problems::{damage_bar, smooth_pulse_bar};
 use taylor_sph::{Scenario, Simulation};
 
@@ -166,13 +167,22 @@ fn measure(
             sim.step()?;
         }
         let after = resident_bytes();
+        // As a run does it (`Simulation::run_until`): the other workers stay
+        // awake through the steps of a long bar.
         let mut times = Vec::new();
         for _ in 0..repeat {
-            let start = Instant::now();
-            for _ in 0..steps {
-                sim.step()?;
-            }
-            times.push(start.elapsed().as_secs_f64());
+            let mut timed = || -> anyhow::Result<f64> {
+                let start = Instant::now();
+                for _ in 0..steps {
+                    sim.step()?;
+                }
+                Ok(start.elapsed().as_secs_f64())
+            };
+            times.push(if particles >= 1 << 15 {
+                with_workers_awake(timed)?
+            } else {
+                timed()?
+            });
         }
         let step_seconds = median(times);
         Ok(Measurement {

@@ -7,6 +7,7 @@ mod gather;
 mod taylor;
 
 pub use collocated::{CollocatedScheme, RungeKutta};
+pub(crate) use taylor::PARALLEL_MIN;
 pub use taylor::{Failed, SchemeError, StepInfo, TaylorScheme};
 
 use serde::{Deserialize, Serialize};

@@ -37,7 +37,7 @@ use thiserror::Error;
 
 /// Below this many real particles a step runs on the calling thread: its work
 /// is then shorter than handing it to other threads.
-const PARALLEL_MIN: usize = 1 << 15;
+pub(crate) const PARALLEL_MIN: usize = 1 << 15;
 /// Particles per parallel task of the divergence check.
 const CHUNK: usize = 1 << 12;
 /// Real particles per block of the fused step: a block's fields at its virtual

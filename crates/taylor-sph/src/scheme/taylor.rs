@@ -782,7 +782,7 @@ impl TaylorScheme {
             next,
         } = &mut self.work;
         let groups = if n >= PARALLEL_MIN {
-            (4 * rayon::current_num_threads()).min(blocks.len())
+            (2 * rayon::current_num_threads()).min(blocks.len())
         } else {
             1
         };

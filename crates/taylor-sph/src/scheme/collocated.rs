@@ -12,7 +12,7 @@
 //! integrators" of the paper's introduction and of Idder, Mabssout & Herreros
 //! (2015), which compares against corrected SPH with RK4.
 
-use super::taylor::{check_finite, impose_ends};
+use super::taylor::{end_step, impose_ends};
 use super::{Failed, SchemeError, StepInfo};
 use crate::boundary::Boundary;
 use crate::material::Material;
@@ -200,23 +200,13 @@ impl CollocatedScheme {
                 newly_failed.push(Failed::of(state, i));
             }
         }
-        let step = state.step + 1;
-        let t_next = step as f64 * dt;
-        impose_ends(&self.left, &self.right, next, t_next);
-        check_finite(
-            next,
-            &self.positions,
-            self.bounds,
-            (step, t_next),
-            state.time,
-        )?;
-        next.step = step;
-        next.time = t_next;
-        std::mem::swap(state, next);
-        Ok(StepInfo {
-            step,
-            time: t_next,
-            failed: newly_failed,
-        })
+        let t_next = (state.step + 1) as f64 * dt;
+        end_step(
+            (&self.left, &self.right),
+            (state, next, t_next),
+            (&self.positions, self.bounds),
+            true,
+            newly_failed,
+        )
     }
 }

@@ -628,6 +628,33 @@ pub(crate) fn impose_ends(left: &Boundary, right: &Boundary, state: &mut BarStat
     }
 }
 
+/// Ends a step from `state` to `next`, whose fields hold the scheme's results
+/// for time `t_next`: sets the essential conditions there, checks for
+/// divergence where `suspect` (a scheme that has not checked its values itself
+/// passes `true`), and makes `next` the state. On divergence `state` is left as
+/// it was.
+pub(crate) fn end_step(
+    (left, right): (&Boundary, &Boundary),
+    (state, next, t_next): (&mut BarState, &mut BarState, f64),
+    (positions, bounds): (&[f64], (f64, f64)),
+    suspect: bool,
+    failed: Vec<Failed>,
+) -> Result<StepInfo, SchemeError> {
+    impose_ends(left, right, next, t_next);
+    let step = state.step + 1;
+    if suspect {
+        check_finite(next, positions, bounds, (step, t_next), state.time)?;
+    }
+    next.step = step;
+    next.time = t_next;
+    std::mem::swap(state, next);
+    Ok(StepInfo {
+        step,
+        time: t_next,
+        failed,
+    })
+}
+
 /// The divergence check of a new state `next` at step `step`, time `time` (from
 /// the state at `last_time`): the first value that is non-finite or beyond its bound.
 pub(crate) fn check_finite(
@@ -809,19 +836,6 @@ impl TaylorScheme {
             }
         }
 
-        // Essential conditions at t^{n+1}.
-        impose_ends(&self.left, &self.right, next, t_next);
-
-        let step = state.step + 1;
-        if outcomes.iter().any(|o| !o.finite) {
-            check_finite(
-                next,
-                &self.positions,
-                self.bounds,
-                (step, t_next),
-                state.time,
-            )?;
-        }
         let newly_failed = if INELASTIC && outcomes.iter().any(|o| o.failures) {
             (0..n)
                 .filter(|&i| next.failed[i] && !state.failed[i])
@@ -830,13 +844,13 @@ impl TaylorScheme {
         } else {
             Vec::new()
         };
-        next.step = step;
-        next.time = t_next;
-        std::mem::swap(state, next);
-        Ok(StepInfo {
-            step,
-            time: t_next,
-            failed: newly_failed,
-        })
+        let suspect = outcomes.iter().any(|o| !o.finite);
+        end_step(
+            (&self.left, &self.right),
+            (state, next, t_next),
+            (&self.positions, self.bounds),
+            suspect,
+            newly_failed,
+        )
     }
 }

@@ -117,6 +117,15 @@ struct Block {
     reals: Range<usize>,
     virtuals: Range<usize>,
     sources: Range<usize>,
+    /// The reach of the first and of the second step's stencils ([`reach`]).
+    reach: [Reach; 2],
+}
+
+/// Target i of a block reads only sources in [i - behind, i + ahead].
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Reach {
+    behind: isize,
+    ahead: isize,
 }
 
 /// The work arrays of one worker, reused block after block, step after step
@@ -302,26 +311,80 @@ fn cut(next: &mut BarState) -> impl Iterator<Item = Out<'_>> {
         })
 }
 
-/// Calls `f(k)` for every k with `rest[k] == 0`, in order, skipping eight
-/// points at rest at a time.
-fn for_each_moving(rest: &[u8], mut f: impl FnMut(usize)) {
-    const ALL_AT_REST: u64 = u64::from_ne_bytes([1; 8]);
-    let mut chunks = rest.chunks_exact(8);
-    for (c, chunk) in chunks.by_ref().enumerate() {
-        if u64::from_ne_bytes(chunk.try_into().expect("eight")) != ALL_AT_REST {
+/// Whether a chunk of up to eight points of a mask of [`Scratch::rest`] is
+/// all at rest; eight at a time for a whole chunk.
+fn all_at_rest(chunk: &[u8]) -> bool {
+    match <[u8; 8]>::try_from(chunk) {
+        Ok(eight) => u64::from_ne_bytes(eight) == u64::from_ne_bytes([1; 8]),
+        Err(_) => chunk.iter().all(|&r| r == 1),
+    }
+}
+
+/// Calls `f(k)` for every k of `range` with `rest[k] == 0`, in order, skipping
+/// eight points at rest at a time.
+fn for_each_moving(rest: &[u8], range: Range<usize>, mut f: impl FnMut(usize)) {
+    for (c, chunk) in rest[range.clone()].chunks(8).enumerate() {
+        if !all_at_rest(chunk) {
             for (j, &r) in chunk.iter().enumerate() {
                 if r == 0 {
-                    f(8 * c + j);
+                    f(range.start + 8 * c + j);
                 }
             }
         }
     }
-    let start = rest.len() - chunks.remainder().len();
-    for (j, &r) in chunks.remainder().iter().enumerate() {
-        if r == 0 {
-            f(start + j);
-        }
+}
+
+/// The smallest range that holds every k with `rest[k] == 0` (empty at 0 if none).
+fn moving_range(rest: &[u8]) -> Range<usize> {
+    let Some(first) = rest.chunks(8).position(|c| !all_at_rest(c)) else {
+        return 0..0;
+    };
+    let last = rest
+        .chunks(8)
+        .rposition(|c| !all_at_rest(c))
+        .unwrap_or(first);
+    let is_moving = |&r: &u8| r == 0;
+    let start = 8 * first + rest[8 * first..].iter().position(is_moving).unwrap_or(0);
+    let end = (8 * last + 8).min(rest.len());
+    let end = rest[..end]
+        .iter()
+        .rposition(is_moving)
+        .map_or(start, |k| k + 1);
+    start..end
+}
+
+/// The smallest range that holds both `a` and `b`; `a` if `b` is empty.
+fn hull(a: Range<usize>, b: Range<usize>) -> Range<usize> {
+    match (a.is_empty(), b.is_empty()) {
+        (_, true) => a,
+        (true, false) => b,
+        _ => a.start.min(b.start)..a.end.max(b.end),
     }
+}
+
+/// How far the stencils of `targets` reach: the [`Reach`] of the block.
+fn reach(stencils: &Stencils<1>, targets: Range<usize>) -> Reach {
+    let (mut behind, mut ahead) = (isize::MIN, isize::MIN);
+    for i in targets {
+        stencils.for_each_neighbour(i, |j, _, _| {
+            let d = j as isize - i as isize;
+            behind = behind.max(-d);
+            ahead = ahead.max(d);
+        });
+    }
+    Reach { behind, ahead }
+}
+
+/// The targets of `targets` whose stencils (of reach `reach`) may read a source
+/// of `sources`, as a range (empty at `targets.start` if none).
+fn reading(sources: Range<usize>, reach: Reach, targets: Range<usize>) -> Range<usize> {
+    if sources.is_empty() || reach.behind == isize::MIN {
+        return targets.start..targets.start;
+    }
+    let clamp = |x: isize| (x.max(targets.start as isize) as usize).min(targets.end);
+    let lo = clamp(sources.start as isize - reach.ahead);
+    let hi = clamp(sources.end as isize + reach.behind);
+    lo..hi.max(lo)
 }
 
 /// The smallest range of sources that holds every neighbour of `targets`.
@@ -349,6 +412,10 @@ fn blocks(nr: usize, real_to_virtual: &Stencils<1>, virtual_to_real: &Stencils<1
             let virtuals = span(virtual_to_real, reals.clone());
             let sources = span(real_to_virtual, virtuals.clone());
             Block {
+                reach: [
+                    reach(real_to_virtual, virtuals.clone()),
+                    reach(virtual_to_real, reals.clone()),
+                ],
                 reals,
                 virtuals,
                 sources,
@@ -427,14 +494,16 @@ fn advance<const INELASTIC: bool, M: Model>(
         dv,
     );
     let (sigma_half, v_half) = (&mut scratch.sigma_half[..nv], &mut scratch.v_half[..nv]);
-    if INELASTIC {
+    // The sources that are not quiet at t^n.
+    let active = if INELASTIC {
         // Rates at t^n at the sources (zero where failed).
         let (source_now, kappa_rate_now) = (
             &mut scratch.source_now[..ns],
             &mut scratch.kappa_rate_now[..ns],
         );
-        // In two plain loops: the points at rest (or failed) have no rates;
-        // the few others call the model.
+        // In two plain loops: the quiet points (at rest, not failed) have no
+        // rates and no damage; the few others call the model, but for the
+        // failed ones (no rates).
         let rest = &mut scratch.rest[..ns];
         let (sigma_s, kappa_s) = (&state.sigma[sources.clone()], &state.kappa[sources.clone()]);
         let (damage_s, failed_s) = (
@@ -442,29 +511,43 @@ fn advance<const INELASTIC: bool, M: Model>(
             &state.failed[sources.clone()],
         );
         for m in 0..ns {
-            rest[m] = u8::from(failed_s[m] | material.at_rest(sigma_s[m], kappa_s[m], damage_s[m]));
+            rest[m] =
+                u8::from(!failed_s[m] & material.at_rest(sigma_s[m], kappa_s[m], damage_s[m]));
             source_now[m] = 0.0;
             kappa_rate_now[m] = 0.0;
         }
-        for_each_moving(rest, |m| {
-            let r = material.rates(sigma_s[m], kappa_s[m], damage_s[m]);
-            (source_now[m], kappa_rate_now[m]) = (r.sigma, r.kappa);
+        let active = moving_range(rest);
+        for_each_moving(rest, active.clone(), |m| {
+            if !failed_s[m] {
+                let r = material.rates(sigma_s[m], kappa_s[m], damage_s[m]);
+                (source_now[m], kappa_rate_now[m]) = (r.sigma, r.kappa);
+            }
         });
-        let damage = &mut scratch.damage[..nv];
+        // The sources that are not quiet, and the virtual particles that may
+        // read them; elsewhere the damage and the rates gather zeros, and a
+        // gather of zeros, which starts from +0, is +0.
+        let active = s0 + active.start..s0 + active.end;
+        let near = reading(active.clone(), block.reach[0], virtuals.clone());
+        let near_local = near.start - v0..near.end - v0;
         let kappa = &mut scratch.kappa[..nv];
+        values(rv, virtuals.clone(), s0, [kappa_s], [&mut *kappa]);
+        let damage = &mut scratch.damage[..nv];
         let source = &mut scratch.source[..nv];
         let kappa_rate = &mut scratch.kappa_rate[..nv];
+        for field in [&mut *damage, &mut *source, &mut *kappa_rate] {
+            field[..near_local.start].fill(0.0);
+            field[near_local.end..].fill(0.0);
+        }
         values(
             rv,
-            virtuals.clone(),
+            near,
             s0,
+            [damage_s, source_now, kappa_rate_now],
             [
-                &state.damage[sources.clone()],
-                &state.kappa[sources.clone()],
-                source_now,
-                kappa_rate_now,
+                &mut damage[near_local.clone()],
+                &mut source[near_local.clone()],
+                &mut kappa_rate[near_local],
             ],
-            [&mut *damage, &mut *kappa, &mut *source, &mut *kappa_rate],
         );
         let damage_half = &mut scratch.damage_half[..nv];
         let source_half = &mut scratch.source_half[..nv];
@@ -481,7 +564,7 @@ fn advance<const INELASTIC: bool, M: Model>(
             source_half[k] = 0.0;
             kappa_rate_half[k] = 0.0;
         }
-        for_each_moving(rest, |k| {
+        for_each_moving(rest, moving_range(rest), |k| {
             let d = material.damage(kappa[k]).max(damage[k]).min(1.0);
             let r = if material.has_failed(kappa[k], d) {
                 Default::default()
@@ -492,12 +575,14 @@ fn advance<const INELASTIC: bool, M: Model>(
             source_half[k] = r.sigma;
             kappa_rate_half[k] = r.kappa;
         });
+        active
     } else {
         for k in 0..nv {
             sigma_half[k] = sigma[k] + half_dt * (e * dv[k]);
             v_half[k] = v[k] + half_dt * inv_rho * dsigma[k];
         }
-    }
+        0..0
+    };
 
     // Second step, eq. 23 and 34: U^{n+1} at the real particles.
     let reals = block.reals.clone();
@@ -536,9 +621,30 @@ fn advance<const INELASTIC: bool, M: Model>(
     if INELASTIC {
         let (dv_now, damage_half) = (&mut r.dv_now[..nr], &mut r.damage[..nr]);
         let (source_half, kappa_rate_half) = (&mut r.source[..nr], &mut r.kappa_rate[..nr]);
+        // The real particles that may read a virtual one that is not quiet at
+        // the half step, or that were not quiet at t^n themselves (the sources
+        // are the real particles); elsewhere the damage and the rates gather
+        // zeros, and the modulus term, 0 dv_now, adds a zero.
+        let moving_half = moving_range(&scratch.rest[..nv]);
+        let near = reading(
+            v0 + moving_half.start..v0 + moving_half.end,
+            block.reach[1],
+            reals.clone(),
+        );
+        let near = hull(near, active.start.max(a)..active.end.min(a + nr));
+        let near_local = near.start - a..near.end - a;
+        for field in [
+            &mut *dv_now,
+            &mut *damage_half,
+            &mut *source_half,
+            &mut *kappa_rate_half,
+        ] {
+            field[..near_local.start].fill(0.0);
+            field[near_local.end..].fill(0.0);
+        }
         values(
             vr,
-            reals.clone(),
+            near,
             v0,
             [
                 &scratch.dv[..nv],
@@ -547,10 +653,10 @@ fn advance<const INELASTIC: bool, M: Model>(
                 &scratch.kappa_rate_half[..nv],
             ],
             [
-                &mut *dv_now,
-                &mut *damage_half,
-                &mut *source_half,
-                &mut *kappa_rate_half,
+                &mut dv_now[near_local.clone()],
+                &mut damage_half[near_local.clone()],
+                &mut source_half[near_local.clone()],
+                &mut kappa_rate_half[near_local],
             ],
         );
         let failed_now = &state.failed[reals.clone()];
@@ -573,7 +679,7 @@ fn advance<const INELASTIC: bool, M: Model>(
             out.damage[m] = 0.0f64.max(damage_now[m]);
             out.failed[m] = false;
         }
-        for_each_moving(rest, |m| {
+        for_each_moving(rest, moving_range(rest), |m| {
             if failed_now[m] {
                 // A failed particle's material state, its strain with it, is frozen.
                 out.eps[m] = now.2[m];
@@ -598,11 +704,9 @@ fn advance<const INELASTIC: bool, M: Model>(
 
     // The checks, while the block's values are in cache.
     let (sigma_bound, v_bound) = context.bounds;
-    let within = |values: &[f64], bound: f64| {
-        values
-            .iter()
-            .fold(true, |ok, x| ok & x.is_finite() & (x.abs() <= bound))
-    };
+    // |x| <= bound is false for NaN and for infinities (bound is finite).
+    let within =
+        |values: &[f64], bound: f64| values.iter().fold(true, |ok, x| ok & (x.abs() <= bound));
     let finite = within(out.sigma, sigma_bound)
         & within(out.v, v_bound)
         & within(out.eps, f64::MAX)
@@ -612,7 +716,7 @@ fn advance<const INELASTIC: bool, M: Model>(
             .failed
             .iter()
             .zip(&state.failed[reals])
-            .any(|(&now, &before)| now && !before);
+            .fold(false, |any, (&now, &before)| any | (now & !before));
     Outcome { finite, failures }
 }
 
@@ -729,7 +833,8 @@ impl TaylorScheme {
             positions,
             real_to_virtual,
             virtual_to_real,
-            bounds,
+            // Finite, so that |x| <= bound also rejects the infinities.
+            bounds: (bounds.0.min(f64::MAX), bounds.1.min(f64::MAX)),
             work,
         }
     }

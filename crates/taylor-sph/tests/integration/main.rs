@@ -3,6 +3,7 @@
 mod convergence;
 mod determinism;
 mod exactness;
+mod fused_step;
 mod materials;
 mod operators;
 mod paper_bars;

@@ -283,6 +283,20 @@ struct Out<'a> {
     failed: &'a mut [bool],
 }
 
+impl Out<'_> {
+    /// The part `range` of this block's next state.
+    fn part(&mut self, range: Range<usize>) -> Out<'_> {
+        Out {
+            sigma: &mut self.sigma[range.clone()],
+            v: &mut self.v[range.clone()],
+            eps: &mut self.eps[range.clone()],
+            kappa: &mut self.kappa[range.clone()],
+            damage: &mut self.damage[range.clone()],
+            failed: &mut self.failed[range],
+        }
+    }
+}
+
 /// `next` cut into the blocks' parts.
 fn cut(next: &mut BarState) -> impl Iterator<Item = Out<'_>> {
     let BarState {
@@ -534,10 +548,8 @@ fn advance<const INELASTIC: bool, M: Model>(
         let damage = &mut scratch.damage[..nv];
         let source = &mut scratch.source[..nv];
         let kappa_rate = &mut scratch.kappa_rate[..nv];
-        for field in [&mut *damage, &mut *source, &mut *kappa_rate] {
-            field[..near_local.start].fill(0.0);
-            field[near_local.end..].fill(0.0);
-        }
+        damage[..near_local.start].fill(0.0);
+        damage[near_local.end..].fill(0.0);
         values(
             rv,
             near,
@@ -546,7 +558,7 @@ fn advance<const INELASTIC: bool, M: Model>(
             [
                 &mut damage[near_local.clone()],
                 &mut source[near_local.clone()],
-                &mut kappa_rate[near_local],
+                &mut kappa_rate[near_local.clone()],
             ],
         );
         let damage_half = &mut scratch.damage_half[..nv];
@@ -554,15 +566,57 @@ fn advance<const INELASTIC: bool, M: Model>(
         let kappa_rate_half = &mut scratch.kappa_rate_half[..nv];
         // kappa becomes kappa^{n+1/2}.
         let rest = &mut scratch.rest[..nv];
-        for k in 0..nv {
-            sigma_half[k] = sigma[k] + half_dt * (source[k] + e * (1.0 - damage[k]) * dv[k]);
-            v_half[k] = v[k] + half_dt * inv_rho * dsigma[k];
-            kappa[k] += half_dt * kappa_rate[k];
-            // At rest D(kappa) = 0 and the rates vanish.
-            rest[k] = u8::from(material.at_rest(sigma_half[k], kappa[k], damage[k]));
-            damage_half[k] = 0.0f64.max(damage[k]).min(1.0);
-            source_half[k] = 0.0;
-            kappa_rate_half[k] = 0.0;
+        // Over `near`, then, with the zeros gathered there, outside it.
+        for (range, near) in [
+            (near_local.clone(), true),
+            (0..near_local.start, false),
+            (near_local.end..nv, false),
+        ] {
+            let (sigma, v, dsigma, dv) = (
+                &sigma[range.clone()],
+                &v[range.clone()],
+                &dsigma[range.clone()],
+                &dv[range.clone()],
+            );
+            let (sigma_half, v_half, kappa, rest) = (
+                &mut sigma_half[range.clone()],
+                &mut v_half[range.clone()],
+                &mut kappa[range.clone()],
+                &mut rest[range.clone()],
+            );
+            let (damage_half, source_half, kappa_rate_half) = (
+                &mut damage_half[range.clone()],
+                &mut source_half[range.clone()],
+                &mut kappa_rate_half[range.clone()],
+            );
+            if near {
+                let (damage, source, kappa_rate) = (
+                    &damage[range.clone()],
+                    &source[range.clone()],
+                    &kappa_rate[range.clone()],
+                );
+                for k in 0..range.len() {
+                    sigma_half[k] =
+                        sigma[k] + half_dt * (source[k] + e * (1.0 - damage[k]) * dv[k]);
+                    v_half[k] = v[k] + half_dt * inv_rho * dsigma[k];
+                    kappa[k] += half_dt * kappa_rate[k];
+                    // At rest D(kappa) = 0 and the rates vanish.
+                    rest[k] = u8::from(material.at_rest(sigma_half[k], kappa[k], damage[k]));
+                    damage_half[k] = 0.0f64.max(damage[k]).min(1.0);
+                    source_half[k] = 0.0;
+                    kappa_rate_half[k] = 0.0;
+                }
+            } else {
+                // kappa + 0 is kappa: a gather is never -0.
+                for k in 0..range.len() {
+                    sigma_half[k] = sigma[k] + half_dt * (0.0 + e * dv[k]);
+                    v_half[k] = v[k] + half_dt * inv_rho * dsigma[k];
+                    rest[k] = u8::from(material.at_rest(sigma_half[k], kappa[k], 0.0));
+                    damage_half[k] = 0.0;
+                    source_half[k] = 0.0;
+                    kappa_rate_half[k] = 0.0;
+                }
+            }
         }
         for_each_moving(rest, moving_range(rest), |k| {
             let d = material.damage(kappa[k]).max(damage[k]).min(1.0);
@@ -633,15 +687,6 @@ fn advance<const INELASTIC: bool, M: Model>(
         );
         let near = hull(near, active.start.max(a)..active.end.min(a + nr));
         let near_local = near.start - a..near.end - a;
-        for field in [
-            &mut *dv_now,
-            &mut *damage_half,
-            &mut *source_half,
-            &mut *kappa_rate_half,
-        ] {
-            field[..near_local.start].fill(0.0);
-            field[near_local.end..].fill(0.0);
-        }
         values(
             vr,
             near,
@@ -656,7 +701,7 @@ fn advance<const INELASTIC: bool, M: Model>(
                 &mut dv_now[near_local.clone()],
                 &mut damage_half[near_local.clone()],
                 &mut source_half[near_local.clone()],
-                &mut kappa_rate_half[near_local],
+                &mut kappa_rate_half[near_local.clone()],
             ],
         );
         let failed_now = &state.failed[reals.clone()];
@@ -665,19 +710,48 @@ fn advance<const INELASTIC: bool, M: Model>(
         // First every particle as if at rest (D(kappa) = 0 and no failure
         // there), then the others: failed ones frozen, the rest through the model.
         let rest = &mut scratch.rest[..nr];
-        for m in 0..nr {
-            let modulus_now = e * (1.0 - damage_now[m]);
-            let modulus_half = e * (1.0 - damage_half[m]);
-            let sigma = now.0[m]
-                + dt * (source_half[m]
-                    + (modulus_half - modulus_now) * dv_now[m]
-                    + modulus_now * dv_half[m]);
-            let kappa = kappa_now[m] + dt * kappa_rate_half[m];
-            rest[m] = u8::from(!failed_now[m] & material.at_rest(sigma, kappa, damage_now[m]));
-            out.sigma[m] = sigma;
-            out.kappa[m] = kappa;
-            out.damage[m] = 0.0f64.max(damage_now[m]);
-            out.failed[m] = false;
+        // Over `near`, then, with the zeros gathered there, outside it.
+        for (range, near) in [
+            (near_local.clone(), true),
+            (0..near_local.start, false),
+            (near_local.end..nr, false),
+        ] {
+            let (sigma_now, dv_half, kappa_now, damage_now, failed_now) = (
+                &now.0[range.clone()],
+                &dv_half[range.clone()],
+                &kappa_now[range.clone()],
+                &damage_now[range.clone()],
+                &failed_now[range.clone()],
+            );
+            let rest = &mut rest[range.clone()];
+            let out = out.part(range.clone());
+            let mut update = |m: usize, sigma: f64, kappa: f64| {
+                rest[m] = u8::from(!failed_now[m] & material.at_rest(sigma, kappa, damage_now[m]));
+                out.sigma[m] = sigma;
+                out.kappa[m] = kappa;
+                out.damage[m] = 0.0f64.max(damage_now[m]);
+                out.failed[m] = false;
+            };
+            if near {
+                let (dv_now, damage_half) = (&dv_now[range.clone()], &damage_half[range.clone()]);
+                let (source_half, kappa_rate_half) =
+                    (&source_half[range.clone()], &kappa_rate_half[range.clone()]);
+                for m in 0..range.len() {
+                    let modulus_now = e * (1.0 - damage_now[m]);
+                    let modulus_half = e * (1.0 - damage_half[m]);
+                    let sigma = sigma_now[m]
+                        + dt * (source_half[m]
+                            + (modulus_half - modulus_now) * dv_now[m]
+                            + modulus_now * dv_half[m]);
+                    update(m, sigma, kappa_now[m] + dt * kappa_rate_half[m]);
+                }
+            } else {
+                for m in 0..range.len() {
+                    let modulus_now = e * (1.0 - damage_now[m]);
+                    let sigma = sigma_now[m] + dt * (0.0 + modulus_now * dv_half[m]);
+                    update(m, sigma, kappa_now[m] + dt * 0.0);
+                }
+            }
         }
         for_each_moving(rest, moving_range(rest), |m| {
             if failed_now[m] {

@@ -153,7 +153,8 @@ struct Scratch {
     kappa_rate_half: Vec<f64>,
     /// At its real particles, the half-step fields interpolated (eq. 34).
     at_real: AtReal,
-    /// Which points of a pass are at rest (`Model::at_rest`): 1, else 0.
+    /// Which points of a pass are quiet, at rest (`Model::at_rest`) and not
+    /// failed: 1, else 0.
     rest: Vec<u8>,
 }
 

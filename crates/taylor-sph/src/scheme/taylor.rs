@@ -33,6 +33,7 @@ use crate::operators::Stencils;
 use crate::state::BarState;
 use rayon::prelude::*;
 use std::ops::Range;
+use std::sync::{Mutex, PoisonError};
 use thiserror::Error;
 
 /// Below this many real particles a step runs on the calling thread: its work
@@ -43,6 +44,11 @@ const CHUNK: usize = 1 << 12;
 /// Real particles per block of the fused step: a block's fields at its virtual
 /// particles (up to 13 arrays of about BLOCK values) stay in the core's cache.
 const BLOCK: usize = 1024;
+/// The most blocks in one parallel task of a step. Rayon cuts a step into as
+/// many tasks, so that a worker that is done takes over blocks of one that is
+/// behind; with a few large tasks a worker slowed by the machine held up every
+/// step (`docs/performance.md`).
+const BLOCKS_PER_TASK: usize = 4;
 
 /// What one step did.
 #[derive(Debug, Clone, PartialEq)]
@@ -266,13 +272,6 @@ struct Work {
     /// The next state at the real particles.
     next: BarState,
 }
-
-/// A worker's scratch with its contiguous run of blocks: their parts of the
-/// next state, the blocks and their outcomes.
-type Group<'a, 'b> = (
-    ((&'a mut Scratch, &'a mut [Out<'b>]), &'a [Block]),
-    &'a mut [Outcome],
-);
 
 /// The next state of one block's real particles.
 struct Out<'a> {
@@ -950,8 +949,8 @@ impl TaylorScheme {
     }
 
     /// One step with the model `material` (that of the bar), block by block: on
-    /// the calling thread for short bars, else in contiguous groups of blocks on
-    /// the caller's rayon pool.
+    /// the calling thread for short bars or a pool of one thread, else in tasks
+    /// of a few blocks on the caller's rayon pool.
     fn step_with<const INELASTIC: bool, M: Model>(
         &mut self,
         material: &M,
@@ -988,26 +987,23 @@ impl TaylorScheme {
             outcomes,
             next,
         } = &mut self.work;
-        let groups = if n >= PARALLEL_MIN {
-            (2 * rayon::current_num_threads()).min(blocks.len())
-        } else {
-            1
-        };
-        if groups > 1 {
-            let per_group = blocks.len().div_ceil(groups);
-            while scratch.len() < blocks.len().div_ceil(per_group) {
+        let threads = rayon::current_num_threads();
+        if n >= PARALLEL_MIN && threads > 1 {
+            while scratch.len() < threads {
                 scratch.push(Scratch::new(INELASTIC, *scratch_len));
             }
+            // One scratch per worker, found by the worker's index in the pool; the
+            // lock is never contended, it only proves that to the compiler.
+            let slots: Vec<Mutex<&mut Scratch>> = scratch.iter_mut().map(Mutex::new).collect();
             let mut outs: Vec<Out<'_>> = cut(next).collect();
-            scratch
-                .par_iter_mut()
-                .zip(outs.par_chunks_mut(per_group))
-                .zip(blocks.par_chunks(per_group))
-                .zip(outcomes.par_chunks_mut(per_group))
-                .for_each(|(((scratch, outs), blocks), outcomes): Group<'_, '_>| {
-                    for ((out, block), outcome) in outs.iter_mut().zip(blocks).zip(outcomes) {
-                        *outcome = advance::<INELASTIC, M>(&context, block, scratch, out);
-                    }
+            outs.par_iter_mut()
+                .zip(blocks.par_iter())
+                .zip(outcomes.par_iter_mut())
+                .with_max_len(BLOCKS_PER_TASK)
+                .for_each(|((out, block), outcome)| {
+                    let worker = rayon::current_thread_index().unwrap_or(0) % slots.len();
+                    let mut scratch = slots[worker].lock().unwrap_or_else(PoisonError::into_inner);
+                    *outcome = advance::<INELASTIC, M>(&context, block, &mut scratch, out);
                 });
         } else {
             for ((mut out, block), outcome) in cut(next).zip(blocks.iter()).zip(outcomes.iter_mut())

@@ -41,7 +41,20 @@ fn one_and_two_threads_give_the_same_bits() {
         velocity: 0.0,
         stress: -2.0e7,
     }];
-    for s in [long(smooth_pulse_bar(101, 1.0, 0.5), 150.0), damage] {
+    // The same bar compressed beyond its yield stress in two bands only, one
+    // across a block edge, the rest at rest: blocks of unequal work, whose
+    // scratch comes from whichever worker takes them.
+    let mut bands = damage.clone();
+    bands.initial = [(0.2, 0.205), (1.5, 1.53)]
+        .map(|(from, to)| taylor_sph::initial::Interval {
+            from,
+            to,
+            velocity: 0.0,
+            stress: -2.0e7,
+        })
+        .to_vec();
+    bands.name = Some("bands".into());
+    for s in [long(smooth_pulse_bar(101, 1.0, 0.5), 150.0), damage, bands] {
         let (r1, s1) = run_on(1, &s);
         let (r2, s2) = run_on(2, &s);
         assert_eq!(s1, s2, "{:?}: states differ", s.name);
@@ -56,6 +69,10 @@ fn one_and_two_threads_give_the_same_bits() {
         );
         if s.name.as_deref() == Some("damage-bar") {
             assert!(s1.damage.iter().all(|&d| d > 0.1), "damage everywhere");
+        }
+        if s.name.as_deref() == Some("bands") {
+            let damaged = s1.damage.iter().filter(|&&d| d > 0.0).count();
+            assert!(damaged > 100 && damaged < 10_000, "{damaged} damaged");
         }
     }
 }

@@ -123,7 +123,7 @@ struct Block {
     reals: Range<usize>,
     virtuals: Range<usize>,
     sources: Range<usize>,
-    /// The reach of the first and of the second step's stencils ([`reach`]).
+    /// The reach of the first and of the second step's stencils ([`extent`]).
     reach: [Reach; 2],
 }
 
@@ -376,19 +376,6 @@ fn hull(a: Range<usize>, b: Range<usize>) -> Range<usize> {
     }
 }
 
-/// How far the stencils of `targets` reach: the [`Reach`] of the block.
-fn reach(stencils: &Stencils<1>, targets: Range<usize>) -> Reach {
-    let (mut behind, mut ahead) = (isize::MIN, isize::MIN);
-    for i in targets {
-        stencils.for_each_neighbour(i, |j, _, _| {
-            let d = j as isize - i as isize;
-            behind = behind.max(-d);
-            ahead = ahead.max(d);
-        });
-    }
-    Reach { behind, ahead }
-}
-
 /// The targets of `targets` whose stencils (of reach `reach`) may read a source
 /// of `sources`, as a range (empty at `targets.start` if none).
 fn reading(sources: Range<usize>, reach: Reach, targets: Range<usize>) -> Range<usize> {
@@ -401,20 +388,23 @@ fn reading(sources: Range<usize>, reach: Reach, targets: Range<usize>) -> Range<
     lo..hi.max(lo)
 }
 
-/// The smallest range of sources that holds every neighbour of `targets`.
-fn span(stencils: &Stencils<1>, targets: Range<usize>) -> Range<usize> {
+/// The smallest range of sources that holds every neighbour of `targets`
+/// (`0..0` if none), and how far their stencils reach (the [`Reach`] of the
+/// block), from one walk over the stencils.
+fn extent(stencils: &Stencils<1>, targets: Range<usize>) -> (Range<usize>, Reach) {
     let (mut lo, mut hi) = (usize::MAX, 0);
+    let (mut behind, mut ahead) = (isize::MIN, isize::MIN);
     for i in targets {
         stencils.for_each_neighbour(i, |j, _, _| {
             lo = lo.min(j);
             hi = hi.max(j + 1);
+            let d = j as isize - i as isize;
+            behind = behind.max(-d);
+            ahead = ahead.max(d);
         });
     }
-    if lo < hi {
-        lo..hi
-    } else {
-        0..0
-    }
+    let span = if lo < hi { lo..hi } else { 0..0 };
+    (span, Reach { behind, ahead })
 }
 
 /// The blocks of `nr` real particles.
@@ -423,16 +413,13 @@ fn blocks(nr: usize, real_to_virtual: &Stencils<1>, virtual_to_real: &Stencils<1
         .step_by(BLOCK)
         .map(|a| {
             let reals = a..(a + BLOCK).min(nr);
-            let virtuals = span(virtual_to_real, reals.clone());
-            let sources = span(real_to_virtual, virtuals.clone());
+            let (virtuals, second) = extent(virtual_to_real, reals.clone());
+            let (sources, first) = extent(real_to_virtual, virtuals.clone());
             Block {
-                reach: [
-                    reach(real_to_virtual, virtuals.clone()),
-                    reach(virtual_to_real, reals.clone()),
-                ],
                 reals,
                 virtuals,
                 sources,
+                reach: [first, second],
             }
         })
         .collect()

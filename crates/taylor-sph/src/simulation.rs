@@ -324,6 +324,14 @@ impl Simulation {
         })
     }
 
+    /// Whether this bar is long enough (2^15 real particles or more) for its
+    /// steps to run in parallel, on a caller's rayon pool of two threads or more;
+    /// a run of such steps keeps the pool's workers awake
+    /// ([`crate::parallel::with_workers_awake`]).
+    pub fn steps_in_parallel(&self) -> bool {
+        self.state.sigma.len() >= crate::scheme::PARALLEL_MIN
+    }
+
     /// As [`Simulation::run`], but `progress` may stop the run after any step by
     /// returning `ControlFlow::Break`: the run then fails with
     /// [`RunError::Interrupted`] and the last state is kept.
@@ -335,7 +343,7 @@ impl Simulation {
         &mut self,
         progress: impl FnMut(u64, u64) -> ControlFlow<()>,
     ) -> Result<Records, RunFailure> {
-        if self.state.sigma.len() >= crate::scheme::PARALLEL_MIN {
+        if self.steps_in_parallel() {
             crate::parallel::with_workers_awake(|| self.run_steps(progress))
         } else {
             self.run_steps(progress)

@@ -169,6 +169,7 @@ fn measure(
         let after = resident_bytes();
         // As a run does it (`Simulation::run_until`): the other workers stay
         // awake through the steps of a long bar.
+        let parallel = sim.steps_in_parallel();
         let mut times = Vec::new();
         for _ in 0..repeat {
             let mut timed = || -> anyhow::Result<f64> {
@@ -178,7 +179,7 @@ fn measure(
                 }
                 Ok(start.elapsed().as_secs_f64())
             };
-            times.push(if particles >= 1 << 15 {
+            times.push(if parallel {
                 with_workers_awake(timed)?
             } else {
                 timed()?

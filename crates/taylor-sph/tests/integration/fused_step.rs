@@ -202,3 +202,70 @@ fn the_fused_step_equals_a_plain_step_over_blocks_and_on_irregular_bars() {
         assert!(state.kappa[1100..n - 80].contains(&0.0), "some never flow");
     }
 }
+
+/// A block's scratch holds the previous block's fields. A virtual particle
+/// whose sources are all at rest at t^n, but which starts to flow at the half
+/// step, must read the damage of its sources, zero, and not what the block
+/// before left at its place in the scratch: here a damaged band of the first
+/// block sits, in the scratch, where a point of the second block starts to flow.
+#[test]
+fn a_point_that_starts_to_flow_reads_no_damage_left_by_another_block() {
+    let m = section_4_3_material();
+    let material = Material::ViscoplasticDamage(m);
+    let n = 2601;
+    for h_over_dx in [0.6, 1.3] {
+        let bar = bar(n, false);
+        let h = h_over_dx * bar.dx;
+        let build = |t: &ParticleSet<1>, s: &ParticleSet<1>| {
+            Stencils::build(t, s, CubicBSpline, h, Interpolation::Shepard).unwrap()
+        };
+        let rv = build(&bar.virtual_, &bar.real);
+        let vr = build(&bar.real, &bar.virtual_);
+        let dt = 0.5 * bar.dx / material.wave_speed();
+        let x: Vec<f64> = bar.real.positions.iter().map(|p| p[0]).collect();
+        let mut scheme = TaylorScheme::new(
+            dt,
+            material.clone(),
+            (Boundary::Fixed, Boundary::Fixed),
+            x,
+            (rv.clone(), vr.clone()),
+            (1e12, 1e6),
+        );
+        let mut state = BarState::zeros(n);
+        // The first block (real particles 0..1024): a damaged band that flows.
+        for i in 960..1010 {
+            state.sigma[i] = 1.2e7;
+            state.kappa[i] = 3e-4;
+            state.damage[i] = Model::damage(&m, 3e-4);
+        }
+        // The second block: at rest, 0.5 MPa below the yield stress, with a
+        // velocity step of 1 m/s that lifts the stress at the half step by about
+        // 2 MPa, 1024 places after the band.
+        for i in 1980..2050 {
+            state.sigma[i] = 9.5e6;
+        }
+        for i in 2000..2030 {
+            state.velocity[i] = 1.0;
+        }
+        let rest = |i: usize| Model::at_rest(&m, state.sigma[i], state.kappa[i], state.damage[i]);
+        assert!(
+            (1980..2050).all(rest),
+            "the second block's points are at rest at t^0"
+        );
+        let expected = plain_step(&m, (&rv, &vr), dt, &state);
+        scheme.step(&mut state).unwrap();
+        assert_eq!(
+            first_difference(&state, &expected),
+            None,
+            "h/dx = {h_over_dx}"
+        );
+        assert!(
+            state.kappa[1990..2040].iter().any(|&k| k > 0.0),
+            "h/dx = {h_over_dx}: the second block's points start to flow"
+        );
+        assert!(
+            state.damage[1980..2050].iter().all(|&d| d == 0.0),
+            "h/dx = {h_over_dx}: and take no damage"
+        );
+    }
+}

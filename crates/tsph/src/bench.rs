@@ -244,7 +244,7 @@ fn scaling_figure(bars: &[Measurement]) -> Figure {
 }
 
 pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
-    let repeat = args.repeat.max(1);
+    let repeat = args.repeat;
     let mut triads = Vec::new();
     for threads in [1, 2] {
         let t = triad(args.triad_elements, threads, 5 * repeat)?;

@@ -186,8 +186,8 @@ pub struct SweepArgs {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
-    /// Number of runs at once (default: one per core).
-    #[arg(long, short)]
+    /// Number of runs at once, at least 1 (default: one per core).
+    #[arg(long, short, value_parser = at_least(1))]
     pub jobs: Option<usize>,
 }
 
@@ -235,18 +235,18 @@ pub struct FitArgs {
 
 #[derive(Debug, Args)]
 pub struct BenchArgs {
-    /// The largest bar measured (real particles).
-    #[arg(long, default_value_t = 10_000_000)]
+    /// The largest bar measured (real particles; at least 1000, the smallest bar).
+    #[arg(long, default_value_t = 10_000_000, value_parser = at_least(1000))]
     pub max_particles: usize,
     /// Steps per timed repetition (default: about 3e7 particle-steps, at least 5).
-    #[arg(long)]
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
     pub steps: Option<u64>,
     /// Timed repetitions per bar; the median is reported (section 4.3 and the
     /// triad take five times as many).
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = 3, value_parser = at_least(1))]
     pub repeat: usize,
     /// Elements per array of the triad (three arrays of doubles).
-    #[arg(long, default_value_t = 1 << 25)]
+    #[arg(long, default_value_t = 1 << 25, value_parser = at_least(1))]
     pub triad_elements: usize,
     /// Also draw the time per particle-step against N into this directory
     /// (bench_scaling.svg and .png).
@@ -255,6 +255,11 @@ pub struct BenchArgs {
     /// Print the measurements as JSON.
     #[arg(long)]
     pub json: bool,
+}
+
+/// A count of at least `min`; clap refuses smaller ones, with exit code 2.
+fn at_least(min: u64) -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::new().range(min..)
 }
 
 #[derive(Debug, Args)]

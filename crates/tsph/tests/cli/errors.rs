@@ -327,3 +327,34 @@ mod fuzz {
         }
     }
 }
+
+/// A count that would measure or run nothing is refused before any work.
+#[test]
+fn counts_that_would_do_nothing_are_refused() {
+    for (args, expected) in [
+        (
+            vec!["bench", "--max-particles", "999"],
+            "999 is not in 1000..",
+        ),
+        (vec!["bench", "--repeat", "0"], "0 is not in 1.."),
+        (vec!["bench", "--steps", "0"], "0 is not in 1.."),
+        (vec!["bench", "--triad-elements", "0"], "0 is not in 1.."),
+    ] {
+        tsph()
+            .args(&args)
+            .assert()
+            .code(2)
+            .stdout("")
+            .stderr(contains(expected));
+    }
+    let dir = tempfile::tempdir().unwrap();
+    tsph()
+        .arg("sweep")
+        .arg(scenario("stability_bar.toml"))
+        .args(["--vary", "kernel.h_over_dx=0.6", "--jobs", "0", "--out"])
+        .arg(dir.path().join("s"))
+        .assert()
+        .code(2)
+        .stderr(contains("'--jobs <JOBS>': 0 is not in 1.."));
+    assert!(!dir.path().join("s").exists());
+}

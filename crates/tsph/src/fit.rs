@@ -209,6 +209,16 @@ pub fn fit_command(args: FitArgs) -> anyhow::Result<()> {
         ScenarioFile::read(&args.scenario.scenario)?.with_overrides(&args.scenario.overrides)?;
     // The base scenario must be valid before any run.
     Simulation::new(&base.scenario, false).map_err(|e| base.place(&e))?;
+    // Checked here, where it can be blamed on --target, not on the file's probes.
+    let length = base.scenario.bar.length;
+    if !(0.0..=length).contains(&target.x) || target.t < 0.0 {
+        return Err(BadInput(format!(
+            "--target {}: the place must lie on the bar, in [0, {length}] m (got {} m), \
+             and the time must be >= 0 (got {} s)",
+            args.target, target.x, target.t
+        ))
+        .into());
+    }
     let out = args
         .out
         .as_ref()

@@ -358,3 +358,22 @@ fn counts_that_would_do_nothing_are_refused() {
         .stderr(contains("'--jobs <JOBS>': 0 is not in 1.."));
     assert!(!dir.path().join("s").exists());
 }
+
+/// A fit's target off the bar, or before t = 0, is blamed on --target.
+#[test]
+fn a_fit_target_off_the_bar_or_before_the_start_names_the_target() {
+    for target in ["damage@9.0:1.5e-3=0.94", "damage@2.0:-1e-3=0.94"] {
+        tsph()
+            .arg("fit")
+            .arg(scenario("damage_bar.toml"))
+            .args(["--target", target, "--free", "material.fluidity=0.3:1.5"])
+            .assert()
+            .code(2)
+            .stderr(
+                contains(format!(
+                    "--target {target}: the place must lie on the bar, in [0, 2] m"
+                ))
+                .and(contains("probes").not()),
+            );
+    }
+}

@@ -24,7 +24,7 @@ pub mod simulation;
 pub mod stability;
 pub mod state;
 
-pub use scenario::{InputError, Plan, Scenario};
+pub use scenario::{InputError, MemoryNeed, Plan, Scenario};
 pub use simulation::{Errors, Event, Records, RunError, RunFailure, Sample, Simulation, Snapshot};
 
 /// The README's library example, compiled and run by `cargo test`.

@@ -156,6 +156,30 @@ pub struct Plan {
     pub t_end: f64,
 }
 
+/// What a run holds at least, in bytes ([`Scenario::memory_needed`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MemoryNeed {
+    /// The bar: [`BAR_BYTES_PER_PARTICLE`] per real particle.
+    pub bar: f64,
+    /// The probe histories: one sample per probe and step, from step 0.
+    pub probes: f64,
+    /// The snapshots: one sample per real particle each.
+    pub snapshots: f64,
+}
+
+impl MemoryNeed {
+    /// All parts together.
+    pub fn total(&self) -> f64 {
+        self.bar + self.probes + self.snapshots
+    }
+}
+
+/// The bytes per real particle that any bar holds at least: the state at t^n
+/// and the one being built for t^{n+1}, each five f64 fields and one flag per
+/// particle, and the particle's position. (The stencils, the virtual particles
+/// and the scratch come on top: `tsph bench` measures 88-122 bytes in all.)
+pub const BAR_BYTES_PER_PARTICLE: f64 = (2 * (5 * 8 + 1) + 8) as f64;
+
 /// Relative tolerance within which a requested time counts as a step time.
 const STEP_TOLERANCE: f64 = 1e-9;
 
@@ -310,6 +334,19 @@ impl Scenario {
             steps,
             t_end: steps as f64 * dt,
         })
+    }
+
+    /// A lower bound on the memory a run of this scenario with `plan` holds at
+    /// once, by part: a caller can refuse a run that cannot fit before it
+    /// allocates anything.
+    pub fn memory_needed(&self, plan: &Plan) -> MemoryNeed {
+        let sample = std::mem::size_of::<crate::simulation::Sample>() as f64;
+        let n = self.bar.particles as f64;
+        MemoryNeed {
+            bar: n * BAR_BYTES_PER_PARTICLE,
+            probes: (plan.steps + 1) as f64 * self.output.probes.len() as f64 * sample,
+            snapshots: self.output.snapshots.len() as f64 * n * sample,
+        }
     }
 
     fn check_material(&self) -> Result<(), InputError> {

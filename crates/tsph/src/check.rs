@@ -23,8 +23,8 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
     };
     let h = s.kernel.h_over_dx;
     let probes = s.output.probes.len();
-    let record_bytes =
-        (plan.steps as usize + 1) * probes * 56 + s.output.snapshots.len() * s.bar.particles * 56;
+    let need = s.memory_needed(plan);
+    let record_bytes = (need.probes + need.snapshots) as usize;
     let label = s
         .name
         .as_deref()

@@ -238,6 +238,7 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
     let file =
         ScenarioFile::read(&args.scenario.scenario)?.with_overrides(&args.scenario.overrides)?;
     // The scenario must be valid for Taylor-SPH; a baseline may still refuse.
+    crate::memory::check_file(&file, args.scenario.allow_unstable, 1)?;
     Simulation::new(&file.scenario, args.scenario.allow_unstable).map_err(|e| file.place(&e))?;
     let out = OutputDir::prepare(&args.output.out, args.output.force)?;
     let outcomes: Vec<Outcome> = SchemeKind::ALL

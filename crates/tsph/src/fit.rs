@@ -139,9 +139,12 @@ pub fn evaluate(
     })
 }
 
+/// The coarse samples of the bracket, run in parallel before the bisection.
+const SAMPLES: usize = 9;
+
 /// Fits `free` so that `target` is reached.
 pub fn fit(base: &ScenarioFile, target: &Target, free: &Free) -> anyhow::Result<FitResult> {
-    let n = 9;
+    let n = SAMPLES;
     let grid: Vec<f64> = (0..n)
         .map(|k| free.lo + (free.hi - free.lo) * k as f64 / (n - 1) as f64)
         .collect();
@@ -207,7 +210,10 @@ pub fn fit_command(args: FitArgs) -> anyhow::Result<()> {
     let free = parse_free(&args.free)?;
     let base =
         ScenarioFile::read(&args.scenario.scenario)?.with_overrides(&args.scenario.overrides)?;
-    // The base scenario must be valid before any run.
+    // The base scenario must be valid before any run, and its coarse samples
+    // (run in parallel on the global pool) must fit in memory together.
+    let at_once = rayon::current_num_threads().min(SAMPLES);
+    crate::memory::check_file(&base, false, at_once)?;
     Simulation::new(&base.scenario, false).map_err(|e| base.place(&e))?;
     // Checked here, where it can be blamed on --target, not on the file's probes.
     let length = base.scenario.bar.length;

@@ -18,6 +18,7 @@ mod compare;
 mod export;
 mod figures;
 mod fit;
+mod memory;
 mod output;
 mod paper;
 mod plot;

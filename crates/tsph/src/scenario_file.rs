@@ -37,6 +37,7 @@ impl ScenarioFile {
     /// Reads the scenario of `args`, applies its overrides and builds the simulation.
     pub fn load(args: &ScenarioArgs) -> Result<(Self, Simulation), BadInput> {
         let file = Self::read(&args.scenario)?.with_overrides(&args.overrides)?;
+        crate::memory::check_file(&file, args.allow_unstable, 1)?;
         let sim =
             Simulation::new(&file.scenario, args.allow_unstable).map_err(|e| file.place(&e))?;
         Ok((file, sim))

@@ -193,7 +193,10 @@ fn run_one(
     snapshots: &[f64],
 ) -> Row {
     let columns = numeric_columns(snapshots).len();
-    let mut sim = match Simulation::new(&file.scenario, allow_unstable) {
+    // A run that cannot fit in memory alone is refused like one the physics refuses.
+    let available = crate::memory::available_bytes();
+    let checked = crate::memory::check(&file.scenario, allow_unstable, 1, available);
+    let mut sim = match checked.and_then(|()| Simulation::new(&file.scenario, allow_unstable)) {
         Ok(sim) => sim,
         Err(e) => {
             return Row {

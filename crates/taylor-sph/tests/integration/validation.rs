@@ -103,3 +103,29 @@ fn keys_of_the_inelastic_models_are_checked() {
         "material.hardening_modulus"
     );
 }
+
+/// The memory a run needs at least: section 4.3 has 201 particles, 775 steps,
+/// 3 probes and 8 snapshots, with samples of seven f64.
+#[test]
+fn the_memory_a_run_needs_counts_the_bar_the_probes_at_every_step_and_the_snapshots() {
+    let s = taylor_sph::problems::damage_bar();
+    let plan = s.plan(false).unwrap();
+    assert_eq!(plan.steps, 775);
+    let need = s.memory_needed(&plan);
+    assert_eq!(need.bar, 201.0 * 90.0);
+    assert_eq!(need.probes, 776.0 * 3.0 * 56.0);
+    assert_eq!(need.snapshots, 8.0 * 201.0 * 56.0);
+    assert_eq!(need.total(), need.bar + need.probes + need.snapshots);
+    // A lower bound: the bar a simulation holds is at least its two states.
+    let sim = Simulation::new(&s, false).unwrap();
+    let state = sim.state();
+    let fields = [
+        &state.sigma,
+        &state.velocity,
+        &state.eps,
+        &state.kappa,
+        &state.damage,
+    ];
+    let one_state = fields.iter().map(|f| 8 * f.len()).sum::<usize>() + state.failed.len();
+    assert!(need.bar <= (2 * one_state + 8 * 201) as f64);
+}

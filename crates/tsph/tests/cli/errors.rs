@@ -377,3 +377,38 @@ fn a_fit_target_off_the_bar_or_before_the_start_names_the_target() {
             );
     }
 }
+
+/// A bar that cannot fit in memory is refused before anything is allocated,
+/// with the line of `bar.particles`, instead of an allocation failure.
+#[test]
+fn a_bar_too_large_for_the_memory_is_refused_before_it_is_built() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("huge.toml");
+    let text = "[bar]\nlength = 1.0\nparticles = 4000000000\n[kernel]\nh_over_dx = 0.6\n\
+                [material]\nmodel = \"elastic\"\ndensity = 1.0\nyoung_modulus = 1.0\n\
+                [time]\ncourant = 1.0\nend = 1e-9\n[left]\ntype = \"fixed\"\n[right]\ntype = \"free\"\n";
+    std::fs::write(&file, text).unwrap();
+    // 4e9 particles of at least 90 bytes: 360 GB. Without /proc/meminfo (not
+    // Linux) there is no check, and a machine with that much memory free would
+    // build the bar instead.
+    let meminfo = std::fs::read_to_string("/proc/meminfo").unwrap_or_default();
+    if meminfo.is_empty() || available_kb(&meminfo) > 3.0e8 {
+        return;
+    }
+    refused(
+        &file,
+        &[
+            "huge.toml:3:13: `bar.particles`: 4000000000",
+            "needs at least 360.0 GB",
+            "use fewer particles",
+        ],
+    );
+}
+
+fn available_kb(meminfo: &str) -> f64 {
+    meminfo
+        .lines()
+        .find_map(|l| l.strip_prefix("MemAvailable:"))
+        .and_then(|v| v.split_whitespace().next()?.parse().ok())
+        .unwrap_or(0.0)
+}

@@ -3,7 +3,7 @@
 //! the elastic and the damage bar over a range of sizes, smoothing lengths and
 //! thread counts, with the resident memory per real particle.
 
-use crate::cli::BenchArgs;
+use crate::cli::{BadInput, BenchArgs};
 use crate::plot::{Figure, Panel, Series, Stroke};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -245,6 +245,18 @@ fn scaling_figure(bars: &[Measurement]) -> Figure {
 
 pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
     let repeat = args.repeat;
+    let mut sizes = Vec::new();
+    let mut n = 1_000usize;
+    while n <= args.max_particles {
+        sizes.push(n + 1);
+        n *= 10;
+    }
+    // The largest bar must fit in memory, before anything is measured.
+    if let Some(&largest) = sizes.last() {
+        let available = crate::memory::available_bytes();
+        crate::memory::check(&scenario("damage", largest, 1.0), false, 1, available)
+            .map_err(|e| BadInput(format!("--max-particles {}: {e}", args.max_particles)))?;
+    }
     let mut triads = Vec::new();
     for threads in [1, 2] {
         let t = triad(args.triad_elements, threads, 5 * repeat)?;
@@ -268,12 +280,6 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
             1e3 * section.solver_seconds,
             1e3 * section.run_seconds
         );
-    }
-    let mut sizes = Vec::new();
-    let mut n = 1_000usize;
-    while n <= args.max_particles {
-        sizes.push(n + 1);
-        n *= 10;
     }
     let mut bars = Vec::new();
     // Largest first, so that the memory of a bar is measured on a fresh heap.

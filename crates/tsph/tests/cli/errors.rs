@@ -403,6 +403,17 @@ fn a_bar_too_large_for_the_memory_is_refused_before_it_is_built() {
             "use fewer particles",
         ],
     );
+    // The benchmark's largest bar, 1e9 particles: 90 GB.
+    if available_kb(&meminfo) < 8.0e7 {
+        tsph()
+            .args(["bench", "--max-particles", "1000000000"])
+            .assert()
+            .code(2)
+            .stdout("")
+            .stderr(contains(
+                "--max-particles 1000000000: `bar.particles`: 1000000001: the run needs at least 90.0 GB",
+            ));
+    }
 }
 
 fn available_kb(meminfo: &str) -> f64 {

@@ -147,6 +147,44 @@ fn bar(n: usize, jitter: bool) -> BarParticles {
     bar
 }
 
+/// A bar of `n` real particles (see [`bar`]) with fixed ends and `m`: its two
+/// stencil sets, its time step (C = 0.5), its real positions and its scheme.
+struct Setup {
+    rv: Stencils<1>,
+    vr: Stencils<1>,
+    dt: f64,
+    x: Vec<f64>,
+    scheme: TaylorScheme,
+}
+
+fn setup(m: &ViscoplasticDamage, n: usize, jitter: bool, h_over_dx: f64) -> Setup {
+    let material = Material::ViscoplasticDamage(*m);
+    let bar = bar(n, jitter);
+    let h = h_over_dx * bar.dx;
+    let build = |t: &ParticleSet<1>, s: &ParticleSet<1>| {
+        Stencils::build(t, s, CubicBSpline, h, Interpolation::Shepard).unwrap()
+    };
+    let rv = build(&bar.virtual_, &bar.real);
+    let vr = build(&bar.real, &bar.virtual_);
+    let dt = 0.5 * bar.dx / material.wave_speed();
+    let x: Vec<f64> = bar.real.positions.iter().map(|p| p[0]).collect();
+    let scheme = TaylorScheme::new(
+        dt,
+        material,
+        (Boundary::Fixed, Boundary::Fixed),
+        x.clone(),
+        (rv.clone(), vr.clone()),
+        (1e12, 1e6),
+    );
+    Setup {
+        rv,
+        vr,
+        dt,
+        x,
+        scheme,
+    }
+}
+
 /// Blocks of 1024 real particles, a band that flows, damages and fails across
 /// the first block boundary, a second band in the last block, the rest at
 /// rest or elastic: step after step the two steps agree.
@@ -154,25 +192,14 @@ fn bar(n: usize, jitter: bool) -> BarParticles {
 fn the_fused_step_equals_a_plain_step_over_blocks_and_on_irregular_bars() {
     let mut m = section_4_3_material();
     m.fluidity = 500.0;
-    let material = Material::ViscoplasticDamage(m);
     for (n, jitter, h_over_dx) in [(2601, false, 0.6), (2601, false, 1.3), (1501, true, 1.3)] {
-        let bar = bar(n, jitter);
-        let h = h_over_dx * bar.dx;
-        let build = |t: &ParticleSet<1>, s: &ParticleSet<1>| {
-            Stencils::build(t, s, CubicBSpline, h, Interpolation::Shepard).unwrap()
-        };
-        let rv = build(&bar.virtual_, &bar.real);
-        let vr = build(&bar.real, &bar.virtual_);
-        let dt = 0.5 * bar.dx / material.wave_speed();
-        let x: Vec<f64> = bar.real.positions.iter().map(|p| p[0]).collect();
-        let mut scheme = TaylorScheme::new(
+        let Setup {
+            rv,
+            vr,
             dt,
-            material.clone(),
-            (Boundary::Fixed, Boundary::Fixed),
-            x.clone(),
-            (rv.clone(), vr.clone()),
-            (1e12, 1e6),
-        );
+            x,
+            mut scheme,
+        } = setup(&m, n, jitter, h_over_dx);
         let mut state = BarState::zeros(n);
         for (i, &xi) in x.iter().enumerate() {
             // Beyond the yield stress of 10 MPa on 1000..1100 and on the last
@@ -211,26 +238,15 @@ fn the_fused_step_equals_a_plain_step_over_blocks_and_on_irregular_bars() {
 #[test]
 fn a_point_that_starts_to_flow_reads_no_damage_left_by_another_block() {
     let m = section_4_3_material();
-    let material = Material::ViscoplasticDamage(m);
     let n = 2601;
     for h_over_dx in [0.6, 1.3] {
-        let bar = bar(n, false);
-        let h = h_over_dx * bar.dx;
-        let build = |t: &ParticleSet<1>, s: &ParticleSet<1>| {
-            Stencils::build(t, s, CubicBSpline, h, Interpolation::Shepard).unwrap()
-        };
-        let rv = build(&bar.virtual_, &bar.real);
-        let vr = build(&bar.real, &bar.virtual_);
-        let dt = 0.5 * bar.dx / material.wave_speed();
-        let x: Vec<f64> = bar.real.positions.iter().map(|p| p[0]).collect();
-        let mut scheme = TaylorScheme::new(
+        let Setup {
+            rv,
+            vr,
             dt,
-            material.clone(),
-            (Boundary::Fixed, Boundary::Fixed),
-            x,
-            (rv.clone(), vr.clone()),
-            (1e12, 1e6),
-        );
+            mut scheme,
+            ..
+        } = setup(&m, n, false, h_over_dx);
         let mut state = BarState::zeros(n);
         // The first block (real particles 0..1024): a damaged band that flows.
         for i in 960..1010 {

@@ -178,7 +178,10 @@ impl MemoryNeed {
 /// and the one being built for t^{n+1}, each five f64 fields and one flag per
 /// particle, and the particle's position. (The stencils, the virtual particles
 /// and the scratch come on top: `tsph bench` measures 88-122 bytes in all.)
-pub const BAR_BYTES_PER_PARTICLE: f64 = (2 * (5 * 8 + 1) + 8) as f64;
+pub const BAR_BYTES_PER_PARTICLE: f64 = {
+    use std::mem::size_of;
+    (2 * (5 * size_of::<f64>() + size_of::<bool>()) + size_of::<f64>()) as f64
+};
 
 /// Relative tolerance within which a requested time counts as a step time.
 const STEP_TOLERANCE: f64 = 1e-9;

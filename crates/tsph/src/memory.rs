@@ -32,18 +32,21 @@ pub fn check(
     if total <= available {
         return Ok(());
     }
-    let s = scenario;
     let (key, value) = [
-        (need.bar, "bar.particles", s.bar.particles.to_string()),
+        (
+            need.bar,
+            "bar.particles",
+            scenario.bar.particles.to_string(),
+        ),
         (
             need.probes,
             "output.probes",
-            format!("{} probes", s.output.probes.len()),
+            format!("{} probes", scenario.output.probes.len()),
         ),
         (
             need.snapshots,
             "output.snapshots",
-            format!("{} snapshots", s.output.snapshots.len()),
+            format!("{} snapshots", scenario.output.snapshots.len()),
         ),
     ]
     .into_iter()

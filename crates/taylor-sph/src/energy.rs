@@ -12,7 +12,7 @@
 //! rule over the steps. A point that fails releases its stored energy, which is
 //! counted as dissipated.
 
-use crate::material::Material;
+use crate::material::{Material, Model};
 use crate::scheme::Failed;
 use crate::state::BarState;
 use rayon::prelude::*;
@@ -42,23 +42,22 @@ pub struct EnergyMeter {
     weights: Vec<f64>,
     account: EnergyAccount,
     power: f64,
-    dissipation: f64,
+    /// The totals of the last state measured.
+    last: Totals,
 }
 
 impl EnergyMeter {
     /// Starts the account from the initial state.
     pub fn new(material: &Material, state: &BarState, weights: Vec<f64>) -> Self {
+        let last = totals(material, state, &weights);
         let mut meter = Self {
             weights,
             account: EnergyAccount::default(),
-            power: 0.0,
-            dissipation: 0.0,
+            power: power(state),
+            last,
         };
-        meter.account.initial =
-            kinetic(&meter.weights, material, state) + elastic(&meter.weights, material, state);
-        meter.power = power(state);
-        meter.dissipation = meter.dissipation_rate(material, state);
-        meter.update_totals(material, state);
+        meter.account.initial = last.kinetic + last.elastic;
+        meter.update_totals();
         meter
     }
 
@@ -66,9 +65,9 @@ impl EnergyMeter {
     /// failed in it, with their state before.
     pub fn step(&mut self, material: &Material, state: &BarState, dt: f64, failed: &[Failed]) {
         let power = power(state);
-        let dissipation = self.dissipation_rate(material, state);
+        let now = totals(material, state, &self.weights);
         self.account.boundary_work += 0.5 * dt * (self.power + power);
-        self.account.dissipated += 0.5 * dt * (self.dissipation + dissipation);
+        self.account.dissipated += 0.5 * dt * (self.last.dissipation + now.dissipation);
         let e = material.young_modulus();
         for f in failed {
             let (s, d) = (f.sigma_before, f.damage_before);
@@ -77,8 +76,8 @@ impl EnergyMeter {
             }
         }
         self.power = power;
-        self.dissipation = dissipation;
-        self.update_totals(material, state);
+        self.last = now;
+        self.update_totals();
     }
 
     /// The account so far.
@@ -86,10 +85,17 @@ impl EnergyMeter {
         self.account
     }
 
-    fn update_totals(&mut self, material: &Material, state: &BarState) {
+    /// The largest damage of the last state measured and the lowest index of
+    /// a particle that has it: `None` if no particle is damaged (or the material
+    /// cannot damage). Measured in the same pass as the energies.
+    pub fn peak_damage(&self) -> Option<(usize, f64)> {
+        self.last.peak_damage
+    }
+
+    fn update_totals(&mut self) {
         let a = &mut self.account;
-        a.kinetic = kinetic(&self.weights, material, state);
-        a.elastic = elastic(&self.weights, material, state);
+        a.kinetic = self.last.kinetic;
+        a.elastic = self.last.elastic;
         let supplied = a.initial + a.boundary_work;
         let held = a.kinetic + a.elastic + a.dissipated;
         let scale = supplied.abs().max(held.abs());
@@ -99,21 +105,34 @@ impl EnergyMeter {
             0.0
         };
     }
+}
 
-    fn dissipation_rate(&self, material: &Material, state: &BarState) -> f64 {
-        if matches!(material, Material::Elastic(_)) {
-            return 0.0;
+/// What the account needs of one state, from one pass over it.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Totals {
+    /// int rho v^2 / 2.
+    kinetic: f64,
+    /// int sigma^2 / (2 E (1 - D)), failed points holding none.
+    elastic: f64,
+    /// The dissipation rate, int sigma eps_vp_dot + sigma^2 D_dot / (2 E (1 - D)^2).
+    dissipation: f64,
+    /// The largest damage above 0, at its lowest index.
+    peak_damage: Option<(usize, f64)>,
+}
+
+impl Totals {
+    /// The totals of two consecutive parts of the bar, `self` first.
+    fn then(self, next: Totals) -> Totals {
+        let peak_damage = match (self.peak_damage, next.peak_damage) {
+            (Some(a), Some(b)) => Some(if b.1 > a.1 { b } else { a }),
+            (a, b) => a.or(b),
+        };
+        Totals {
+            kinetic: self.kinetic + next.kinetic,
+            elastic: self.elastic + next.elastic,
+            dissipation: self.dissipation + next.dissipation,
+            peak_damage,
         }
-        let e = material.young_modulus();
-        sum_over(state.sigma.len(), |i| {
-            if state.failed[i] {
-                return 0.0;
-            }
-            let (s, d) = (state.sigma[i], state.damage[i]);
-            let r = material.rates(s, state.kappa[i], d);
-            let intact = 1.0 - d;
-            self.weights[i] * (s * r.eps_vp + s * s * r.damage / (2.0 * e * intact * intact))
-        })
     }
 }
 
@@ -121,39 +140,274 @@ impl EnergyMeter {
 /// number of threads.
 const CHUNK: usize = 1 << 12;
 
-/// The sum of f(i) over 0..n, in fixed chunks summed in order (deterministic),
-/// the chunks in parallel for long bars.
-fn sum_over(n: usize, f: impl Fn(usize) -> f64 + Sync) -> f64 {
-    let chunk = |c: usize| (c * CHUNK..((c + 1) * CHUNK).min(n)).map(&f).sum::<f64>();
+/// The totals of `state` with the quadrature `weights`, in fixed chunks of the
+/// bar combined in order (deterministic), the chunks in parallel for long bars.
+fn totals(material: &Material, state: &BarState, weights: &[f64]) -> Totals {
+    let (rho, e) = (material.density(), material.young_modulus());
+    let n = state.sigma.len();
+    let chunk = |c: usize| {
+        let range = c * CHUNK..((c + 1) * CHUNK).min(n);
+        match material {
+            Material::Elastic(m) => chunk_totals::<false, _>(m, (rho, e), state, weights, range),
+            Material::Viscoplastic(m) => {
+                chunk_totals::<true, _>(m, (rho, e), state, weights, range)
+            }
+            Material::ViscoplasticDamage(m) => {
+                chunk_totals::<true, _>(m, (rho, e), state, weights, range)
+            }
+        }
+    };
     let chunks = n.div_ceil(CHUNK);
+    let combine = |a: Totals, b: Totals| a.then(b);
     if n >= 8 * CHUNK {
-        let partial: Vec<f64> = (0..chunks).into_par_iter().map(chunk).collect();
-        partial.iter().sum()
+        let partial: Vec<Totals> = (0..chunks).into_par_iter().map(chunk).collect();
+        partial.into_iter().reduce(combine).unwrap_or_default()
     } else {
-        (0..chunks).map(chunk).sum()
+        (0..chunks).map(chunk).reduce(combine).unwrap_or_default()
     }
 }
 
-fn kinetic(weights: &[f64], material: &Material, state: &BarState) -> f64 {
-    let rho = material.density();
-    sum_over(state.velocity.len(), |i| {
-        0.5 * weights[i] * rho * state.velocity[i] * state.velocity[i]
-    })
+/// The totals of the particles `range` of `state`, with the model `material`
+/// of density and Young's modulus `(rho, e)`. `INELASTIC = false` is for the
+/// elastic material: no damage, no failure, no dissipation.
+fn chunk_totals<const INELASTIC: bool, M: Model>(
+    material: &M,
+    (rho, e): (f64, f64),
+    state: &BarState,
+    weights: &[f64],
+    range: std::ops::Range<usize>,
+) -> Totals {
+    let (w, v, sigma) = (
+        &weights[range.clone()],
+        &state.velocity[range.clone()],
+        &state.sigma[range.clone()],
+    );
+    let (kappa, damage, failed): (&[f64], &[f64], &[bool]) = if INELASTIC {
+        (
+            &state.kappa[range.clone()],
+            &state.damage[range.clone()],
+            &state.failed[range.clone()],
+        )
+    } else {
+        (&[], &[], &[])
+    };
+    let [kinetic, elastic, dissipation, peak] =
+        energies::<INELASTIC, M>(material, (rho, e), w, (v, sigma), (kappa, damage, failed));
+    let peak_damage = (peak > 0.0)
+        .then(|| damage.iter().position(|&d| d == peak))
+        .flatten()
+        .map(|i| (range.start + i, peak));
+    Totals {
+        kinetic,
+        elastic,
+        dissipation,
+        peak_damage,
+    }
 }
 
-fn elastic(weights: &[f64], material: &Material, state: &BarState) -> f64 {
-    let e = material.young_modulus();
-    sum_over(state.sigma.len(), |i| {
-        if state.failed[i] {
-            return 0.0;
+/// Independent partial sums: lane k adds the terms of the points k, k + LANES,
+/// k + 2 LANES, ... of a chunk, so that the additions run side by side; the
+/// lanes are then added in order. The order depends on the chunk only, so the
+/// sums are the same on any number of threads.
+const LANES: usize = 4;
+
+/// Over a chunk: the kinetic energy sum w rho v^2 / 2 and the stored one
+/// sum w sigma^2 / (2 E (1 - D)) (none where failed), in [`LANES`] lanes; the
+/// dissipation rate sum w (sigma eps_vp_dot + sigma^2 D_dot / (2 E (1 - D)^2))
+/// in index order; the largest damage. Points at rest (`Model::at_rest`) and
+/// failed ones dissipate nothing: the model's rates are called only where
+/// some of LANES points are neither. `INELASTIC = false` skips what the
+/// elastic material does not have (the last two are then 0).
+///
+/// Compiled also for AVX2, as the step is: the lanes then run in one register.
+#[multiversion::multiversion(targets("x86_64+avx2"))]
+fn energies<const INELASTIC: bool, M: Model>(
+    material: &M,
+    (rho, e): (f64, f64),
+    w: &[f64],
+    (v, sigma): (&[f64], &[f64]),
+    (kappa, damage, failed): (&[f64], &[f64], &[bool]),
+) -> [f64; 4] {
+    let (mut kinetic, mut elastic, mut top) = ([0.0; LANES], [0.0; LANES], [0.0f64; LANES]);
+    let mut dissipation = 0.0;
+    let mut dissipate = |points: std::ops::Range<usize>| {
+        for i in points {
+            let (s, d) = (sigma[i], damage[i]);
+            if !failed[i] && !material.at_rest(s, kappa[i], d) {
+                let r = material.rates(s, kappa[i], d);
+                let intact = 1.0 - d;
+                dissipation +=
+                    w[i] * (s * r.eps_vp + s * s * r.damage / (2.0 * e * intact * intact));
+            }
         }
-        let s = state.sigma[i];
-        weights[i] * s * s / (2.0 * e * (1.0 - state.damage[i]))
-    })
+    };
+    let (w4, w_rest) = w.as_chunks::<LANES>();
+    let (v4, v_rest) = v.as_chunks::<LANES>();
+    let (s4, s_rest) = sigma.as_chunks::<LANES>();
+    let whole = w.len() - w_rest.len();
+    if INELASTIC {
+        let (k4, d4, f4) = (
+            kappa.as_chunks::<LANES>().0,
+            damage.as_chunks::<LANES>().0,
+            failed.as_chunks::<LANES>().0,
+        );
+        for (c, w) in w4.iter().enumerate() {
+            let (v, s, kap, d, f) = (&v4[c], &s4[c], &k4[c], &d4[c], &f4[c]);
+            let mut moving = false;
+            for k in 0..LANES {
+                kinetic[k] += 0.5 * w[k] * rho * v[k] * v[k];
+                let stored = w[k] * s[k] * s[k] / (2.0 * e * (1.0 - d[k]));
+                elastic[k] += if f[k] { 0.0 } else { stored };
+                top[k] = top[k].max(d[k]);
+                moving |= !f[k] & !material.at_rest(s[k], kap[k], d[k]);
+            }
+            if moving {
+                dissipate(c * LANES..(c + 1) * LANES);
+            }
+        }
+        for k in 0..w_rest.len() {
+            let i = whole + k;
+            kinetic[k] += 0.5 * w[i] * rho * v[i] * v[i];
+            let stored = w[i] * sigma[i] * sigma[i] / (2.0 * e * (1.0 - damage[i]));
+            elastic[k] += if failed[i] { 0.0 } else { stored };
+            top[k] = top[k].max(damage[i]);
+        }
+        dissipate(whole..w.len());
+    } else {
+        for ((w, v), s) in w4.iter().zip(v4).zip(s4) {
+            for k in 0..LANES {
+                kinetic[k] += 0.5 * w[k] * rho * v[k] * v[k];
+                elastic[k] += w[k] * s[k] * s[k] / (2.0 * e);
+            }
+        }
+        for k in 0..w_rest.len() {
+            kinetic[k] += 0.5 * w_rest[k] * rho * v_rest[k] * v_rest[k];
+            elastic[k] += w_rest[k] * s_rest[k] * s_rest[k] / (2.0 * e);
+        }
+    }
+    let sum = |lanes: [f64; LANES]| lanes.iter().sum();
+    [
+        sum(kinetic),
+        sum(elastic),
+        dissipation,
+        top.into_iter().fold(0.0, f64::max),
+    ]
 }
 
 /// The power through the ends, sigma(L) v(L) - sigma(0) v(0).
 fn power(state: &BarState) -> f64 {
     let last = state.sigma.len() - 1;
     state.sigma[last] * state.velocity[last] - state.sigma[0] * state.velocity[0]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problems::{damage_bar, smooth_pulse_bar};
+
+    /// A long bar (parallel chunks, and a last chunk that is not a whole
+    /// number of lanes) with points flowing, at rest, damaged and failed.
+    fn mixed_state(n: usize) -> BarState {
+        let mut s = BarState::zeros(n);
+        for i in 0..n {
+            let x = i as f64;
+            s.sigma[i] = 1.5e7 * (0.37 * x).sin();
+            s.velocity[i] = (0.11 * x).cos();
+            if i % 3 == 0 {
+                s.kappa[i] = 2e-4 * (0.05 * x).sin().abs();
+            }
+            if i % 5 == 0 {
+                s.damage[i] = 0.03 * ((7 * i) % 10) as f64;
+            }
+            if i % 97 == 50 {
+                (s.sigma[i], s.damage[i], s.failed[i]) = (0.0, 1.0, true);
+            }
+        }
+        s
+    }
+
+    /// The totals by their definitions, one point after the other, with the
+    /// model's rates called at every point that has not failed.
+    #[allow(clippy::needless_range_loop)]
+    fn plain(material: &Material, s: &BarState, w: &[f64]) -> (Totals, usize) {
+        let (rho, e) = (material.density(), material.young_modulus());
+        let mut t = Totals::default();
+        let mut at_rest = 0;
+        for i in 0..w.len() {
+            let (sigma, d) = (s.sigma[i], s.damage[i]);
+            t.kinetic += 0.5 * w[i] * rho * s.velocity[i] * s.velocity[i];
+            if s.failed[i] {
+                continue;
+            }
+            t.elastic += w[i] * sigma * sigma / (2.0 * e * (1.0 - d));
+            let r = material.rates(sigma, s.kappa[i], d);
+            at_rest += usize::from(r == Default::default());
+            let intact = 1.0 - d;
+            t.dissipation +=
+                w[i] * (sigma * r.eps_vp + sigma * sigma * r.damage / (2.0 * e * intact * intact));
+        }
+        t.peak_damage = s
+            .damage
+            .iter()
+            .copied()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(&b.1).then(b.0.cmp(&a.0)))
+            .filter(|p| p.1 > 0.0);
+        (t, at_rest)
+    }
+
+    fn assert_close(what: &str, got: f64, want: f64) {
+        // Every term is >= 0: reassociating n of them moves the sum by at most
+        // about n eps relative (n = 40 003 here, so 4.4e-12).
+        assert!(
+            (got - want).abs() <= 5e-12 * want.abs(),
+            "{what}: {got:e} against {want:e}"
+        );
+    }
+
+    #[test]
+    fn one_pass_gives_the_sums_of_the_definitions_and_the_first_peak() {
+        let n = 40_003;
+        let w = vec![1e-4; n];
+        let material = damage_bar().material;
+        let state = mixed_state(n);
+        let (want, at_rest) = plain(&material, &state, &w);
+        assert!(at_rest > n / 4 && at_rest < n - n / 4, "{at_rest} at rest");
+        assert!(want.dissipation > 0.0);
+        let got = totals(&material, &state, &w);
+        assert_close("kinetic", got.kinetic, want.kinetic);
+        assert_close("elastic", got.elastic, want.elastic);
+        assert_close("dissipation", got.dissipation, want.dissipation);
+        // The failed points (D = 1), the first at 50.
+        assert_eq!(got.peak_damage, Some((50, 1.0)));
+        assert_eq!(got.peak_damage, want.peak_damage);
+
+        // Without failures the peak is the first point of the largest damage
+        // (0.15 at i = 5, 15, 25, ..., in every chunk and lane).
+        let mut intact = state.clone();
+        for (d, f) in intact.damage.iter_mut().zip(&mut intact.failed) {
+            if *f {
+                (*d, *f) = (0.0, false);
+            }
+        }
+        let got = totals(&material, &intact, &w);
+        assert_eq!(got.peak_damage, plain(&material, &intact, &w).0.peak_damage);
+        assert_eq!(got.peak_damage, Some((5, 0.15)));
+    }
+
+    #[test]
+    fn an_elastic_bar_holds_kinetic_and_stored_energy_and_dissipates_nothing() {
+        let n = 40_003;
+        let w: Vec<f64> = (0..n).map(|i| 1e-4 * (1.0 + (i % 3) as f64)).collect();
+        let material = smooth_pulse_bar(101, 1.0, 1.0).material;
+        let mut state = mixed_state(n);
+        state.kappa.fill(0.0);
+        state.damage.fill(0.0);
+        state.failed.fill(false);
+        let (want, _) = plain(&material, &state, &w);
+        let got = totals(&material, &state, &w);
+        assert_close("kinetic", got.kinetic, want.kinetic);
+        assert_close("elastic", got.elastic, want.elastic);
+        assert_eq!((got.dissipation, got.peak_damage), (0.0, None));
+    }
 }

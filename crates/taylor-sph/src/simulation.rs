@@ -376,7 +376,7 @@ impl Simulation {
                 .probes
                 .extend(self.samples(self.probes.iter().copied()));
             if can_damage {
-                self.note_damage(&mut records);
+                self.note_damage(meter.peak_damage(), &mut records);
             }
             while next_snapshot < pending.len() && pending[next_snapshot].1 <= self.state.step {
                 let requested = pending[next_snapshot].0;
@@ -424,21 +424,16 @@ impl Simulation {
         }
     }
 
-    /// Updates the peak damage with the current state (failed particles count as
-    /// reaching D = 1 when they fail).
-    fn note_damage(&self, records: &mut Records) {
-        let s = &self.state;
-        let Some((i, &d)) = s
-            .damage
-            .iter()
-            .enumerate()
-            .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)))
-        else {
+    /// Updates the peak damage with `peak`, the largest damage of the current
+    /// state and its particle (failed particles count as reaching D = 1 when
+    /// they fail).
+    fn note_damage(&self, peak: Option<(usize, f64)>, records: &mut Records) {
+        let Some((i, d)) = peak else {
             return;
         };
         if d > 0.0 && records.peak_damage.is_none_or(|p| d > p.value) {
             records.peak_damage = Some(Event {
-                t: s.time,
+                t: self.state.time,
                 x: self.particles.real.positions[i][0],
                 value: d,
             });

@@ -61,6 +61,7 @@ fn one_and_two_threads_give_the_same_bits() {
         assert_eq!(r1.probes, r2.probes);
         assert_eq!(r1.snapshots, r2.snapshots);
         assert_eq!(r1.energy, r2.energy);
+        assert_eq!(r1.peak_damage, r2.peak_damage);
         let (r3, s3) = run_on(2, &s);
         assert_eq!(
             (s2, r2.energy),

@@ -65,6 +65,18 @@ fn runs(c: &mut Criterion) {
     group.bench_function("section 4.3 (201 particles, 775 steps)", |b| {
         b.iter(|| Simulation::new(&s, false).unwrap().run(|_, _| {}).unwrap())
     });
+    // A long bar: the records of every step (energy account, peak damage, a
+    // probe) against the steps themselves ("step damage", 100 001).
+    let mut long = bar(damage_bar(), 100_001);
+    long.output.probes = vec![0.5 * long.bar.length];
+    let dt = Simulation::new(&long, false).unwrap().plan().dt;
+    long.time.end = 100.0 * dt;
+    let sim = Simulation::new(&long, false).unwrap();
+    group.throughput(Throughput::Elements(100_001 * sim.plan().steps));
+    group.sample_size(20);
+    group.bench_function("damage bar (100 001 particles, 100 steps)", |b| {
+        b.iter(|| sim.clone().run(|_, _| {}).unwrap())
+    });
     group.finish();
 }
 

@@ -348,23 +348,33 @@ fn for_each_moving(rest: &[u8], range: Range<usize>, mut f: impl FnMut(usize)) {
     }
 }
 
-/// The smallest range that holds every k with `rest[k] == 0` (empty at 0 if none).
+/// Mask bytes compared at once where [`moving_range`] skips points at rest.
+const WIDE: usize = 64;
+
+/// The smallest range that holds every k with `rest[k] == 0` (empty at 0 if
+/// none). From each end it skips [`WIDE`] points at rest at a time (a block
+/// is mostly at rest), then looks point by point.
 fn moving_range(rest: &[u8]) -> Range<usize> {
-    let Some(first) = rest.chunks(8).position(|c| !all_at_rest(c)) else {
+    let all_at_rest = |c: &&[u8; WIDE]| **c == [1; WIDE];
+    let is_moving = |&r: &u8| r == 0;
+    let ahead = WIDE * rest.as_chunks().0.iter().take_while(all_at_rest).count();
+    let Some(first) = rest[ahead..].iter().position(is_moving) else {
         return 0..0;
     };
-    let last = rest
-        .chunks(8)
-        .rposition(|c| !all_at_rest(c))
-        .unwrap_or(first);
-    let is_moving = |&r: &u8| r == 0;
-    let start = 8 * first + rest[8 * first..].iter().position(is_moving).unwrap_or(0);
-    let end = (8 * last + 8).min(rest.len());
-    let end = rest[..end]
+    let behind = WIDE
+        * rest
+            .as_rchunks()
+            .1
+            .iter()
+            .rev()
+            .take_while(all_at_rest)
+            .count();
+    // The first moving point lies before the chunks at rest at the end.
+    let last = rest[..rest.len() - behind]
         .iter()
         .rposition(is_moving)
-        .map_or(start, |k| k + 1);
-    start..end
+        .unwrap_or(ahead + first);
+    ahead + first..last + 1
 }
 
 /// The smallest range that holds both `a` and `b`; `a` if `b` is empty.
@@ -495,8 +505,9 @@ fn advance<const INELASTIC: bool, M: Model>(
         dv,
     );
     let (sigma_half, v_half) = (&mut scratch.sigma_half[..nv], &mut scratch.v_half[..nv]);
-    // The sources that are not quiet at t^n.
-    let active = if INELASTIC {
+    // The sources that are not quiet at t^n, and the virtual particles not
+    // quiet at the half step (local indices).
+    let (active, moving_half) = if INELASTIC {
         // Rates at t^n at the sources (zero where failed).
         let (source_now, kappa_rate_now) = (
             &mut scratch.source_now[..ns],
@@ -605,7 +616,8 @@ fn advance<const INELASTIC: bool, M: Model>(
                 }
             }
         }
-        for_each_moving(rest, moving_range(rest), |k| {
+        let moving_half = moving_range(rest);
+        for_each_moving(rest, moving_half.clone(), |k| {
             let d = material.damage(kappa[k]).max(damage[k]).min(1.0);
             let r = if material.has_failed(kappa[k], d) {
                 Default::default()
@@ -616,13 +628,13 @@ fn advance<const INELASTIC: bool, M: Model>(
             source_half[k] = r.sigma;
             kappa_rate_half[k] = r.kappa;
         });
-        active
+        (active, moving_half)
     } else {
         for k in 0..nv {
             sigma_half[k] = sigma[k] + half_dt * (e * dv[k]);
             v_half[k] = v[k] + half_dt * inv_rho * dsigma[k];
         }
-        0..0
+        (0..0, 0..0)
     };
 
     // Second step, eq. 23 and 34: U^{n+1} at the real particles.
@@ -666,7 +678,6 @@ fn advance<const INELASTIC: bool, M: Model>(
         // the half step, or that were not quiet at t^n themselves (the sources
         // are the real particles); elsewhere the damage and the rates gather
         // zeros, and the modulus term, 0 dv_now, adds a zero.
-        let moving_half = moving_range(&scratch.rest[..nv]);
         let near = reading(
             v0 + moving_half.start..v0 + moving_half.end,
             block.reach[1],
@@ -1015,5 +1026,33 @@ impl TaylorScheme {
             suspect,
             newly_failed,
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Masks of up to six 64-point chunks, with up to four moving points
+        /// anywhere: in whole chunks, in the remainder at either end, none.
+        #[test]
+        fn the_moving_range_spans_the_first_to_the_last_moving_point(
+            len in 0usize..400,
+            moving in proptest::collection::vec(0usize..400, 0..5),
+        ) {
+            let mut rest = vec![1u8; len];
+            for &k in moving.iter().filter(|&&k| k < len) {
+                rest[k] = 0;
+            }
+            let first = rest.iter().position(|&r| r == 0);
+            let last = rest.iter().rposition(|&r| r == 0);
+            let want = match (first, last) {
+                (Some(a), Some(b)) => a..b + 1,
+                _ => 0..0,
+            };
+            prop_assert_eq!(moving_range(&rest), want);
+        }
     }
 }

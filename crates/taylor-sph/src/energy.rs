@@ -40,6 +40,9 @@ pub struct EnergyAccount {
 #[derive(Debug, Clone)]
 pub struct EnergyMeter {
     weights: Vec<f64>,
+    /// The spacing dx when `weights` are the trapezoidal rule of a uniform bar
+    /// (dx inside, dx/2 at the ends): the passes then need not read them.
+    trapezoid: Option<f64>,
     account: EnergyAccount,
     power: f64,
     /// The totals of the last state measured.
@@ -49,13 +52,16 @@ pub struct EnergyMeter {
 impl EnergyMeter {
     /// Starts the account from the initial state.
     pub fn new(material: &Material, state: &BarState, weights: Vec<f64>) -> Self {
-        let last = totals(material, state, &weights);
+        let trapezoid = Weights::trapezoid_of(&weights);
         let mut meter = Self {
             weights,
+            trapezoid,
             account: EnergyAccount::default(),
             power: power(state),
-            last,
+            last: Totals::default(),
         };
+        let last = totals(material, state, meter.weights());
+        meter.last = last;
         meter.account.initial = last.kinetic + last.elastic;
         meter.update_totals();
         meter
@@ -64,8 +70,22 @@ impl EnergyMeter {
     /// Adds the step to `state` (time step dt); `failed` are the particles that
     /// failed in it, with their state before.
     pub fn step(&mut self, material: &Material, state: &BarState, dt: f64, failed: &[Failed]) {
+        self.step_with_totals(material, state, dt, failed, None);
+    }
+
+    /// As [`EnergyMeter::step`], with the totals of `state` if they are
+    /// already taken (by the step, block by block:
+    /// [`crate::scheme::Scheme::step_measured`]).
+    pub(crate) fn step_with_totals(
+        &mut self,
+        material: &Material,
+        state: &BarState,
+        dt: f64,
+        failed: &[Failed],
+        now: Option<Totals>,
+    ) {
+        let now = now.unwrap_or_else(|| totals(material, state, self.weights()));
         let power = power(state);
-        let now = totals(material, state, &self.weights);
         self.account.boundary_work += 0.5 * dt * (self.power + power);
         self.account.dissipated += 0.5 * dt * (self.last.dissipation + now.dissipation);
         let e = material.young_modulus();
@@ -78,6 +98,17 @@ impl EnergyMeter {
         self.power = power;
         self.last = now;
         self.update_totals();
+    }
+
+    /// The quadrature weights of the real particles, as the passes read them.
+    pub(crate) fn weights(&self) -> Weights<'_> {
+        match self.trapezoid {
+            Some(dx) => Weights::Trapezoid {
+                dx,
+                n: self.weights.len(),
+            },
+            None => Weights::Each(&self.weights),
+        }
     }
 
     /// The account so far.
@@ -109,7 +140,7 @@ impl EnergyMeter {
 
 /// What the account needs of one state, from one pass over it.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-struct Totals {
+pub(crate) struct Totals {
     /// int rho v^2 / 2.
     kinetic: f64,
     /// int sigma^2 / (2 E (1 - D)), failed points holding none.
@@ -122,7 +153,7 @@ struct Totals {
 
 impl Totals {
     /// The totals of two consecutive parts of the bar, `self` first.
-    fn then(self, next: Totals) -> Totals {
+    pub(crate) fn then(self, next: Totals) -> Totals {
         let peak_damage = match (self.peak_damage, next.peak_damage) {
             (Some(a), Some(b)) => Some(if b.1 > a.1 { b } else { a }),
             (a, b) => a.or(b),
@@ -136,30 +167,67 @@ impl Totals {
     }
 }
 
+/// The quadrature weights of the real particles, as the passes read them.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Weights<'a> {
+    /// The trapezoidal rule on a uniform bar of `n` points: `dx` inside and
+    /// `dx / 2` at the two ends. The sums are taken with unit weights, the
+    /// ends' terms halved and the whole scaled by dx: no array to read.
+    Trapezoid { dx: f64, n: usize },
+    /// One weight per point.
+    Each(&'a [f64]),
+}
+
+impl Weights<'_> {
+    /// The spacing dx if `weights` are the trapezoidal rule of a uniform bar,
+    /// to the bit.
+    fn trapezoid_of(weights: &[f64]) -> Option<f64> {
+        let n = weights.len();
+        let dx = 2.0 * weights.first()?;
+        let inside = weights.get(1..n - 1).unwrap_or_default();
+        (n >= 2
+            && inside.iter().all(|&w| w == dx)
+            && weights[0] == 0.5 * dx
+            && weights[n - 1] == 0.5 * dx)
+            .then_some(dx)
+    }
+}
+
 /// Particles per partial sum: fixed, so that the sums do not depend on the
-/// number of threads.
-const CHUNK: usize = 1 << 12;
+/// number of threads, and those of the step's blocks, so that a step can take
+/// the sums of its blocks while their values are in cache, with the same bits.
+pub(crate) const CHUNK: usize = crate::scheme::BLOCK;
 
 /// The totals of `state` with the quadrature `weights`, in fixed chunks of the
 /// bar combined in order (deterministic), the chunks in parallel for long bars.
-fn totals(material: &Material, state: &BarState, weights: &[f64]) -> Totals {
+fn totals(material: &Material, state: &BarState, weights: Weights<'_>) -> Totals {
     let (rho, e) = (material.density(), material.young_modulus());
     let n = state.sigma.len();
     let chunk = |c: usize| {
         let range = c * CHUNK..((c + 1) * CHUNK).min(n);
+        let w = weights;
+        let unknowns = (&state.velocity[range.clone()], &state.sigma[range.clone()]);
+        let internal = (
+            &state.kappa[range.clone()],
+            &state.damage[range.clone()],
+            &state.failed[range.clone()],
+        );
+        let start = range.start;
         match material {
-            Material::Elastic(m) => chunk_totals::<false, _>(m, (rho, e), state, weights, range),
+            Material::Elastic(m) => {
+                part_totals::<false, _>(m, (rho, e), start, w, unknowns, internal)
+            }
             Material::Viscoplastic(m) => {
-                chunk_totals::<true, _>(m, (rho, e), state, weights, range)
+                part_totals::<true, _>(m, (rho, e), start, w, unknowns, internal)
             }
             Material::ViscoplasticDamage(m) => {
-                chunk_totals::<true, _>(m, (rho, e), state, weights, range)
+                part_totals::<true, _>(m, (rho, e), start, w, unknowns, internal)
             }
         }
     };
     let chunks = n.div_ceil(CHUNK);
     let combine = |a: Totals, b: Totals| a.then(b);
-    if n >= 8 * CHUNK {
+    if n >= crate::scheme::PARALLEL_MIN {
         let partial: Vec<Totals> = (0..chunks).into_par_iter().map(chunk).collect();
         partial.into_iter().reduce(combine).unwrap_or_default()
     } else {
@@ -167,36 +235,64 @@ fn totals(material: &Material, state: &BarState, weights: &[f64]) -> Totals {
     }
 }
 
-/// The totals of the particles `range` of `state`, with the model `material`
-/// of density and Young's modulus `(rho, e)`. `INELASTIC = false` is for the
-/// elastic material: no damage, no failure, no dissipation.
-fn chunk_totals<const INELASTIC: bool, M: Model>(
+/// The totals of the consecutive particles from index `start` with the bar's
+/// quadrature `weights`, velocities and stresses `(v, sigma)` and internal
+/// variables `(kappa, damage, failed)`, with the model `material` of density
+/// and Young's modulus `(rho, e)`. `INELASTIC = false` is for the elastic
+/// material: no damage, no failure, no dissipation; the internal variables are
+/// then not read.
+pub(crate) fn part_totals<const INELASTIC: bool, M: Model>(
     material: &M,
     (rho, e): (f64, f64),
-    state: &BarState,
-    weights: &[f64],
-    range: std::ops::Range<usize>,
+    start: usize,
+    weights: Weights<'_>,
+    (v, sigma): (&[f64], &[f64]),
+    (kappa, damage, failed): (&[f64], &[f64], &[bool]),
 ) -> Totals {
-    let (w, v, sigma) = (
-        &weights[range.clone()],
-        &state.velocity[range.clone()],
-        &state.sigma[range.clone()],
-    );
-    let (kappa, damage, failed): (&[f64], &[f64], &[bool]) = if INELASTIC {
-        (
-            &state.kappa[range.clone()],
-            &state.damage[range.clone()],
-            &state.failed[range.clone()],
-        )
+    let (kappa, damage, failed) = if INELASTIC {
+        (kappa, damage, failed)
     } else {
-        (&[], &[], &[])
+        (&[][..], &[][..], &[][..])
     };
-    let [kinetic, elastic, dissipation, peak] =
-        energies::<INELASTIC, M>(material, (rho, e), w, (v, sigma), (kappa, damage, failed));
+    let points = start..start + v.len();
+    let internal = |r: std::ops::Range<usize>| {
+        if INELASTIC {
+            (&kappa[r.clone()], &damage[r.clone()], &failed[r])
+        } else {
+            (&[][..], &[][..], &[][..])
+        }
+    };
+    let [kinetic, elastic, dissipation, peak] = match weights {
+        Weights::Each(w) => energies::<INELASTIC, true, M>(
+            material,
+            (rho, e),
+            &w[points],
+            (v, sigma),
+            (kappa, damage, failed),
+        ),
+        Weights::Trapezoid { dx, n } => {
+            let unit = |r: std::ops::Range<usize>| {
+                let (v, sigma) = (&v[r.clone()], &sigma[r.clone()]);
+                energies::<INELASTIC, false, M>(material, (rho, e), &[], (v, sigma), internal(r))
+            };
+            let mut sums = unit(0..v.len());
+            // n >= 2: two ends.
+            for end in [0, n - 1] {
+                if points.contains(&end) {
+                    let k = end - start;
+                    let terms = unit(k..k + 1);
+                    for (sum, term) in sums.iter_mut().zip(terms).take(3) {
+                        *sum -= 0.5 * term;
+                    }
+                }
+            }
+            [dx * sums[0], dx * sums[1], dx * sums[2], sums[3]]
+        }
+    };
     let peak_damage = (peak > 0.0)
         .then(|| damage.iter().position(|&d| d == peak))
         .flatten()
-        .map(|i| (range.start + i, peak));
+        .map(|i| (start + i, peak));
     Totals {
         kinetic,
         elastic,
@@ -211,8 +307,8 @@ fn chunk_totals<const INELASTIC: bool, M: Model>(
 /// sums are the same on any number of threads.
 const LANES: usize = 4;
 
-/// Over a chunk: the kinetic energy sum w rho v^2 / 2 and the stored one
-/// sum w sigma^2 / (2 E (1 - D)) (none where failed), in [`LANES`] lanes; the
+/// Over a chunk: the kinetic energy rho / 2 sum w v^2 and the stored one
+/// sum w sigma^2 / (1 - D) / (2 E) (none where failed), in [`LANES`] lanes; the
 /// dissipation rate sum w (sigma eps_vp_dot + sigma^2 D_dot / (2 E (1 - D)^2))
 /// in index order; the largest damage. Points at rest (`Model::at_rest`) and
 /// failed ones dissipate nothing: the model's rates are called only where
@@ -221,13 +317,16 @@ const LANES: usize = 4;
 ///
 /// Compiled also for AVX2, as the step is: the lanes then run in one register.
 #[multiversion::multiversion(targets("x86_64+avx2"))]
-fn energies<const INELASTIC: bool, M: Model>(
+fn energies<const INELASTIC: bool, const WEIGHTED: bool, M: Model>(
     material: &M,
     (rho, e): (f64, f64),
     w: &[f64],
     (v, sigma): (&[f64], &[f64]),
     (kappa, damage, failed): (&[f64], &[f64], &[bool]),
 ) -> [f64; 4] {
+    // The weight of point i: 1 when not WEIGHTED (x * 1 is x, to the bit).
+    let weight = |i: usize| if WEIGHTED { w[i] } else { 1.0 };
+    // sum w v^2 and sum w sigma^2 / (1 - D): the constant factors come last.
     let (mut kinetic, mut elastic, mut top) = ([0.0; LANES], [0.0; LANES], [0.0f64; LANES]);
     let mut dissipation = 0.0;
     let mut dissipate = |points: std::ops::Range<usize>| {
@@ -237,26 +336,27 @@ fn energies<const INELASTIC: bool, M: Model>(
                 let r = material.rates(s, kappa[i], d);
                 let intact = 1.0 - d;
                 dissipation +=
-                    w[i] * (s * r.eps_vp + s * s * r.damage / (2.0 * e * intact * intact));
+                    weight(i) * (s * r.eps_vp + s * s * r.damage / (2.0 * e * intact * intact));
             }
         }
     };
-    let (w4, w_rest) = w.as_chunks::<LANES>();
     let (v4, v_rest) = v.as_chunks::<LANES>();
-    let (s4, s_rest) = sigma.as_chunks::<LANES>();
-    let whole = w.len() - w_rest.len();
+    let s4 = sigma.as_chunks::<LANES>().0;
+    let w4 = w.as_chunks::<LANES>().0;
+    let weights = |c: usize| if WEIGHTED { w4[c] } else { [1.0; LANES] };
+    let whole = v.len() - v_rest.len();
     if INELASTIC {
         let (k4, d4, f4) = (
             kappa.as_chunks::<LANES>().0,
             damage.as_chunks::<LANES>().0,
             failed.as_chunks::<LANES>().0,
         );
-        for (c, w) in w4.iter().enumerate() {
-            let (v, s, kap, d, f) = (&v4[c], &s4[c], &k4[c], &d4[c], &f4[c]);
+        for c in 0..v4.len() {
+            let (w, v, s, kap, d, f) = (weights(c), &v4[c], &s4[c], &k4[c], &d4[c], &f4[c]);
             let mut moving = false;
             for k in 0..LANES {
-                kinetic[k] += 0.5 * w[k] * rho * v[k] * v[k];
-                let stored = w[k] * s[k] * s[k] / (2.0 * e * (1.0 - d[k]));
+                kinetic[k] += w[k] * v[k] * v[k];
+                let stored = w[k] * s[k] * s[k] / (1.0 - d[k]);
                 elastic[k] += if f[k] { 0.0 } else { stored };
                 top[k] = top[k].max(d[k]);
                 moving |= !f[k] & !material.at_rest(s[k], kap[k], d[k]);
@@ -265,30 +365,30 @@ fn energies<const INELASTIC: bool, M: Model>(
                 dissipate(c * LANES..(c + 1) * LANES);
             }
         }
-        for k in 0..w_rest.len() {
-            let i = whole + k;
-            kinetic[k] += 0.5 * w[i] * rho * v[i] * v[i];
-            let stored = w[i] * sigma[i] * sigma[i] / (2.0 * e * (1.0 - damage[i]));
+        for (k, i) in (whole..v.len()).enumerate() {
+            kinetic[k] += weight(i) * v[i] * v[i];
+            let stored = weight(i) * sigma[i] * sigma[i] / (1.0 - damage[i]);
             elastic[k] += if failed[i] { 0.0 } else { stored };
             top[k] = top[k].max(damage[i]);
         }
-        dissipate(whole..w.len());
+        dissipate(whole..v.len());
     } else {
-        for ((w, v), s) in w4.iter().zip(v4).zip(s4) {
+        for c in 0..v4.len() {
+            let (w, v, s) = (weights(c), &v4[c], &s4[c]);
             for k in 0..LANES {
-                kinetic[k] += 0.5 * w[k] * rho * v[k] * v[k];
-                elastic[k] += w[k] * s[k] * s[k] / (2.0 * e);
+                kinetic[k] += w[k] * v[k] * v[k];
+                elastic[k] += w[k] * s[k] * s[k];
             }
         }
-        for k in 0..w_rest.len() {
-            kinetic[k] += 0.5 * w_rest[k] * rho * v_rest[k] * v_rest[k];
-            elastic[k] += w_rest[k] * s_rest[k] * s_rest[k] / (2.0 * e);
+        for (k, i) in (whole..v.len()).enumerate() {
+            kinetic[k] += weight(i) * v[i] * v[i];
+            elastic[k] += weight(i) * sigma[i] * sigma[i];
         }
     }
-    let sum = |lanes: [f64; LANES]| lanes.iter().sum();
+    let sum = |lanes: [f64; LANES]| lanes.iter().sum::<f64>();
     [
-        sum(kinetic),
-        sum(elastic),
+        0.5 * rho * sum(kinetic),
+        sum(elastic) / (2.0 * e),
         dissipation,
         top.into_iter().fold(0.0, f64::max),
     ]
@@ -365,22 +465,44 @@ mod tests {
         );
     }
 
+    /// The weights as the meter reads them.
+    fn weigh(w: &[f64]) -> Weights<'_> {
+        match Weights::trapezoid_of(w) {
+            Some(dx) => Weights::Trapezoid { dx, n: w.len() },
+            None => Weights::Each(w),
+        }
+    }
+
+    /// The trapezoidal rule on n points of spacing dx, and weights that vary.
+    fn weight_sets(n: usize, dx: f64) -> [Vec<f64>; 2] {
+        let mut trapezoid = vec![dx; n];
+        (trapezoid[0], trapezoid[n - 1]) = (0.5 * dx, 0.5 * dx);
+        let varying = (0..n).map(|i| dx * (1.0 + (i % 3) as f64)).collect();
+        [trapezoid, varying]
+    }
+
     #[test]
     fn one_pass_gives_the_sums_of_the_definitions_and_the_first_peak() {
         let n = 40_003;
-        let w = vec![1e-4; n];
         let material = damage_bar().material;
-        let state = mixed_state(n);
-        let (want, at_rest) = plain(&material, &state, &w);
-        assert!(at_rest > n / 4 && at_rest < n - n / 4, "{at_rest} at rest");
-        assert!(want.dissipation > 0.0);
-        let got = totals(&material, &state, &w);
-        assert_close("kinetic", got.kinetic, want.kinetic);
-        assert_close("elastic", got.elastic, want.elastic);
-        assert_close("dissipation", got.dissipation, want.dissipation);
-        // The failed points (D = 1), the first at 50.
-        assert_eq!(got.peak_damage, Some((50, 1.0)));
-        assert_eq!(got.peak_damage, want.peak_damage);
+        let mut state = mixed_state(n);
+        // The ends flow: their halved weights count in the dissipation too.
+        (state.sigma[0], state.sigma[n - 1]) = (-1.4e7, 1.3e7);
+        for (w, trapezoid) in weight_sets(n, 1e-4).iter().zip([true, false]) {
+            let w = &w[..];
+            assert_eq!(matches!(weigh(w), Weights::Trapezoid { .. }), trapezoid);
+            let (want, at_rest) = plain(&material, &state, w);
+            assert!(at_rest > n / 4 && at_rest < n - n / 4, "{at_rest} at rest");
+            assert!(want.dissipation > 0.0);
+            let got = totals(&material, &state, weigh(w));
+            assert_close("kinetic", got.kinetic, want.kinetic);
+            assert_close("elastic", got.elastic, want.elastic);
+            assert_close("dissipation", got.dissipation, want.dissipation);
+            // The failed points (D = 1), the first at 50.
+            assert_eq!(got.peak_damage, Some((50, 1.0)));
+            assert_eq!(got.peak_damage, want.peak_damage);
+        }
+        let w = vec![1e-4; n];
 
         // Without failures the peak is the first point of the largest damage
         // (0.15 at i = 5, 15, 25, ..., in every chunk and lane).
@@ -390,7 +512,7 @@ mod tests {
                 (*d, *f) = (0.0, false);
             }
         }
-        let got = totals(&material, &intact, &w);
+        let got = totals(&material, &intact, weigh(&w));
         assert_eq!(got.peak_damage, plain(&material, &intact, &w).0.peak_damage);
         assert_eq!(got.peak_damage, Some((5, 0.15)));
     }
@@ -398,16 +520,18 @@ mod tests {
     #[test]
     fn an_elastic_bar_holds_kinetic_and_stored_energy_and_dissipates_nothing() {
         let n = 40_003;
-        let w: Vec<f64> = (0..n).map(|i| 1e-4 * (1.0 + (i % 3) as f64)).collect();
         let material = smooth_pulse_bar(101, 1.0, 1.0).material;
         let mut state = mixed_state(n);
         state.kappa.fill(0.0);
         state.damage.fill(0.0);
         state.failed.fill(false);
-        let (want, _) = plain(&material, &state, &w);
-        let got = totals(&material, &state, &w);
-        assert_close("kinetic", got.kinetic, want.kinetic);
-        assert_close("elastic", got.elastic, want.elastic);
-        assert_eq!((got.dissipation, got.peak_damage), (0.0, None));
+        state.velocity[n - 1] = 3.0;
+        for w in weight_sets(n, 1e-4) {
+            let (want, _) = plain(&material, &state, &w);
+            let got = totals(&material, &state, weigh(&w));
+            assert_close("kinetic", got.kinetic, want.kinetic);
+            assert_close("elastic", got.elastic, want.elastic);
+            assert_eq!((got.dissipation, got.peak_damage), (0.0, None));
+        }
     }
 }

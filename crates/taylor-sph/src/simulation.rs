@@ -393,8 +393,9 @@ impl Simulation {
             if self.state.step >= steps {
                 return Ok(records);
             }
-            let failed = match self.step() {
-                Ok(failed) => failed,
+            let step = self.scheme.step_measured(&mut self.state, meter.weights());
+            let (failed, totals) = match step {
+                Ok((info, totals)) => (info.failed, totals),
                 Err(error) => {
                     return Err(RunFailure {
                         error: error.into(),
@@ -409,7 +410,7 @@ impl Simulation {
                     value: 1.0,
                 });
             }
-            meter.step(&material, &self.state, self.plan.dt, &failed);
+            meter.step_with_totals(&material, &self.state, self.plan.dt, &failed, totals);
             records.energy = meter.account();
             if progress(self.state.step, steps).is_break() {
                 return Err(RunFailure {

@@ -7,8 +7,8 @@ mod gather;
 mod taylor;
 
 pub use collocated::{CollocatedScheme, RungeKutta};
-pub(crate) use taylor::PARALLEL_MIN;
 pub use taylor::{Failed, SchemeError, StepInfo, TaylorScheme};
+pub(crate) use taylor::{BLOCK, PARALLEL_MIN};
 
 use serde::{Deserialize, Serialize};
 
@@ -52,6 +52,22 @@ impl Scheme {
         match self {
             Scheme::Taylor(s) => s.step(state),
             Scheme::Collocated(s) => s.step(state),
+        }
+    }
+
+    /// As [`Scheme::step`], and the energy account's totals of the new state
+    /// with the quadrature `weights` where the scheme takes them as it writes
+    /// the state (Taylor-SPH); else `None`, and the meter makes its own pass.
+    pub(crate) fn step_measured(
+        &mut self,
+        state: &mut crate::state::BarState,
+        weights: crate::energy::Weights<'_>,
+    ) -> Result<(StepInfo, Option<crate::energy::Totals>), SchemeError> {
+        match self {
+            Scheme::Taylor(s) => s
+                .step_measured(state, weights)
+                .map(|(info, totals)| (info, Some(totals))),
+            Scheme::Collocated(s) => s.step(state).map(|info| (info, None)),
         }
     }
 

@@ -28,6 +28,7 @@
 
 use super::gather::{value_and_gradient, values};
 use crate::boundary::{Boundary, Prescribed};
+use crate::energy::{part_totals, Totals, Weights};
 use crate::material::{Material, Model};
 use crate::operators::Stencils;
 use crate::state::BarState;
@@ -43,7 +44,7 @@ pub(crate) const PARALLEL_MIN: usize = 1 << 15;
 const CHUNK: usize = 1 << 12;
 /// Real particles per block of the fused step: a block's fields at its virtual
 /// particles (up to 13 arrays of about BLOCK values) stay in the core's cache.
-const BLOCK: usize = 1024;
+pub(crate) const BLOCK: usize = 1024;
 /// The most blocks in one parallel task of a step. Rayon cuts a step into as
 /// many tasks, so that a worker that is done takes over blocks of one that is
 /// behind; with a few large tasks a worker slowed by the machine held up every
@@ -258,6 +259,8 @@ struct Outcome {
     finite: bool,
     /// A particle failed in this step.
     failures: bool,
+    /// The energy account's totals of the block's new state, when asked for.
+    totals: Totals,
 }
 
 /// Work arrays of the steps, allocated once.
@@ -438,16 +441,20 @@ fn blocks(nr: usize, real_to_virtual: &Stencils<1>, virtual_to_real: &Stencils<1
 /// What every block of one step reads.
 struct StepContext<'a, M> {
     dt: f64,
+    rho: f64,
     inv_rho: f64,
     e: f64,
     material: &'a M,
     real_to_virtual: &'a Stencils<1>,
     virtual_to_real: &'a Stencils<1>,
     state: &'a BarState,
-    /// For each end: its real particle, its prescribed unknown and that
-    /// unknown's value centred over the step.
-    ends: [(usize, Prescribed, f64); 2],
+    /// For each end: its real particle, its prescribed unknown, and that
+    /// unknown's value centred over the step and at t^{n+1}.
+    ends: [(usize, Prescribed, f64, f64); 2],
     bounds: (f64, f64),
+    /// The quadrature weights of the real particles, if the step is to take
+    /// the energy account's totals of the new state ([`Outcome::totals`]).
+    weights: Option<Weights<'a>>,
 }
 
 /// Both steps for the real particles of `block`, into `out`. `INELASTIC =
@@ -646,7 +653,7 @@ fn advance<const INELASTIC: bool, M: Model>(
     value_and_gradient(vr, reals.clone(), v0, v_half, v_self, dv_half);
     // At an end, the prescribed unknown's self-value in its gradient is its
     // value centred over the step.
-    for &(i, which, centred) in &context.ends {
+    for &(i, which, centred, _) in &context.ends {
         if reals.contains(&i) {
             let (mut ds, mut dvv) = (0.0, 0.0);
             let s = vr.for_each_neighbour(i, |j, _, g| {
@@ -774,7 +781,19 @@ fn advance<const INELASTIC: bool, M: Model>(
         }
     }
 
-    // The checks, while the block's values are in cache.
+    // The essential conditions at t^{n+1}, as `end_step` sets them again, so
+    // that the checks and the totals see the new state as it will be.
+    for &(i, which, _, value) in &context.ends {
+        if reals.contains(&i) {
+            match which {
+                Prescribed::Stress => out.sigma[i - a] = value,
+                Prescribed::Velocity => out.v[i - a] = value,
+            }
+        }
+    }
+
+    // The checks, and the totals of the energy account, while the block's
+    // values are in cache.
     let (sigma_bound, v_bound) = context.bounds;
     // |x| <= bound is false for NaN and for infinities (bound is finite).
     let within =
@@ -787,9 +806,23 @@ fn advance<const INELASTIC: bool, M: Model>(
         && out
             .failed
             .iter()
-            .zip(&state.failed[reals])
+            .zip(&state.failed[reals.clone()])
             .fold(false, |any, (&now, &before)| any | (now & !before));
-    Outcome { finite, failures }
+    let totals = context.weights.map_or_else(Totals::default, |weights| {
+        part_totals::<INELASTIC, M>(
+            material,
+            (context.rho, e),
+            a,
+            weights,
+            (out.v, out.sigma),
+            (out.kappa, out.damage, out.failed),
+        )
+    });
+    Outcome {
+        finite,
+        failures,
+        totals,
+    }
 }
 
 /// Sets the prescribed unknown of each end of `state` to its history at time t.
@@ -939,21 +972,42 @@ impl TaylorScheme {
 
     /// Advances `state` by one step, or leaves it untouched and says why not.
     pub fn step(&mut self, state: &mut BarState) -> Result<StepInfo, SchemeError> {
+        self.step_maybe_measured(state, None).map(|(info, _)| info)
+    }
+
+    /// As [`TaylorScheme::step`], and the energy account's totals of the new
+    /// state with the quadrature `weights`, taken block by block as the step
+    /// writes it: the bits of `EnergyMeter`'s own pass over the state.
+    pub(crate) fn step_measured(
+        &mut self,
+        state: &mut BarState,
+        weights: Weights<'_>,
+    ) -> Result<(StepInfo, Totals), SchemeError> {
+        self.step_maybe_measured(state, Some(weights))
+    }
+
+    fn step_maybe_measured(
+        &mut self,
+        state: &mut BarState,
+        weights: Option<Weights<'_>>,
+    ) -> Result<(StepInfo, Totals), SchemeError> {
         match self.material {
-            Material::Elastic(m) => self.step_with::<false, _>(&m, state),
-            Material::Viscoplastic(m) => self.step_with::<true, _>(&m, state),
-            Material::ViscoplasticDamage(m) => self.step_with::<true, _>(&m, state),
+            Material::Elastic(m) => self.step_with::<false, _>(&m, state, weights),
+            Material::Viscoplastic(m) => self.step_with::<true, _>(&m, state, weights),
+            Material::ViscoplasticDamage(m) => self.step_with::<true, _>(&m, state, weights),
         }
     }
 
     /// One step with the model `material` (that of the bar), block by block: on
     /// the calling thread for short bars or a pool of one thread, else in tasks
-    /// of a few blocks on the caller's rayon pool.
+    /// of a few blocks on the caller's rayon pool; with the totals of the new
+    /// state if `weights` are given (else `Totals::default()`).
     fn step_with<const INELASTIC: bool, M: Model>(
         &mut self,
         material: &M,
         state: &mut BarState,
-    ) -> Result<StepInfo, SchemeError> {
+        weights: Option<Weights<'_>>,
+    ) -> Result<(StepInfo, Totals), SchemeError> {
         let dt = self.dt;
         let t_next = (state.step + 1) as f64 * dt;
         let n = state.sigma.len();
@@ -965,10 +1019,12 @@ impl TaylorScheme {
                 Prescribed::Stress => state.sigma[i],
                 Prescribed::Velocity => state.velocity[i],
             };
-            (i, end.prescribed(), 0.5 * (now + end.value(t_next)))
+            let next = end.value(t_next);
+            (i, end.prescribed(), 0.5 * (now + next), next)
         };
         let context = StepContext {
             dt,
+            rho: self.material.density(),
             inv_rho: 1.0 / self.material.density(),
             e: self.material.young_modulus(),
             material,
@@ -977,6 +1033,7 @@ impl TaylorScheme {
             state,
             ends: [centred(&self.left, 0), centred(&self.right, last)],
             bounds: self.bounds,
+            weights,
         };
         let Work {
             blocks,
@@ -1019,13 +1076,15 @@ impl TaylorScheme {
             Vec::new()
         };
         let suspect = outcomes.iter().any(|o| !o.finite);
-        end_step(
+        let totals = outcomes.iter().map(|o| o.totals).reduce(Totals::then);
+        let info = end_step(
             (&self.left, &self.right),
             (state, next, t_next),
             (&self.positions, self.bounds),
             suspect,
             newly_failed,
-        )
+        )?;
+        Ok((info, totals.unwrap_or_default()))
     }
 }
 

@@ -2,6 +2,7 @@
 
 mod convergence;
 mod determinism;
+mod energy;
 mod exactness;
 mod fused_step;
 mod materials;

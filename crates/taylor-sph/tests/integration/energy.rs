@@ -1,0 +1,84 @@
+//! A run takes its energy account's totals from its steps, block by block as
+//! they write the new state; they are the bits of the meter's own pass over
+//! each state (`EnergyMeter::step`), and so is the peak damage.
+
+use taylor_sph::energy::EnergyMeter;
+use taylor_sph::initial::Interval;
+use taylor_sph::problems::{damage_bar, dyka_bar, ramped_viscoplastic_bar};
+use taylor_sph::{Event, Scenario, Simulation};
+
+/// The account and the peak damage of `s`, step by step with the meter's own
+/// pass over each state.
+fn by_the_meter(s: &Scenario) -> (taylor_sph::energy::EnergyAccount, Option<Event>) {
+    let mut sim = Simulation::new(s, false).unwrap();
+    let weights = sim.particles().quadrature_weights();
+    let mut meter = EnergyMeter::new(&s.material, sim.state(), weights);
+    let mut peak: Option<Event> = None;
+    loop {
+        let state = sim.state();
+        let (i, d) = state
+            .damage
+            .iter()
+            .copied()
+            .enumerate()
+            .fold(
+                (0, 0.0),
+                |best, (i, d)| if d > best.1 { (i, d) } else { best },
+            );
+        if d > 0.0 && peak.is_none_or(|p| d > p.value) {
+            let x = sim.particles().real.positions[i][0];
+            peak = Some(Event {
+                t: state.time,
+                x,
+                value: d,
+            });
+        }
+        if state.step >= sim.plan().steps {
+            return (meter.account(), peak);
+        }
+        let failed = sim.step().unwrap();
+        meter.step(&s.material, sim.state(), sim.plan().dt, &failed);
+    }
+}
+
+#[test]
+fn the_account_a_run_takes_from_its_steps_is_the_meters_to_the_bit() {
+    // A long damage bar (parallel steps and sums) compressed beyond its yield
+    // stress in two bands, one across a block edge.
+    let mut bands = damage_bar();
+    bands.bar.particles = 70_001;
+    let dx = bands.bar.length / 70_000.0;
+    bands.time.end = 150.0 * dx / bands.material.wave_speed();
+    bands.output = Default::default();
+    bands.name = Some("bands".into());
+    bands.initial = [(0.2, 0.205), (1.5, 1.53)]
+        .map(|(from, to)| Interval {
+            from,
+            to,
+            velocity: 0.0,
+            stress: -2.0e7,
+        })
+        .to_vec();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    // Section 4.3 (damage, failures, a prescribed velocity), Dyka's bar (a
+    // free end: a prescribed stress), a softening viscoplastic bar.
+    for s in [
+        damage_bar(),
+        dyka_bar(),
+        ramped_viscoplastic_bar(401),
+        bands,
+    ] {
+        let records = pool.install(|| Simulation::new(&s, false).unwrap().run(|_, _| {}));
+        let records = records.unwrap();
+        let (account, peak) = pool.install(|| by_the_meter(&s));
+        assert_eq!(records.energy, account, "{:?}", s.name);
+        assert_eq!(records.peak_damage, peak, "{:?}", s.name);
+        assert!(account.kinetic > 0.0 && account.elastic > 0.0);
+        if s.name.as_deref() == Some("damage-bar") {
+            assert!(records.first_failure.is_some() && account.dissipated > 0.0);
+        }
+    }
+}

@@ -239,8 +239,8 @@ fn totals(material: &Material, state: &BarState, weights: Weights<'_>) -> Totals
 /// quadrature `weights`, velocities and stresses `(v, sigma)` and internal
 /// variables `(kappa, damage, failed)`, with the model `material` of density
 /// and Young's modulus `(rho, e)`. `INELASTIC = false` is for the elastic
-/// material: no damage, no failure, no dissipation; the internal variables are
-/// then not read.
+/// material: no damage, no failure, no dissipation; the internal variables,
+/// as long as the others, are then not read.
 pub(crate) fn part_totals<const INELASTIC: bool, M: Model>(
     material: &M,
     (rho, e): (f64, f64),
@@ -249,19 +249,8 @@ pub(crate) fn part_totals<const INELASTIC: bool, M: Model>(
     (v, sigma): (&[f64], &[f64]),
     (kappa, damage, failed): (&[f64], &[f64], &[bool]),
 ) -> Totals {
-    let (kappa, damage, failed) = if INELASTIC {
-        (kappa, damage, failed)
-    } else {
-        (&[][..], &[][..], &[][..])
-    };
     let points = start..start + v.len();
-    let internal = |r: std::ops::Range<usize>| {
-        if INELASTIC {
-            (&kappa[r.clone()], &damage[r.clone()], &failed[r])
-        } else {
-            (&[][..], &[][..], &[][..])
-        }
-    };
+    let internal = |r: std::ops::Range<usize>| (&kappa[r.clone()], &damage[r.clone()], &failed[r]);
     let [kinetic, elastic, dissipation, peak] = match weights {
         Weights::Each(w) => energies::<INELASTIC, true, M>(
             material,

@@ -196,7 +196,7 @@ impl Weights<'_> {
 /// Particles per partial sum: fixed, so that the sums do not depend on the
 /// number of threads, and those of the step's blocks, so that a step can take
 /// the sums of its blocks while their values are in cache, with the same bits.
-pub(crate) const CHUNK: usize = crate::scheme::BLOCK;
+const CHUNK: usize = crate::scheme::BLOCK;
 
 /// The totals of `state` with the quadrature `weights`, in fixed chunks of the
 /// bar combined in order (deterministic), the chunks in parallel for long bars.

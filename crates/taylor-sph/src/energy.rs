@@ -142,13 +142,13 @@ impl EnergyMeter {
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub(crate) struct Totals {
     /// int rho v^2 / 2.
-    kinetic: f64,
+    pub(crate) kinetic: f64,
     /// int sigma^2 / (2 E (1 - D)), failed points holding none.
-    elastic: f64,
+    pub(crate) elastic: f64,
     /// The dissipation rate, int sigma eps_vp_dot + sigma^2 D_dot / (2 E (1 - D)^2).
-    dissipation: f64,
+    pub(crate) dissipation: f64,
     /// The largest damage above 0, at its lowest index.
-    peak_damage: Option<(usize, f64)>,
+    pub(crate) peak_damage: Option<(usize, f64)>,
 }
 
 impl Totals {
@@ -200,7 +200,7 @@ const CHUNK: usize = crate::scheme::BLOCK;
 
 /// The totals of `state` with the quadrature `weights`, in fixed chunks of the
 /// bar combined in order (deterministic), the chunks in parallel for long bars.
-fn totals(material: &Material, state: &BarState, weights: Weights<'_>) -> Totals {
+pub(crate) fn totals(material: &Material, state: &BarState, weights: Weights<'_>) -> Totals {
     let (rho, e) = (material.density(), material.young_modulus());
     let n = state.sigma.len();
     let chunk = |c: usize| {

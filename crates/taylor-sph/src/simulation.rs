@@ -490,3 +490,45 @@ fn initial_bar_state(s: &Scenario, positions: &[f64]) -> BarState {
     }
     state
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::energy::{totals, Weights};
+    use crate::initial::Interval;
+
+    /// Weights that are not the trapezoidal rule, which no bar of the crate has
+    /// yet: the totals a step takes block by block are still those of the
+    /// meter's pass over the new state, to the bit.
+    #[test]
+    fn a_step_sums_explicit_weights_as_the_meter_does() {
+        let mut s = crate::problems::damage_bar();
+        // Three blocks and a part of one; a band that flows and damages
+        // across the edge of the first two.
+        s.bar.particles = 3_301;
+        s.output = Default::default();
+        s.initial = vec![Interval {
+            from: 0.6,
+            to: 0.64,
+            velocity: 0.0,
+            stress: -3.0e7,
+        }];
+        if let Material::ViscoplasticDamage(m) = &mut s.material {
+            m.fluidity = 100.0;
+        }
+        let mut sim = Simulation::new(&s, false).unwrap();
+        let w: Vec<f64> = (0..3_301).map(|i| 1e-3 * (1.0 + (i % 7) as f64)).collect();
+        let (mut flowing, mut damaged) = (false, false);
+        for _ in 0..100 {
+            let (_, got) = sim
+                .scheme
+                .step_measured(&mut sim.state, Weights::Each(&w))
+                .unwrap();
+            let want = totals(&s.material, &sim.state, Weights::Each(&w));
+            assert_eq!(got, Some(want));
+            flowing |= want.dissipation > 0.0;
+            damaged |= want.peak_damage.is_some();
+        }
+        assert!(flowing && damaged, "the band flows and damages");
+    }
+}

@@ -5,6 +5,7 @@
 use taylor_sph::energy::EnergyMeter;
 use taylor_sph::initial::Interval;
 use taylor_sph::problems::{damage_bar, dyka_bar, ramped_viscoplastic_bar};
+use taylor_sph::scheme::SchemeKind;
 use taylor_sph::{Event, Scenario, Simulation};
 
 /// The account and the peak damage of `s`, step by step with the meter's own
@@ -64,12 +65,17 @@ fn the_account_a_run_takes_from_its_steps_is_the_meters_to_the_bit() {
         .build()
         .unwrap();
     // Section 4.3 (damage, failures, a prescribed velocity), Dyka's bar (a
-    // free end: a prescribed stress), a softening viscoplastic bar.
+    // free end: a prescribed stress), a softening viscoplastic bar; section 4.3
+    // with collocated SPH, whose account is the meter's own pass.
+    let mut collocated = damage_bar();
+    collocated.scheme = SchemeKind::SphRk4;
+    collocated.name = Some("collocated".into());
     for s in [
         damage_bar(),
         dyka_bar(),
         ramped_viscoplastic_bar(401),
         bands,
+        collocated,
     ] {
         let records = pool.install(|| Simulation::new(&s, false).unwrap().run(|_, _| {}));
         let records = records.unwrap();

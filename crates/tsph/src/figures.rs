@@ -247,7 +247,7 @@ struct SweepMeta {
     snapshots: Vec<f64>,
 }
 
-/// sweep_<key>.svg/png of a sweep directory: the relative errors at each snapshot
+/// `sweep_<key>.svg`/`.png` of a sweep directory: the relative errors at each snapshot
 /// against each varied key, one curve per value of the other keys.
 pub fn plot_sweep(dir: &Path) -> anyhow::Result<()> {
     let meta_path = dir.join("sweep.json");

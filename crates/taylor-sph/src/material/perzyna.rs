@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 ///
 /// * von Mises, f = sqrt(3 J2) = |sigma| (eq. 5), df/dsigma = sign(sigma);
 /// * flow function phi = ((f - f0) / f0)^N (eq. 4) for f > f0, else 0;
-/// * viscoplastic strain rate eps_vp_dot = gamma <phi> sign(sigma) (eq. 3);
+/// * viscoplastic strain rate `eps_vp_dot = gamma <phi> sign(sigma)` (eq. 3);
 /// * accumulated viscoplastic strain kappa_dot = |eps_vp_dot|;
 /// * linear hardening (H > 0) or softening (H < 0) of the yield stress,
 ///   f0 = yield_stress + H kappa (eq. 6, integrated: f0_dot = H kappa_dot);

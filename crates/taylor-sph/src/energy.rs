@@ -60,9 +60,8 @@ impl EnergyMeter {
             power: power(state),
             last: Totals::default(),
         };
-        let last = totals(material, state, meter.weights());
-        meter.last = last;
-        meter.account.initial = last.kinetic + last.elastic;
+        meter.last = totals(material, state, meter.weights());
+        meter.account.initial = meter.last.kinetic + meter.last.elastic;
         meter.update_totals();
         meter
     }
@@ -205,7 +204,6 @@ pub(crate) fn totals(material: &Material, state: &BarState, weights: Weights<'_>
     let n = state.sigma.len();
     let chunk = |c: usize| {
         let range = c * CHUNK..((c + 1) * CHUNK).min(n);
-        let w = weights;
         let unknowns = (&state.velocity[range.clone()], &state.sigma[range.clone()]);
         let internal = (
             &state.kappa[range.clone()],
@@ -215,13 +213,13 @@ pub(crate) fn totals(material: &Material, state: &BarState, weights: Weights<'_>
         let start = range.start;
         match material {
             Material::Elastic(m) => {
-                part_totals::<false, _>(m, (rho, e), start, w, unknowns, internal)
+                part_totals::<false, _>(m, (rho, e), start, weights, unknowns, internal)
             }
             Material::Viscoplastic(m) => {
-                part_totals::<true, _>(m, (rho, e), start, w, unknowns, internal)
+                part_totals::<true, _>(m, (rho, e), start, weights, unknowns, internal)
             }
             Material::ViscoplasticDamage(m) => {
-                part_totals::<true, _>(m, (rho, e), start, w, unknowns, internal)
+                part_totals::<true, _>(m, (rho, e), start, weights, unknowns, internal)
             }
         }
     };

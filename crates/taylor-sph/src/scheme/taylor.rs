@@ -358,9 +358,9 @@ const WIDE: usize = 64;
 /// none). From each end it skips [`WIDE`] points at rest at a time (a block
 /// is mostly at rest), then looks point by point.
 fn moving_range(rest: &[u8]) -> Range<usize> {
-    let all_at_rest = |c: &&[u8; WIDE]| **c == [1; WIDE];
+    let wide_at_rest = |c: &&[u8; WIDE]| **c == [1; WIDE];
     let is_moving = |&r: &u8| r == 0;
-    let ahead = WIDE * rest.as_chunks().0.iter().take_while(all_at_rest).count();
+    let ahead = WIDE * rest.as_chunks().0.iter().take_while(wide_at_rest).count();
     let Some(first) = rest[ahead..].iter().position(is_moving) else {
         return 0..0;
     };
@@ -370,7 +370,7 @@ fn moving_range(rest: &[u8]) -> Range<usize> {
             .1
             .iter()
             .rev()
-            .take_while(all_at_rest)
+            .take_while(wide_at_rest)
             .count();
     // The first moving point lies before the chunks at rest at the end.
     let last = rest[..rest.len() - behind]

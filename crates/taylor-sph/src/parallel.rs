@@ -1,15 +1,18 @@
 //! Keeping a rayon pool's workers awake through a run of steps.
 //!
-//! A step of a long bar is one fork-join on the caller's rayon pool. Between two
-//! steps the calling thread spends about a microsecond on the step's serial
-//! part, and that is enough for rayon's idle workers to go to sleep; waking
-//! them for the next step takes tens of microseconds on a virtual machine, a
-//! sixth of a step at N = 1e5 (`docs/performance.md`). While a run of steps
-//! goes on, [`with_workers_awake`] keeps the other workers busy looking for the
-//! steps' jobs instead. It changes which thread runs a job, never what a job
-//! computes: the results stay bit-identical.
+//! A step of a long bar is one fork-join on the caller's rayon pool. A rayon
+//! worker with nothing to do, or waiting for a job another worker took, goes
+//! to sleep after a few dozen rounds of looking for work, and waking it takes
+//! tens of microseconds on a virtual machine, a sixth of a step at N = 1e5
+//! (`docs/performance.md`). So no thread sleeps while a run of steps goes on:
+//! - between two steps: [`with_workers_awake`] keeps the other workers busy
+//!   looking for the steps' jobs;
+//! - at the end of a step: [`run_tasks`] waits for the last task by spinning.
+//!
+//! Both change which thread runs a job, never what a job computes: the results
+//! stay bit-identical.
 
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// Runs `f` on the calling thread while every other worker of the current rayon
 /// pool (if any) runs the pool's pending jobs as soon as they appear, instead
@@ -49,6 +52,38 @@ pub fn with_workers_awake<R>(f: impl FnOnce() -> R) -> R {
     })
 }
 
+/// Runs every task of `tasks` on the current rayon pool (the global pool when
+/// called from outside one), the calling worker among the others, and returns
+/// when all have run. The calling worker waits for the last tasks by spinning:
+/// a rayon join would let it sleep if another worker's task ended a few tens of
+/// microseconds after its own, and the wake-up would then add as much to the
+/// step. A panic in a task propagates once every task has ended.
+pub(crate) fn run_tasks<F: FnOnce() + Send>(tasks: impl Iterator<Item = F> + Send) {
+    /// Counts a task ended however it ends.
+    struct Ended<'a>(&'a AtomicUsize);
+    impl Drop for Ended<'_> {
+        fn drop(&mut self) {
+            self.0.fetch_sub(1, Ordering::Release);
+        }
+    }
+    let pending = AtomicUsize::new(0);
+    rayon::scope(|s| {
+        for task in tasks {
+            pending.fetch_add(1, Ordering::Relaxed);
+            let pending = &pending;
+            s.spawn(move |_| {
+                let _ended = Ended(pending);
+                task();
+            });
+        }
+        while pending.load(Ordering::Acquire) != 0 {
+            if rayon::yield_now() != Some(rayon::Yield::Executed) {
+                std::hint::spin_loop();
+            }
+        }
+    });
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -70,6 +105,57 @@ mod tests {
         assert_eq!(sum, (0..100).map(|k| k * 9_999 * 10_000 / 2).sum::<u64>());
         // Outside any pool, or with one thread, it only runs the closure.
         assert_eq!(with_workers_awake(|| 7), 7);
+    }
+
+    #[test]
+    fn runs_every_task_once_inside_a_pool_and_outside() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        // Adds to each value one more than the number of its chunk of 7.
+        let fill = |slots: &mut [u64]| {
+            run_tasks(
+                slots
+                    .chunks_mut(7)
+                    .enumerate()
+                    .map(|(k, chunk)| move || chunk.iter_mut().for_each(|x| *x += k as u64 + 1)),
+            )
+        };
+        for inside in [true, false] {
+            let mut slots = vec![0u64; 1000];
+            if inside {
+                pool.install(|| with_workers_awake(|| fill(&mut slots)));
+            } else {
+                fill(&mut slots);
+            }
+            let want: Vec<u64> = (0..1000).map(|i| i as u64 / 7 + 1).collect();
+            assert_eq!(slots, want, "inside a pool: {inside}");
+        }
+    }
+
+    #[test]
+    fn a_panic_in_a_task_propagates_after_the_others_ran() {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let ran = AtomicUsize::new(0);
+        let caught = pool.install(|| {
+            std::panic::catch_unwind(|| {
+                run_tasks((0..20).map(|k| {
+                    let ran = &ran;
+                    move || {
+                        if k == 3 {
+                            panic!("task 3");
+                        }
+                        ran.fetch_add(1, Ordering::Relaxed);
+                    }
+                }))
+            })
+        });
+        assert!(caught.is_err());
+        assert_eq!(ran.load(Ordering::Relaxed), 19);
     }
 
     #[test]

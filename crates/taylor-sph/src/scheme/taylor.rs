@@ -31,6 +31,7 @@ use crate::boundary::{Boundary, Prescribed};
 use crate::energy::{part_totals, Totals, Weights};
 use crate::material::{Material, Model};
 use crate::operators::Stencils;
+use crate::parallel::run_tasks;
 use crate::state::BarState;
 use rayon::prelude::*;
 use std::ops::Range;
@@ -45,10 +46,10 @@ const CHUNK: usize = 1 << 12;
 /// Real particles per block of the fused step: a block's fields at its virtual
 /// particles (up to 13 arrays of about BLOCK values) stay in the core's cache.
 pub(crate) const BLOCK: usize = 1024;
-/// The most blocks in one parallel task of a step. Rayon cuts a step into as
-/// many tasks, so that a worker that is done takes over blocks of one that is
-/// behind; with a few large tasks a worker slowed by the machine held up every
-/// step (`docs/performance.md`).
+/// Blocks per parallel task of a step: a step is cut into many tasks, so that
+/// a worker that is done takes over blocks of one that is behind; with a few
+/// large tasks a worker slowed by the machine held up every step
+/// (`docs/performance.md`).
 const BLOCKS_PER_TASK: usize = 4;
 
 /// What one step did.
@@ -1051,15 +1052,24 @@ impl TaylorScheme {
             // lock is never contended, it only proves that to the compiler.
             let slots: Vec<Mutex<&mut Scratch>> = scratch.iter_mut().map(Mutex::new).collect();
             let mut outs: Vec<Out<'_>> = cut(next).collect();
-            outs.par_iter_mut()
-                .zip(blocks.par_iter())
-                .zip(outcomes.par_iter_mut())
-                .with_max_len(BLOCKS_PER_TASK)
-                .for_each(|((out, block), outcome)| {
-                    let worker = rayon::current_thread_index().unwrap_or(0) % slots.len();
-                    let mut scratch = slots[worker].lock().unwrap_or_else(PoisonError::into_inner);
-                    *outcome = advance::<INELASTIC, M>(&context, block, &mut scratch, out);
-                });
+            let (context, slots) = (&context, &slots);
+            run_tasks(
+                outs.chunks_mut(BLOCKS_PER_TASK)
+                    .zip(blocks.chunks(BLOCKS_PER_TASK))
+                    .zip(outcomes.chunks_mut(BLOCKS_PER_TASK))
+                    .map(|((outs, blocks), outcomes)| {
+                        move || {
+                            let worker = rayon::current_thread_index().unwrap_or(0) % slots.len();
+                            let mut scratch =
+                                slots[worker].lock().unwrap_or_else(PoisonError::into_inner);
+                            for ((out, block), outcome) in outs.iter_mut().zip(blocks).zip(outcomes)
+                            {
+                                *outcome =
+                                    advance::<INELASTIC, M>(context, block, &mut scratch, out);
+                            }
+                        }
+                    }),
+            );
         } else {
             for ((mut out, block), outcome) in cut(next).zip(blocks.iter()).zip(outcomes.iter_mut())
             {

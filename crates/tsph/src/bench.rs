@@ -7,10 +7,13 @@ use crate::cli::{BadInput, BenchArgs};
 use crate::plot::{Figure, Panel, Series, Stroke};
 use rayon::prelude::*;
 use serde::Serialize;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 use taylor_sph::parallel::with_workers_awake;
 use taylor_sph::problems::{damage_bar, smooth_pulse_bar};
 use taylor_sph::{Scenario, Simulation};
+
+/// The least time of a bar's warm-up steps before its timed repetitions.
+const WARM_UP: Duration = Duration::from_millis(500);
 
 /// Everything `tsph bench` measures.
 #[derive(Debug, Clone, Serialize)]
@@ -163,27 +166,38 @@ fn measure(
         let mut sim = Simulation::new(&scenario(case, particles, h_over_dx), false)
             .map_err(|e| anyhow::anyhow!("{case}, {particles} particles: {e}"))?;
         let build_seconds = start.elapsed().as_secs_f64();
-        for _ in 0..(steps / 10).max(2) {
-            sim.step()?;
-        }
-        let after = resident_bytes();
         // As a run does it (`Simulation::run_until`): the other workers stay
         // awake through the steps of a long bar.
         let parallel = sim.steps_in_parallel();
+        let awake = |f: &mut dyn FnMut() -> anyhow::Result<f64>| {
+            if parallel {
+                with_workers_awake(f)
+            } else {
+                f()
+            }
+        };
+        // The warm-up: a tenth of the steps, and at least WARM_UP, which the
+        // first steps on two threads need to reach their pace on this machine
+        // (`docs/performance.md`).
+        awake(&mut || {
+            let start = Instant::now();
+            let mut taken = 0;
+            while taken < (steps / 10).max(2) || start.elapsed() < WARM_UP {
+                sim.step()?;
+                taken += 1;
+            }
+            Ok(0.0)
+        })?;
+        let after = resident_bytes();
         let mut times = Vec::new();
         for _ in 0..repeat {
-            let mut timed = || -> anyhow::Result<f64> {
+            times.push(awake(&mut || {
                 let start = Instant::now();
                 for _ in 0..steps {
                     sim.step()?;
                 }
                 Ok(start.elapsed().as_secs_f64())
-            };
-            times.push(if parallel {
-                with_workers_awake(timed)?
-            } else {
-                timed()?
-            });
+            })?);
         }
         let step_seconds = median(times);
         Ok(Measurement {

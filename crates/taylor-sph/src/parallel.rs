@@ -52,6 +52,16 @@ pub fn with_workers_awake<R>(f: impl FnOnce() -> R) -> R {
     })
 }
 
+/// [`with_workers_awake`] if `awake`, else `f` alone: for a run of steps that
+/// are parallel (`Simulation::steps_in_parallel`) or not.
+pub fn with_workers_awake_if<R>(awake: bool, f: impl FnOnce() -> R) -> R {
+    if awake {
+        with_workers_awake(f)
+    } else {
+        f()
+    }
+}
+
 /// Runs every task of `tasks` on the current rayon pool (the global pool when
 /// called from outside one), the calling worker among the others, and returns
 /// when all have run. The calling worker waits for the last tasks by spinning:

@@ -343,11 +343,9 @@ impl Simulation {
         &mut self,
         progress: impl FnMut(u64, u64) -> ControlFlow<()>,
     ) -> Result<Records, RunFailure> {
-        if self.steps_in_parallel() {
-            crate::parallel::with_workers_awake(|| self.run_steps(progress))
-        } else {
+        crate::parallel::with_workers_awake_if(self.steps_in_parallel(), || {
             self.run_steps(progress)
-        }
+        })
     }
 
     /// The loop of [`Simulation::run_until`].

@@ -8,7 +8,7 @@ use crate::plot::{Figure, Panel, Series, Stroke};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::{Duration, Instant};
-use taylor_sph::parallel::with_workers_awake;
+use taylor_sph::parallel::with_workers_awake_if;
 use taylor_sph::problems::{damage_bar, smooth_pulse_bar};
 use taylor_sph::{Scenario, Simulation};
 
@@ -168,30 +168,23 @@ fn measure(
         let build_seconds = start.elapsed().as_secs_f64();
         // As a run does it (`Simulation::run_until`): the other workers stay
         // awake through the steps of a long bar.
-        let parallel = sim.steps_in_parallel();
-        let awake = |f: &mut dyn FnMut() -> anyhow::Result<f64>| {
-            if parallel {
-                with_workers_awake(f)
-            } else {
-                f()
-            }
-        };
+        let awake = sim.steps_in_parallel();
         // The warm-up: a tenth of the steps, and at least WARM_UP, which the
         // first steps on two threads need to reach their pace on this machine
         // (`docs/performance.md`).
-        awake(&mut || {
+        with_workers_awake_if(awake, || -> anyhow::Result<()> {
             let start = Instant::now();
             let mut taken = 0;
             while taken < (steps / 10).max(2) || start.elapsed() < WARM_UP {
                 sim.step()?;
                 taken += 1;
             }
-            Ok(0.0)
+            Ok(())
         })?;
         let after = resident_bytes();
         let mut times = Vec::new();
         for _ in 0..repeat {
-            times.push(awake(&mut || {
+            times.push(with_workers_awake_if(awake, || -> anyhow::Result<f64> {
                 let start = Instant::now();
                 for _ in 0..steps {
                     sim.step()?;

@@ -39,8 +39,10 @@ use std::sync::{Mutex, PoisonError};
 use thiserror::Error;
 
 /// Below this many real particles a step runs on the calling thread: its work
-/// is then shorter than handing it to other threads.
-pub(crate) const PARALLEL_MIN: usize = 1 << 15;
+/// is then shorter than handing it to other threads. From 2^14 particles two
+/// threads take a step 1.5-1.7 times as fast as one, at 2^13 1.1-1.4 times
+/// (`docs/performance.md`).
+pub(crate) const PARALLEL_MIN: usize = 1 << 14;
 /// Particles per parallel task of the divergence check.
 const CHUNK: usize = 1 << 12;
 /// Real particles per block of the fused step: a block's fields at its virtual

@@ -4,7 +4,7 @@
 use taylor_sph::problems::{damage_bar, smooth_pulse_bar};
 use taylor_sph::{Records, Scenario, Simulation};
 
-/// A bar long enough for the passes to run in parallel (>= 2^15 particles).
+/// A bar long enough for the passes to run in parallel (>= 2^14 particles).
 fn long(mut s: Scenario, steps: f64) -> Scenario {
     s.bar.particles = 70_001;
     let dx = s.bar.length / 70_000.0;

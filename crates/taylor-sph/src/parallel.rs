@@ -14,23 +14,31 @@
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-/// Runs `f` on the calling thread while every other worker of the current rayon
-/// pool (if any) runs the pool's pending jobs as soon as they appear, instead
-/// of sleeping. The workers are released when `f` returns or panics. Meant for
-/// the duration of many parallel steps: the other cores are busy all the while.
-pub fn with_workers_awake<R>(f: impl FnOnce() -> R) -> R {
+/// Runs `f` on a worker of the current rayon pool while every other worker runs
+/// the pool's pending jobs as soon as they appear, instead of sleeping. The
+/// workers are released when `f` returns or panics. Meant for the duration of
+/// many parallel steps: the other cores are busy all the while.
+///
+/// Called on a worker, `f` runs on the calling thread. Called from outside any
+/// pool (a program's main thread), `f` runs on a worker of the global pool and
+/// the caller waits: from outside, each step would be a job handed to the pool
+/// and waited for, with a worker to wake each time. With a pool of one thread
+/// `f` runs on the calling thread alone.
+pub fn with_workers_awake<R: Send>(f: impl FnOnce() -> R + Send) -> R {
     let threads = rayon::current_num_threads();
-    if threads < 2 || rayon::current_thread_index().is_none() {
+    if threads < 2 {
         return f();
     }
+    let Some(caller) = rayon::current_thread_index() else {
+        return rayon::scope(|_| with_workers_awake(f));
+    };
     let done = AtomicBool::new(false);
-    let caller = rayon::current_thread_index();
     rayon::in_place_scope(|s| {
         for _ in 1..threads {
             s.spawn(|_| {
                 // The caller itself may pick a spinner up while it waits in a
                 // join: it must not spin, or it would never finish `f`.
-                if rayon::current_thread_index() == caller {
+                if rayon::current_thread_index() == Some(caller) {
                     return;
                 }
                 while !done.load(Ordering::Acquire) {
@@ -54,7 +62,7 @@ pub fn with_workers_awake<R>(f: impl FnOnce() -> R) -> R {
 
 /// [`with_workers_awake`] if `awake`, else `f` alone: for a run of steps that
 /// are parallel (`Simulation::steps_in_parallel`) or not.
-pub fn with_workers_awake_if<R>(awake: bool, f: impl FnOnce() -> R) -> R {
+pub fn with_workers_awake_if<R: Send>(awake: bool, f: impl FnOnce() -> R + Send) -> R {
     if awake {
         with_workers_awake(f)
     } else {
@@ -113,7 +121,10 @@ mod tests {
             })
         });
         assert_eq!(sum, (0..100).map(|k| k * 9_999 * 10_000 / 2).sum::<u64>());
-        // Outside any pool, or with one thread, it only runs the closure.
+        // Outside any pool the closure runs on a worker of the global pool,
+        // unless that pool has one thread.
+        let worker = with_workers_awake(rayon::current_thread_index);
+        assert_eq!(worker.is_some(), rayon::current_num_threads() > 1);
         assert_eq!(with_workers_awake(|| 7), 7);
     }
 

@@ -317,14 +317,17 @@ impl Simulation {
     /// Runs to the end, recording probes at every step, the snapshots, the peak
     /// damage, the first failure and the energy account; `progress(step, steps)`
     /// is called after every step.
-    pub fn run(&mut self, mut progress: impl FnMut(u64, u64)) -> Result<Records, RunFailure> {
+    pub fn run(
+        &mut self,
+        mut progress: impl FnMut(u64, u64) + Send,
+    ) -> Result<Records, RunFailure> {
         self.run_until(|step, steps| {
             progress(step, steps);
             ControlFlow::Continue(())
         })
     }
 
-    /// Whether this bar is long enough (2^15 real particles or more) for its
+    /// Whether this bar is long enough (2^14 real particles or more) for its
     /// steps to run in parallel, on a caller's rayon pool of two threads or more;
     /// a run of such steps keeps the pool's workers awake
     /// ([`crate::parallel::with_workers_awake`]).
@@ -336,12 +339,13 @@ impl Simulation {
     /// returning `ControlFlow::Break`: the run then fails with
     /// [`RunError::Interrupted`] and the last state is kept.
     ///
-    /// A bar long enough for parallel steps keeps the other workers of the
-    /// caller's rayon pool awake for the whole run
+    /// A bar long enough for parallel steps runs on a worker of the caller's
+    /// rayon pool (the global pool when called from outside one) and keeps the
+    /// other workers awake for the whole run
     /// ([`crate::parallel::with_workers_awake`]).
     pub fn run_until(
         &mut self,
-        progress: impl FnMut(u64, u64) -> ControlFlow<()>,
+        progress: impl FnMut(u64, u64) -> ControlFlow<()> + Send,
     ) -> Result<Records, RunFailure> {
         crate::parallel::with_workers_awake_if(self.steps_in_parallel(), || {
             self.run_steps(progress)

@@ -7,7 +7,7 @@
 //! (`docs/performance.md`). So no thread sleeps while a run of steps goes on:
 //! - between two steps: [`with_workers_awake`] keeps the other workers busy
 //!   looking for the steps' jobs;
-//! - at the end of a step: [`run_tasks`] waits for the last task by spinning;
+//! - at the end of a step: `run_tasks` waits for the last task by spinning;
 //! - for a run called from outside any pool: [`with_workers_awake`] runs it on
 //!   a worker of the global pool, so that its steps are not handed over one by
 //!   one.

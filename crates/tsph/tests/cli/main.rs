@@ -2,6 +2,7 @@
 
 mod commands;
 mod errors;
+mod golden;
 mod run;
 mod scenarios;
 

@@ -5,7 +5,7 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use taylor_sph::kernel::CubicBSpline;
 use taylor_sph::operators::{Interpolation, Stencils};
-use taylor_sph::particles::BarParticles;
+use taylor_sph::particles::Body;
 use taylor_sph::problems::{damage_bar, smooth_pulse_bar};
 use taylor_sph::{Scenario, Simulation};
 
@@ -20,7 +20,7 @@ fn bar(mut s: Scenario, n: usize) -> Scenario {
 fn operators(c: &mut Criterion) {
     let mut group = c.benchmark_group("operator build");
     for n in [1_001, 100_001] {
-        let bar = BarParticles::new(1.0, n);
+        let bar = Body::bar(1.0, n);
         group.throughput(Throughput::Elements(n as u64));
         group.bench_with_input(BenchmarkId::from_parameter(n), &bar, |b, bar| {
             b.iter(|| {
@@ -28,7 +28,7 @@ fn operators(c: &mut Criterion) {
                     &bar.virtual_,
                     &bar.real,
                     CubicBSpline,
-                    bar.dx,
+                    bar.spacing,
                     Interpolation::Shepard,
                 )
                 .unwrap()
@@ -45,7 +45,7 @@ fn steps(c: &mut Criterion) {
     ] {
         let mut group = c.benchmark_group(name);
         for n in [1_001, 100_001, 1_000_001] {
-            let mut sim = Simulation::new(&bar(base.clone(), n), false).unwrap();
+            let mut sim = Simulation::try_from(&bar(base.clone(), n)).unwrap();
             group.throughput(Throughput::Elements(n as u64));
             if n > 100_001 {
                 group.sample_size(10);
@@ -63,15 +63,15 @@ fn runs(c: &mut Criterion) {
     let s = damage_bar();
     group.throughput(Throughput::Elements(201 * 775));
     group.bench_function("section 4.3 (201 particles, 775 steps)", |b| {
-        b.iter(|| Simulation::new(&s, false).unwrap().run(|_, _| {}).unwrap())
+        b.iter(|| Simulation::try_from(&s).unwrap().run(|_, _| {}).unwrap())
     });
     // A long bar: the records of every step (energy account, peak damage, a
     // probe) against the steps themselves ("step damage", 100 001).
     let mut long = bar(damage_bar(), 100_001);
     long.output.probes = vec![0.5 * long.bar.length];
-    let dt = Simulation::new(&long, false).unwrap().plan().dt;
+    let dt = Simulation::try_from(&long).unwrap().plan().dt;
     long.time.end = 100.0 * dt;
-    let sim = Simulation::new(&long, false).unwrap();
+    let sim = Simulation::try_from(&long).unwrap();
     group.throughput(Throughput::Elements(100_001 * sim.plan().steps));
     group.sample_size(20);
     group.bench_function("damage bar (100 001 particles, 100 steps)", |b| {

@@ -1,33 +1,42 @@
 //! The energy account of a run: kinetic, stored elastic, dissipated, and the
-//! work done through the ends.
+//! work done through the boundaries.
 //!
-//! With the energy density e = rho v^2 / 2 + (1 - D) E eps_e^2 / 2, eq. 12-13
-//! (with `NOTES.md`, point 1) give
-//!   e_t = (sigma v)_x - sigma eps_vp_dot - E eps_e^2 D_dot / 2,
-//! so that, integrated over the bar,
+//! With the energy density e = ρ |v|² / 2 + σ : C⁻¹ : σ / (2 (1 - D)), the
+//! balance laws (eq. 12-13, with `NOTES.md`, point 1) give
+//!   e_t = div(σ v) - σ : ε̇_vp - Ḋ σ : C⁻¹ : σ / (2 (1 - D)²),
+//! so that, integrated over the body,
 //!   K + U + Diss = K0 + U0 + W,
-//! with the dissipation rate d = sigma eps_vp_dot + sigma^2 D_dot / (2 E (1 - D)^2) >= 0
-//! and the power through the ends P = sigma(L) v(L) - sigma(0) v(0). The
-//! integrals in space use the trapezoidal weights; those in time the trapezoidal
-//! rule over the steps. A point that fails releases its stored energy, which is
+//! with the dissipation rate d = σ : ε̇_vp + Ḋ σ : C⁻¹ : σ / (2 (1 - D)²) >= 0
+//! ([`crate::material::Rates::dissipation`]) and the power through the
+//! boundaries P = sum over their particles of (σ · n) · v; in a bar,
+//! P = σ(L) v(L) - σ(0) v(0) and σ : C⁻¹ : σ = σ² / E. The integrals in space
+//! use the quadrature weights of the body; those in time the trapezoidal rule
+//! over the steps. A point that fails releases its stored energy, which is
 //! counted as dissipated.
+//!
+//! The account observes the solver: a Taylor step hands it each block of its
+//! new state while it is in cache ([`crate::scheme::Observer`]); after any
+//! other step it makes its own pass.
 
+use crate::boundary::Region;
+use crate::dimension::{Components, Dim, Dimension};
 use crate::material::{Material, Model};
-use crate::scheme::Failed;
-use crate::state::BarState;
+use crate::scheme::{BlockView, Failed, Observer, BLOCK, PARALLEL_MIN};
+use crate::state::State;
 use rayon::prelude::*;
 use serde::Serialize;
 
-/// The energies (J per unit cross-section, i.e. J/m^2) at the end of a run.
+/// The energies (J per unit of the dimensions left out: J/m² in a bar) at the
+/// end of a run.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
 pub struct EnergyAccount {
-    /// Kinetic energy, int rho v^2 / 2.
+    /// Kinetic energy, ∫ ρ |v|² / 2.
     pub kinetic: f64,
-    /// Stored elastic energy, int sigma^2 / (2 E (1 - D)).
+    /// Stored elastic energy, ∫ σ : C⁻¹ : σ / (2 (1 - D)).
     pub elastic: f64,
     /// Energy dissipated by viscoplastic flow and damage, and released by failures.
     pub dissipated: f64,
-    /// Work done on the bar through its ends.
+    /// Work done on the body through its boundaries.
     pub boundary_work: f64,
     /// Kinetic plus elastic energy at t = 0.
     pub initial: f64,
@@ -38,26 +47,41 @@ pub struct EnergyAccount {
 
 /// Accumulates the energy account step by step.
 #[derive(Debug, Clone)]
-pub struct EnergyMeter {
+pub struct EnergyMeter<const D: usize>
+where
+    Dim<D>: Dimension<D>,
+{
     weights: Vec<f64>,
     /// The spacing dx when `weights` are the trapezoidal rule of a uniform bar
     /// (dx inside, dx/2 at the ends): the passes then need not read them.
     trapezoid: Option<f64>,
+    /// The boundaries, whose power is counted.
+    regions: Vec<Region<D>>,
     account: EnergyAccount,
     power: f64,
     /// The totals of the last state measured.
     last: Totals,
 }
 
-impl EnergyMeter {
-    /// Starts the account from the initial state.
-    pub fn new(material: &Material, state: &BarState, weights: Vec<f64>) -> Self {
+impl<const D: usize> EnergyMeter<D>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// Starts the account from the initial state, with the quadrature
+    /// `weights` of the real particles and the boundaries `regions`.
+    pub fn new(
+        material: &Material,
+        state: &State<D>,
+        weights: Vec<f64>,
+        regions: Vec<Region<D>>,
+    ) -> Self {
         let trapezoid = Weights::trapezoid_of(&weights);
         let mut meter = Self {
             weights,
             trapezoid,
             account: EnergyAccount::default(),
-            power: power(state),
+            power: power(state, &regions),
+            regions,
             last: Totals::default(),
         };
         meter.last = totals(material, state, meter.weights());
@@ -67,31 +91,30 @@ impl EnergyMeter {
     }
 
     /// Adds the step to `state` (time step dt); `failed` are the particles that
-    /// failed in it, with their state before.
-    pub fn step(&mut self, material: &Material, state: &BarState, dt: f64, failed: &[Failed]) {
-        self.step_with_totals(material, state, dt, failed, None);
-    }
-
-    /// As [`EnergyMeter::step`], with the totals of `state` if they are
-    /// already taken (by the step, block by block:
-    /// [`crate::scheme::Scheme::step_measured`]).
-    pub(crate) fn step_with_totals(
+    /// failed in it, with their state before; `now` the totals of `state` if
+    /// the step took them ([`EnergyMeter::observer`]), else the meter makes
+    /// its own pass.
+    pub fn step(
         &mut self,
         material: &Material,
-        state: &BarState,
+        state: &State<D>,
         dt: f64,
-        failed: &[Failed],
+        failed: &[Failed<D>],
         now: Option<Totals>,
     ) {
         let now = now.unwrap_or_else(|| totals(material, state, self.weights()));
-        let power = power(state);
+        let power = power(state, &self.regions);
         self.account.boundary_work += 0.5 * dt * (self.power + power);
         self.account.dissipated += 0.5 * dt * (self.last.dissipation + now.dissipation);
-        let e = material.young_modulus();
+        let elastic = material.elastic();
+        let (e, nu) = (elastic.young_modulus, elastic.poisson());
         for f in failed {
-            let (s, d) = (f.sigma_before, f.damage_before);
+            let d = f.damage_before;
             if d < 1.0 {
-                self.account.dissipated += self.weights[f.index] * s * s / (2.0 * e * (1.0 - d));
+                let w = self.weights[f.index];
+                self.account.dissipated +=
+                    Dim::<D>::weighted_complementary(w, &f.stress_before, nu)
+                        / (2.0 * e * (1.0 - d));
             }
         }
         self.power = power;
@@ -99,8 +122,20 @@ impl EnergyMeter {
         self.update_totals();
     }
 
+    /// What a step hands each block of its new state to, for the totals of
+    /// [`EnergyMeter::step`].
+    pub fn observer<'a>(&'a self, material: &Material) -> Measure<'a> {
+        let elastic = material.elastic();
+        Measure {
+            rho: elastic.density,
+            e: elastic.young_modulus,
+            nu: elastic.poisson(),
+            weights: self.weights(),
+        }
+    }
+
     /// The quadrature weights of the real particles, as the passes read them.
-    pub(crate) fn weights(&self) -> Weights<'_> {
+    fn weights(&self) -> Weights<'_> {
         match self.trapezoid {
             Some(dx) => Weights::Trapezoid {
                 dx,
@@ -139,20 +174,20 @@ impl EnergyMeter {
 
 /// What the account needs of one state, from one pass over it.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub(crate) struct Totals {
-    /// int rho v^2 / 2.
-    pub(crate) kinetic: f64,
-    /// int sigma^2 / (2 E (1 - D)), failed points holding none.
-    pub(crate) elastic: f64,
-    /// The dissipation rate, int sigma eps_vp_dot + sigma^2 D_dot / (2 E (1 - D)^2).
-    pub(crate) dissipation: f64,
+pub struct Totals {
+    /// ∫ ρ |v|² / 2.
+    pub kinetic: f64,
+    /// ∫ σ : C⁻¹ : σ / (2 (1 - D)), failed points holding none.
+    pub elastic: f64,
+    /// The dissipation rate, ∫ σ : ε̇_vp + Ḋ σ : C⁻¹ : σ / (2 (1 - D)²).
+    pub dissipation: f64,
     /// The largest damage above 0, at its lowest index.
-    pub(crate) peak_damage: Option<(usize, f64)>,
+    pub peak_damage: Option<(usize, f64)>,
 }
 
 impl Totals {
-    /// The totals of two consecutive parts of the bar, `self` first.
-    pub(crate) fn then(self, next: Totals) -> Totals {
+    /// The totals of two consecutive parts of the body, `self` first.
+    pub fn then(self, next: Totals) -> Totals {
         let peak_damage = match (self.peak_damage, next.peak_damage) {
             (Some(a), Some(b)) => Some(if b.1 > a.1 { b } else { a }),
             (a, b) => a.or(b),
@@ -168,7 +203,7 @@ impl Totals {
 
 /// The quadrature weights of the real particles, as the passes read them.
 #[derive(Debug, Clone, Copy)]
-pub(crate) enum Weights<'a> {
+enum Weights<'a> {
     /// The trapezoidal rule on a uniform bar of `n` points: `dx` inside and
     /// `dx / 2` at the two ends. The sums are taken with unit weights, the
     /// ends' terms halved and the whole scaled by dx: no array to read.
@@ -192,40 +227,85 @@ impl Weights<'_> {
     }
 }
 
+/// The energy account's observer of a step: the totals of each block.
+#[derive(Debug, Clone, Copy)]
+pub struct Measure<'a> {
+    rho: f64,
+    e: f64,
+    nu: f64,
+    weights: Weights<'a>,
+}
+
+impl<const D: usize> Observer<D> for Measure<'_>
+where
+    Dim<D>: Dimension<D>,
+{
+    type Summary = Totals;
+
+    fn block(&self, view: &BlockView<'_, D>) -> Totals {
+        part_totals(self, view)
+    }
+
+    fn then(first: Totals, next: Totals) -> Totals {
+        first.then(next)
+    }
+}
+
 /// Particles per partial sum: fixed, so that the sums do not depend on the
 /// number of threads, and those of the step's blocks, so that a step can take
 /// the sums of its blocks while their values are in cache, with the same bits.
-const CHUNK: usize = crate::scheme::BLOCK;
+const CHUNK: usize = BLOCK;
 
 /// The totals of `state` with the quadrature `weights`, in fixed chunks of the
-/// bar combined in order (deterministic), the chunks in parallel for long bars.
-pub(crate) fn totals(material: &Material, state: &BarState, weights: Weights<'_>) -> Totals {
-    let (rho, e) = (material.density(), material.young_modulus());
-    let n = state.sigma.len();
+/// body combined in order (deterministic), the chunks in parallel for large
+/// bodies; the dissipation from the material's rates, called where a point is
+/// neither at rest nor failed.
+fn totals<const D: usize>(material: &Material, state: &State<D>, weights: Weights<'_>) -> Totals
+where
+    Dim<D>: Dimension<D>,
+{
+    let elastic = material.elastic();
+    let measure = Measure {
+        rho: elastic.density,
+        e: elastic.young_modulus,
+        nu: elastic.poisson(),
+        weights,
+    };
+    let moduli = (measure.e, measure.nu);
+    let n = state.len();
     let chunk = |c: usize| {
         let range = c * CHUNK..((c + 1) * CHUNK).min(n);
-        let unknowns = (&state.velocity[range.clone()], &state.sigma[range.clone()]);
-        let internal = (
-            &state.kappa[range.clone()],
-            &state.damage[range.clone()],
-            &state.failed[range.clone()],
-        );
-        let start = range.start;
-        match material {
-            Material::Elastic(m) => {
-                part_totals::<false, _>(m, (rho, e), start, weights, unknowns, internal)
-            }
-            Material::Viscoplastic(m) => {
-                part_totals::<true, _>(m, (rho, e), start, weights, unknowns, internal)
-            }
-            Material::ViscoplasticDamage(m) => {
-                part_totals::<true, _>(m, (rho, e), start, weights, unknowns, internal)
-            }
-        }
+        let dissipation: Vec<f64> = range
+            .clone()
+            .map(|i| {
+                let point = state.point(i);
+                if state.failed[i] || material.at_rest(&point) {
+                    0.0
+                } else {
+                    material
+                        .rates(&point)
+                        .dissipation(&point.stress, point.damage, moduli)
+                }
+            })
+            .collect();
+        let view = BlockView {
+            start: range.start,
+            inelastic: material.is_inelastic(),
+            velocity: std::array::from_fn(|a| &state.velocity[a][range.clone()]),
+            stress: <Dim<D> as Dimension<D>>::PerStress::<&[f64]>::from_fn(|c| {
+                &state.stress[c][range.clone()]
+            }),
+            kappa: &state.kappa[range.clone()],
+            damage: &state.damage[range.clone()],
+            failed: &state.failed[range.clone()],
+            dissipation: &dissipation,
+            flowing: 0..range.len(),
+        };
+        part_totals(&measure, &view)
     };
     let chunks = n.div_ceil(CHUNK);
     let combine = |a: Totals, b: Totals| a.then(b);
-    if n >= crate::scheme::PARALLEL_MIN {
+    if n >= PARALLEL_MIN {
         let partial: Vec<Totals> = (0..chunks).into_par_iter().map(chunk).collect();
         partial.into_iter().reduce(combine).unwrap_or_default()
     } else {
@@ -233,51 +313,63 @@ pub(crate) fn totals(material: &Material, state: &BarState, weights: Weights<'_>
     }
 }
 
-/// The totals of the consecutive particles from index `start` with the bar's
-/// quadrature `weights`, velocities and stresses `(v, sigma)` and internal
-/// variables `(kappa, damage, failed)`, with the model `material` of density
-/// and Young's modulus `(rho, e)`. `INELASTIC = false` is for the elastic
-/// material: no damage, no failure, no dissipation; the internal variables,
-/// as long as the others, are then not read.
-pub(crate) fn part_totals<const INELASTIC: bool, M: Model>(
-    material: &M,
-    (rho, e): (f64, f64),
-    start: usize,
-    weights: Weights<'_>,
-    (v, sigma): (&[f64], &[f64]),
-    (kappa, damage, failed): (&[f64], &[f64], &[bool]),
-) -> Totals {
-    let points = start..start + v.len();
-    let internal = |r: std::ops::Range<usize>| (&kappa[r.clone()], &damage[r.clone()], &failed[r]);
-    let [kinetic, elastic, dissipation, peak] = match weights {
-        Weights::Each(w) => energies::<INELASTIC, true, M>(
-            material,
-            (rho, e),
-            &w[points],
-            (v, sigma),
-            (kappa, damage, failed),
-        ),
+/// The totals of the block of consecutive particles `view` with the measure's
+/// weights.
+fn part_totals<const D: usize>(measure: &Measure<'_>, view: &BlockView<'_, D>) -> Totals
+where
+    Dim<D>: Dimension<D>,
+{
+    let start = view.start;
+    let len = view.damage.len();
+    let points = start..start + len;
+    let sums = |range: std::ops::Range<usize>, weights: Option<&[f64]>| {
+        let part = Part {
+            velocity: std::array::from_fn(|a| &view.velocity[a][range.clone()]),
+            stress: <Dim<D> as Dimension<D>>::PerStress::<&[f64]>::from_fn(|c| {
+                &view.stress[c][range.clone()]
+            }),
+            damage: &view.damage[range.clone()],
+            failed: &view.failed[range.clone()],
+            dissipation: if view.inelastic {
+                view.dissipation
+            } else {
+                &[]
+            },
+            flowing: view
+                .flowing
+                .start
+                .max(range.start)
+                .saturating_sub(range.start)
+                ..view.flowing.end.min(range.end).saturating_sub(range.start),
+            offset: range.start,
+        };
+        let moduli = (measure.rho, measure.e, measure.nu);
+        match (view.inelastic, weights) {
+            (true, Some(w)) => energies::<D, true, true>(moduli, w, &part),
+            (true, None) => energies::<D, true, false>(moduli, &[], &part),
+            (false, Some(w)) => energies::<D, false, true>(moduli, w, &part),
+            (false, None) => energies::<D, false, false>(moduli, &[], &part),
+        }
+    };
+    let [kinetic, elastic, dissipation, peak] = match measure.weights {
+        Weights::Each(w) => sums(0..len, Some(&w[points])),
         Weights::Trapezoid { dx, n } => {
-            let unit = |r: std::ops::Range<usize>| {
-                let (v, sigma) = (&v[r.clone()], &sigma[r.clone()]);
-                energies::<INELASTIC, false, M>(material, (rho, e), &[], (v, sigma), internal(r))
-            };
-            let mut sums = unit(0..v.len());
+            let mut total = sums(0..len, None);
             // n >= 2: two ends.
             for end in [0, n - 1] {
                 if points.contains(&end) {
                     let k = end - start;
-                    let terms = unit(k..k + 1);
-                    for (sum, term) in sums.iter_mut().zip(terms).take(3) {
+                    let terms = sums(k..k + 1, None);
+                    for (sum, term) in total.iter_mut().zip(terms).take(3) {
                         *sum -= 0.5 * term;
                     }
                 }
             }
-            [dx * sums[0], dx * sums[1], dx * sums[2], sums[3]]
+            [dx * total[0], dx * total[1], dx * total[2], total[3]]
         }
     };
     let peak_damage = (peak > 0.0)
-        .then(|| damage.iter().position(|&d| d == peak))
+        .then(|| view.damage.iter().position(|&d| d == peak))
         .flatten()
         .map(|i| (start + i, peak));
     Totals {
@@ -288,88 +380,96 @@ pub(crate) fn part_totals<const INELASTIC: bool, M: Model>(
     }
 }
 
+/// A part of a block for [`energies`]: its fields, and the dissipation rates
+/// of the block (indexed from `offset`) at its particles `flowing`.
+struct Part<'a, const D: usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    velocity: [&'a [f64]; D],
+    stress: <Dim<D> as Dimension<D>>::PerStress<&'a [f64]>,
+    damage: &'a [f64],
+    failed: &'a [bool],
+    dissipation: &'a [f64],
+    flowing: std::ops::Range<usize>,
+    offset: usize,
+}
+
 /// Independent partial sums: lane k adds the terms of the points k, k + LANES,
 /// k + 2 LANES, ... of a chunk, so that the additions run side by side; the
 /// lanes are then added in order. The order depends on the chunk only, so the
 /// sums are the same on any number of threads.
 const LANES: usize = 4;
 
-/// Over a chunk: the kinetic energy rho / 2 sum w v^2 and the stored one
-/// sum w sigma^2 / (1 - D) / (2 E) (none where failed), in [`LANES`] lanes; the
-/// dissipation rate sum w (sigma eps_vp_dot + sigma^2 D_dot / (2 E (1 - D)^2))
-/// in index order; the largest damage. Points at rest (`Model::at_rest`) and
-/// failed ones dissipate nothing: the model's rates are called only where
-/// some of LANES points are neither. `INELASTIC = false` skips what the
-/// elastic material does not have (the last two are then 0).
+/// Over a part: the kinetic energy ρ / 2 sum w |v|² and the stored one
+/// sum w E σ : C⁻¹ : σ / (1 - D) / (2 E) (none where failed), in [`LANES`]
+/// lanes; the dissipation rate sum w d over the flowing points, in index
+/// order; the largest damage. `INELASTIC = false` skips what the elastic
+/// material does not have (the last two are then 0).
 ///
 /// Compiled also for AVX2, as the step is: the lanes then run in one register.
 #[multiversion::multiversion(targets("x86_64+avx2"))]
-fn energies<const INELASTIC: bool, const WEIGHTED: bool, M: Model>(
-    material: &M,
-    (rho, e): (f64, f64),
+fn energies<const D: usize, const INELASTIC: bool, const WEIGHTED: bool>(
+    (rho, e, nu): (f64, f64, f64),
     w: &[f64],
-    (v, sigma): (&[f64], &[f64]),
-    (kappa, damage, failed): (&[f64], &[f64], &[bool]),
-) -> [f64; 4] {
+    part: &Part<'_, D>,
+) -> [f64; 4]
+where
+    Dim<D>: Dimension<D>,
+{
+    let (damage, failed) = (part.damage, part.failed);
+    let len = damage.len();
     // The weight of point i: 1 when not WEIGHTED (x * 1 is x, to the bit).
     let weight = |i: usize| if WEIGHTED { w[i] } else { 1.0 };
-    // sum w v^2 and sum w sigma^2 / (1 - D): the constant factors come last.
+    // sum w |v|² and sum w σ : C⁻¹ : σ E / (1 - D): the constant factors come last.
     let (mut kinetic, mut elastic, mut top) = ([0.0; LANES], [0.0; LANES], [0.0f64; LANES]);
-    let mut dissipation = 0.0;
-    let mut dissipate = |points: std::ops::Range<usize>| {
-        for i in points {
-            let (s, d) = (sigma[i], damage[i]);
-            if !failed[i] && !material.at_rest(s, kappa[i], d) {
-                let r = material.rates(s, kappa[i], d);
-                let intact = 1.0 - d;
-                dissipation +=
-                    weight(i) * (s * r.eps_vp + s * s * r.damage / (2.0 * e * intact * intact));
+    // Whole chunks of LANES points, lane k taking the k-th of each, then the rest.
+    let v4: [&[[f64; LANES]]; D] = std::array::from_fn(|a| part.velocity[a].as_chunks().0);
+    let s4 = <Dim<D> as Dimension<D>>::PerStress::<&[[f64; LANES]]>::from_fn(|c| {
+        part.stress[c].as_chunks().0
+    });
+    let (d4, f4, w4) = (
+        damage.as_chunks::<LANES>().0,
+        failed.as_chunks::<LANES>().0,
+        w.as_chunks::<LANES>().0,
+    );
+    let chunks = len / LANES;
+    for c in 0..chunks {
+        let weights = if WEIGHTED { w4[c] } else { [1.0; LANES] };
+        for k in 0..LANES {
+            for v in &v4 {
+                kinetic[k] += weights[k] * v[c][k] * v[c][k];
+            }
+            let sigma = crate::dimension::Tensor::<D>::from_fn(|i| s4[i][c][k]);
+            let stored = Dim::<D>::weighted_complementary(weights[k], &sigma, nu);
+            if INELASTIC {
+                let stored = stored / (1.0 - d4[c][k]);
+                elastic[k] += if f4[c][k] { 0.0 } else { stored };
+                top[k] = top[k].max(d4[c][k]);
+            } else {
+                elastic[k] += stored;
             }
         }
-    };
-    let (v4, v_rest) = v.as_chunks::<LANES>();
-    let s4 = sigma.as_chunks::<LANES>().0;
-    let w4 = w.as_chunks::<LANES>().0;
-    let weights = |c: usize| if WEIGHTED { w4[c] } else { [1.0; LANES] };
-    let whole = v.len() - v_rest.len();
-    if INELASTIC {
-        let (k4, d4, f4) = (
-            kappa.as_chunks::<LANES>().0,
-            damage.as_chunks::<LANES>().0,
-            failed.as_chunks::<LANES>().0,
-        );
-        for c in 0..v4.len() {
-            let (w, v, s, kap, d, f) = (weights(c), &v4[c], &s4[c], &k4[c], &d4[c], &f4[c]);
-            let mut moving = false;
-            for k in 0..LANES {
-                kinetic[k] += w[k] * v[k] * v[k];
-                let stored = w[k] * s[k] * s[k] / (1.0 - d[k]);
-                elastic[k] += if f[k] { 0.0 } else { stored };
-                top[k] = top[k].max(d[k]);
-                moving |= !f[k] & !material.at_rest(s[k], kap[k], d[k]);
-            }
-            if moving {
-                dissipate(c * LANES..(c + 1) * LANES);
-            }
+    }
+    for (k, i) in (chunks * LANES..len).enumerate() {
+        let w = weight(i);
+        for v in &part.velocity {
+            kinetic[k] += w * v[i] * v[i];
         }
-        for (k, i) in (whole..v.len()).enumerate() {
-            kinetic[k] += weight(i) * v[i] * v[i];
-            let stored = weight(i) * sigma[i] * sigma[i] / (1.0 - damage[i]);
+        let sigma = crate::dimension::Tensor::<D>::from_fn(|c| part.stress[c][i]);
+        let stored = Dim::<D>::weighted_complementary(w, &sigma, nu);
+        if INELASTIC {
+            let stored = stored / (1.0 - damage[i]);
             elastic[k] += if failed[i] { 0.0 } else { stored };
             top[k] = top[k].max(damage[i]);
+        } else {
+            elastic[k] += stored;
         }
-        dissipate(whole..v.len());
-    } else {
-        for c in 0..v4.len() {
-            let (w, v, s) = (weights(c), &v4[c], &s4[c]);
-            for k in 0..LANES {
-                kinetic[k] += w[k] * v[k] * v[k];
-                elastic[k] += w[k] * s[k] * s[k];
-            }
-        }
-        for (k, i) in (whole..v.len()).enumerate() {
-            kinetic[k] += weight(i) * v[i] * v[i];
-            elastic[k] += weight(i) * sigma[i] * sigma[i];
+    }
+    let mut dissipation = 0.0;
+    if INELASTIC {
+        for i in part.flowing.clone() {
+            dissipation += weight(i) * part.dissipation[part.offset + i];
         }
     }
     let sum = |lanes: [f64; LANES]| lanes.iter().sum::<f64>();
@@ -381,10 +481,24 @@ fn energies<const INELASTIC: bool, const WEIGHTED: bool, M: Model>(
     ]
 }
 
-/// The power through the ends, sigma(L) v(L) - sigma(0) v(0).
-fn power(state: &BarState) -> f64 {
-    let last = state.sigma.len() - 1;
-    state.sigma[last] * state.velocity[last] - state.sigma[0] * state.velocity[0]
+/// The power through the boundaries, sum over their particles of (σ · n) · v:
+/// σ(L) v(L) - σ(0) v(0) in a bar.
+fn power<const D: usize>(state: &State<D>, regions: &[Region<D>]) -> f64
+where
+    Dim<D>: Dimension<D>,
+{
+    regions
+        .iter()
+        .flat_map(|r| {
+            r.particles.iter().flat_map(move |&i| {
+                (0..D).map(move |d| {
+                    let c = Dim::<D>::component(r.axis, d);
+                    r.outward * (state.stress[c][i] * state.velocity[d][i])
+                })
+            })
+        })
+        .reduce(|a, b| a + b)
+        .unwrap_or(0.0)
 }
 
 #[cfg(test)]
@@ -394,20 +508,21 @@ mod tests {
 
     /// A long bar (parallel chunks, and a last chunk that is not a whole
     /// number of lanes) with points flowing, at rest, damaged and failed.
-    fn mixed_state(n: usize) -> BarState {
-        let mut s = BarState::zeros(n);
+    fn mixed_state(n: usize) -> State<1> {
+        let mut s = State::<1>::zeros(n);
+        let f = s.fields_mut();
         for i in 0..n {
             let x = i as f64;
-            s.sigma[i] = 1.5e7 * (0.37 * x).sin();
-            s.velocity[i] = (0.11 * x).cos();
+            f.stress[0][i] = 1.5e7 * (0.37 * x).sin();
+            f.velocity[0][i] = (0.11 * x).cos();
             if i % 3 == 0 {
-                s.kappa[i] = 2e-4 * (0.05 * x).sin().abs();
+                f.kappa[i] = 2e-4 * (0.05 * x).sin().abs();
             }
             if i % 5 == 0 {
-                s.damage[i] = 0.03 * ((7 * i) % 10) as f64;
+                f.damage[i] = 0.03 * ((7 * i) % 10) as f64;
             }
             if i % 97 == 50 {
-                (s.sigma[i], s.damage[i], s.failed[i]) = (0.0, 1.0, true);
+                (f.stress[0][i], f.damage[i], f.failed[i]) = (0.0, 1.0, true);
             }
         }
         s
@@ -416,25 +531,26 @@ mod tests {
     /// The totals by their definitions, one point after the other, with the
     /// model's rates called at every point that has not failed.
     #[allow(clippy::needless_range_loop)]
-    fn plain(material: &Material, s: &BarState, w: &[f64]) -> (Totals, usize) {
+    fn plain(material: &Material, s: &State<1>, w: &[f64]) -> (Totals, usize) {
         let (rho, e) = (material.density(), material.young_modulus());
         let mut t = Totals::default();
         let mut at_rest = 0;
         for i in 0..w.len() {
-            let (sigma, d) = (s.sigma[i], s.damage[i]);
-            t.kinetic += 0.5 * w[i] * rho * s.velocity[i] * s.velocity[i];
-            if s.failed[i] {
+            let (sigma, d) = (s.stress()[0][i], s.damage()[i]);
+            let v = s.velocity()[0][i];
+            t.kinetic += 0.5 * w[i] * rho * v * v;
+            if s.failed()[i] {
                 continue;
             }
             t.elastic += w[i] * sigma * sigma / (2.0 * e * (1.0 - d));
-            let r = material.rates(sigma, s.kappa[i], d);
+            let r = material.rates(&s.point(i));
             at_rest += usize::from(r == Default::default());
             let intact = 1.0 - d;
-            t.dissipation +=
-                w[i] * (sigma * r.eps_vp + sigma * sigma * r.damage / (2.0 * e * intact * intact));
+            t.dissipation += w[i]
+                * (sigma * r.plastic[0] + sigma * sigma * r.damage / (2.0 * e * intact * intact));
         }
         t.peak_damage = s
-            .damage
+            .damage()
             .iter()
             .copied()
             .enumerate()
@@ -474,7 +590,7 @@ mod tests {
         let material = damage_bar().material;
         let mut state = mixed_state(n);
         // The ends flow: their halved weights count in the dissipation too.
-        (state.sigma[0], state.sigma[n - 1]) = (-1.4e7, 1.3e7);
+        (state.stress[0][0], state.stress[0][n - 1]) = (-1.4e7, 1.3e7);
         for (w, trapezoid) in weight_sets(n, 1e-4).iter().zip([true, false]) {
             let w = &w[..];
             assert_eq!(matches!(weigh(w), Weights::Trapezoid { .. }), trapezoid);
@@ -512,7 +628,7 @@ mod tests {
         state.kappa.fill(0.0);
         state.damage.fill(0.0);
         state.failed.fill(false);
-        state.velocity[n - 1] = 3.0;
+        state.velocity[0][n - 1] = 3.0;
         for w in weight_sets(n, 1e-4) {
             let (want, _) = plain(&material, &state, &w);
             let got = totals(&material, &state, weigh(&w));

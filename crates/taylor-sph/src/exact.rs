@@ -13,12 +13,29 @@
 //! the characteristics from the corners (x, t) = (0, 0) and (L, 0) where the
 //! initial data and the end condition meet.
 
-use crate::boundary::{Boundary, Prescribed};
+use crate::boundary::Boundary;
+use crate::dimension::{Dim, Dimension, Tensor};
 use crate::initial::{initial_state, Interval};
 
 /// Relative tolerance (of the bar length) within which a characteristic counts as
 /// leaving a corner of the space-time domain.
 const CORNER_TOLERANCE: f64 = 1e-9;
+
+/// An exact solution of the elastic balance laws in D dimensions.
+pub trait Exact<const D: usize>: std::fmt::Debug + Send + Sync
+where
+    Dim<D>: Dimension<D>,
+{
+    /// The velocity (m/s) and the stress (Pa) at position x and time t >= 0.
+    fn fields(&self, x: &[f64; D], t: f64) -> ([f64; D], Tensor<D>);
+}
+
+impl Exact<1> for ElasticBarExact {
+    fn fields(&self, x: &[f64; 1], t: f64) -> ([f64; 1], [f64; 1]) {
+        let (sigma, v) = self.state(x[0], t);
+        ([v], [sigma])
+    }
+}
 
 /// The exact solution of the linear elastic bar of section 4 of the paper.
 #[derive(Debug, Clone, PartialEq)]
@@ -77,10 +94,10 @@ impl ElasticBarExact {
     /// prescribed value g: leaving = sign * arriving + offset.
     fn reflect(&self, end: &Boundary, at_left: bool, g: f64) -> (f64, f64) {
         let zg = 2.0 * self.impedance * g;
-        match (end.prescribed(), at_left) {
-            (Prescribed::Velocity, true) => (1.0, -zg),
-            (Prescribed::Velocity, false) => (1.0, zg),
-            (Prescribed::Stress, _) => (-1.0, 2.0 * g),
+        match (end.prescribes_velocity(), at_left) {
+            (true, true) => (1.0, -zg),
+            (true, false) => (1.0, zg),
+            (false, _) => (-1.0, 2.0 * g),
         }
     }
 

@@ -3,7 +3,7 @@
 
 use crate::boundary::{Boundary, History};
 use crate::initial::Interval;
-use crate::material::{Elastic, Material, ViscoplasticDamage, DEFAULT_CRITICAL_DAMAGE};
+use crate::material::{Elastic, Material, Perzyna, ViscoplasticDamage, DEFAULT_CRITICAL_DAMAGE};
 use crate::operators::Interpolation;
 use crate::scenario::{BarSpec, KernelSpec, OutputSpec, Scenario, TimeSpec};
 use crate::scheme::SchemeKind;
@@ -26,6 +26,7 @@ pub fn stability_bar() -> Scenario {
         material: Material::Elastic(Elastic {
             density: 2000.0,
             young_modulus: 8.0e7,
+            poisson_ratio: None,
         }),
         time: TimeSpec {
             courant: Some(1.0),
@@ -69,6 +70,7 @@ pub fn dyka_bar() -> Scenario {
         material: Material::Elastic(Elastic {
             density,
             young_modulus,
+            poisson_ratio: None,
         }),
         time: TimeSpec {
             courant: Some(1.0),
@@ -110,6 +112,7 @@ pub fn smooth_pulse_bar(particles: usize, h_over_dx: f64, courant: f64) -> Scena
         material: Material::Elastic(Elastic {
             density: 2000.0,
             young_modulus: 8.0e7,
+            poisson_ratio: None,
         }),
         time: TimeSpec {
             courant: Some(courant),
@@ -135,12 +138,17 @@ pub fn smooth_pulse_bar(particles: usize, h_over_dx: f64, courant: f64) -> Scena
 /// 10 MPa, H = -E/10, gamma = 5 1/s, N = 1, alpha = 5000, kappa0 = 1e-4.
 pub fn section_4_3_material() -> ViscoplasticDamage {
     ViscoplasticDamage {
-        density: 2400.0,
-        young_modulus: 3.6e10,
-        yield_stress: 1.0e7,
-        hardening_modulus: -3.6e9,
-        fluidity: 5.0,
-        exponent: 1.0,
+        viscoplastic: Perzyna {
+            elastic: Elastic {
+                density: 2400.0,
+                young_modulus: 3.6e10,
+                poisson_ratio: None,
+            },
+            yield_stress: 1.0e7,
+            hardening_modulus: -3.6e9,
+            fluidity: 5.0,
+            exponent: 1.0,
+        },
         damage_alpha: 5000.0,
         damage_threshold: 1.0e-4,
         critical_damage: DEFAULT_CRITICAL_DAMAGE,
@@ -187,7 +195,7 @@ pub fn damage_bar() -> Scenario {
 
 /// The section 4.3 bar without damage: case (b) of Fig. 8.
 pub fn damage_bar_viscoplastic() -> Scenario {
-    let m = section_4_3_material().base();
+    let m = section_4_3_material().viscoplastic;
     Scenario {
         name: Some("damage-bar-viscoplastic".into()),
         material: Material::Viscoplastic(m),
@@ -197,13 +205,10 @@ pub fn damage_bar_viscoplastic() -> Scenario {
 
 /// The section 4.3 bar, elastic: case (a) of Fig. 8.
 pub fn damage_bar_elastic() -> Scenario {
-    let m = section_4_3_material();
+    let m = section_4_3_material().viscoplastic;
     Scenario {
         name: Some("damage-bar-elastic".into()),
-        material: Material::Elastic(Elastic {
-            density: m.density,
-            young_modulus: m.young_modulus,
-        }),
+        material: Material::Elastic(m.elastic),
         ..damage_bar()
     }
 }
@@ -216,7 +221,7 @@ pub fn damage_bar_elastic() -> Scenario {
 /// dt = 2.5e-4 s / (N - 1) (C = 0.484 for every N), so that the snapshots at 0.6,
 /// 0.9 and 1.2 ms fall on step times at every resolution; to 1.2 ms.
 pub fn ramped_viscoplastic_bar(particles: usize) -> Scenario {
-    let mut m = section_4_3_material().base();
+    let mut m = section_4_3_material().viscoplastic;
     m.hardening_modulus = 0.0;
     Scenario {
         name: Some("ramped-viscoplastic-bar".into()),

@@ -1,24 +1,32 @@
 //! Von Neumann analysis of the schemes on the interior of a uniform bar, for
-//! the elastic system sigma_t = E v_x, v_t = sigma_x / rho.
+//! the elastic balance laws of [`crate::balance`].
 //!
 //! Every interior stencil of a uniform bar is the same, so a Fourier mode
-//! U_j = U exp(i j theta) is mapped onto itself by one step, multiplied by a
-//! 2 x 2 amplification matrix G(theta). The scheme is stable for a Courant
-//! number C when the eigenvalues of G stay within the unit circle for every
-//! theta. Units: dx = 1, c = 1 (rho = E = 1), dt = C.
+//! U_j = U exp(i j θ) is mapped onto itself by one step, multiplied by an
+//! amplification matrix G(θ). The scheme is stable for a Courant number C when
+//! the eigenvalues of G stay within the unit circle for every θ. Units:
+//! dx = 1, ρ = E = 1 (so c = 1), dt = C.
 //!
-//! Taylor-SPH: the first step maps the real mode to the virtual one by
-//! M = [[W, C/2 G], [C/2 G, W]] with W(theta) and G(theta) the Fourier symbols of
-//! the real-to-virtual interpolation and gradient (its self term taking the
-//! interpolated value); the second step adds C [[0, G'], [G', 0]] M, with G' the
-//! symbol of the virtual-to-real gradient. The collocated schemes: the symbol of
-//! the real-to-real gradient gives the semi-discrete eigenvalues +- i s(theta);
-//! RK4 and Heun then give their stability polynomials of z = C lambda.
+//! The matrices are built column by column from the balance laws themselves:
+//! L(∇U), the rates of the unknowns U = (v, σ) for a gradient ∇U
+//! ([`Balance::acceleration`], [`Dimension::stress_rate`]), is real-linear, so
+//! a complex gradient symbol · Û gives L(Re) + i L(Im).
+//!
+//! - Taylor-SPH: the first step maps the real mode to the virtual one,
+//!   Û^{1/2} = W Û + (C/2) L(G Û), and the second adds C L(G' Û^{1/2}), with
+//!   W(θ) and G(θ) the Fourier symbols of the real-to-virtual interpolation and
+//!   gradient (its self term taking the interpolated value) and G' that of the
+//!   virtual-to-real gradient.
+//! - The collocated schemes: the semi-discrete operator Û ↦ L(G Û) of the
+//!   real-to-real gradient has the eigenvalues λ(θ) (±i s(θ)); RK4 and Heun
+//!   then give their stability polynomials of z = C λ.
 
+use crate::balance::Balance;
+use crate::dimension::{Components, Dim, Dimension};
 use crate::kernel::CubicBSpline;
 use crate::operators::{Interpolation, Stencils};
-use crate::particles::BarParticles;
-use nalgebra::Complex;
+use crate::particles::Body;
+use nalgebra::{Complex, DMatrix};
 
 type C64 = Complex<f64>;
 
@@ -38,36 +46,109 @@ fn symbols(st: &Stencils<1>, i: usize, offset: impl Fn(usize) -> f64, theta: f64
     (w, g)
 }
 
-/// Eigenvalues of a 2 x 2 complex matrix [[a, b], [c, d]].
-fn eigenvalues(a: C64, b: C64, c: C64, d: C64) -> [C64; 2] {
-    let half_trace = (a + d) * 0.5;
-    let root = (half_trace * half_trace - (a * d - b * c)).sqrt();
-    [half_trace + root, half_trace - root]
+/// The number of unknowns at a point: D velocity and the stress components.
+fn unknowns<const D: usize>() -> usize
+where
+    Dim<D>: Dimension<D>,
+{
+    D + Dim::<D>::STRESS.len()
+}
+
+/// The rates L(∇U) of the balance laws (ρ = E = 1) for the gradients
+/// `grad[u][b]` = ∂U_u/∂x_b of the unknowns (velocity first, then stress).
+fn rates<const D: usize>(balance: &Balance<D>, grad: &[[f64; D]]) -> Vec<f64>
+where
+    Dim<D>: Dimension<D>,
+{
+    let grad_v: [[f64; D]; D] = std::array::from_fn(|a| grad[a]);
+    let grad_stress = <Dim<D> as Dimension<D>>::PerStress::<[f64; D]>::from_fn(|c| grad[D + c]);
+    let acceleration = balance.acceleration(&Dim::<D>::divergence(&grad_stress));
+    let stress = Dim::<D>::stress_rate(balance.stiffness(), &grad_v);
+    acceleration
+        .iter()
+        .chain(stress.as_ref())
+        .copied()
+        .collect()
+}
+
+/// L(symbol ⊗ Û) for a complex Û, the gradient of each unknown being
+/// `symbol[b]` Û_u along b.
+fn rates_of_mode<const D: usize>(balance: &Balance<D>, symbol: &[C64; D], u: &[C64]) -> Vec<C64>
+where
+    Dim<D>: Dimension<D>,
+{
+    let part = |f: fn(C64) -> f64| -> Vec<[f64; D]> {
+        u.iter()
+            .map(|&u_k| std::array::from_fn(|b| f(symbol[b] * u_k)))
+            .collect()
+    };
+    let (re, im) = (
+        rates(balance, &part(|z| z.re)),
+        rates(balance, &part(|z| z.im)),
+    );
+    re.iter().zip(&im).map(|(&r, &i)| C64::new(r, i)).collect()
+}
+
+/// The matrix whose column k is `map(e_k)`.
+fn matrix(n: usize, map: impl Fn(&[C64]) -> Vec<C64>) -> DMatrix<C64> {
+    let mut m = DMatrix::zeros(n, n);
+    for k in 0..n {
+        let mut e = vec![C64::new(0.0, 0.0); n];
+        e[k] = C64::new(1.0, 0.0);
+        for (row, value) in map(&e).into_iter().enumerate() {
+            m[(row, k)] = value;
+        }
+    }
+    m
+}
+
+/// The eigenvalues of a complex matrix: in closed form for 2 x 2, else from
+/// its Schur form.
+fn eigenvalues(m: &DMatrix<C64>) -> Vec<C64> {
+    if m.nrows() == 2 {
+        let (a, b, c, d) = (m[(0, 0)], m[(0, 1)], m[(1, 0)], m[(1, 1)]);
+        let half_trace = (a + d) * 0.5;
+        let root = (half_trace * half_trace - (a * d - b * c)).sqrt();
+        return vec![half_trace + root, half_trace - root];
+    }
+    nalgebra::linalg::Schur::new(m.clone())
+        .eigenvalues()
+        .map(|e| e.iter().copied().collect())
+        .unwrap_or_default()
+}
+
+/// The balance laws in the units of the analysis: ρ = E = 1 (ν = 0).
+fn unit_balance<const D: usize>() -> Balance<D>
+where
+    Dim<D>: Dimension<D>,
+{
+    Balance::new(1.0, Dim::<D>::stiffness(1.0, 0.0))
 }
 
 const MODES: usize = 256;
 
-/// The largest amplification factor max_theta |eig G(theta)| of Taylor-SPH on the
+/// The uniform bar whose interior stencils the analysis reads.
+fn interior_bar() -> Body<1> {
+    Body::bar(64.0, 65)
+}
+
+/// The stencils from `sources` to `targets` of the bar, with h = `h_over_dx` dx.
+fn stencils(
+    targets: &crate::particles::ParticleSet<1>,
+    sources: &crate::particles::ParticleSet<1>,
+    h: f64,
+) -> Stencils<1> {
+    Stencils::build(targets, sources, CubicBSpline, h, Interpolation::Shepard)
+        .expect("interior stencils")
+}
+
+/// The largest amplification factor max_θ |eig G(θ)| of Taylor-SPH on the
 /// interior of a uniform bar, for `h_over_dx` and Courant number `courant`.
 pub fn taylor_amplification(h_over_dx: f64, courant: f64) -> f64 {
-    let bar = BarParticles::new(64.0, 65);
-    let h = h_over_dx * bar.dx;
-    let rv = Stencils::build(
-        &bar.virtual_,
-        &bar.real,
-        CubicBSpline,
-        h,
-        Interpolation::Shepard,
-    )
-    .expect("interior stencils");
-    let vr = Stencils::build(
-        &bar.real,
-        &bar.virtual_,
-        CubicBSpline,
-        h,
-        Interpolation::Shepard,
-    )
-    .expect("interior stencils");
+    let bar = interior_bar();
+    let rv = stencils(&bar.virtual_, &bar.real, h_over_dx * bar.spacing);
+    let vr = stencils(&bar.real, &bar.virtual_, h_over_dx * bar.spacing);
+    let balance = unit_balance::<1>();
     let (k, i) = (32usize, 32usize);
     let mut worst: f64 = 0.0;
     for m in 0..=MODES {
@@ -77,15 +158,20 @@ pub fn taylor_amplification(h_over_dx: f64, courant: f64) -> f64 {
         // mode's phase at k (both sets share exp(i k theta) up to a constant).
         let (w, g) = symbols(&rv, k, |j| j as f64 - k as f64, theta);
         let (_, gp) = symbols(&vr, i, |j| j as f64 - i as f64, theta);
-        let c = courant;
-        let one = C64::new(1.0, 0.0);
-        // M = [[w, c/2 g], [c/2 g, w]]; G = I + c [[0, gp], [gp, 0]] M.
-        let (m11, m12, m21, m22) = (w, g * (0.5 * c), g * (0.5 * c), w);
-        let a = one + gp * m21 * c;
-        let b = gp * m22 * c;
-        let cc = gp * m11 * c;
-        let d = one + gp * m12 * c;
-        for e in eigenvalues(a, b, cc, d) {
+        let step = |u: &[C64]| {
+            let half_rates = rates_of_mode(&balance, &[g], u);
+            let half: Vec<C64> = u
+                .iter()
+                .zip(&half_rates)
+                .map(|(&u, &r)| w * u + r * (0.5 * courant))
+                .collect();
+            let full_rates = rates_of_mode(&balance, &[gp], &half);
+            u.iter()
+                .zip(&full_rates)
+                .map(|(&u, &r)| u + r * courant)
+                .collect()
+        };
+        for e in eigenvalues(&matrix(unknowns::<1>(), step)) {
             worst = worst.max(e.norm());
         }
     }
@@ -93,26 +179,18 @@ pub fn taylor_amplification(h_over_dx: f64, courant: f64) -> f64 {
 }
 
 /// The largest |R(z)| of a collocated Runge-Kutta scheme over the semi-discrete
-/// eigenvalues z = +- i C s(theta) of the real-to-real corrected gradient.
+/// eigenvalues z = C λ(θ) of the real-to-real corrected gradient.
 pub fn collocated_amplification(h_over_dx: f64, courant: f64, order: u32) -> f64 {
-    let bar = BarParticles::new(64.0, 65);
-    let h = h_over_dx * bar.dx;
-    let rr = Stencils::build(
-        &bar.real,
-        &bar.real,
-        CubicBSpline,
-        h,
-        Interpolation::Shepard,
-    )
-    .expect("interior stencils");
+    let bar = interior_bar();
+    let rr = stencils(&bar.real, &bar.real, h_over_dx * bar.spacing);
+    let balance = unit_balance::<1>();
     let i = 32usize;
     let mut worst: f64 = 0.0;
     for m in 0..=MODES {
         let theta = std::f64::consts::PI * m as f64 / MODES as f64;
         let (_, g) = symbols(&rr, i, |j| j as f64 - i as f64, theta);
-        // The wave system's eigenvalues are +- the gradient symbol g (imaginary
-        // for a symmetric stencil).
-        for lambda in [g, -g] {
+        let operator = matrix(unknowns::<1>(), |u| rates_of_mode(&balance, &[g], u));
+        for lambda in eigenvalues(&operator) {
             let z = lambda * courant;
             let r = match order {
                 2 => C64::new(1.0, 0.0) + z + z * z * 0.5,
@@ -161,6 +239,32 @@ mod tests {
         let limit = stability_limit(|c| collocated_amplification(0.8, c, 4), 4.0);
         assert!((limit - 2.0 * 2f64.sqrt()).abs() < 1e-3, "{limit}");
         assert!(collocated_amplification(0.8, 0.1, 2) > 1.0);
+    }
+
+    #[test]
+    fn the_schur_eigenvalues_agree_with_the_closed_form() {
+        let m = DMatrix::from_row_slice(
+            2,
+            2,
+            &[
+                C64::new(0.3, 0.1),
+                C64::new(-1.2, 0.4),
+                C64::new(0.7, 0.0),
+                C64::new(0.2, -0.5),
+            ],
+        );
+        let mut closed: Vec<f64> = eigenvalues(&m).iter().map(|e| e.norm()).collect();
+        let mut schur: Vec<f64> = nalgebra::linalg::Schur::new(m)
+            .eigenvalues()
+            .unwrap()
+            .iter()
+            .map(|e| e.norm())
+            .collect();
+        closed.sort_by(f64::total_cmp);
+        schur.sort_by(f64::total_cmp);
+        for (a, b) in closed.iter().zip(&schur) {
+            assert!((a - b).abs() < 1e-12, "{a} against {b}");
+        }
     }
 }
 

@@ -1,40 +1,174 @@
-//! The state of the bar at one time: the unknowns and internal variables at the
-//! real particles.
+//! The state of a body at one time: the unknowns and internal variables at the
+//! real particles, one array per component (structure of arrays).
+
+use crate::dimension::{Components, Dim, Dimension, Tensor};
+use crate::material::Point;
+use std::ops::Range;
 
 /// The fields at the real particles at time `time`, after `step` steps. The
 /// integrator is separate: a state can be saved and restored.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BarState {
+///
+/// The fields are read through accessors and written through
+/// [`State::fields_mut`]: a state also keeps the material rates a step found
+/// at its particles, which the next step reads, and an edit
+/// of the fields makes them be found again.
+#[derive(Debug, Clone)]
+pub struct State<const D: usize> {
     /// Number of steps taken.
     pub step: u64,
     /// Time of the state (s).
     pub time: f64,
-    /// Stress sigma (Pa, tension positive).
-    pub sigma: Vec<f64>,
-    /// Velocity v (m/s).
-    pub velocity: Vec<f64>,
-    /// Total strain eps (eps_t = v_x).
-    pub eps: Vec<f64>,
-    /// Accumulated viscoplastic strain kappa.
-    pub kappa: Vec<f64>,
-    /// Damage D in [0, 1]; it scales the wave modulus E (1 - D) of eq. 14.
-    pub damage: Vec<f64>,
-    /// Whether each particle has failed (D = 1, no stress, material state frozen).
-    pub failed: Vec<bool>,
+    pub(crate) velocity: [Vec<f64>; D],
+    pub(crate) stress: Vec<Vec<f64>>,
+    pub(crate) strain: Vec<Vec<f64>>,
+    pub(crate) kappa: Vec<f64>,
+    pub(crate) damage: Vec<f64>,
+    pub(crate) failed: Vec<bool>,
+    pub(crate) rates: MaterialRates,
 }
 
-impl BarState {
+/// The fields of a [`State`], to write.
+#[derive(Debug)]
+pub struct FieldsMut<'a, const D: usize> {
+    /// Velocity components v_a (m/s).
+    pub velocity: &'a mut [Vec<f64>; D],
+    /// Stress components, in the order of [`Dimension::STRESS`] (Pa, tension
+    /// positive).
+    pub stress: &'a mut [Vec<f64>],
+    /// Total strain components, in the order of [`Dimension::STRAIN`].
+    pub strain: &'a mut [Vec<f64>],
+    /// Accumulated viscoplastic strain κ.
+    pub kappa: &'a mut [f64],
+    /// Damage D in [0, 1]; it scales the stiffness, (1 - D) C (eq. 10).
+    pub damage: &'a mut [f64],
+    /// Whether each particle has failed (D = 1, no stress, material state frozen).
+    pub failed: &'a mut [bool],
+}
+
+/// The material rates of a state, as the step that wrote the state found them:
+/// at the particles of `active` (one range per block of that step), the source
+/// S and κ̇ of the material at each particle (zero at a failed one); every other
+/// particle is at rest, with no rates. `known` is false until a step has found
+/// them for the present fields.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct MaterialRates {
+    pub(crate) known: bool,
+    pub(crate) source: Vec<Vec<f64>>,
+    pub(crate) kappa: Vec<f64>,
+    pub(crate) active: Vec<Range<usize>>,
+}
+
+impl<const D: usize> PartialEq for State<D> {
+    /// The same step, time and fields (the rates kept for the next step aside).
+    fn eq(&self, other: &Self) -> bool {
+        self.step == other.step
+            && self.time == other.time
+            && self.velocity == other.velocity
+            && self.stress == other.stress
+            && self.strain == other.strain
+            && self.kappa == other.kappa
+            && self.damage == other.damage
+            && self.failed == other.failed
+    }
+}
+
+impl<const D: usize> State<D>
+where
+    Dim<D>: Dimension<D>,
+{
     /// The state at t = 0 with all fields zero on `n` particles.
     pub fn zeros(n: usize) -> Self {
+        let components = |count: usize| (0..count).map(|_| vec![0.0; n]).collect();
         Self {
             step: 0,
             time: 0.0,
-            sigma: vec![0.0; n],
-            velocity: vec![0.0; n],
-            eps: vec![0.0; n],
+            velocity: std::array::from_fn(|_| vec![0.0; n]),
+            stress: components(Dim::<D>::STRESS.len()),
+            strain: components(Dim::<D>::STRAIN.len()),
             kappa: vec![0.0; n],
             damage: vec![0.0; n],
             failed: vec![false; n],
+            rates: MaterialRates::default(),
         }
+    }
+
+    /// The point of particle `i`, as a material model reads it (no damage
+    /// where failed).
+    #[inline]
+    pub fn point(&self, i: usize) -> Point<D> {
+        Point {
+            stress: Tensor::<D>::from_fn(|c| self.stress[c][i]),
+            kappa: self.kappa[i],
+            damage: if self.failed[i] { 0.0 } else { self.damage[i] },
+        }
+    }
+}
+
+impl<const D: usize> State<D> {
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.kappa.len()
+    }
+
+    /// Whether the state has no particle.
+    pub fn is_empty(&self) -> bool {
+        self.kappa.is_empty()
+    }
+
+    /// Velocity components v_a (m/s).
+    pub fn velocity(&self) -> &[Vec<f64>; D] {
+        &self.velocity
+    }
+
+    /// Stress components, in the order of [`Dimension::STRESS`] (Pa, tension
+    /// positive).
+    pub fn stress(&self) -> &[Vec<f64>] {
+        &self.stress
+    }
+
+    /// Total strain components, in the order of [`Dimension::STRAIN`].
+    pub fn strain(&self) -> &[Vec<f64>] {
+        &self.strain
+    }
+
+    /// Accumulated viscoplastic strain κ.
+    pub fn kappa(&self) -> &[f64] {
+        &self.kappa
+    }
+
+    /// Damage D.
+    pub fn damage(&self) -> &[f64] {
+        &self.damage
+    }
+
+    /// Whether each particle has failed.
+    pub fn failed(&self) -> &[bool] {
+        &self.failed
+    }
+
+    /// The fields, to write; the material rates kept for the next step are
+    /// found again by it.
+    pub fn fields_mut(&mut self) -> FieldsMut<'_, D> {
+        self.rates.known = false;
+        FieldsMut {
+            velocity: &mut self.velocity,
+            stress: &mut self.stress,
+            strain: &mut self.strain,
+            kappa: &mut self.kappa,
+            damage: &mut self.damage,
+            failed: &mut self.failed,
+        }
+    }
+
+    /// Bytes held on the heap by the fields and the rates kept.
+    pub fn heap_bytes(&self) -> usize {
+        let arrays = |v: &[Vec<f64>]| v.iter().map(|a| a.capacity() * 8).sum::<usize>();
+        arrays(&self.velocity)
+            + arrays(&self.stress)
+            + arrays(&self.strain)
+            + (self.kappa.capacity() + self.damage.capacity()) * 8
+            + self.failed.capacity()
+            + arrays(&self.rates.source)
+            + self.rates.kappa.capacity() * 8
     }
 }

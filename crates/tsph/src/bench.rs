@@ -120,7 +120,7 @@ fn section_4_3(repeat: usize) -> anyhow::Result<Section43> {
         let (mut solver, mut run) = (Vec::new(), Vec::new());
         let mut steps = 0;
         for _ in 0..repeat {
-            let mut sim = Simulation::new(&s, false)?;
+            let mut sim = Simulation::try_from(&s)?;
             steps = sim.plan().steps;
             let start = Instant::now();
             for _ in 0..steps {
@@ -128,7 +128,7 @@ fn section_4_3(repeat: usize) -> anyhow::Result<Section43> {
             }
             solver.push(start.elapsed().as_secs_f64());
             let start = Instant::now();
-            let mut sim = Simulation::new(&s, false)?;
+            let mut sim = Simulation::try_from(&s)?;
             std::hint::black_box(sim.run(|_, _| {}).map_err(|f| f.error)?);
             run.push(start.elapsed().as_secs_f64());
         }
@@ -163,7 +163,7 @@ fn measure(
     pool(threads)?.install(|| {
         let before = resident_bytes();
         let start = Instant::now();
-        let mut sim = Simulation::new(&scenario(case, particles, h_over_dx), false)
+        let mut sim = Simulation::try_from(&scenario(case, particles, h_over_dx))
             .map_err(|e| anyhow::anyhow!("{case}, {particles} particles: {e}"))?;
         let build_seconds = start.elapsed().as_secs_f64();
         // As a run does it (`Simulation::run_until`): the other workers stay
@@ -260,8 +260,8 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
     }
     // The largest bar must fit in memory, before anything is measured.
     if let Some(&largest) = sizes.last() {
-        let available = crate::memory::available_bytes();
-        crate::memory::check(&scenario("damage", largest, 1.0), false, 1, available)
+        crate::runner::checks(Default::default(), 1)
+            .plan(&scenario("damage", largest, 1.0))
             .map_err(|e| BadInput(format!("--max-particles {}: {e}", args.max_particles)))?;
     }
     let mut triads = Vec::new();

@@ -1,15 +1,17 @@
 //! `tsph compare`: one scenario under every scheme, Taylor-SPH and the classical
 //! collocated SPH baselines, with the same particles, kernel and end conditions.
 
+use crate::bar::{exact_state, BarSample};
 use crate::cli::CompareArgs;
+use crate::export::{cell, table_csv};
 use crate::output::OutputDir;
 use crate::plot::{Figure, Panel, Series, Stroke};
+use crate::runner::End;
 use crate::scenario_file::ScenarioFile;
 use std::fmt::Write as _;
-use std::time::Instant;
-use taylor_sph::exact::ElasticBarExact;
+use taylor_sph::exact::Exact;
 use taylor_sph::scheme::SchemeKind;
-use taylor_sph::{Records, Sample, Scenario, Simulation};
+use taylor_sph::{Records, Sample, Scenario};
 
 /// What one scheme gave.
 pub struct Outcome {
@@ -25,35 +27,35 @@ pub struct Outcome {
     /// max |sigma| at the first probe over the exact max, minus 1.
     pub overshoot: Option<f64>,
     /// The records, for the figures.
-    pub records: Records,
+    pub records: Records<1>,
 }
 
 /// The first probe's samples.
-fn first_probe(records: &Records, scenario: &Scenario) -> Vec<Sample> {
+fn first_probe(records: &Records<1>, scenario: &Scenario) -> Vec<Sample<1>> {
     let Some(&x0) = scenario.output.probes.first() else {
         return Vec::new();
     };
     let x = records
         .probes
         .iter()
-        .map(|s| s.x)
+        .map(|s| s.x())
         .min_by(|a, b| (a - x0).abs().total_cmp(&(b - x0).abs()));
     records
         .probes
         .iter()
         .copied()
-        .filter(|s| Some(s.x) == x)
+        .filter(|s| Some(s.x()) == x)
         .collect()
 }
 
 /// c (t90 - t10) of the first rise of |sigma| at a probe.
-fn front_width(samples: &[Sample], c: f64) -> Option<f64> {
-    let peak = samples.iter().map(|s| s.sigma.abs()).fold(0.0, f64::max);
+fn front_width(samples: &[Sample<1>], c: f64) -> Option<f64> {
+    let peak = samples.iter().map(|s| s.sigma().abs()).fold(0.0, f64::max);
     if peak == 0.0 {
         return None;
     }
-    let t10 = samples.iter().find(|s| s.sigma.abs() >= 0.1 * peak)?.t;
-    let t90 = samples.iter().find(|s| s.sigma.abs() >= 0.9 * peak)?.t;
+    let t10 = samples.iter().find(|s| s.sigma().abs() >= 0.1 * peak)?.t;
+    let t90 = samples.iter().find(|s| s.sigma().abs() >= 0.9 * peak)?.t;
     Some(c * (t90 - t10))
 }
 
@@ -71,22 +73,19 @@ pub fn run_scheme(base: &Scenario, scheme: SchemeKind, allow_unstable: bool) -> 
         overshoot: None,
         records: Records::default(),
     };
-    let mut sim = match Simulation::new(&s, allow_unstable) {
-        Ok(sim) => sim,
+    let checks = crate::runner::checks(crate::runner::stability(allow_unstable), 1);
+    let run = match crate::runner::run_scenario(&s, &checks) {
+        Ok(run) => run,
         Err(e) => {
             outcome.status = format!("refused: {e}");
             return outcome;
         }
     };
-    let start = Instant::now();
-    let records = match sim.run(|_, _| {}) {
-        Ok(r) => r,
-        Err(f) => {
-            outcome.status = format!("diverged at step {}", sim.state().step + 1);
-            *f.records
-        }
-    };
-    outcome.wall_seconds = start.elapsed().as_secs_f64();
+    let (sim, records) = (run.sim, run.records);
+    if run.end != End::Completed {
+        outcome.status = format!("diverged at step {}", sim.state().step + 1);
+    }
+    outcome.wall_seconds = run.wall_seconds;
     outcome.steps = sim.state().step;
     outcome.errors = records
         .snapshots
@@ -103,10 +102,10 @@ pub fn run_scheme(base: &Scenario, scheme: SchemeKind, allow_unstable: bool) -> 
     let c = s.material.wave_speed();
     outcome.front_width = front_width(&probe, c);
     if let (Some(exact), false) = (sim.exact(), probe.is_empty()) {
-        let peak = probe.iter().map(|p| p.sigma.abs()).fold(0.0, f64::max);
+        let peak = probe.iter().map(|p| p.sigma().abs()).fold(0.0, f64::max);
         let exact_peak = probe
             .iter()
-            .map(|p| exact.state(p.x, p.t).0.abs())
+            .map(|p| exact_state(exact.as_ref(), p.x(), p.t).0.abs())
             .fold(0.0, f64::max);
         if exact_peak > 0.0 {
             outcome.overshoot = Some(peak / exact_peak - 1.0);
@@ -120,7 +119,7 @@ pub fn run_scheme(base: &Scenario, scheme: SchemeKind, allow_unstable: bool) -> 
 pub fn figures(
     base: &Scenario,
     outcomes: &[Outcome],
-    exact: Option<&ElasticBarExact>,
+    exact: Option<&dyn Exact<1>>,
 ) -> (Figure, Figure) {
     let mut probe_series = Vec::new();
     let mut snap_series = Vec::new();
@@ -128,14 +127,14 @@ pub fn figures(
         let probe = first_probe(&o.records, base);
         probe_series.push(Series {
             label: o.scheme.name().into(),
-            points: probe.iter().map(|p| (p.t, p.sigma)).collect(),
+            points: probe.iter().map(|p| (p.t, p.sigma())).collect(),
             stroke: Stroke::Solid,
             colour: Some(k),
         });
         if let Some(s) = o.records.snapshots.last() {
             snap_series.push(Series {
                 label: format!("{}, t = {:.4e} s", o.scheme.name(), s.time),
-                points: s.samples.iter().map(|p| (p.x, p.sigma)).collect(),
+                points: s.samples.iter().map(|p| (p.x(), p.sigma())).collect(),
                 stroke: Stroke::Solid,
                 colour: Some(k),
             });
@@ -146,7 +145,10 @@ pub fn figures(
             let probe = first_probe(&o.records, base);
             probe_series.push(Series {
                 label: "exact".into(),
-                points: probe.iter().map(|p| (p.t, e.state(p.x, p.t).0)).collect(),
+                points: probe
+                    .iter()
+                    .map(|p| (p.t, exact_state(e, p.x(), p.t).0))
+                    .collect(),
                 stroke: Stroke::Dashed,
                 colour: Some(outcomes.len()),
             });
@@ -156,7 +158,7 @@ pub fn figures(
                     points: s
                         .samples
                         .iter()
-                        .map(|p| (p.x, e.state(p.x, s.time).0))
+                        .map(|p| (p.x(), exact_state(e, p.x(), s.time).0))
                         .collect(),
                     stroke: Stroke::Dashed,
                     colour: Some(outcomes.len()),
@@ -238,18 +240,16 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
     let file =
         ScenarioFile::read(&args.scenario.scenario)?.with_overrides(&args.scenario.overrides)?;
     // The scenario must be valid for Taylor-SPH; a baseline may still refuse.
-    crate::memory::check_file(&file, args.scenario.allow_unstable, 1)?;
-    Simulation::new(&file.scenario, args.scenario.allow_unstable).map_err(|e| file.place(&e))?;
+    let stability = crate::runner::stability(args.scenario.allow_unstable);
+    let taylor = crate::runner::build(&file, &crate::runner::checks(stability, 1))?;
+    let exact = taylor.exact();
+    drop(taylor);
     let out = OutputDir::prepare(&args.output.out, args.output.force)?;
     let outcomes: Vec<Outcome> = SchemeKind::ALL
         .iter()
         .map(|&k| run_scheme(&file.scenario, k, args.scenario.allow_unstable))
         .collect();
-    let exact = Simulation::new(&file.scenario, true)
-        .ok()
-        .and_then(|s| s.exact());
-    let mut w = csv::Writer::from_writer(Vec::new());
-    w.write_record([
+    let header = [
         "scheme",
         "status",
         "steps",
@@ -259,16 +259,17 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
         "snapshot_t",
         "l2_velocity_error",
         "energy_error",
-    ])?;
-    let cell = |v: Option<f64>| v.map(|x| format!("{x:?}")).unwrap_or_default();
+    ]
+    .map(String::from);
+    let mut rows = Vec::new();
     for o in &outcomes {
-        let rows: Vec<(Option<f64>, Option<f64>, Option<f64>)> = if o.errors.is_empty() {
+        let errors: Vec<(Option<f64>, Option<f64>, Option<f64>)> = if o.errors.is_empty() {
             vec![(None, None, None)]
         } else {
             o.errors.iter().map(|&(t, a, b)| (Some(t), a, b)).collect()
         };
-        for (t, l2, en) in rows {
-            w.write_record([
+        for (t, l2, en) in errors {
+            rows.push(vec![
                 o.scheme.name().to_string(),
                 o.status.clone(),
                 o.steps.to_string(),
@@ -278,10 +279,10 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
                 cell(t),
                 cell(l2),
                 cell(en),
-            ])?;
+            ]);
         }
     }
-    out.write("compare.csv", &w.into_inner()?)?;
+    out.write("compare.csv", &table_csv(&header, &rows)?)?;
     let md = format!(
         "# {} under every scheme\n\n{}",
         file.path,
@@ -289,7 +290,7 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
     );
     out.write("compare.md", md.as_bytes())?;
     out.write("scenario.toml", file.text.as_bytes())?;
-    let (probe, snapshot) = figures(&file.scenario, &outcomes, exact.as_ref());
+    let (probe, snapshot) = figures(&file.scenario, &outcomes, exact.as_deref());
     probe.write(out.path(), "compare_probe")?;
     snapshot.write(out.path(), "compare_snapshot")?;
     say!("{}", table(&outcomes, true).trim_end());

@@ -1,6 +1,7 @@
 //! Formats of the results, separate from where they go: each function turns
 //! records into the bytes of one file.
 
+use crate::bar::BarSample;
 use serde::Serialize;
 use taylor_sph::energy::EnergyAccount;
 use taylor_sph::{Event, Plan, Records, Sample, Scenario, Snapshot};
@@ -9,17 +10,19 @@ use taylor_sph::{Event, Plan, Records, Sample, Scenario, Snapshot};
 pub const COLUMNS: [&str; 7] = ["t", "x", "sigma", "v", "eps", "kappa", "damage"];
 
 /// CSV with the header `t,x,sigma,v,eps,kappa,damage`, one row per sample.
-pub fn samples_csv<'a>(samples: impl IntoIterator<Item = &'a Sample>) -> anyhow::Result<Vec<u8>> {
+pub fn samples_csv<'a>(
+    samples: impl IntoIterator<Item = &'a Sample<1>>,
+) -> anyhow::Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(COLUMNS)?;
     for s in samples {
-        w.serialize((s.t, s.x, s.sigma, s.v, s.eps, s.kappa, s.damage))?;
+        w.serialize((s.t, s.x(), s.sigma(), s.v(), s.eps(), s.kappa, s.damage))?;
     }
     Ok(w.into_inner()?)
 }
 
 /// The snapshots, one row per real particle per snapshot.
-pub fn snapshots_csv(snapshots: &[Snapshot]) -> anyhow::Result<Vec<u8>> {
+pub fn snapshots_csv(snapshots: &[Snapshot<1>]) -> anyhow::Result<Vec<u8>> {
     samples_csv(snapshots.iter().flat_map(|s| &s.samples))
 }
 
@@ -46,9 +49,9 @@ pub struct Summary<'a> {
     pub probes: Vec<ProbeSummary>,
     pub snapshots: Vec<SnapshotSummary>,
     /// The largest damage reached, with where and when first reached.
-    pub peak_damage: Option<Event>,
+    pub peak_damage: Option<Event<1>>,
     /// The first particle to fail: time and place.
-    pub first_failure: Option<Event>,
+    pub first_failure: Option<Event<1>>,
     /// Kinetic, stored elastic, dissipated energy and work through the ends (J/m^2).
     pub energy: EnergyAccount,
     /// How errors treat points on a jump.
@@ -74,7 +77,7 @@ pub struct SnapshotSummary {
 }
 
 impl<'a> Summary<'a> {
-    pub fn new(scenario: &'a Scenario, plan: &Plan, records: &Records) -> Self {
+    pub fn new(scenario: &'a Scenario, plan: &Plan, records: &Records<1>) -> Self {
         let snapshots = &records.snapshots;
         Summary {
             name: scenario.name.as_deref(),
@@ -114,4 +117,19 @@ impl<'a> Summary<'a> {
         bytes.push(b'\n');
         Ok(bytes)
     }
+}
+
+/// A table of text cells as CSV, its header first.
+pub fn table_csv<R: AsRef<[String]>>(header: &[String], rows: &[R]) -> anyhow::Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(header)?;
+    for row in rows {
+        w.write_record(row.as_ref())?;
+    }
+    Ok(w.into_inner()?)
+}
+
+/// A number of a table: `{:?}` (every digit of an f64), empty where missing.
+pub fn cell(value: Option<f64>) -> String {
+    value.map(|x| format!("{x:?}")).unwrap_or_default()
 }

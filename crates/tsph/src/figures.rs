@@ -1,5 +1,6 @@
 //! The figures of a run or sweep directory, drawn from its files.
 
+use crate::bar::exact_state;
 use crate::cli::BadInput;
 use crate::plot::{Figure, Panel, Series, Stroke};
 use anyhow::Context;
@@ -76,7 +77,13 @@ pub fn plot_run(dir: &Path) -> anyhow::Result<()> {
         .and_then(|text| toml::from_str(&text).ok());
     let exact = scenario
         .as_ref()
-        .and_then(|s| Simulation::new(s, true).ok())
+        .and_then(|s| {
+            let checks = taylor_sph::Checks {
+                stability: taylor_sph::scenario::Stability::AllowUnstable,
+                memory: None,
+            };
+            Simulation::build(s, &checks).ok()
+        })
         .and_then(|sim| sim.exact());
     let name = scenario
         .as_ref()
@@ -106,8 +113,10 @@ pub fn plot_run(dir: &Path) -> anyhow::Result<()> {
                 k,
             ));
             if let Some(e) = &exact {
-                let states: Vec<(f64, (f64, f64))> =
-                    rows.iter().map(|r| (r.t, e.state(*x, r.t))).collect();
+                let states: Vec<(f64, (f64, f64))> = rows
+                    .iter()
+                    .map(|r| (r.t, exact_state(e.as_ref(), *x, r.t)))
+                    .collect();
                 stress.push(series(
                     format!("{label}, exact"),
                     states.iter().map(|(t, s)| (*t, s.0)).collect(),
@@ -188,8 +197,10 @@ pub fn plot_run(dir: &Path) -> anyhow::Result<()> {
                 k,
             ));
             if let Some(e) = &exact {
-                let states: Vec<(f64, (f64, f64))> =
-                    rows.iter().map(|r| (r.x, e.state(r.x, *t))).collect();
+                let states: Vec<(f64, (f64, f64))> = rows
+                    .iter()
+                    .map(|r| (r.x, exact_state(e.as_ref(), r.x, *t)))
+                    .collect();
                 stress.push(series(
                     format!("{label}, exact"),
                     states.iter().map(|(x, s)| (*x, s.0)).collect(),

@@ -7,13 +7,15 @@
 //! monotone or merely continuous response; where the response jumps (a point
 //! failing, say) it converges to the jump and says that the target lies in it.
 
+use crate::bar::BarSample;
 use crate::cli::{BadInput, FitArgs, RunFailed};
 use crate::output::OutputDir;
+use crate::runner::End;
 use crate::scenario_file::ScenarioFile;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::ops::ControlFlow;
 use taylor_sph::scenario::first_step_at_or_after;
-use taylor_sph::Simulation;
 
 /// What to hit: a probe field at a position and time.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -124,16 +126,17 @@ pub fn evaluate(
     if file.scenario.time.end < target.t {
         file.scenario.time.end = target.t;
     }
-    let mut sim = Simulation::new(&file.scenario, false).map_err(|e| file.place(&e))?;
+    let sim = crate::runner::build(&file, &Default::default())?;
     let step = first_step_at_or_after(target.t, sim.plan().dt) as usize;
-    let records = sim
-        .run(|_, _| {})
-        .map_err(|f| RunFailed(format!("{} = {value}: {}", free.key, f.error)))?;
-    let s = records.probes[step];
+    let outcome = crate::runner::run(sim, |_, _| ControlFlow::Continue(()));
+    if let End::Diverged(e) = outcome.end {
+        return Err(RunFailed(format!("{} = {value}: {e}", free.key)).into());
+    }
+    let s = outcome.records.probes[step];
     Ok(match target.field.as_str() {
-        "sigma" => s.sigma,
-        "v" => s.v,
-        "eps" => s.eps,
+        "sigma" => s.sigma(),
+        "v" => s.v(),
+        "eps" => s.eps(),
         "kappa" => s.kappa,
         _ => s.damage,
     })
@@ -213,8 +216,7 @@ pub fn fit_command(args: FitArgs) -> anyhow::Result<()> {
     // The base scenario must be valid before any run, and its coarse samples
     // (run in parallel on the global pool) must fit in memory together.
     let at_once = rayon::current_num_threads().min(SAMPLES);
-    crate::memory::check_file(&base, false, at_once)?;
-    Simulation::new(&base.scenario, false).map_err(|e| base.place(&e))?;
+    crate::runner::build(&base, &crate::runner::checks(Default::default(), at_once))?;
     // Checked here, where it can be blamed on --target, not on the file's probes.
     let length = base.scenario.bar.length;
     if !(0.0..=length).contains(&target.x) || target.t < 0.0 {

@@ -11,6 +11,7 @@ macro_rules! say {
     }};
 }
 
+mod bar;
 mod bench;
 mod check;
 mod cli;
@@ -24,6 +25,7 @@ mod paper;
 mod plot;
 mod progress;
 mod run;
+mod runner;
 mod scenario_file;
 mod sweep;
 

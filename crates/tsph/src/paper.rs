@@ -2,6 +2,7 @@
 //! from the scenarios built into the library, and put next to what the paper
 //! claims in `REPORT.md`.
 
+use crate::bar::{exact_state, BarSample};
 use crate::cli::PaperArgs;
 use crate::fit::{fit, Free, Target};
 use crate::output::OutputDir;
@@ -10,12 +11,12 @@ use crate::progress::Progress;
 use crate::scenario_file::ScenarioFile;
 use std::fmt::Write as _;
 use std::time::Instant;
-use taylor_sph::exact::ElasticBarExact;
-use taylor_sph::material::{Material, ViscoplasticDamage};
+use taylor_sph::exact::Exact;
+use taylor_sph::material::Material;
 use taylor_sph::problems::{
     damage_bar, damage_bar_elastic, damage_bar_viscoplastic, dyka_bar, stability_bar,
 };
-use taylor_sph::{Records, Sample, Scenario, Simulation};
+use taylor_sph::{Sample, Scenario, Simulation};
 
 /// The probe of Figs. 3-5 (real particle 5 of Dyka's bar).
 const DYKA_PROBE: f64 = 1.6662e-2;
@@ -27,41 +28,32 @@ const FIG9_TIMES: [f64; 6] = [5.5e-4, 6.0e-4, 7.0e-4, 8.0e-4, 1.016e-3, 1.5e-3];
 /// Width of the figures in the documentation (pixels).
 const DOCS_WIDTH: u32 = 640;
 
-/// A run of a scenario: the simulation after it and its records.
-struct Run {
-    sim: Simulation,
-    records: Records,
-    diverged: Option<String>,
-}
+/// A run of a built-in scenario.
+type Run = crate::runner::Outcome;
 
 fn run(s: &Scenario, allow_unstable: bool) -> anyhow::Result<Run> {
-    let mut sim = Simulation::new(s, allow_unstable)
-        .map_err(|e| anyhow::anyhow!("built-in scenario {:?}: {e}", s.name))?;
-    let (records, diverged) = match sim.run(|_, _| {}) {
-        Ok(r) => (r, None),
-        Err(f) => (*f.records, Some(f.error.to_string())),
+    let checks = taylor_sph::Checks {
+        stability: crate::runner::stability(allow_unstable),
+        memory: None,
     };
-    Ok(Run {
-        sim,
-        records,
-        diverged,
-    })
+    crate::runner::run_scenario(s, &checks)
+        .map_err(|e| anyhow::anyhow!("built-in scenario {:?}: {e}", s.name))
 }
 
 /// The samples of the probe at x (the nearest particle).
-fn probe(r: &Run, x: f64) -> Vec<Sample> {
+fn probe(r: &Run, x: f64) -> Vec<Sample<1>> {
     let nearest = r
         .records
         .probes
         .iter()
-        .map(|s| s.x)
+        .map(|s| s.x())
         .min_by(|a, b| (a - x).abs().total_cmp(&(b - x).abs()))
         .unwrap_or(x);
     r.records
         .probes
         .iter()
         .copied()
-        .filter(|s| s.x == nearest)
+        .filter(|s| s.x() == nearest)
         .collect()
 }
 
@@ -86,12 +78,12 @@ fn panel(title: &str, x: &str, y: &str, series: Vec<Series>, log_y: bool) -> Pan
 
 /// A probe history against the exact solution.
 fn history(
-    samples: &[Sample],
-    exact: &ElasticBarExact,
-    field: fn(&Sample) -> f64,
+    samples: &[Sample<1>],
+    exact: &dyn Exact<1>,
+    field: fn(&Sample<1>) -> f64,
     exact_field: fn((f64, f64)) -> f64,
 ) -> Vec<Series> {
-    let x = samples.first().map_or(0.0, |s| s.x);
+    let x = samples.first().map_or(0.0, |s| s.x());
     vec![
         line(
             "Taylor-SPH",
@@ -103,7 +95,7 @@ fn history(
             "exact",
             samples
                 .iter()
-                .map(|s| (s.t, exact_field(exact.state(x, s.t))))
+                .map(|s| (s.t, exact_field(exact_state(exact, x, s.t))))
                 .collect(),
             Stroke::Dashed,
             1,
@@ -319,24 +311,33 @@ fn section_4_1(
     };
     let fig45 = run(&base, false)?;
     let exact = fig45.sim.exact().expect("elastic");
+    let exact = exact.as_ref();
     let c = base.material.wave_speed();
     let z = base.material.impedance();
     let sigma0 = 5.0 * z;
     let at_probe_3 = probe(&fig3, DYKA_PROBE);
     let at_probe_45 = probe(&fig45, DYKA_PROBE);
     let at_end = probe(&fig45, base.bar.length);
-    let peak_end = at_end.iter().map(|s| s.sigma).fold(f64::MIN, f64::max);
-    let v_reflected = at_probe_45.iter().map(|s| s.v).fold(f64::MIN, f64::max);
-    let deviation = |samples: &[Sample]| {
+    let peak_end = at_end.iter().map(|s| s.sigma()).fold(f64::MIN, f64::max);
+    let v_reflected = at_probe_45.iter().map(|s| s.v()).fold(f64::MIN, f64::max);
+    let deviation = |samples: &[Sample<1>]| {
         samples
             .iter()
-            .map(|s| (s.sigma - exact.state(s.x, s.t).0).abs())
+            .map(|s| (s.sigma() - exact_state(exact, s.x(), s.t).0).abs())
             .fold(0.0, f64::max)
             / sigma0
     };
     let (over3, over45) = (
-        at_probe_3.iter().map(|s| s.sigma).fold(f64::MIN, f64::max) / sigma0,
-        at_probe_45.iter().map(|s| s.sigma).fold(f64::MIN, f64::max) / sigma0,
+        at_probe_3
+            .iter()
+            .map(|s| s.sigma())
+            .fold(f64::MIN, f64::max)
+            / sigma0,
+        at_probe_45
+            .iter()
+            .map(|s| s.sigma())
+            .fold(f64::MIN, f64::max)
+            / sigma0,
     );
     let e3 = snapshot_errors(&fig3);
     let e45 = snapshot_errors(&fig45);
@@ -350,7 +351,7 @@ fn section_4_1(
                 "Fig. 3: stress at x = 1.6662e-2 m, C = 0.606",
                 "t (s)",
                 "stress (Pa)",
-                history(&at_probe_3, &exact, |s| s.sigma, |e| e.0),
+                history(&at_probe_3, exact, |s| s.sigma(), |e| e.0),
                 false,
             )],
         },
@@ -366,14 +367,14 @@ fn section_4_1(
                     "Fig. 4: stress at x = 1.6662e-2 m, C = 1",
                     "t (s)",
                     "stress (Pa)",
-                    history(&at_probe_45, &exact, |s| s.sigma, |e| e.0),
+                    history(&at_probe_45, exact, |s| s.sigma(), |e| e.0),
                     false,
                 ),
                 panel(
                     "Fig. 5: velocity at x = 1.6662e-2 m, C = 1",
                     "t (s)",
                     "velocity (m/s)",
-                    history(&at_probe_45, &exact, |s| s.v, |e| e.1),
+                    history(&at_probe_45, exact, |s| s.v(), |e| e.1),
                     false,
                 ),
             ],
@@ -427,7 +428,7 @@ from the exact solution by up to {} σ0, bounded over the run.
         "1.979e8 Pa",
         format!(
             "{} Pa at the probe; C = 1: deviation {} σ0",
-            num(at_probe_45[0].sigma),
+            num(at_probe_45[0].sigma()),
             num(deviation(&at_probe_45))
         ),
         "yes",
@@ -493,11 +494,11 @@ fn section_4_2(
     let nearest = stability_run(0.6, 1.0, true)?;
     let mid = probe(&nearest, 0.5);
     let end = probe(&nearest, 1.0);
-    let amplitude = mid.iter().map(|p| p.sigma.abs()).fold(0.0, f64::max);
-    let doubled = end.iter().map(|p| p.sigma.abs()).fold(0.0, f64::max);
+    let amplitude = mid.iter().map(|p| p.sigma().abs()).fold(0.0, f64::max);
+    let doubled = end.iter().map(|p| p.sigma().abs()).fold(0.0, f64::max);
     // At 7.5 ms the reflected half of the pulse occupies [0.5, 1] m.
     let v_back = nearest.records.snapshots.last().map_or(f64::NAN, |s| {
-        s.samples.iter().map(|p| p.v).fold(f64::MAX, f64::min)
+        s.samples.iter().map(|p| p.v()).fold(f64::MAX, f64::min)
     });
 
     // Table 1: h0/dx = 0.6 .. 2.5, read as h/dx and as h/dx' = 2 h/dx.
@@ -640,9 +641,9 @@ fn section_4_2(
         s.time.end = 0.2;
         s.output = Default::default();
         let r = run(&s, true)?;
-        Ok(match r.diverged {
-            Some(_) => format!("diverges at step {}", r.sim.state().step + 1),
-            None => format!("stable for {} steps", r.sim.state().step),
+        Ok(match r.end {
+            crate::runner::End::Completed => format!("stable for {} steps", r.sim.state().step),
+            _ => format!("diverges at step {}", r.sim.state().step + 1),
         })
     };
     let (u06, u15, u15b) = (
@@ -784,16 +785,16 @@ fn section_4_3(
     let end = |r: &Run| probe(r, l);
     let (e_end, vp_end, d_end) = (end(&elastic), end(&viscoplastic), end(&damage));
     let arrival = l / c;
-    let before = |p: &[Sample]| {
+    let before = |p: &[Sample<1>]| {
         p.iter()
             .filter(|s| s.t < arrival)
-            .map(|s| (s.sigma, s.v))
+            .map(|s| (s.sigma(), s.v()))
             .collect::<Vec<_>>()
     };
     let elastic_before = before(&e_end) == before(&d_end) && before(&e_end) == before(&vp_end);
-    let peak_elastic = e_end.iter().map(|s| s.sigma.abs()).fold(0.0, f64::max);
+    let peak_elastic = e_end.iter().map(|s| s.sigma().abs()).fold(0.0, f64::max);
     let first_damage = d_end.iter().find(|s| s.damage > 0.0).map(|s| s.t);
-    let d_at = |p: &[Sample], t: f64| {
+    let d_at = |p: &[Sample<1>], t: f64| {
         p.iter()
             .find(|s| s.t >= t - 1e-12)
             .map_or(f64::NAN, |s| s.damage)
@@ -809,7 +810,7 @@ fn section_4_3(
                 .samples
                 .iter()
                 .filter(|p| p.damage > 0.5)
-                .map(|p| p.x)
+                .map(|p| p.x())
                 .collect();
             damaged.iter().copied().fold(f64::MAX, f64::min)
         })
@@ -824,9 +825,9 @@ fn section_4_3(
                 "t (s)",
                 "stress (Pa)",
                 vec![
-                    line("(a) elastic", e_end.iter().map(|s| (s.t, s.sigma)).collect(), Stroke::Solid, 0),
-                    line("(b) viscoplastic", vp_end.iter().map(|s| (s.t, s.sigma)).collect(), Stroke::Solid, 1),
-                    line("(c) viscoplastic damage", d_end.iter().map(|s| (s.t, s.sigma)).collect(), Stroke::Solid, 2),
+                    line("(a) elastic", e_end.iter().map(|s| (s.t, s.sigma())).collect(), Stroke::Solid, 0),
+                    line("(b) viscoplastic", vp_end.iter().map(|s| (s.t, s.sigma())).collect(), Stroke::Solid, 1),
+                    line("(c) viscoplastic damage", d_end.iter().map(|s| (s.t, s.sigma())).collect(), Stroke::Solid, 2),
                 ],
                 false,
             )],
@@ -842,8 +843,8 @@ fn section_4_3(
                 &format!("t = {} ms", num(s.time * 1e3)),
                 s.samples
                     .iter()
-                    .filter(|p| p.x >= 1.5)
-                    .map(|p| (p.x, p.damage))
+                    .filter(|p| p.x() >= 1.5)
+                    .map(|p| (p.x(), p.damage))
                     .collect(),
                 Stroke::Solid,
                 k,
@@ -895,8 +896,8 @@ fn section_4_3(
     )?;
     let fitted = |gamma: f64| -> anyhow::Result<Run> {
         let mut s = stated.clone();
-        if let Material::ViscoplasticDamage(ViscoplasticDamage { fluidity, .. }) = &mut s.material {
-            *fluidity = gamma;
+        if let Material::ViscoplasticDamage(m) = &mut s.material {
+            m.viscoplastic.fluidity = gamma;
         }
         run(&s, false)
     };
@@ -930,8 +931,8 @@ fn section_4_3(
     let (mut num2, mut den2) = (0.0, 0.0);
     for (k, a) in c_end.iter().enumerate() {
         if let Some(b) = d_end.get(2 * k) {
-            num2 += (a.sigma - b.sigma).powi(2);
-            den2 += b.sigma.powi(2);
+            num2 += (a.sigma() - b.sigma()).powi(2);
+            den2 += b.sigma().powi(2);
         }
     }
     let fig11_diff = (num2 / den2).sqrt();
@@ -945,8 +946,8 @@ fn section_4_3(
                 "total strain (-)",
                 "stress (Pa)",
                 vec![
-                    line("dx = 0.02 m (101 particles)", c_end.iter().map(|s| (s.eps, s.sigma)).collect(), Stroke::Solid, 0),
-                    line("dx = 0.01 m (201 particles)", d_end.iter().map(|s| (s.eps, s.sigma)).collect(), Stroke::Solid, 1),
+                    line("dx = 0.02 m (101 particles)", c_end.iter().map(|s| (s.eps(), s.sigma())).collect(), Stroke::Solid, 0),
+                    line("dx = 0.01 m (201 particles)", d_end.iter().map(|s| (s.eps(), s.sigma())).collect(), Stroke::Solid, 1),
                 ],
                 false,
             )],
@@ -1134,8 +1135,8 @@ fn section_schemes(
         .iter()
         .map(|&k| run_scheme(&s, k, false))
         .collect();
-    let exact = Simulation::new(&s, false).ok().and_then(|sim| sim.exact());
-    let (probe_fig, _) = compare_figures(&s, &outcomes, exact.as_ref());
+    let exact = Simulation::try_from(&s).ok().and_then(|sim| sim.exact());
+    let (probe_fig, _) = compare_figures(&s, &outcomes, exact.as_deref());
     figures.push(Fig {
         stem: "fig12_schemes_dyka",
         caption: "Taylor-SPH against collocated corrected SPH with RK4 and RK2 on Dyka's bar, C = 1, h/dx = 0.6".into(),

@@ -4,10 +4,9 @@ use crate::cli::{Interrupted, RunArgs, RunFailed};
 use crate::export::{samples_csv, snapshots_csv, ProbeSummary, Summary};
 use crate::output::OutputDir;
 use crate::progress::{catch_interrupts, interrupted, Progress};
+use crate::runner::End;
 use crate::scenario_file::ScenarioFile;
 use std::ops::ControlFlow;
-use std::time::Instant;
-use taylor_sph::{RunError, Simulation};
 
 /// The files a run writes; a failed run writes `last_state.csv` too.
 pub const RESULT_FILES: [&str; 5] = [
@@ -19,12 +18,11 @@ pub const RESULT_FILES: [&str; 5] = [
 ];
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
-    let (file, mut sim) = ScenarioFile::load(&args.scenario)?;
+    let (file, sim) = ScenarioFile::load(&args.scenario)?;
     let out = OutputDir::prepare(&args.output.out, args.output.force)?;
     catch_interrupts();
     let mut progress = Progress::new(sim.plan().steps, "steps", args.quiet);
-    let start = Instant::now();
-    let result = sim.run_until(|step, _| {
+    let outcome = crate::runner::run(sim, |step, _| {
         progress.set(step);
         if interrupted() {
             ControlFlow::Break(())
@@ -33,20 +31,24 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         }
     });
     progress.finish();
-    let wall_seconds = start.elapsed().as_secs_f64();
-    let (records, failure) = match result {
-        Ok(records) => (records, None),
-        Err(f) => match f.error {
-            RunError::Interrupted { .. } => {
-                return Err(
-                    Interrupted(format!("{}: {}; nothing was written", file.path, f.error)).into(),
-                )
-            }
-            RunError::Diverged(error) => (*f.records, Some(error)),
-        },
+    let (sim, records) = (&outcome.sim, &outcome.records);
+    let failure = match &outcome.end {
+        End::Completed => None,
+        End::Interrupted => {
+            let state = sim.state();
+            return Err(Interrupted(format!(
+                "{}: interrupted at step {} of {} (t = {:.6e} s); nothing was written",
+                file.path,
+                state.step,
+                sim.plan().steps,
+                state.time
+            ))
+            .into());
+        }
+        End::Diverged(error) => Some(error),
     };
-    let mut summary = Summary::new(&file.scenario, sim.plan(), &records);
-    summary.wall_seconds = wall_seconds;
+    let mut summary = Summary::new(&file.scenario, sim.plan(), records);
+    summary.wall_seconds = outcome.wall_seconds;
     summary.probes = file
         .scenario
         .output
@@ -55,7 +57,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         .zip(sim.probe_indices())
         .map(|(&requested, &i)| ProbeSummary {
             requested,
-            x: sim.particles().real.positions[i][0],
+            x: sim.body().real.positions[i][0],
             particle: i,
         })
         .collect();
@@ -71,7 +73,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         summary.error = Some(error.to_string());
         summary.steps = state.step;
         summary.t_end = state.time;
-        out.write("last_state.csv", &samples_csv(&last_state(&sim))?)?;
+        out.write(
+            "last_state.csv",
+            &samples_csv(&sim.samples(0..state.len()))?,
+        )?;
     }
     out.write("summary.json", &summary.to_json()?)?;
     if args.plot {
@@ -86,8 +91,4 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         ))
         .into()),
     }
-}
-
-fn last_state(sim: &Simulation) -> Vec<taylor_sph::Sample> {
-    sim.samples(0..sim.state().sigma.len())
 }

@@ -34,12 +34,12 @@ impl ScenarioFile {
         })
     }
 
-    /// Reads the scenario of `args`, applies its overrides and builds the simulation.
-    pub fn load(args: &ScenarioArgs) -> Result<(Self, Simulation), BadInput> {
+    /// Reads the scenario of `args`, applies its overrides and builds the
+    /// simulation, with every check.
+    pub fn load(args: &ScenarioArgs) -> Result<(Self, Simulation<1>), BadInput> {
         let file = Self::read(&args.scenario)?.with_overrides(&args.overrides)?;
-        crate::memory::check_file(&file, args.allow_unstable, 1)?;
-        let sim =
-            Simulation::new(&file.scenario, args.allow_unstable).map_err(|e| file.place(&e))?;
+        let checks = crate::runner::checks(crate::runner::stability(args.allow_unstable), 1);
+        let sim = crate::runner::build(&file, &checks)?;
         Ok((file, sim))
     }
 

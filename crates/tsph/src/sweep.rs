@@ -1,13 +1,15 @@
 //! `tsph sweep`: the cartesian product of varied keys, run in parallel, tabulated.
 
 use crate::cli::{BadInput, Interrupted, SweepArgs};
+use crate::export::table_csv;
 use crate::output::OutputDir;
 use crate::progress::{catch_interrupts, interrupted, Progress};
+use crate::runner::{End, Outcome};
 use crate::scenario_file::ScenarioFile;
 use rayon::prelude::*;
+use std::ops::ControlFlow;
 use std::sync::Mutex;
-use std::time::Instant;
-use taylor_sph::{RunError, Simulation};
+use taylor_sph::Simulation;
 
 /// One varied key and its values, as TOML text.
 #[derive(Debug, Clone, PartialEq)]
@@ -155,22 +157,23 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     if interrupted() || rows.iter().any(Option::is_none) {
         return Err(Interrupted("sweep interrupted; nothing was written".into()).into());
     }
-    let mut w = csv::Writer::from_writer(Vec::new());
     let mut header: Vec<String> = varies.iter().map(|v| v.key.clone()).collect();
     header.push("status".into());
     header.extend(numeric_columns(&snapshots));
-    w.write_record(&header)?;
-    for row in rows.into_iter().flatten() {
-        let mut record = row.values;
-        record.push(row.status);
-        record.extend(row.numbers.iter().enumerate().map(|(j, n)| match n {
-            // The step count is a whole number.
-            Some(v) if j == STEPS_COLUMN => format!("{}", *v as u64),
-            Some(v) => format!("{v:?}"),
-            None => String::new(),
-        }));
-        w.write_record(&record)?;
-    }
+    let records: Vec<Vec<String>> = rows
+        .into_iter()
+        .flatten()
+        .map(|row| {
+            let mut record = row.values;
+            record.push(row.status);
+            record.extend(row.numbers.iter().enumerate().map(|(j, n)| match n {
+                // The step count is a whole number.
+                Some(v) if j == STEPS_COLUMN => format!("{}", *v as u64),
+                v => crate::export::cell(*v),
+            }));
+            record
+        })
+        .collect();
     for name in ["sweep.csv", "sweep.json", "scenario.toml"] {
         out.remove_stale(name)?;
     }
@@ -182,7 +185,7 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         "snapshots": snapshots,
     });
     out.write("sweep.json", &serde_json::to_vec_pretty(&meta)?)?;
-    out.write("sweep.csv", &w.into_inner()?)?;
+    out.write("sweep.csv", &table_csv(&header, &records)?)?;
     crate::figures::plot_sweep(out.path())
 }
 
@@ -194,9 +197,8 @@ fn run_one(
 ) -> Row {
     let columns = numeric_columns(snapshots).len();
     // A run that cannot fit in memory alone is refused like one the physics refuses.
-    let available = crate::memory::available_bytes();
-    let checked = crate::memory::check(&file.scenario, allow_unstable, 1, available);
-    let mut sim = match checked.and_then(|()| Simulation::new(&file.scenario, allow_unstable)) {
+    let checks = crate::runner::checks(crate::runner::stability(allow_unstable), 1);
+    let sim = match Simulation::build(&file.scenario, &checks) {
         Ok(sim) => sim,
         Err(e) => {
             return Row {
@@ -206,23 +208,24 @@ fn run_one(
             }
         }
     };
-    let start = Instant::now();
-    let result = sim.run(|_, _| {});
-    let wall = start.elapsed().as_secs_f64();
+    let Outcome {
+        sim,
+        records,
+        end,
+        wall_seconds,
+    } = crate::runner::run(sim, |_, _| ControlFlow::Continue(()));
     let plan = *sim.plan();
-    let (status, records) = match result {
-        Ok(r) => ("completed".to_string(), r),
-        Err(f) => match f.error {
-            RunError::Diverged(e) => (format!("diverged: {e}"), *f.records),
-            RunError::Interrupted { .. } => ("interrupted".to_string(), *f.records),
-        },
+    let status = match end {
+        End::Completed => "completed".to_string(),
+        End::Diverged(e) => format!("diverged: {e}"),
+        End::Interrupted => "interrupted".to_string(),
     };
     let mut numbers = vec![
         Some(plan.dx),
         Some(plan.dt),
         Some(plan.courant),
         Some(sim.state().step as f64),
-        Some(wall),
+        Some(wall_seconds),
     ];
     for &t in snapshots {
         let snap = records.snapshots.iter().find(|s| s.requested == t);
@@ -232,7 +235,7 @@ fn run_one(
     }
     numbers.push(records.peak_damage.map(|p| p.value));
     numbers.push(records.first_failure.map(|f| f.t));
-    numbers.push(records.first_failure.map(|f| f.x));
+    numbers.push(records.first_failure.map(|f| f.position[0]));
     numbers.push(Some(records.energy.relative_imbalance));
     Row {
         values,

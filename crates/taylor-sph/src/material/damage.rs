@@ -1,49 +1,55 @@
 //! Isotropic damage coupled to Perzyna viscoplasticity (eq. 8-13).
 
-use super::{Perzyna, Rates};
+use super::{Elastic, Model, Perzyna, Point, Rates};
+use crate::dimension::{Components, Dim, Dimension, Tensor};
 use serde::{Deserialize, Serialize};
 
-/// Viscoplasticity with isotropic damage, eq. 8-13: the Perzyna model of
-/// [`Perzyna`] driven by the effective stress sigma / (1 - D), and
+/// Viscoplasticity with isotropic damage, eq. 8-13: the [`Perzyna`] model
+/// driven by the effective stress σ~ = σ / (1 - D) (eq. 11), and
 ///
-/// * the exponential damage law D(kappa) = 1 - exp(-alpha (kappa - kappa0)) for
-///   kappa >= kappa0, else 0 (eq. 9);
-/// * the flow function on the effective stress, phi = ((f / (1 - D) - f0) / f0)^N
-///   (eq. 11);
-/// * the damage rate D_dot = D'(kappa) kappa_dot >= 0 (`NOTES.md`, point 1: the
-///   printed D'(kappa) eps_vp_dot has the wrong sign in compression);
-/// * sigma_dot = E (1 - D) (v_x - eps_vp_dot) - E eps_e D_dot with
-///   eps_e = sigma / ((1 - D) E) (eq. 10 with point 1), so that, for kappa >= kappa0,
-///   S_sigma = -E (1 - D) eps_vp_dot - sigma D_dot / (1 - D)
-///   = -E (1 - D) eps_vp_dot - alpha sigma kappa_dot, which needs no division by 1 - D.
+/// * the exponential damage law D(κ) = 1 - exp(-α (κ - κ0)) for κ >= κ0, else
+///   0 (eq. 9);
+/// * the flow function on the effective stress, Φ = ((q~ - f0) / f0)^N, with
+///   q~ = q / (1 - D) (eq. 11);
+/// * the damage rate Ḋ = D'(κ) κ̇ >= 0 (`NOTES.md`, point 1: the printed
+///   D'(κ) ε̇_vp has the wrong sign in compression);
+/// * σ̇ = (1 - D) C : (ε̇ - ε̇_vp) - Ḋ σ~ (eq. 10 with point 1), so that, for
+///   κ >= κ0, S = -(1 - D) C : ε̇_vp - α κ̇ σ, which needs no division by 1 - D.
 ///
-/// A point whose damage reaches `critical_damage` (or whose softened yield stress
-/// reaches zero) has failed: D = 1, it carries no stress and its material state
-/// stops changing.
+/// A point whose damage reaches `critical_damage` (or whose softened yield
+/// stress reaches zero) has failed: D = 1, it carries no stress and its
+/// material state stops changing.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(from = "DamageKeys", into = "DamageKeys")]
 pub struct ViscoplasticDamage {
-    /// Density rho (kg/m^3).
-    pub density: f64,
-    /// Young's modulus E of the undamaged material (Pa).
-    pub young_modulus: f64,
-    /// Initial yield stress f0 (Pa).
-    pub yield_stress: f64,
-    /// Hardening modulus H (Pa); negative values soften.
-    #[serde(default)]
-    pub hardening_modulus: f64,
-    /// Fluidity gamma (1/s).
-    pub fluidity: f64,
-    /// Exponent N of the flow function (>= 1).
-    #[serde(default = "one")]
-    pub exponent: f64,
-    /// alpha of eq. 9 (dimensionless).
+    /// The viscoplastic model that the damage drives.
+    pub viscoplastic: Perzyna,
+    /// α of eq. 9 (dimensionless).
     pub damage_alpha: f64,
-    /// kappa0 of eq. 9: the accumulated viscoplastic strain at which damage starts.
+    /// κ0 of eq. 9: the accumulated viscoplastic strain at which damage starts.
     pub damage_threshold: f64,
     /// Damage at which a point counts as failed, in (0, 1].
-    #[serde(default = "default_critical_damage")]
     pub critical_damage: f64,
+}
+
+/// The keys of a `viscoplastic-damage` material, as the scenario file has them.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct DamageKeys {
+    density: f64,
+    young_modulus: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    poisson_ratio: Option<f64>,
+    yield_stress: f64,
+    #[serde(default)]
+    hardening_modulus: f64,
+    fluidity: f64,
+    #[serde(default = "one")]
+    exponent: f64,
+    damage_alpha: f64,
+    damage_threshold: f64,
+    #[serde(default = "default_critical_damage")]
+    critical_damage: f64,
 }
 
 fn one() -> f64 {
@@ -57,20 +63,48 @@ fn default_critical_damage() -> f64 {
     DEFAULT_CRITICAL_DAMAGE
 }
 
-impl ViscoplasticDamage {
-    /// The undamaged viscoplastic model that the damage wraps.
-    pub fn base(&self) -> Perzyna {
-        Perzyna {
-            density: self.density,
-            young_modulus: self.young_modulus,
-            yield_stress: self.yield_stress,
-            hardening_modulus: self.hardening_modulus,
-            fluidity: self.fluidity,
-            exponent: self.exponent,
+impl From<DamageKeys> for ViscoplasticDamage {
+    fn from(k: DamageKeys) -> Self {
+        ViscoplasticDamage {
+            viscoplastic: Perzyna {
+                elastic: Elastic {
+                    density: k.density,
+                    young_modulus: k.young_modulus,
+                    poisson_ratio: k.poisson_ratio,
+                },
+                yield_stress: k.yield_stress,
+                hardening_modulus: k.hardening_modulus,
+                fluidity: k.fluidity,
+                exponent: k.exponent,
+            },
+            damage_alpha: k.damage_alpha,
+            damage_threshold: k.damage_threshold,
+            critical_damage: k.critical_damage,
         }
     }
+}
 
-    /// The damage D(kappa) of eq. 9, in [0, 1).
+impl From<ViscoplasticDamage> for DamageKeys {
+    fn from(m: ViscoplasticDamage) -> Self {
+        let v = m.viscoplastic;
+        DamageKeys {
+            density: v.elastic.density,
+            young_modulus: v.elastic.young_modulus,
+            poisson_ratio: v.elastic.poisson_ratio,
+            yield_stress: v.yield_stress,
+            hardening_modulus: v.hardening_modulus,
+            fluidity: v.fluidity,
+            exponent: v.exponent,
+            damage_alpha: m.damage_alpha,
+            damage_threshold: m.damage_threshold,
+            critical_damage: m.critical_damage,
+        }
+    }
+}
+
+impl ViscoplasticDamage {
+    /// The damage D(κ) of eq. 9, in [0, 1).
+    #[inline]
     pub fn damage(&self, kappa: f64) -> f64 {
         if kappa < self.damage_threshold {
             0.0
@@ -78,33 +112,79 @@ impl ViscoplasticDamage {
             -(-self.damage_alpha * (kappa - self.damage_threshold)).exp_m1()
         }
     }
+}
 
-    /// Rates of a point of damage `damage` < 1 (eq. 10-13 with `NOTES.md`, point 1).
-    pub fn rates(&self, sigma: f64, kappa: f64, damage: f64) -> Rates {
-        let base = self.base();
-        let f0 = base.current_yield(kappa);
+impl Model for ViscoplasticDamage {
+    fn elastic(&self) -> &Elastic {
+        &self.viscoplastic.elastic
+    }
+
+    /// The rates of a point of damage D < 1 (eq. 10-13 with `NOTES.md`,
+    /// point 1); none (all +0) where it does not flow, where D >= 1 or f0 <= 0.
+    #[inline]
+    fn rates<const D: usize>(&self, point: &Point<D>) -> Rates<D>
+    where
+        Dim<D>: Dimension<D>,
+    {
+        let Point {
+            stress,
+            kappa,
+            damage,
+        } = *point;
+        let f0 = self.viscoplastic.current_yield(kappa);
         let intact = 1.0 - damage;
         if f0 <= 0.0 || intact <= 0.0 {
             return Rates::default();
         }
-        // sigma / 1 is sigma: an undamaged point needs no division.
-        let effective = if damage == 0.0 { sigma } else { sigma / intact };
-        let eps_vp = base.flow_rate(effective, f0);
-        if eps_vp == 0.0 {
+        // σ / 1 is σ: an undamaged point needs no division.
+        let effective = if damage == 0.0 {
+            stress
+        } else {
+            Tensor::<D>::from_fn(|c| stress[c] / intact)
+        };
+        let Some((kappa_rate, plastic)) = self.viscoplastic.flow(&effective, f0) else {
             return Rates::default();
-        }
-        let kappa_rate = eps_vp.abs();
-        let damage_slope = if kappa >= self.damage_threshold {
+        };
+        let slope = if kappa >= self.damage_threshold {
             self.damage_alpha
         } else {
             0.0
         };
+        let stiffness = Dim::<D>::scaled(&self.elastic().stiffness::<D>(), intact);
+        let elastic = Dim::<D>::apply(&stiffness, &plastic);
         Rates {
-            sigma: -self.young_modulus * intact * eps_vp - damage_slope * sigma * kappa_rate,
+            source: Tensor::<D>::from_fn(|c| -elastic[c] - slope * stress[c] * kappa_rate),
             kappa: kappa_rate,
-            eps_vp,
-            damage: damage_slope * intact * kappa_rate,
+            plastic,
+            damage: slope * intact * kappa_rate,
         }
+    }
+
+    #[inline]
+    fn damage(&self, kappa: f64) -> f64 {
+        ViscoplasticDamage::damage(self, kappa)
+    }
+
+    #[inline]
+    fn has_failed(&self, kappa: f64, damage: f64) -> bool {
+        damage >= self.critical_damage || self.viscoplastic.current_yield(kappa) <= 0.0
+    }
+
+    fn damage_limits(&self) -> Option<(f64, f64)> {
+        Some((self.damage_threshold, self.critical_damage))
+    }
+
+    /// Undamaged, below the damage threshold, with a positive yield stress not
+    /// exceeded.
+    #[inline]
+    fn at_rest<const D: usize>(&self, point: &Point<D>) -> bool
+    where
+        Dim<D>: Dimension<D>,
+    {
+        let f0 = self.viscoplastic.current_yield(point.kappa);
+        let q = Dim::<D>::von_mises(&point.stress);
+        // `&`, not `&&`: no branches, so that a loop over points vectorises.
+        (point.damage == 0.0) & (point.kappa < self.damage_threshold) & (f0 > 0.0) & (q <= f0)
     }
 }
 
@@ -114,15 +194,28 @@ mod tests {
 
     fn model() -> ViscoplasticDamage {
         ViscoplasticDamage {
-            density: 2400.0,
-            young_modulus: 36e9,
-            yield_stress: 10e6,
-            hardening_modulus: -3.6e9,
-            fluidity: 5.0,
-            exponent: 1.0,
+            viscoplastic: Perzyna {
+                elastic: Elastic {
+                    density: 2400.0,
+                    young_modulus: 36e9,
+                    poisson_ratio: None,
+                },
+                yield_stress: 10e6,
+                hardening_modulus: -3.6e9,
+                fluidity: 5.0,
+                exponent: 1.0,
+            },
             damage_alpha: 5000.0,
             damage_threshold: 1e-4,
             critical_damage: 0.99,
+        }
+    }
+
+    fn point(sigma: f64, kappa: f64, damage: f64) -> Point<1> {
+        Point {
+            stress: [sigma],
+            kappa,
+            damage,
         }
     }
 
@@ -138,17 +231,18 @@ mod tests {
     #[test]
     fn below_the_threshold_damage_rates_reduce_to_perzyna() {
         let m = model();
-        assert_eq!(m.rates(-15e6, 0.0, 0.0), m.base().rates(-15e6, 0.0));
+        let p = point(-15e6, 0.0, 0.0);
+        assert_eq!(m.rates(&p), m.viscoplastic.rates(&p));
     }
 
     #[test]
     fn damage_rate_is_positive_in_compression_and_tension() {
         let m = model();
         for sigma in [-12e6, 12e6] {
-            let r = m.rates(sigma, 2e-4, m.damage(2e-4));
+            let d = m.damage(2e-4);
+            let r = m.rates(&point(sigma, 2e-4, d));
             assert!(r.damage > 0.0 && r.kappa > 0.0, "{sigma}: {r:?}");
             // D_dot = D'(kappa) kappa_dot, D' = alpha (1 - D).
-            let d = m.damage(2e-4);
             assert!((r.damage - 5000.0 * (1.0 - d) * r.kappa).abs() < 1e-9 * r.damage);
         }
     }
@@ -157,7 +251,29 @@ mod tests {
     fn the_effective_stress_drives_the_flow() {
         let m = model();
         // sigma / (1 - D) = 12e6 with D = 0.5: the overstress of an undamaged 12 MPa.
-        let r = m.rates(6e6, 0.0, 0.5);
-        assert!((r.eps_vp - 5.0 * 0.2).abs() < 1e-14);
+        let r = m.rates(&point(6e6, 0.0, 0.5));
+        assert!((r.plastic[0] - 5.0 * 0.2).abs() < 1e-14);
+    }
+
+    #[test]
+    fn a_damaged_plane_strain_point_flows_as_its_effective_stress_does() {
+        let mut m = model();
+        m.viscoplastic.elastic.poisson_ratio = Some(0.2);
+        let stress = [-20e6, -5e6, 3e6, -5e6];
+        let (d, kappa) = (0.4, 2e-4);
+        let damaged = m.rates(&Point::<2> {
+            stress: stress.map(|s| s * (1.0 - d)),
+            kappa,
+            damage: d,
+        });
+        let intact = m.viscoplastic.rates(&Point::<2> {
+            stress,
+            kappa,
+            damage: 0.0,
+        });
+        for c in 0..4 {
+            assert!((damaged.plastic[c] - intact.plastic[c]).abs() < 1e-14 * intact.kappa);
+        }
+        assert!((damaged.damage - 5000.0 * (1.0 - d) * damaged.kappa).abs() < 1e-9);
     }
 }

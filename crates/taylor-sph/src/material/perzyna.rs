@@ -1,84 +1,166 @@
-//! Perzyna elasto-viscoplasticity with the von Mises criterion (eq. 2-6).
+//! Perzyna elasto-viscoplasticity with the von Mises criterion in J2 form
+//! (eq. 2-6).
 
-use super::Rates;
+use super::{Elastic, Model, Point, Rates};
+use crate::dimension::{Components, Dim, Dimension, Tensor};
 use serde::{Deserialize, Serialize};
 
-/// Perzyna viscoplasticity, eq. 2-6, in 1D:
+/// Perzyna viscoplasticity, eq. 2-6, in D dimensions:
 ///
-/// * von Mises, f = sqrt(3 J2) = |sigma| (eq. 5), df/dsigma = sign(sigma);
-/// * flow function phi = ((f - f0) / f0)^N (eq. 4) for f > f0, else 0;
-/// * viscoplastic strain rate `eps_vp_dot = gamma <phi> sign(sigma)` (eq. 3);
-/// * accumulated viscoplastic strain kappa_dot = |eps_vp_dot|;
+/// * von Mises, q = sqrt(3/2 s:s) (eq. 5 in J2 form; q = |σ| in a bar), with
+///   the flow direction ∂q/∂σ = (3/2) s / q (sign σ in a bar);
+/// * flow function Φ = ((q - f0) / f0)^N (eq. 4) for q > f0, else 0;
+/// * viscoplastic strain rate ε̇_vp = γ <Φ> (3/2) s / q (eq. 3);
+/// * accumulated viscoplastic strain κ̇ = sqrt(2/3 ε̇_vp : ε̇_vp) = γ <Φ>;
 /// * linear hardening (H > 0) or softening (H < 0) of the yield stress,
-///   f0 = yield_stress + H kappa (eq. 6, integrated: f0_dot = H kappa_dot);
-/// * stress rate sigma_dot = E (v_x - eps_vp_dot) (eq. 2), so S_sigma = -E eps_vp_dot (eq. 7).
+///   f0 = yield_stress + H κ (eq. 6, integrated: ḟ0 = H κ̇);
+/// * stress rate σ̇ = C : (ε̇ - ε̇_vp) (eq. 2), so S = -C : ε̇_vp (eq. 7).
 ///
-/// Softening cannot drive f0 below zero: where yield_stress + H kappa <= 0 the
+/// Softening cannot drive f0 below zero: where yield_stress + H κ <= 0 the
 /// material point has lost all strength and is failed (it carries no stress).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(from = "PerzynaKeys", into = "PerzynaKeys")]
 pub struct Perzyna {
-    /// Density rho (kg/m^3).
-    pub density: f64,
-    /// Young's modulus E (Pa).
-    pub young_modulus: f64,
+    /// The elastic part.
+    pub elastic: Elastic,
     /// Initial yield stress f0 (Pa).
     pub yield_stress: f64,
     /// Hardening modulus H (Pa); negative values soften.
-    #[serde(default)]
     pub hardening_modulus: f64,
-    /// Fluidity gamma (1/s).
+    /// Fluidity γ (1/s).
     pub fluidity: f64,
     /// Exponent N of the flow function (>= 1).
-    #[serde(default = "one")]
     pub exponent: f64,
+}
+
+/// The keys of a `viscoplastic` material, as the scenario file has them.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PerzynaKeys {
+    density: f64,
+    young_modulus: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    poisson_ratio: Option<f64>,
+    yield_stress: f64,
+    #[serde(default)]
+    hardening_modulus: f64,
+    fluidity: f64,
+    #[serde(default = "one")]
+    exponent: f64,
 }
 
 fn one() -> f64 {
     1.0
 }
 
+impl From<PerzynaKeys> for Perzyna {
+    fn from(k: PerzynaKeys) -> Self {
+        Perzyna {
+            elastic: Elastic {
+                density: k.density,
+                young_modulus: k.young_modulus,
+                poisson_ratio: k.poisson_ratio,
+            },
+            yield_stress: k.yield_stress,
+            hardening_modulus: k.hardening_modulus,
+            fluidity: k.fluidity,
+            exponent: k.exponent,
+        }
+    }
+}
+
+impl From<Perzyna> for PerzynaKeys {
+    fn from(m: Perzyna) -> Self {
+        PerzynaKeys {
+            density: m.elastic.density,
+            young_modulus: m.elastic.young_modulus,
+            poisson_ratio: m.elastic.poisson_ratio,
+            yield_stress: m.yield_stress,
+            hardening_modulus: m.hardening_modulus,
+            fluidity: m.fluidity,
+            exponent: m.exponent,
+        }
+    }
+}
+
 impl Perzyna {
-    /// The current yield stress f0 = yield_stress + H kappa (eq. 6), which may be <= 0
-    /// once softening has consumed it.
+    /// The current yield stress f0 = yield_stress + H κ (eq. 6), which may be
+    /// <= 0 once softening has consumed it.
+    #[inline]
     pub fn current_yield(&self, kappa: f64) -> f64 {
         self.yield_stress + self.hardening_modulus * kappa
     }
 
-    /// The viscoplastic strain rate of eq. 3 for a stress `sigma` (the effective
-    /// stress of a damaged point) and a current yield stress `f0 > 0`.
-    pub fn flow_rate(&self, sigma: f64, f0: f64) -> f64 {
-        let f = sigma.abs();
-        if f <= f0 {
-            return 0.0;
+    /// The flow of a stress `stress` (the effective stress of a damaged point)
+    /// at a current yield stress `f0 > 0`: κ̇ = γ <Φ> and ε̇_vp = κ̇ (3/2) s / q
+    /// (eq. 3-5); `None` where there is no flow (q <= f0, or Φ = 0).
+    #[inline]
+    pub fn flow<const D: usize>(&self, stress: &Tensor<D>, f0: f64) -> Option<(f64, Tensor<D>)>
+    where
+        Dim<D>: Dimension<D>,
+    {
+        let q = Dim::<D>::von_mises(stress);
+        if q <= f0 {
+            return None;
         }
-        let ratio = (f - f0) / f0;
+        let ratio = (q - f0) / f0;
         // pow(x, 1) is x exactly: the common N = 1 skips the power.
         let phi = if self.exponent == 1.0 {
             ratio
         } else {
             ratio.powf(self.exponent)
         };
-        self.fluidity * phi * sigma.signum()
+        let rate = self.fluidity * phi;
+        if rate == 0.0 {
+            return None;
+        }
+        let direction = Dim::<D>::flow_direction(stress, q);
+        Some((rate, Tensor::<D>::from_fn(|c| rate * direction[c])))
+    }
+}
+
+impl Model for Perzyna {
+    fn elastic(&self) -> &Elastic {
+        &self.elastic
     }
 
-    /// Rates of the undamaged point: S_sigma = -E eps_vp_dot, kappa_dot = |eps_vp_dot|.
-    pub fn rates(&self, sigma: f64, kappa: f64) -> Rates {
-        let f0 = self.current_yield(kappa);
+    /// S = -C : ε̇_vp, κ̇ = γ <Φ>; no rates at or inside the yield surface
+    /// (all +0) or where f0 <= 0.
+    #[inline]
+    fn rates<const D: usize>(&self, point: &Point<D>) -> Rates<D>
+    where
+        Dim<D>: Dimension<D>,
+    {
+        let f0 = self.current_yield(point.kappa);
         if f0 <= 0.0 {
             return Rates::default();
         }
-        let eps_vp = self.flow_rate(sigma, f0);
-        if eps_vp == 0.0 {
-            // No flow: all rates zero (and S_sigma +0, not -E 0 = -0).
+        let Some((kappa, plastic)) = self.flow(&point.stress, f0) else {
             return Rates::default();
-        }
+        };
+        let elastic = Dim::<D>::apply(&self.elastic.stiffness::<D>(), &plastic);
         Rates {
-            sigma: -self.young_modulus * eps_vp,
-            kappa: eps_vp.abs(),
-            eps_vp,
+            source: Tensor::<D>::from_fn(|c| -elastic[c]),
+            kappa,
+            plastic,
             damage: 0.0,
         }
+    }
+
+    #[inline]
+    fn has_failed(&self, kappa: f64, _damage: f64) -> bool {
+        self.current_yield(kappa) <= 0.0
+    }
+
+    /// A positive yield stress not exceeded.
+    #[inline]
+    fn at_rest<const D: usize>(&self, point: &Point<D>) -> bool
+    where
+        Dim<D>: Dimension<D>,
+    {
+        let f0 = self.current_yield(point.kappa);
+        // `&`, not `&&`: no branches, so that a loop over points vectorises.
+        (f0 > 0.0) & (Dim::<D>::von_mises(&point.stress) <= f0)
     }
 }
 
@@ -88,8 +170,11 @@ mod tests {
 
     fn bar() -> Perzyna {
         Perzyna {
-            density: 2400.0,
-            young_modulus: 36e9,
+            elastic: Elastic {
+                density: 2400.0,
+                young_modulus: 36e9,
+                poisson_ratio: None,
+            },
             yield_stress: 10e6,
             hardening_modulus: -3.6e9,
             fluidity: 5.0,
@@ -97,20 +182,28 @@ mod tests {
         }
     }
 
+    fn point(sigma: f64, kappa: f64) -> Point<1> {
+        Point {
+            stress: [sigma],
+            kappa,
+            damage: 0.0,
+        }
+    }
+
     #[test]
     fn no_flow_at_or_below_the_yield_stress() {
         let m = bar();
-        assert_eq!(m.rates(10e6, 0.0), Rates::default());
-        assert_eq!(m.rates(-9e6, 0.0), Rates::default());
+        assert_eq!(m.rates(&point(10e6, 0.0)), Rates::default());
+        assert_eq!(m.rates(&point(-9e6, 0.0)), Rates::default());
     }
 
     #[test]
     fn flow_follows_the_sign_of_the_stress_with_the_linear_overstress() {
         let m = bar();
-        let r = m.rates(-15e6, 0.0);
-        assert!((r.eps_vp + 5.0 * 0.5).abs() < 1e-15);
+        let r = m.rates(&point(-15e6, 0.0));
+        assert!((r.plastic[0] + 5.0 * 0.5).abs() < 1e-15);
         assert!((r.kappa - 2.5).abs() < 1e-15);
-        assert!((r.sigma - 36e9 * 2.5).abs() < 1e-3);
+        assert!((r.source[0] - 36e9 * 2.5).abs() < 1e-3);
     }
 
     #[test]
@@ -118,7 +211,31 @@ mod tests {
         let m = bar();
         assert!((m.current_yield(1e-3) - 6.4e6).abs() < 1e-6);
         // f0 = 0 at kappa = 10e6 / 3.6e9: no flow rule is defined; no NaN either.
-        let r = m.rates(1e6, 3e-3);
-        assert_eq!(r, Rates::default());
+        assert_eq!(m.rates(&point(1e6, 3e-3)), Rates::default());
+    }
+
+    #[test]
+    fn plane_strain_flow_is_deviatoric_and_its_rate_is_kappa_dot() {
+        let mut m = bar();
+        m.elastic.poisson_ratio = Some(0.2);
+        // Uniaxial strain state: sxx = -20 MPa, syy = szz = -5 MPa, q = 15 MPa.
+        let p = Point::<2> {
+            stress: [-20e6, -5e6, 0.0, -5e6],
+            kappa: 0.0,
+            damage: 0.0,
+        };
+        let r = m.rates(&p);
+        // kappa_dot = gamma (q - f0) / f0 = 5 * 0.5.
+        assert!((r.kappa - 2.5).abs() < 1e-14);
+        let e = r.plastic;
+        assert!((e[0] + e[1] + e[3]).abs() < 1e-14 * r.kappa);
+        let equivalent = (2.0 / 3.0 * Dim::<2>::contract(&e, &e)).sqrt();
+        assert!((equivalent - r.kappa).abs() < 1e-14);
+        // Along sxx: (3/2) s_xx / q = -1, and S = -2 mu eps_vp (deviatoric flow).
+        assert!((e[0] + 2.5).abs() < 1e-14);
+        let mu = 36e9 / (2.0 * 1.2);
+        for (c, (s, e)) in r.source.iter().zip(e).enumerate() {
+            assert!((s + 2.0 * mu * e).abs() < 1e-6, "{c}");
+        }
     }
 }

@@ -1,18 +1,24 @@
-//! One material point driven along a strain-rate history by the time scheme of
-//! the bar (eq. 19 and 23 with v_x prescribed): used to verify the models
-//! against closed forms.
+//! One material point driven along a history of the velocity gradient by the
+//! two steps of the Taylor scheme (eq. 19 and 23 with ∇v prescribed), with
+//! the updates of [`crate::balance`]: used to verify the models against
+//! closed forms, and the bodies in homogeneous deformation against it.
 
-use super::Material;
+use super::{Material, Model, Point};
+use crate::balance::{Balance, HalfStepTerms};
+use crate::dimension::{Dim, Dimension, Strain, Tensor};
 
-/// The state of one material point.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct PointState {
+/// The state of one material point in D dimensions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointState<const D: usize>
+where
+    Dim<D>: Dimension<D>,
+{
     /// Time (s).
     pub t: f64,
     /// Stress (Pa).
-    pub sigma: f64,
+    pub stress: Tensor<D>,
     /// Total strain.
-    pub eps: f64,
+    pub strain: Strain<D>,
     /// Accumulated viscoplastic strain.
     pub kappa: f64,
     /// Damage.
@@ -21,39 +27,83 @@ pub struct PointState {
     pub failed: bool,
 }
 
-/// Advances `state` by one step dt under the total strain rate `strain_rate(t)`
-/// with the two-step Taylor scheme: a half step with the rates at t^n, then a
-/// full step with the rates at t^{n+1/2} (eq. 19, 23; for a point, U_x is the
-/// prescribed strain rate).
-pub fn step(
+impl<const D: usize> Default for PointState<D>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// At rest at t = 0: every field zero.
+    fn default() -> Self {
+        Self {
+            t: 0.0,
+            stress: Tensor::<D>::default(),
+            strain: Strain::<D>::default(),
+            kappa: 0.0,
+            damage: 0.0,
+            failed: false,
+        }
+    }
+}
+
+/// Advances `state` by one step dt under the velocity gradient
+/// `grad_v(t)` with the two-step Taylor scheme: a half step with the rates at
+/// t^n, then a full step with the rates at t^{n+1/2} (eq. 19, 23; for a point,
+/// U_x is the prescribed gradient).
+pub fn step<const D: usize>(
     material: &Material,
-    state: &mut PointState,
+    state: &mut PointState<D>,
     dt: f64,
-    strain_rate: impl Fn(f64) -> f64,
-) {
+    grad_v: impl Fn(f64) -> [[f64; D]; D],
+) where
+    Dim<D>: Dimension<D>,
+{
     if state.failed {
         state.t += dt;
         return;
     }
-    let e = material.young_modulus();
-    let now = material.rates(state.sigma, state.kappa, state.damage);
-    let rate_now = strain_rate(state.t);
-    let modulus_now = e * (1.0 - state.damage);
-    let kappa_half = state.kappa + 0.5 * dt * now.kappa;
+    let balance = Balance::<D>::new(material.density(), material.elastic().stiffness::<D>());
+    let point = Point {
+        stress: state.stress,
+        kappa: state.kappa,
+        damage: state.damage,
+    };
+    let now = material.rates(&point);
+    let grad_now = grad_v(state.t);
+    let stiffness_now = balance.damaged(state.damage);
+    let half_dt = 0.5 * dt;
+    let kappa_half = state.kappa + half_dt * now.kappa;
     let damage_half = material.damage(kappa_half);
-    let sigma_half = state.sigma + 0.5 * dt * (now.sigma + modulus_now * rate_now);
-    let half = material.rates(sigma_half, kappa_half, damage_half);
-    let rate_half = strain_rate(state.t + 0.5 * dt);
-    let modulus_half = e * (1.0 - damage_half);
-    state.sigma +=
-        dt * (half.sigma + (modulus_half - modulus_now) * rate_now + modulus_now * rate_half);
-    state.eps += dt * rate_half;
+    let stress_half = Balance::<D>::half_step_stress(
+        half_dt,
+        &state.stress,
+        Some(&now.source),
+        &stiffness_now,
+        &grad_now,
+    );
+    let half = material.rates(&Point {
+        stress: stress_half,
+        kappa: kappa_half,
+        damage: damage_half,
+    });
+    let grad_half = grad_v(state.t + half_dt);
+    let terms = HalfStepTerms {
+        source: &half.source,
+        stiffness: &balance.damaged(damage_half),
+        grad_v: &grad_now,
+    };
+    state.stress =
+        Balance::<D>::full_step_stress(dt, &state.stress, Some(terms), &stiffness_now, &grad_half);
+    state.strain = Balance::<D>::strain(dt, &state.strain, &grad_half);
     state.kappa += dt * half.kappa;
     state.damage = material.damage(state.kappa).max(state.damage);
     state.t += dt;
-    if material.fails_within(state.sigma, state.kappa, state.damage, dt) {
+    let after = Point {
+        stress: state.stress,
+        kappa: state.kappa,
+        damage: state.damage,
+    };
+    if crate::scheme::fails_within(material, &after, &material.rates(&after), dt) {
         state.failed = true;
-        state.sigma = 0.0;
+        state.stress = Tensor::<D>::default();
         state.damage = 1.0;
     }
 }

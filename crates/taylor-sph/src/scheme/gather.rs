@@ -1,12 +1,13 @@
-//! The gathers of a step in 1D: for each target of a range, the interpolated
-//! value of a field (eq. 27) and, where asked, its corrected gradient (eq. 31),
-//! from the sources of the target's stencil, into slices.
+//! The gathers of a step: for each target of a range, the interpolated value
+//! of a field (eq. 27) and, where asked, its corrected gradient (eq. 31), from
+//! the sources of the target's stencil, into slices.
 //!
 //! The interior targets of a uniform bar share one stencil over a window of W
 //! consecutive sources; there W is made a compile-time constant, so the sums are
 //! unrolled, free of bounds checks and of index loads, and the loop over the
 //! targets is a plain one the compiler can vectorise. Both paths add the terms
-//! in the order of the stencil, so they give the same bits.
+//! in the order of the stencil, so they give the same bits. Every other target
+//! (the ends of a bar, any target in more dimensions) reads its own stencil.
 
 use crate::operators::Stencils;
 use std::ops::Range;
@@ -30,7 +31,7 @@ macro_rules! with_width {
 
 /// The part of `targets` that reads a window of consecutive sources through the
 /// shared stencil: `(lo, hi)`, empty (`lo == hi == targets.end`) if none.
-fn windowed(stencils: &Stencils<1>, targets: &Range<usize>) -> (usize, usize) {
+fn windowed<const D: usize>(stencils: &Stencils<D>, targets: &Range<usize>) -> (usize, usize) {
     match stencils.uniform_range() {
         Some(u) if stencils.window(u.start).is_some() => {
             let lo = u.start.clamp(targets.start, targets.end);
@@ -41,38 +42,43 @@ fn windowed(stencils: &Stencils<1>, targets: &Range<usize>) -> (usize, usize) {
     }
 }
 
-/// For the targets `targets`: `value[i - targets.start] = sum_j w_ij f_j` and
-/// `gradient[i - targets.start] = sum_j g_ij f_j + s_i value_i`, with f_j =
-/// `field[j - base]`. Every neighbour of the targets must lie in `field`.
+/// For the targets `targets`: `value[i - targets.start] = sum_j w_ij f_j` and,
+/// for each axis b, `gradient[b][i - targets.start] = sum_j g_ij,b f_j + s_i,b
+/// value_i`, with f_j = `field[j - base]`. Every neighbour of the targets must
+/// lie in `field`.
 #[inline(always)]
-pub(super) fn value_and_gradient(
-    stencils: &Stencils<1>,
+pub(super) fn value_and_gradient<const D: usize>(
+    stencils: &Stencils<D>,
     targets: Range<usize>,
     base: usize,
     field: &[f64],
     value: &mut [f64],
-    gradient: &mut [f64],
+    mut gradient: [&mut [f64]; D],
 ) {
     let t0 = targets.start;
-    let explicit = |i: usize, value: &mut [f64], gradient: &mut [f64]| {
-        let (mut a, mut b) = (0.0, 0.0);
+    let explicit = |i: usize, value: &mut [f64], gradient: &mut [&mut [f64]; D]| {
+        let (mut a, mut b) = (0.0, [0.0; D]);
         let s = stencils.for_each_neighbour(i, |j, w, g| {
             a += w * field[j - base];
-            b += g[0] * field[j - base];
-        })[0];
+            for (b, g) in b.iter_mut().zip(g) {
+                *b += g * field[j - base];
+            }
+        });
         value[i - t0] = a;
-        gradient[i - t0] = b + s * a;
+        for ((gradient, b), s) in gradient.iter_mut().zip(b).zip(s) {
+            gradient[i - t0] = b + s * a;
+        }
     };
     let (lo, hi) = windowed(stencils, &targets);
     for i in t0..lo {
-        explicit(i, value, gradient);
+        explicit(i, value, &mut gradient);
     }
     if lo < hi {
         let (start, w, g, s) = stencils.window(lo).expect("a window");
         let source = &field[start - base..];
         let (value_part, gradient_part) = (
             &mut value[lo - t0..hi - t0],
-            &mut gradient[lo - t0..hi - t0],
+            &mut gradient[0][lo - t0..hi - t0],
         );
         with_width!(w.len(), W => window_value_and_gradient::<W>(
                 w.try_into().expect("width"),
@@ -83,12 +89,12 @@ pub(super) fn value_and_gradient(
                 gradient_part,
             ),
             _ => for i in lo..hi {
-                explicit(i, value, gradient);
+                explicit(i, value, &mut gradient);
             }
         );
     }
     for i in hi..targets.end {
-        explicit(i, value, gradient);
+        explicit(i, value, &mut gradient);
     }
 }
 
@@ -96,8 +102,8 @@ pub(super) fn value_and_gradient(
 /// = sum_j w_ij f_j`, with f_j = `fields[f][j - base]`; one pass for all F. Every
 /// neighbour of the targets must lie in each field.
 #[inline(always)]
-pub(super) fn values<const F: usize>(
-    stencils: &Stencils<1>,
+pub(super) fn values<const D: usize, const F: usize>(
+    stencils: &Stencils<D>,
     targets: Range<usize>,
     base: usize,
     fields: [&[f64]; F],
@@ -182,26 +188,26 @@ mod tests {
     use super::*;
     use crate::kernel::CubicBSpline;
     use crate::operators::Interpolation;
-    use crate::particles::BarParticles;
+    use crate::particles::Body;
 
     /// The windowed and the explicit paths give the same bits, over a range that
     /// crosses both, with any base.
     #[test]
     fn both_paths_give_the_same_bits() {
         for h_over_dx in [0.6, 1.0, 1.5, 3.5] {
-            let bar = BarParticles::new(1.0, 41);
+            let bar = Body::bar(1.0, 41);
             let s = Stencils::build(
                 &bar.virtual_,
                 &bar.real,
                 CubicBSpline,
-                h_over_dx * bar.dx,
+                h_over_dx * bar.spacing,
                 Interpolation::Shepard,
             )
             .unwrap();
             let field: Vec<f64> = (0..41).map(|j| (0.3 * j as f64).sin() + 2.0).collect();
             let nv = bar.virtual_.len();
             let (mut v, mut g, mut v2) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
-            value_and_gradient(&s, 0..nv, 0, &field, &mut v, &mut g);
+            value_and_gradient(&s, 0..nv, 0, &field, &mut v, [&mut g]);
             values(&s, 0..nv, 0, [&field], [&mut v2]);
             for k in 0..nv {
                 let mut a = 0.0;
@@ -218,7 +224,7 @@ mod tests {
             let (mut v3, mut g3) = (vec![0.0; 20], vec![0.0; 20]);
             let (lo, hi) = (10, 30);
             let start = 3;
-            value_and_gradient(&s, lo..hi, start, &field[start..], &mut v3, &mut g3);
+            value_and_gradient(&s, lo..hi, start, &field[start..], &mut v3, [&mut g3]);
             assert_eq!(v3, v[lo..hi]);
             assert_eq!(g3, g[lo..hi]);
         }

@@ -1,15 +1,25 @@
-//! Time integration of U_t + A(U) U_x = S(U) on the particle sets: the
-//! two-step Taylor scheme of the paper, and the classical collocated SPH
-//! baselines with Runge-Kutta integrators.
+//! Time integration of the balance laws ([`crate::balance`]) on the particle
+//! sets: the two-step Taylor scheme of the paper, its plain reference step, and
+//! the classical collocated SPH baselines with Runge-Kutta integrators.
 
 mod collocated;
 mod gather;
+mod observe;
+mod reference;
+mod step;
 mod taylor;
 
 pub use collocated::{CollocatedScheme, RungeKutta};
-pub use taylor::{Failed, SchemeError, StepInfo, TaylorScheme};
-pub(crate) use taylor::{BLOCK, PARALLEL_MIN};
+pub use observe::{BlockView, Observer, Unobserved};
+pub use reference::reference_step;
+pub(crate) use step::PARALLEL_MIN;
+pub use step::{fails_within, Failed, Problem, SchemeError, StepInfo};
+pub use taylor::TaylorScheme;
+pub(crate) use taylor::BLOCK;
 
+use crate::dimension::{Dim, Dimension};
+use crate::operators::Stencils;
+use crate::state::State;
 use serde::{Deserialize, Serialize};
 
 /// Which scheme a scenario runs (scenario key `scheme`).
@@ -39,34 +49,40 @@ impl SchemeKind {
     }
 }
 
-/// A scheme ready to step a bar.
+/// A scheme ready to step a body.
 #[derive(Debug, Clone)]
-pub enum Scheme {
-    Taylor(Box<TaylorScheme>),
-    Collocated(Box<CollocatedScheme>),
+pub enum Scheme<const D: usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// Taylor-SPH.
+    Taylor(Box<TaylorScheme<D>>),
+    /// A collocated baseline.
+    Collocated(Box<CollocatedScheme<D>>),
 }
 
-impl Scheme {
+impl<const D: usize> Scheme<D>
+where
+    Dim<D>: Dimension<D>,
+{
     /// Advances `state` by one step, or leaves it untouched and says why not.
-    pub fn step(&mut self, state: &mut crate::state::BarState) -> Result<StepInfo, SchemeError> {
+    pub fn step(&mut self, state: &mut State<D>) -> Result<StepInfo<D>, SchemeError> {
         match self {
             Scheme::Taylor(s) => s.step(state),
             Scheme::Collocated(s) => s.step(state),
         }
     }
 
-    /// As [`Scheme::step`], and the energy account's totals of the new state
-    /// with the quadrature `weights` where the scheme takes them as it writes
-    /// the state (Taylor-SPH); else `None`, and the meter makes its own pass.
-    pub(crate) fn step_measured(
+    /// As [`Scheme::step`], with `observer` watching each block of the new
+    /// state where the scheme writes it block by block (Taylor-SPH); its
+    /// summary then, else `None`, and the observer must make its own pass.
+    pub fn step_observed<O: Observer<D>>(
         &mut self,
-        state: &mut crate::state::BarState,
-        weights: crate::energy::Weights<'_>,
-    ) -> Result<(StepInfo, Option<crate::energy::Totals>), SchemeError> {
+        state: &mut State<D>,
+        observer: &O,
+    ) -> Result<(StepInfo<D>, Option<O::Summary>), SchemeError> {
         match self {
-            Scheme::Taylor(s) => s
-                .step_measured(state, weights)
-                .map(|(info, totals)| (info, Some(totals))),
+            Scheme::Taylor(s) => s.step_observed(state, Some(observer)),
             Scheme::Collocated(s) => s.step(state).map(|info| (info, None)),
         }
     }
@@ -80,7 +96,7 @@ impl Scheme {
     }
 
     /// The stencils the scheme uses, with a name for each.
-    pub fn stencils(&self) -> Vec<(&'static str, &crate::operators::Stencils<1>)> {
+    pub fn stencils(&self) -> Vec<(&'static str, &Stencils<D>)> {
         match self {
             Scheme::Taylor(s) => vec![
                 ("real -> virtual", s.real_to_virtual()),

@@ -14,13 +14,13 @@ fn long(mut s: Scenario, steps: f64) -> Scenario {
     s
 }
 
-fn run_on(threads: usize, s: &Scenario) -> (Records, taylor_sph::state::BarState) {
+fn run_on(threads: usize, s: &Scenario) -> (Records<1>, taylor_sph::state::State<1>) {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
     pool.install(|| {
-        let mut sim = Simulation::new(s, false).unwrap();
+        let mut sim = Simulation::try_from(s).unwrap();
         let r = sim.run(|_, _| {}).unwrap();
         (r, sim.state().clone())
     })
@@ -33,7 +33,7 @@ fn one_and_two_threads_give_the_same_bits() {
     // run in every particle from the first step.
     let mut damage = long(damage_bar(), 150.0);
     if let taylor_sph::material::Material::ViscoplasticDamage(m) = &mut damage.material {
-        m.fluidity = 500.0;
+        m.viscoplastic.fluidity = 500.0;
     }
     damage.initial = vec![taylor_sph::initial::Interval {
         from: 0.0,
@@ -69,10 +69,10 @@ fn one_and_two_threads_give_the_same_bits() {
             "two runs on 2 threads differ"
         );
         if s.name.as_deref() == Some("damage-bar") {
-            assert!(s1.damage.iter().all(|&d| d > 0.1), "damage everywhere");
+            assert!(s1.damage().iter().all(|&d| d > 0.1), "damage everywhere");
         }
         if s.name.as_deref() == Some("bands") {
-            let damaged = s1.damage.iter().filter(|&&d| d > 0.0).count();
+            let damaged = s1.damage().iter().filter(|&&d| d > 0.0).count();
             assert!(damaged > 100 && damaged < 10_000, "{damaged} damaged");
         }
     }

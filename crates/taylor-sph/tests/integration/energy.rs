@@ -10,15 +10,15 @@ use taylor_sph::{Event, Scenario, Simulation};
 
 /// The account and the peak damage of `s`, step by step with the meter's own
 /// pass over each state.
-fn by_the_meter(s: &Scenario) -> (taylor_sph::energy::EnergyAccount, Option<Event>) {
-    let mut sim = Simulation::new(s, false).unwrap();
-    let weights = sim.particles().quadrature_weights();
-    let mut meter = EnergyMeter::new(&s.material, sim.state(), weights);
-    let mut peak: Option<Event> = None;
+fn by_the_meter(s: &Scenario) -> (taylor_sph::energy::EnergyAccount, Option<Event<1>>) {
+    let mut sim = Simulation::try_from(s).unwrap();
+    let weights = sim.body().weights.clone();
+    let mut meter = EnergyMeter::new(&s.material, sim.state(), weights, sim.regions().to_vec());
+    let mut peak: Option<Event<1>> = None;
     loop {
         let state = sim.state();
         let (i, d) = state
-            .damage
+            .damage()
             .iter()
             .copied()
             .enumerate()
@@ -27,10 +27,9 @@ fn by_the_meter(s: &Scenario) -> (taylor_sph::energy::EnergyAccount, Option<Even
                 |best, (i, d)| if d > best.1 { (i, d) } else { best },
             );
         if d > 0.0 && peak.is_none_or(|p| d > p.value) {
-            let x = sim.particles().real.positions[i][0];
             peak = Some(Event {
                 t: state.time,
-                x,
+                position: sim.body().real.positions[i],
                 value: d,
             });
         }
@@ -38,7 +37,7 @@ fn by_the_meter(s: &Scenario) -> (taylor_sph::energy::EnergyAccount, Option<Even
             return (meter.account(), peak);
         }
         let failed = sim.step().unwrap();
-        meter.step(&s.material, sim.state(), sim.plan().dt, &failed);
+        meter.step(&s.material, sim.state(), sim.plan().dt, &failed, None);
     }
 }
 
@@ -77,7 +76,7 @@ fn the_account_a_run_takes_from_its_steps_is_the_meters_to_the_bit() {
         bands,
         collocated,
     ] {
-        let records = pool.install(|| Simulation::new(&s, false).unwrap().run(|_, _| {}));
+        let records = pool.install(|| Simulation::try_from(&s).unwrap().run(|_, _| {}));
         let records = records.unwrap();
         let (account, peak) = pool.install(|| by_the_meter(&s));
         assert_eq!(records.energy, account, "{:?}", s.name);

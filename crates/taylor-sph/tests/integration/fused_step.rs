@@ -1,121 +1,36 @@
 //! The scheme's step, fused over blocks and restricted to the points that are
-//! not at rest, gives what a plain step gives: every particle, one after the
-//! other, through eq. 19, 23, 33 and 34 with the model called everywhere.
+//! not at rest, gives the bits of the library's reference step
+//! (`scheme::reference_step`): every particle, one after the other, through
+//! eq. 19, 23, 33 and 34 with the model called everywhere. In one dimension
+//! and, the same code, in two.
 
-use taylor_sph::boundary::Boundary;
+use taylor_sph::boundary::{Boundary, Region};
 use taylor_sph::kernel::CubicBSpline;
-use taylor_sph::material::{Material, Model, ViscoplasticDamage};
+use taylor_sph::material::{Material, Model, Point, ViscoplasticDamage};
 use taylor_sph::operators::{Interpolation, Stencils};
-use taylor_sph::particles::{BarParticles, ParticleSet};
+use taylor_sph::particles::{Body, ParticleSet};
 use taylor_sph::problems::section_4_3_material;
-use taylor_sph::scheme::TaylorScheme;
-use taylor_sph::state::BarState;
-
-/// sum_j w_ij f_j and sum_j g_ij f_j + s_i (sum_j w_ij f_j) at target i.
-fn gather(s: &Stencils<1>, i: usize, f: &[f64]) -> (f64, f64) {
-    let (mut a, mut b) = (0.0, 0.0);
-    let self_weight = s.for_each_neighbour(i, |j, w, g| {
-        a += w * f[j];
-        b += g[0] * f[j];
-    })[0];
-    (a, b + self_weight * a)
-}
-
-/// One step of the bar with both ends fixed, particle by particle.
-fn plain_step(
-    m: &ViscoplasticDamage,
-    (rv, vr): (&Stencils<1>, &Stencils<1>),
-    dt: f64,
-    now: &BarState,
-) -> BarState {
-    let (e, inv_rho, half) = (m.young_modulus, 1.0 / m.density, 0.5 * dt);
-    let rates: Vec<_> = (0..now.sigma.len())
-        .map(|j| {
-            if now.failed[j] {
-                Default::default()
-            } else {
-                Model::rates(m, now.sigma[j], now.kappa[j], now.damage[j])
-            }
-        })
-        .collect();
-    let source: Vec<f64> = rates.iter().map(|r| r.sigma).collect();
-    let kappa_rate: Vec<f64> = rates.iter().map(|r| r.kappa).collect();
-    let nv = rv.len();
-    let (mut sigma_h, mut v_h, mut dv_n) = (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
-    let (mut damage_h, mut source_h, mut kappa_rate_h) =
-        (vec![0.0; nv], vec![0.0; nv], vec![0.0; nv]);
-    for k in 0..nv {
-        let (sigma, dsigma) = gather(rv, k, &now.sigma);
-        let (v, dv) = gather(rv, k, &now.velocity);
-        let damage = gather(rv, k, &now.damage).0;
-        let kappa = gather(rv, k, &now.kappa).0 + half * gather(rv, k, &kappa_rate).0;
-        sigma_h[k] = sigma + half * (gather(rv, k, &source).0 + e * (1.0 - damage) * dv);
-        v_h[k] = v + half * inv_rho * dsigma;
-        dv_n[k] = dv;
-        let d = Model::damage(m, kappa).max(damage).min(1.0);
-        let r = if m.has_failed(kappa, d) {
-            Default::default()
-        } else {
-            Model::rates(m, sigma_h[k], kappa, d)
-        };
-        (damage_h[k], source_h[k], kappa_rate_h[k]) = (d, r.sigma, r.kappa);
-    }
-    let mut next = now.clone();
-    let last = now.sigma.len() - 1;
-    for i in 0..=last {
-        let (_, dsigma) = gather(vr, i, &sigma_h);
-        // A fixed end: its velocity, 0 at t^n and t^{n+1}, is its self-value.
-        let dv = if i == 0 || i == last {
-            let mut b = 0.0;
-            vr.for_each_neighbour(i, |j, _, g| b += g[0] * v_h[j]);
-            b
-        } else {
-            gather(vr, i, &v_h).1
-        };
-        next.velocity[i] = if i == 0 || i == last {
-            0.0
-        } else {
-            now.velocity[i] + dt * inv_rho * dsigma
-        };
-        if now.failed[i] {
-            next.sigma[i] = 0.0;
-            next.damage[i] = 1.0;
-            continue;
-        }
-        next.eps[i] = now.eps[i] + dt * dv;
-        let (modulus_now, modulus_half) = (
-            e * (1.0 - now.damage[i]),
-            e * (1.0 - gather(vr, i, &damage_h).0),
-        );
-        let sigma = now.sigma[i]
-            + dt * (gather(vr, i, &source_h).0
-                + (modulus_half - modulus_now) * gather(vr, i, &dv_n).0
-                + modulus_now * dv);
-        let kappa = now.kappa[i] + dt * gather(vr, i, &kappa_rate_h).0;
-        let damage = Model::damage(m, kappa).max(now.damage[i]);
-        let failed = m.fails_within(sigma, kappa, damage, dt);
-        next.sigma[i] = if failed { 0.0 } else { sigma };
-        next.kappa[i] = kappa;
-        next.damage[i] = if failed { 1.0 } else { damage };
-        next.failed[i] = failed;
-    }
-    next.step += 1;
-    next.time = next.step as f64 * dt;
-    next
-}
+use taylor_sph::scheme::{reference_step, Problem, TaylorScheme};
+use taylor_sph::state::State;
 
 /// The first field and particle where `a` and `b` differ, with both values.
-fn first_difference(a: &BarState, b: &BarState) -> Option<String> {
-    let flags = |s: &BarState| s.failed.iter().map(|&f| f64::from(u8::from(f))).collect();
-    let fields = |s: &BarState| -> [(&str, Vec<f64>); 6] {
-        [
-            ("sigma", s.sigma.clone()),
-            ("velocity", s.velocity.clone()),
-            ("eps", s.eps.clone()),
-            ("kappa", s.kappa.clone()),
-            ("damage", s.damage.clone()),
-            ("failed", flags(s)),
-        ]
+fn first_difference<const D: usize>(a: &State<D>, b: &State<D>) -> Option<String> {
+    let flags = |s: &State<D>| s.failed().iter().map(|&f| f64::from(u8::from(f))).collect();
+    let fields = |s: &State<D>| -> Vec<(String, Vec<f64>)> {
+        let mut f = Vec::new();
+        for (c, x) in s.stress().iter().enumerate() {
+            f.push((format!("stress[{c}]"), x.clone()));
+        }
+        for (c, x) in s.velocity().iter().enumerate() {
+            f.push((format!("velocity[{c}]"), x.clone()));
+        }
+        for (c, x) in s.strain().iter().enumerate() {
+            f.push((format!("strain[{c}]"), x.clone()));
+        }
+        f.push(("kappa".into(), s.kappa().to_vec()));
+        f.push(("damage".into(), s.damage().to_vec()));
+        f.push(("failed".into(), flags(s)));
+        f
     };
     fields(a)
         .into_iter()
@@ -123,17 +38,17 @@ fn first_difference(a: &BarState, b: &BarState) -> Option<String> {
         .find_map(|((name, x), (_, y))| {
             x.iter()
                 .zip(&y)
-                .position(|(p, q)| p != q)
+                .position(|(p, q)| p.to_bits() != q.to_bits())
                 .map(|i| format!("{name}[{i}]: {} against {}", x[i], y[i]))
         })
 }
 
 /// A bar of `n` real particles over 2 m, uniform or with its interior real
 /// particles moved by up to a fifth of dx (the virtual ones at the midpoints).
-fn bar(n: usize, jitter: bool) -> BarParticles {
-    let mut bar = BarParticles::new(2.0, n);
+fn bar(n: usize, jitter: bool) -> Body<1> {
+    let mut bar = Body::bar(2.0, n);
     if jitter {
-        let dx = bar.dx;
+        let dx = bar.spacing;
         let last = n - 1;
         for (i, p) in bar.real.positions.iter_mut().enumerate().take(last).skip(1) {
             p[0] += 0.2 * dx * (1.7 * i as f64).sin();
@@ -147,86 +62,132 @@ fn bar(n: usize, jitter: bool) -> BarParticles {
     bar
 }
 
-/// A bar of `n` real particles (see [`bar`]) with fixed ends and `m`: its two
-/// stencil sets, its time step (C = 0.5), its real positions and its scheme.
-struct Setup {
-    rv: Stencils<1>,
-    vr: Stencils<1>,
-    dt: f64,
-    x: Vec<f64>,
-    scheme: TaylorScheme,
+/// A body's problem and stencils: the fused scheme and what the reference
+/// step reads.
+struct Setup<const D: usize>
+where
+    taylor_sph::dimension::Dim<D>: taylor_sph::dimension::Dimension<D>,
+{
+    rv: Stencils<D>,
+    vr: Stencils<D>,
+    problem: Problem<D>,
+    scheme: TaylorScheme<D>,
 }
 
-fn setup(m: &ViscoplasticDamage, n: usize, jitter: bool, h_over_dx: f64) -> Setup {
-    let material = Material::ViscoplasticDamage(*m);
-    let bar = bar(n, jitter);
-    let h = h_over_dx * bar.dx;
-    let build = |t: &ParticleSet<1>, s: &ParticleSet<1>| {
+fn setup<const D: usize>(
+    material: Material,
+    body: &Body<D>,
+    regions: &[Region<D>],
+    (h_over_dx, courant): (f64, f64),
+) -> Setup<D>
+where
+    taylor_sph::dimension::Dim<D>: taylor_sph::dimension::Dimension<D>,
+{
+    let h = h_over_dx * body.spacing;
+    let build = |t: &ParticleSet<D>, s: &ParticleSet<D>| {
         Stencils::build(t, s, CubicBSpline, h, Interpolation::Shepard).unwrap()
     };
-    let rv = build(&bar.virtual_, &bar.real);
-    let vr = build(&bar.real, &bar.virtual_);
-    let dt = 0.5 * bar.dx / material.wave_speed();
-    let x: Vec<f64> = bar.real.positions.iter().map(|p| p[0]).collect();
-    let scheme = TaylorScheme::new(
+    let rv = build(&body.virtual_, &body.real);
+    let vr = build(&body.real, &body.virtual_);
+    let dt = courant * body.spacing / material.wave_speed();
+    let prescribed = regions.iter().flat_map(|r| r.prescribed()).collect();
+    let problem = Problem::new(
         dt,
         material,
-        (Boundary::Fixed, Boundary::Fixed),
-        x.clone(),
-        (rv.clone(), vr.clone()),
+        prescribed,
+        body.real.positions.clone(),
         (1e12, 1e6),
     );
+    let scheme = TaylorScheme::new(problem.clone(), (rv.clone(), vr.clone()));
     Setup {
         rv,
         vr,
-        dt,
-        x,
+        problem,
         scheme,
     }
 }
 
+/// The two ends of a bar of `n` particles.
+fn ends(n: usize, (left, right): (Boundary, Boundary)) -> Vec<Region<1>> {
+    [(left, 0, -1.0, "left"), (right, n - 1, 1.0, "right")]
+        .map(|(b, i, outward, key)| Region {
+            key: key.into(),
+            particles: vec![i],
+            axis: 0,
+            outward,
+            conditions: [b.condition()],
+        })
+        .to_vec()
+}
+
+/// Steps `state` `steps` times with the fused scheme and checks every step
+/// against the reference step; returns the particles that failed.
+fn compare<const D: usize>(
+    setup: &mut Setup<D>,
+    state: &mut State<D>,
+    steps: usize,
+    what: &str,
+) -> usize
+where
+    taylor_sph::dimension::Dim<D>: taylor_sph::dimension::Dimension<D>,
+{
+    let mut failed = 0;
+    for step in 0..steps {
+        let expected = reference_step(&setup.problem, (&setup.rv, &setup.vr), state);
+        failed += setup.scheme.step(state).unwrap().failed.len();
+        assert_eq!(
+            first_difference(state, &expected),
+            None,
+            "{what}: step {step}"
+        );
+        assert_eq!((state.step, state.time), (expected.step, expected.time));
+    }
+    failed
+}
+
 /// Blocks of 1024 real particles, a band that flows, damages and fails across
 /// the first block boundary, a second band in the last block, the rest at
-/// rest or elastic: step after step the two steps agree.
+/// rest or elastic, fixed ends and free ones: step after step the two steps agree.
 #[test]
-fn the_fused_step_equals_a_plain_step_over_blocks_and_on_irregular_bars() {
+fn the_fused_step_equals_the_reference_step_over_blocks_and_on_irregular_bars() {
     let mut m = section_4_3_material();
-    m.fluidity = 500.0;
-    for (n, jitter, h_over_dx) in [(2601, false, 0.6), (2601, false, 1.3), (1501, true, 1.3)] {
-        let Setup {
-            rv,
-            vr,
-            dt,
-            x,
-            mut scheme,
-        } = setup(&m, n, jitter, h_over_dx);
-        let mut state = BarState::zeros(n);
-        for (i, &xi) in x.iter().enumerate() {
+    m.viscoplastic.fluidity = 500.0;
+    let cases = [
+        (2601, false, 0.6, (Boundary::Fixed, Boundary::Fixed)),
+        (2601, false, 1.3, (Boundary::Fixed, Boundary::Free)),
+        (1501, true, 1.3, (Boundary::Free, Boundary::Fixed)),
+    ];
+    for (n, jitter, h_over_dx, ends_of) in cases {
+        let body = bar(n, jitter);
+        let regions = ends(n, ends_of);
+        let mut setup = setup(
+            Material::ViscoplasticDamage(m),
+            &body,
+            &regions,
+            (h_over_dx, 0.5),
+        );
+        let mut state = State::<1>::zeros(n);
+        let f = state.fields_mut();
+        for (i, p) in body.real.positions.iter().enumerate() {
             // Beyond the yield stress of 10 MPa on 1000..1100 and on the last
             // eighty particles, a tension of 8 MPa and a velocity pulse elsewhere.
             let band = (1000..1100).contains(&i) || i >= n - 80;
-            state.sigma[i] = if band {
+            f.stress[0][i] = if band {
                 2.5e7
             } else {
-                8.0e6 * (3.0 * xi).sin()
+                8.0e6 * (3.0 * p[0]).sin()
             };
-            state.velocity[i] = if (400..500).contains(&i) { 0.5 } else { 0.0 };
+            f.velocity[0][i] = if (400..500).contains(&i) { 0.5 } else { 0.0 };
         }
-        state.velocity[0] = 0.0;
-        state.velocity[n - 1] = 0.0;
-        let mut failed = 0;
-        for step in 0..60 {
-            let expected = plain_step(&m, (&rv, &vr), dt, &state);
-            failed += scheme.step(&mut state).unwrap().failed.len();
-            assert_eq!(
-                first_difference(&state, &expected),
-                None,
-                "N = {n}, jitter {jitter}, h/dx = {h_over_dx}: step {step}"
-            );
-            assert_eq!((state.step, state.time), (expected.step, expected.time));
-        }
-        assert!(failed > 0, "N = {n}: some particles fail");
-        assert!(state.kappa[1100..n - 80].contains(&0.0), "some never flow");
+        f.velocity[0][0] = 0.0;
+        f.velocity[0][n - 1] = 0.0;
+        let what = format!("N = {n}, jitter {jitter}, h/dx = {h_over_dx}");
+        let failed = compare(&mut setup, &mut state, 60, &what);
+        assert!(failed > 0, "{what}: some particles fail");
+        assert!(
+            state.kappa()[1100..n - 80].contains(&0.0),
+            "some never flow"
+        );
     }
 }
 
@@ -240,48 +201,95 @@ fn a_point_that_starts_to_flow_reads_no_damage_left_by_another_block() {
     let m = section_4_3_material();
     let n = 2601;
     for h_over_dx in [0.6, 1.3] {
-        let Setup {
-            rv,
-            vr,
-            dt,
-            mut scheme,
-            ..
-        } = setup(&m, n, false, h_over_dx);
-        let mut state = BarState::zeros(n);
+        let body = bar(n, false);
+        let regions = ends(n, (Boundary::Fixed, Boundary::Fixed));
+        let mut setup = setup(
+            Material::ViscoplasticDamage(m),
+            &body,
+            &regions,
+            (h_over_dx, 0.5),
+        );
+        let mut state = State::<1>::zeros(n);
+        let f = state.fields_mut();
         // The first block (real particles 0..1024): a damaged band that flows.
         for i in 960..1010 {
-            state.sigma[i] = 1.2e7;
-            state.kappa[i] = 3e-4;
-            state.damage[i] = Model::damage(&m, 3e-4);
+            f.stress[0][i] = 1.2e7;
+            f.kappa[i] = 3e-4;
+            f.damage[i] = Model::damage(&m, 3e-4);
         }
         // The second block: at rest, 0.5 MPa below the yield stress, with a
         // velocity step of 1 m/s that lifts the stress at the half step by about
         // 2 MPa, 1024 places after the band.
         for i in 1980..2050 {
-            state.sigma[i] = 9.5e6;
+            f.stress[0][i] = 9.5e6;
         }
         for i in 2000..2030 {
-            state.velocity[i] = 1.0;
+            f.velocity[0][i] = 1.0;
         }
-        let rest = |i: usize| Model::at_rest(&m, state.sigma[i], state.kappa[i], state.damage[i]);
+        let rest = |i: usize| m.at_rest(&state.point(i));
         assert!(
             (1980..2050).all(rest),
             "the second block's points are at rest at t^0"
         );
-        let expected = plain_step(&m, (&rv, &vr), dt, &state);
-        scheme.step(&mut state).unwrap();
-        assert_eq!(
-            first_difference(&state, &expected),
-            None,
-            "h/dx = {h_over_dx}"
-        );
+        compare(&mut setup, &mut state, 1, &format!("h/dx = {h_over_dx}"));
         assert!(
-            state.kappa[1990..2040].iter().any(|&k| k > 0.0),
+            state.kappa()[1990..2040].iter().any(|&k| k > 0.0),
             "h/dx = {h_over_dx}: the second block's points start to flow"
         );
         assert!(
-            state.damage[1980..2050].iter().all(|&d| d == 0.0),
+            state.damage()[1980..2050].iter().all(|&d| d == 0.0),
             "h/dx = {h_over_dx}: and take no damage"
         );
     }
+}
+
+/// The same kernel in two dimensions: a plane-strain lattice of two blocks, a
+/// band that flows and damages, its edges free of conditions (the corrected
+/// one-sided stencils) and its left edge fixed.
+#[test]
+fn in_two_dimensions_the_fused_step_equals_the_reference_step() {
+    let (nx, ny, dx) = (48usize, 30usize, 0.01);
+    let real = ParticleSet::<2>::lattice([0.0, 0.0], dx, [nx, ny]);
+    let virtual_ = ParticleSet::<2>::lattice([0.5 * dx, 0.5 * dx], dx, [nx - 1, ny - 1]);
+    let weights = vec![dx * dx; nx * ny];
+    let body = Body {
+        real,
+        virtual_,
+        spacing: dx,
+        weights,
+    };
+    let left: Vec<usize> = (0..ny).map(|j| j * nx).collect();
+    let fixed = Region::<2> {
+        key: "left".into(),
+        particles: left,
+        axis: 0,
+        outward: -1.0,
+        conditions: [Boundary::Fixed.condition(), Boundary::Fixed.condition()],
+    };
+    let mut m: ViscoplasticDamage = section_4_3_material();
+    m.viscoplastic.fluidity = 500.0;
+    m.viscoplastic.elastic.poisson_ratio = Some(0.25);
+    let mut setup = setup(Material::ViscoplasticDamage(m), &body, &[fixed], (1.1, 0.5));
+    let mut state = State::<2>::zeros(nx * ny);
+    let f = state.fields_mut();
+    for (i, p) in body.real.positions.iter().enumerate() {
+        let band = (p[0] - 0.2 - p[1]).abs() < 0.03;
+        f.stress[0][i] = if band {
+            -3.0e7
+        } else {
+            4.0e6 * (20.0 * p[1]).sin()
+        };
+        f.stress[1][i] = if band { -5.0e6 } else { 0.0 };
+        f.stress[2][i] = 2.0e6 * (15.0 * p[0]).cos();
+        f.velocity[1][i] = if p[0] > 0.3 { 0.4 } else { 0.0 };
+    }
+    compare(&mut setup, &mut state, 20, "plane strain");
+    let flowing = state.kappa().iter().filter(|&&k| k > 0.0).count();
+    assert!(
+        flowing > 50 && flowing < nx * ny - 50,
+        "{flowing} points flow"
+    );
+    assert!(state.damage().iter().any(|&d| d > 0.0), "some damage");
+    let point = state.point(0);
+    let _: &Point<2> = &point;
 }

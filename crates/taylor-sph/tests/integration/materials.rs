@@ -2,14 +2,18 @@
 //! the time scheme of the bar (`material::point::step`).
 
 use proptest::prelude::*;
+use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::material::point::{step, PointState};
-use taylor_sph::material::{Material, Perzyna, ViscoplasticDamage};
+use taylor_sph::material::{Elastic, Material, Model, Perzyna, Point, ViscoplasticDamage};
 use taylor_sph::problems::section_4_3_material;
 
 fn perzyna(hardening_modulus: f64, exponent: f64) -> Material {
     Material::Viscoplastic(Perzyna {
-        density: 2400.0,
-        young_modulus: 3.6e10,
+        elastic: Elastic {
+            density: 2400.0,
+            young_modulus: 3.6e10,
+            poisson_ratio: None,
+        },
         yield_stress: 1.0e7,
         hardening_modulus,
         fluidity: 5.0,
@@ -17,10 +21,27 @@ fn perzyna(hardening_modulus: f64, exponent: f64) -> Material {
     })
 }
 
-/// Integrates a point from `state` for `steps` steps of `dt` at strain rate `rate`.
-fn integrate(m: &Material, mut state: PointState, dt: f64, steps: usize, rate: f64) -> PointState {
+/// The same material in plane strain, with Poisson's ratio `nu`.
+fn in_plane_strain(mut m: Material, nu: f64) -> Material {
+    let elastic = match &mut m {
+        Material::Elastic(e) => e,
+        Material::Viscoplastic(p) => &mut p.elastic,
+        Material::ViscoplasticDamage(d) => &mut d.viscoplastic.elastic,
+    };
+    elastic.poisson_ratio = Some(nu);
+    m
+}
+
+/// Integrates a bar's point from `state` for `steps` steps of `dt` at strain rate `rate`.
+fn integrate(
+    m: &Material,
+    mut state: PointState<1>,
+    dt: f64,
+    steps: usize,
+    rate: f64,
+) -> PointState<1> {
     for _ in 0..steps {
-        step(m, &mut state, dt, |_| rate);
+        step(m, &mut state, dt, |_| [[rate]]);
     }
     state
 }
@@ -34,12 +55,12 @@ fn stress_relaxes_exponentially_at_fixed_total_strain() {
     let error = |steps_per_tau: usize| {
         let dt = tau / steps_per_tau as f64;
         let start = PointState {
-            sigma: sigma0,
+            stress: [sigma0],
             ..Default::default()
         };
         let end = integrate(&m, start, dt, 3 * steps_per_tau, 0.0);
         let exact = f0 + (sigma0 - f0) * (-3.0f64).exp();
-        (end.sigma - exact).abs() / (sigma0 - f0)
+        (end.stress[0] - exact).abs() / (sigma0 - f0)
     };
     let (coarse, fine) = (error(100), error(200));
     // Midpoint rule: relative error about t/tau (dt/tau)^2 / 6 e^-3 = 2.5e-6 at
@@ -57,8 +78,12 @@ fn stress_relaxes_exponentially_at_fixed_total_strain() {
 fn rk4_reference(m: &Material, rate: f64, t_end: f64, steps: usize) -> (f64, f64) {
     let e = m.young_modulus();
     let f = |y: [f64; 2]| {
-        let r = m.rates(y[0], y[1], 0.0);
-        [e * rate + r.sigma, r.kappa]
+        let r = m.rates(&Point::<1> {
+            stress: [y[0]],
+            kappa: y[1],
+            damage: 0.0,
+        });
+        [e * rate + r.source[0], r.kappa]
     };
     let h = t_end / steps as f64;
     let mut y = [0.0, 0.0];
@@ -82,9 +107,9 @@ fn a_constant_strain_rate_path_matches_an_accurate_ode_solution() {
     let (sigma_ref, kappa_ref) = rk4_reference(&m, rate, t_end, 400_000);
     let error = |steps: usize| {
         let end = integrate(&m, PointState::default(), t_end / steps as f64, steps, rate);
-        assert!((end.eps - rate * t_end).abs() < 1e-15);
+        assert!((end.strain[0] - rate * t_end).abs() < 1e-15);
         (
-            (end.sigma - sigma_ref).abs() / sigma_ref,
+            (end.stress[0] - sigma_ref).abs() / sigma_ref,
             (end.kappa - kappa_ref).abs() / kappa_ref,
         )
     };
@@ -101,11 +126,14 @@ fn a_constant_strain_rate_path_matches_an_accurate_ode_solution() {
 #[test]
 fn a_softened_yield_stress_of_zero_fails_the_point_instead_of_dividing_by_it() {
     let m = perzyna(-3.6e9, 1.0);
-    let mut p = PointState::default();
+    let mut p = PointState::<1>::default();
     for _ in 0..200_000 {
-        step(&m, &mut p, 1e-7, |_| 10.0);
+        step(&m, &mut p, 1e-7, |_| [[10.0]]);
     }
-    assert!(p.failed && p.sigma == 0.0 && p.kappa.is_finite(), "{p:?}");
+    assert!(
+        p.failed && p.stress[0] == 0.0 && p.kappa.is_finite(),
+        "{p:?}"
+    );
 }
 
 fn damage_model(critical_damage: f64) -> Material {
@@ -126,16 +154,16 @@ proptest! {
         critical in 0.5f64..=1.0,
     ) {
         let m = damage_model(critical);
-        let mut p = PointState::default();
+        let mut p = PointState::<1>::default();
         let mut failed_once = false;
         for &rate in &rates {
             for _ in 0..100 {
                 let before = p;
-                step(&m, &mut p, 2e-7, |_| rate);
+                step(&m, &mut p, 2e-7, |_| [[rate]]);
                 prop_assert!(p.damage >= before.damage && (0.0..=1.0).contains(&p.damage));
-                prop_assert!(p.sigma.is_finite() && p.kappa.is_finite());
+                prop_assert!(p.stress[0].is_finite() && p.kappa.is_finite());
                 if failed_once {
-                    prop_assert!(p.failed && p.sigma == 0.0 && p.damage == 1.0);
+                    prop_assert!(p.failed && p.stress[0] == 0.0 && p.damage == 1.0);
                     prop_assert_eq!(p.kappa, before.kappa);
                 }
                 failed_once |= p.failed;
@@ -159,23 +187,133 @@ proptest! {
         hardening in prop_oneof![Just(0.0), -2e10f64..2e10],
         dt in 1e-8f64..1e-5,
     ) {
-        use taylor_sph::material::{Model, Rates};
-        let zero = |r: Rates| [r.sigma, r.kappa, r.eps_vp, r.damage].iter().all(|x| x.to_bits() == 0);
-        let damaging = ViscoplasticDamage {
-            hardening_modulus: hardening,
-            ..section_4_3_material()
+        use taylor_sph::material::Rates;
+        use taylor_sph::scheme::fails_within;
+        let zero = |r: Rates<1>| {
+            [r.source[0], r.kappa, r.plastic[0], r.damage].iter().all(|x| x.to_bits() == 0)
         };
-        if damaging.at_rest(sigma, kappa, damage) {
-            prop_assert!(zero(Model::rates(&damaging, sigma, kappa, damage)));
+        let mut damaging = section_4_3_material();
+        damaging.viscoplastic.hardening_modulus = hardening;
+        let point = Point::<1> { stress: [sigma], kappa, damage };
+        if damaging.at_rest(&point) {
+            prop_assert!(zero(damaging.rates(&point)));
             prop_assert_eq!(Model::damage(&damaging, kappa), 0.0);
-            prop_assert!(!damaging.has_failed(kappa, 0.0f64.max(damage)));
-            prop_assert!(!damaging.fails_within(sigma, kappa, 0.0f64.max(damage), dt));
+            let after = Point { damage: 0.0f64.max(damage), ..point };
+            prop_assert!(!damaging.has_failed(kappa, after.damage));
+            prop_assert!(!fails_within(&damaging, &after, &damaging.rates(&after), dt));
         }
-        let plastic = Perzyna { hardening_modulus: hardening, ..damaging.base() };
-        if plastic.at_rest(sigma, kappa, damage) {
-            prop_assert!(zero(Model::rates(&plastic, sigma, kappa, damage)));
+        let plastic = damaging.viscoplastic;
+        if plastic.at_rest(&point) {
+            prop_assert!(zero(plastic.rates(&point)));
             prop_assert!(!plastic.has_failed(kappa, damage));
-            prop_assert!(!plastic.fails_within(sigma, kappa, damage, dt));
+            prop_assert!(!fails_within(&plastic, &point, &plastic.rates(&point), dt));
         }
+    }
+}
+
+/// An elastic point in plane strain under a uniaxial strain rate: the Taylor
+/// steps are exact for a linear law, σxx = (λ + 2μ) ε and σyy = σzz = λ ε.
+#[test]
+fn an_elastic_plane_strain_point_in_uniaxial_strain_is_exact() {
+    let (e, nu, rate) = (8.0e7, 0.3, -2.0);
+    let m = Material::Elastic(Elastic {
+        density: 2000.0,
+        young_modulus: e,
+        poisson_ratio: Some(nu),
+    });
+    let mut p = PointState::<2>::default();
+    let (dt, steps) = (1e-5, 300);
+    for _ in 0..steps {
+        step(&m, &mut p, dt, |_| [[rate, 0.0], [0.0, 0.0]]);
+    }
+    let strain = rate * dt * steps as f64;
+    let lambda = e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+    let mu = e / (2.0 * (1.0 + nu));
+    let want = [
+        (lambda + 2.0 * mu) * strain,
+        lambda * strain,
+        0.0,
+        lambda * strain,
+    ];
+    for c in 0..4 {
+        // 300 steps of sums of O(1e5) Pa: round-off below 1e-9 relative.
+        assert!(
+            (p.stress[c] - want[c]).abs() <= 1e-9 * want[0].abs(),
+            "{c}: {:?}",
+            p.stress
+        );
+    }
+    assert!((p.strain[0] - strain).abs() < 1e-15 && p.strain[1] == 0.0);
+}
+
+/// A viscoplastic plane-strain point relaxing at fixed strain (N = 1, H = 0):
+/// the flow is deviatoric along a fixed direction, the mean stress stays, and
+/// the von Mises stress relaxes as q - f0 = (q0 - f0) exp(-3 μ γ t / f0); the
+/// Taylor steps converge to it at second order.
+#[test]
+fn a_plane_strain_point_relaxes_to_its_yield_stress_at_the_closed_form_rate() {
+    let nu = 0.2;
+    let m = in_plane_strain(perzyna(0.0, 1.0), nu);
+    let (f0, gamma) = (1.0e7, 5.0);
+    let mu = 3.6e10 / (2.0 * (1.0 + nu));
+    let tau = f0 / (3.0 * mu * gamma);
+    let start = [-2.0e7, -4.0e6, 3.0e6, -6.0e6];
+    let q0 = Dim::<2>::von_mises(&start);
+    let mean = (start[0] + start[1] + start[3]) / 3.0;
+    let error = |steps_per_tau: usize| {
+        let dt = tau / steps_per_tau as f64;
+        let mut p = PointState::<2> {
+            stress: start,
+            ..Default::default()
+        };
+        for _ in 0..3 * steps_per_tau {
+            step(&m, &mut p, dt, |_| [[0.0; 2]; 2]);
+        }
+        let q = Dim::<2>::von_mises(&p.stress);
+        let exact = f0 + (q0 - f0) * (-3.0f64).exp();
+        let mean_now = (p.stress[0] + p.stress[1] + p.stress[3]) / 3.0;
+        assert!(
+            (mean_now - mean).abs() < 1e-8 * mean.abs(),
+            "the mean stress stays"
+        );
+        (q - exact).abs() / (q0 - f0)
+    };
+    let (coarse, fine) = (error(100), error(200));
+    // As in a bar (the same midpoint rule): about 2.5e-6 at dt = tau / 100.
+    assert!(coarse < 5e-6, "{coarse:e}");
+    let order = (coarse / fine).log2();
+    assert!((order - 2.0).abs() < 0.05, "order {order}");
+}
+
+/// The J2 model under uniaxial stress flows as the bar's model: the same κ̇
+/// and the same axial viscoplastic strain rate, with the lateral ones -1/2 of it.
+#[test]
+fn the_j2_model_under_uniaxial_stress_flows_as_the_bar_model() {
+    let bar = section_4_3_material();
+    let mut plane = bar;
+    plane.viscoplastic.elastic.poisson_ratio = Some(0.25);
+    for (sigma, kappa) in [(-1.5e7, 0.0), (1.2e7, 2e-4), (-1.1e7, 5e-4)] {
+        let damage = bar.damage(kappa);
+        let one = bar.rates(&Point::<1> {
+            stress: [sigma],
+            kappa,
+            damage,
+        });
+        let two = plane.rates(&Point::<2> {
+            stress: [sigma, 0.0, 0.0, 0.0],
+            kappa,
+            damage,
+        });
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * b.abs().max(1e-300);
+        assert!(
+            close(two.kappa, one.kappa),
+            "{sigma}: {} against {}",
+            two.kappa,
+            one.kappa
+        );
+        assert!(close(two.plastic[0], one.plastic[0]));
+        assert!(close(two.plastic[1], -0.5 * one.plastic[0]));
+        assert!(close(two.plastic[3], -0.5 * one.plastic[0]));
+        assert!(close(two.damage, one.damage));
     }
 }

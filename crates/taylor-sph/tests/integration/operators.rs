@@ -4,7 +4,7 @@
 
 use taylor_sph::kernel::CubicBSpline;
 use taylor_sph::operators::{Interpolation, Stencils};
-use taylor_sph::particles::{BarParticles, ParticleSet};
+use taylor_sph::particles::{Body, ParticleSet};
 
 /// Sums of a handful of O(1) products round to 1e-15; the gradient divides by
 /// the correction, O(1/dx), times dx: 1e-12 leaves a margin of 100.
@@ -13,8 +13,8 @@ const TOL: f64 = 1e-12;
 #[test]
 fn bar_operators_reproduce_linear_fields_at_every_particle() {
     for h_over_dx in [0.3, 0.6, 0.7, 1.0, 1.5, 2.5] {
-        let bar = BarParticles::new(2.0, 41);
-        let h = h_over_dx * bar.dx;
+        let bar = Body::bar(2.0, 41);
+        let h = h_over_dx * bar.spacing;
         let sets = [(&bar.real, &bar.virtual_), (&bar.virtual_, &bar.real)];
         for (from, to) in sets {
             let st = Stencils::build(to, from, CubicBSpline, h, Interpolation::Shepard).unwrap();
@@ -85,7 +85,7 @@ fn linear_interpolation_reproduces_linear_fields_in_every_dimension_corners_incl
 
 #[test]
 fn linear_interpolation_is_exact_at_the_bar_ends_once_they_have_two_neighbours() {
-    let bar = BarParticles::new(1.0, 21);
+    let bar = Body::bar(1.0, 21);
     let f = |x: f64| 2.0 + 5.0 * x;
     for h_over_dx in [0.8, 1.0, 1.5, 2.5] {
         for (from, to) in [(&bar.real, &bar.virtual_), (&bar.virtual_, &bar.real)] {
@@ -93,7 +93,7 @@ fn linear_interpolation_is_exact_at_the_bar_ends_once_they_have_two_neighbours()
                 to,
                 from,
                 CubicBSpline,
-                h_over_dx * bar.dx,
+                h_over_dx * bar.spacing,
                 Interpolation::Linear,
             )
             .unwrap();
@@ -110,8 +110,8 @@ fn linear_interpolation_is_exact_at_the_bar_ends_once_they_have_two_neighbours()
 
 #[test]
 fn linear_and_shepard_weights_agree_on_symmetric_stencils() {
-    let bar = BarParticles::new(1.0, 21);
-    let h = 1.5 * bar.dx;
+    let bar = Body::bar(1.0, 21);
+    let h = 1.5 * bar.spacing;
     let build = |c| Stencils::build(&bar.virtual_, &bar.real, CubicBSpline, h, c).unwrap();
     let (shepard, linear) = (build(Interpolation::Shepard), build(Interpolation::Linear));
     let f: Vec<f64> = (0..21).map(|i| ((i * 7) % 5) as f64).collect();
@@ -124,9 +124,9 @@ fn linear_and_shepard_weights_agree_on_symmetric_stencils() {
 
 #[test]
 fn the_interior_of_a_uniform_bar_shares_one_stencil() {
-    let bar = BarParticles::new(1.0, 10_001);
+    let bar = Body::bar(1.0, 10_001);
     for h_over_dx in [0.6, 1.0, 2.5] {
-        let h = h_over_dx * bar.dx;
+        let h = h_over_dx * bar.spacing;
         let st = Stencils::build(
             &bar.virtual_,
             &bar.real,

@@ -12,8 +12,16 @@ fn with_scheme(scheme: SchemeKind) -> Scenario {
     }
 }
 
-fn run(s: &Scenario, allow_unstable: bool) -> (Simulation, Result<Records, RunError>) {
-    let mut sim = Simulation::new(s, allow_unstable).expect("valid scenario");
+fn run(s: &Scenario, allow_unstable: bool) -> (Simulation<1>, Result<Records<1>, RunError>) {
+    let checks = taylor_sph::Checks {
+        stability: if allow_unstable {
+            taylor_sph::scenario::Stability::AllowUnstable
+        } else {
+            taylor_sph::scenario::Stability::Enforce
+        },
+        memory: None,
+    };
+    let mut sim = Simulation::build(s, &checks).expect("valid scenario");
     let r = sim.run(|_, _| {}).map_err(|f| f.error);
     (sim, r)
 }
@@ -21,12 +29,12 @@ fn run(s: &Scenario, allow_unstable: bool) -> (Simulation, Result<Records, RunEr
 /// The share of the error's energy in the grid-scale (odd-even) mode:
 /// |e_i - (e_{i-1} + e_{i+1}) / 2|^2 / 4 over |e_i|^2 (1 for a pure checkerboard,
 /// near 0 for a smooth error).
-fn odd_even_share(sim: &Simulation) -> f64 {
+fn odd_even_share(sim: &Simulation<1>) -> f64 {
     let exact = sim.exact().unwrap();
     let s = sim.state();
-    let x = &sim.particles().real.positions;
-    let e: Vec<f64> = (0..s.velocity.len())
-        .map(|i| s.velocity[i] - exact.state(x[i][0], s.time).1)
+    let x = &sim.body().real.positions;
+    let e: Vec<f64> = (0..s.len())
+        .map(|i| s.velocity()[0][i] - exact.fields(&x[i], s.time).0[0])
         .collect();
     let high: f64 = (1..e.len() - 1)
         .map(|i| (e[i] - 0.5 * (e[i - 1] + e[i + 1])).powi(2) / 4.0)
@@ -51,8 +59,8 @@ fn on_dykas_bar_taylor_sph_is_exact_where_collocated_rk4_is_dispersive() {
         let l2 = s.errors.unwrap().l2_velocity.unwrap();
         assert!((l2 / e - 1.0).abs() < 1e-5, "t {}: {l2}", s.time);
     }
-    assert!(taylor.state().velocity.iter().all(|v| v.is_finite()));
-    assert!(rk4.state().velocity.iter().all(|v| v.is_finite()));
+    assert!(taylor.state().velocity()[0].iter().all(|v| v.is_finite()));
+    assert!(rk4.state().velocity()[0].iter().all(|v| v.is_finite()));
 }
 
 /// Dyka's bar at rest, fixed at both ends, with every odd particle moving at
@@ -82,12 +90,12 @@ fn a_checkerboard_is_a_frozen_zero_energy_mode_of_collocated_sph_and_a_wave_of_t
     let (rk4, r) = run(&checkerboard(SchemeKind::SphRk4), false);
     r.unwrap();
     let exact = taylor.exact().unwrap();
-    let error = |sim: &Simulation| {
-        let w = sim.particles().quadrature_weights();
+    let error = |sim: &Simulation<1>| {
+        let w = &sim.body().weights;
         let s = sim.state();
-        let x = &sim.particles().real.positions;
-        let v: Vec<f64> = x.iter().map(|p| exact.state(p[0], s.time).1).collect();
-        taylor_sph::norms::relative_l2(&v, &s.velocity, &w).unwrap()
+        let x = &sim.body().real.positions;
+        let v: Vec<f64> = x.iter().map(|p| exact.fields(p, s.time).0[0]).collect();
+        taylor_sph::norms::relative_l2(&[v], s.velocity(), w).unwrap()
     };
     let (et, er) = (error(&taylor), error(&rk4));
     // The central difference of a checkerboard vanishes: collocated SPH cannot

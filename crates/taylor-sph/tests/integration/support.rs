@@ -3,8 +3,8 @@
 use taylor_sph::{Errors, Scenario, Simulation, Snapshot};
 
 /// Runs a scenario to its end and returns its snapshots.
-pub fn snapshots(scenario: &Scenario) -> Vec<Snapshot> {
-    let mut sim = Simulation::new(scenario, false).expect("valid scenario");
+pub fn snapshots(scenario: &Scenario) -> Vec<Snapshot<1>> {
+    let mut sim = Simulation::try_from(scenario).expect("valid scenario");
     sim.run(|_, _| {}).expect("stable run").snapshots
 }
 

@@ -8,13 +8,14 @@ fn elastic(density: f64, young_modulus: f64) -> Material {
     Material::Elastic(Elastic {
         density,
         young_modulus,
+        poisson_ratio: None,
     })
 }
 
 fn refused(edit: impl FnOnce(&mut taylor_sph::Scenario)) -> InputError {
     let mut s = stability_bar();
     edit(&mut s);
-    Simulation::new(&s, false).expect_err("scenario must be refused")
+    Simulation::try_from(&s).expect_err("scenario must be refused")
 }
 
 #[test]
@@ -24,7 +25,11 @@ fn courant_above_one_is_refused_unless_allowed() {
     assert_eq!(err.key(), "time.courant");
     let mut s = stability_bar();
     s.time.courant = Some(1.2);
-    assert!(Simulation::new(&s, true).is_ok());
+    let allowed = taylor_sph::Checks {
+        stability: taylor_sph::scenario::Stability::AllowUnstable,
+        memory: None,
+    };
+    assert!(Simulation::build(&s, &allowed).is_ok());
 }
 
 #[test]
@@ -58,12 +63,11 @@ fn a_source_that_relaxes_faster_than_the_step_is_refused_with_the_largest_stable
     use taylor_sph::material::Material;
     use taylor_sph::problems::{damage_bar, section_4_3_material};
     let mut s = damage_bar();
-    assert!(Simulation::new(&s, false).is_ok());
-    s.material = Material::ViscoplasticDamage(taylor_sph::material::ViscoplasticDamage {
-        fluidity: 50.0,
-        ..section_4_3_material()
-    });
-    let err = Simulation::new(&s, false).unwrap_err();
+    assert!(Simulation::try_from(&s).is_ok());
+    let mut m = section_4_3_material();
+    m.viscoplastic.fluidity = 50.0;
+    s.material = Material::ViscoplasticDamage(m);
+    let err = Simulation::try_from(&s).unwrap_err();
     let InputError::StiffSource { dt, dt_max, .. } = err else {
         panic!("{err}")
     };
@@ -72,7 +76,7 @@ fn a_source_that_relaxes_faster_than_the_step_is_refused_with_the_largest_stable
     // The named step passes the guard.
     s.time.courant = None;
     s.time.dt = Some(0.99 * dt_max);
-    assert!(Simulation::new(&s, false).is_ok());
+    assert!(Simulation::try_from(&s).is_ok());
 }
 
 #[test]
@@ -84,11 +88,17 @@ fn keys_of_the_inelastic_models_are_checked() {
         edit(&mut m);
         let mut s = damage_bar();
         s.material = Material::ViscoplasticDamage(m);
-        Simulation::new(&s, false).unwrap_err().key().to_string()
+        Simulation::try_from(&s).unwrap_err().key().to_string()
     };
-    assert_eq!(with(|m| m.yield_stress = 0.0), "material.yield_stress");
-    assert_eq!(with(|m| m.fluidity = -1.0), "material.fluidity");
-    assert_eq!(with(|m| m.exponent = 0.5), "material.exponent");
+    assert_eq!(
+        with(|m| m.viscoplastic.yield_stress = 0.0),
+        "material.yield_stress"
+    );
+    assert_eq!(
+        with(|m| m.viscoplastic.fluidity = -1.0),
+        "material.fluidity"
+    );
+    assert_eq!(with(|m| m.viscoplastic.exponent = 0.5), "material.exponent");
     assert_eq!(with(|m| m.damage_alpha = 0.0), "material.damage_alpha");
     assert_eq!(
         with(|m| m.damage_threshold = -1e-4),
@@ -99,7 +109,7 @@ fn keys_of_the_inelastic_models_are_checked() {
         "material.critical_damage"
     );
     assert_eq!(
-        with(|m| m.hardening_modulus = f64::INFINITY),
+        with(|m| m.viscoplastic.hardening_modulus = f64::INFINITY),
         "material.hardening_modulus"
     );
 }
@@ -109,7 +119,7 @@ fn keys_of_the_inelastic_models_are_checked() {
 #[test]
 fn the_memory_a_run_needs_counts_the_bar_the_probes_at_every_step_and_the_snapshots() {
     let s = taylor_sph::problems::damage_bar();
-    let plan = s.plan(false).unwrap();
+    let plan = s.plan(Default::default()).unwrap();
     assert_eq!(plan.steps, 775);
     let need = s.memory_needed(&plan);
     assert_eq!(need.bar, 201.0 * 90.0);
@@ -117,15 +127,26 @@ fn the_memory_a_run_needs_counts_the_bar_the_probes_at_every_step_and_the_snapsh
     assert_eq!(need.snapshots, 8.0 * 201.0 * 56.0);
     assert_eq!(need.total(), need.bar + need.probes + need.snapshots);
     // A lower bound: the bar a simulation holds is at least its two states.
-    let sim = Simulation::new(&s, false).unwrap();
+    let sim = Simulation::try_from(&s).unwrap();
     let state = sim.state();
     let fields = [
-        &state.sigma,
-        &state.velocity,
-        &state.eps,
-        &state.kappa,
-        &state.damage,
+        &state.stress()[0],
+        &state.velocity()[0],
+        &state.strain()[0],
+        state.kappa(),
+        state.damage(),
     ];
-    let one_state = fields.iter().map(|f| 8 * f.len()).sum::<usize>() + state.failed.len();
+    let one_state = fields.iter().map(|f| 8 * f.len()).sum::<usize>() + state.failed().len();
     assert!(need.bar <= (2 * one_state + 8 * 201) as f64);
+}
+
+#[test]
+fn a_poisson_ratio_on_a_bar_is_refused_naming_its_key() {
+    let err = refused(|s| {
+        if let Material::Elastic(m) = &mut s.material {
+            m.poisson_ratio = Some(0.3);
+        }
+    });
+    assert_eq!(err.key(), "material.poisson_ratio");
+    assert!(err.to_string().contains("uniaxial stress"), "{err}");
 }

@@ -7,8 +7,8 @@ use taylor_sph::problems::{
 };
 use taylor_sph::{Records, Scenario, Simulation};
 
-fn run(s: &Scenario) -> Records {
-    Simulation::new(s, false)
+fn run(s: &Scenario) -> Records<1> {
+    Simulation::try_from(s)
         .expect("valid scenario")
         .run(|_, _| {})
         .expect("stable run")
@@ -34,7 +34,7 @@ fn below_the_yield_stress_the_inelastic_bars_are_bit_for_bit_elastic() {
 
 #[test]
 fn ramped_viscoplastic_bar_converges_under_refinement() {
-    let runs: Vec<Records> = [201, 401, 801, 1601]
+    let runs: Vec<Records<1>> = [201, 401, 801, 1601]
         .iter()
         .map(|&n| run(&ramped_viscoplastic_bar(n)))
         .collect();
@@ -49,9 +49,9 @@ fn ramped_viscoplastic_bar_converges_under_refinement() {
                 let (mut num, mut den) = (0.0, 0.0);
                 for (i, a) in coarse.iter().enumerate() {
                     let b = &fine[2 * i];
-                    assert_eq!(a.x, b.x);
-                    num += (a.sigma - b.sigma).powi(2);
-                    den += b.sigma.powi(2);
+                    assert_eq!(a.position, b.position);
+                    num += (a.stress[0] - b.stress[0]).powi(2);
+                    den += b.stress[0].powi(2);
                 }
                 (num / den).sqrt()
             })
@@ -90,18 +90,26 @@ fn section_4_3_as_stated_runs_to_complete_failure_at_the_fixed_end() {
     let s = damage_bar();
     let r = run(&s);
     let failure = r.first_failure.expect("the end fails");
-    assert_eq!(failure.x, 2.0);
+    assert_eq!(failure.position, [2.0]);
     // Measured: step 238, t = 0.6145 ms (NOTES.md: D reaches 1 near 0.64 ms).
     assert!(
         (failure.t - 238.0 * 0.01 / s.material.wave_speed()).abs() < 1e-12,
         "{failure:?}"
     );
     let peak = r.peak_damage.unwrap();
-    assert_eq!((peak.value, peak.x), (1.0, 2.0));
-    let finite = |s: &taylor_sph::Sample| {
-        [s.t, s.x, s.sigma, s.v, s.eps, s.kappa, s.damage]
-            .iter()
-            .all(|v| v.is_finite())
+    assert_eq!((peak.value, peak.position), (1.0, [2.0]));
+    let finite = |s: &taylor_sph::Sample<1>| {
+        [
+            s.t,
+            s.position[0],
+            s.stress[0],
+            s.velocity[0],
+            s.strain[0],
+            s.kappa,
+            s.damage,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
     };
     assert!(r.probes.iter().all(finite));
     assert!(r.snapshots.iter().flat_map(|s| &s.samples).all(finite));
@@ -116,25 +124,29 @@ fn section_4_3_as_stated_runs_to_complete_failure_at_the_fixed_end() {
         .samples
         .iter()
         .filter(|s| s.damage == 1.0)
-        .all(|s| s.sigma == 0.0));
+        .all(|s| s.stress[0] == 0.0));
 }
 
 #[test]
 fn a_failed_particles_material_state_and_strain_stay_frozen() {
-    let mut sim = Simulation::new(&damage_bar(), false).unwrap();
-    let mut frozen: Vec<Option<(f64, f64)>> = vec![None; sim.state().sigma.len()];
+    let mut sim = Simulation::try_from(&damage_bar()).unwrap();
+    let mut frozen: Vec<Option<(f64, f64)>> = vec![None; sim.state().len()];
     for _ in 0..sim.plan().steps {
         for f in sim.step().unwrap() {
             let s = sim.state();
-            frozen[f.index] = Some((s.eps[f.index], s.kappa[f.index]));
+            frozen[f.index] = Some((s.strain()[0][f.index], s.kappa()[f.index]));
         }
     }
     let s = sim.state();
     let failed: Vec<usize> = (0..frozen.len()).filter(|&i| frozen[i].is_some()).collect();
     assert!(!failed.is_empty());
     for i in failed {
-        assert!(s.failed[i] && s.damage[i] == 1.0 && s.sigma[i] == 0.0);
-        assert_eq!(Some((s.eps[i], s.kappa[i])), frozen[i], "particle {i}");
+        assert!(s.failed()[i] && s.damage()[i] == 1.0 && s.stress()[0][i] == 0.0);
+        assert_eq!(
+            Some((s.strain()[0][i], s.kappa()[i])),
+            frozen[i],
+            "particle {i}"
+        );
     }
 }
 
@@ -157,7 +169,7 @@ fn complete_failure_stays_stable_and_energy_consistent_at_coarse_resolution() {
             .snapshots
             .iter()
             .flat_map(|s| &s.samples)
-            .map(|p| p.v.abs())
+            .map(|p| p.velocity[0].abs())
             .fold(0.0, f64::max);
         // The loads move at 1 m/s; doubled on reflection, measured 2.2.
         assert!(vmax < 3.0, "N = {particles}: |v| up to {vmax}");

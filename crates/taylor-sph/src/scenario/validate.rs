@@ -1,200 +1,17 @@
-//! The description of a run: bar, kernel, material, time, initial and end
-//! conditions, and what to record. These types mirror the scenario file key for
-//! key (`docs/scenario.md`); they carry no file format of their own.
+//! The checks of a scenario's values, each error naming its dotted key.
 
-use crate::boundary::{Boundary, History};
-use crate::initial::Interval;
-use crate::material::Material;
-use crate::operators::Interpolation;
-use crate::scheme::SchemeKind;
-use serde::{Deserialize, Serialize};
-use thiserror::Error;
+use super::{first_step_at_or_after, load_scale, InputError, Plan, Scenario};
+use crate::boundary::History;
+use crate::material::{Material, Model};
 
-/// Everything that defines a run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Scenario {
-    /// Optional label.
-    #[serde(default)]
-    pub name: Option<String>,
-    /// The scheme: Taylor-SPH (default) or a classical collocated SPH baseline.
-    #[serde(default)]
-    pub scheme: SchemeKind,
-    pub bar: BarSpec,
-    pub kernel: KernelSpec,
-    pub material: Material,
-    pub time: TimeSpec,
-    /// Piecewise-constant initial stress and velocity; zero elsewhere.
-    #[serde(default)]
-    pub initial: Vec<Interval>,
-    /// The end at x = 0.
-    pub left: Boundary,
-    /// The end at x = L.
-    pub right: Boundary,
-    #[serde(default)]
-    pub output: OutputSpec,
-}
-
-/// The bar and its real particles.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BarSpec {
-    /// Length L (m).
-    pub length: f64,
-    /// Number of real particles N >= 3; there are N - 1 virtual particles.
-    pub particles: usize,
-}
-
-/// The smoothing kernel (cubic B-spline, eq. 25).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct KernelSpec {
-    /// Smoothing length h in units of the real-particle spacing dx; the support is 2h.
-    pub h_over_dx: f64,
-    /// Correction of the interpolation: Shepard's (eq. 27-28, the paper's) or linear.
-    #[serde(default)]
-    pub interpolation: Interpolation,
-}
-
-/// The time step and the end of the run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct TimeSpec {
-    /// Courant number C = c dt / dx; exactly one of `courant` and `dt`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub courant: Option<f64>,
-    /// Time step (s); exactly one of `courant` and `dt`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub dt: Option<f64>,
-    /// End time (s): the run stops at the first step at or after it.
-    pub end: f64,
-}
-
-/// What the run records.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct OutputSpec {
-    /// Positions (m) whose history is recorded at every step, each snapped to the
-    /// nearest real particle.
-    #[serde(default)]
-    pub probes: Vec<f64>,
-    /// Times (s) at which all real particles are recorded, at the first step at or
-    /// after each.
-    #[serde(default)]
-    pub snapshots: Vec<f64>,
-}
-
-/// A scenario value that cannot be run, with the key it belongs to.
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum InputError {
-    /// A number outside the range the physics accepts.
-    #[error("`{key}` = {value}: {accepted}")]
-    OutOfRange {
-        key: String,
-        value: f64,
-        accepted: String,
-    },
-    /// Anything else wrong with a key.
-    #[error("`{key}`: {message}")]
-    Invalid { key: String, message: String },
-    /// A Courant number above 1: the scheme diverges (paper, section 4.2).
-    #[error(
-        "`{key}` gives a Courant number C = {courant:.4} > 1: Taylor-SPH diverges for C > 1 \
-         (paper, section 4.2); use `time.courant` <= 1 or `time.dt` <= {dt_max:.6e} s"
-    )]
-    Unstable {
-        key: String,
-        courant: f64,
-        dt_max: f64,
-    },
-    /// The viscoplastic source relaxes faster than the time step resolves: the
-    /// explicit source term would go unstable.
-    #[error(
-        "`{key}` gives dt = {dt:.6e} s, longer than the shortest viscoplastic relaxation time \
-         {relaxation:.6e} s (fluidity, yield stress and damage of the material): the explicit source \
-         would go unstable; use dt <= {dt_max:.6e} s (more particles, a smaller `time.courant`), \
-         or a smaller `material.fluidity`"
-    )]
-    StiffSource {
-        key: String,
-        dt: f64,
-        relaxation: f64,
-        dt_max: f64,
-    },
-    /// The kernel cannot build corrected operators on these particles.
-    #[error("`kernel.h_over_dx` = {h_over_dx}: {reason}; use h/dx > 0.25 so that every support reaches a particle of the other set")]
-    Operators { h_over_dx: f64, reason: String },
-}
-
-impl InputError {
-    /// The dotted key of the scenario the error belongs to (`initial[1].to`).
-    pub fn key(&self) -> &str {
-        match self {
-            InputError::OutOfRange { key, .. }
-            | InputError::Invalid { key, .. }
-            | InputError::Unstable { key, .. }
-            | InputError::StiffSource { key, .. } => key,
-            InputError::Operators { .. } => "kernel.h_over_dx",
-        }
-    }
-}
-
-/// The numbers derived from a valid scenario.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Plan {
-    /// Real-particle spacing (m).
-    pub dx: f64,
-    /// Time step (s).
-    pub dt: f64,
-    /// Courant number c dt / dx.
-    pub courant: f64,
-    /// Elastic wave speed sqrt(E / rho) (m/s).
-    pub wave_speed: f64,
-    /// Number of steps.
-    pub steps: u64,
-    /// Time of the last step (s).
-    pub t_end: f64,
-}
-
-/// What a run holds at least, in bytes ([`Scenario::memory_needed`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MemoryNeed {
-    /// The bar: [`BAR_BYTES_PER_PARTICLE`] per real particle.
-    pub bar: f64,
-    /// The probe histories: one sample per probe and step, from step 0.
-    pub probes: f64,
-    /// The snapshots: one sample per real particle each.
-    pub snapshots: f64,
-}
-
-impl MemoryNeed {
-    /// All parts together.
-    pub fn total(&self) -> f64 {
-        self.bar + self.probes + self.snapshots
-    }
-}
-
-/// The bytes per real particle that any bar holds at least: the state at t^n
-/// and the one being built for t^{n+1}, each five f64 fields and one flag per
-/// particle, and the particle's position. (The stencils, the virtual particles
-/// and the scratch come on top: `tsph bench` measures 88-122 bytes in all.)
-pub const BAR_BYTES_PER_PARTICLE: f64 = {
-    use std::mem::size_of;
-    (2 * (5 * size_of::<f64>() + size_of::<bool>()) + size_of::<f64>()) as f64
-};
-
-/// Relative tolerance within which a requested time counts as a step time.
-const STEP_TOLERANCE: f64 = 1e-9;
-
-/// The first step whose time n dt is at or after t (within round-off).
-pub fn first_step_at_or_after(t: f64, dt: f64) -> u64 {
-    let r = t / dt;
-    let nearest = r.round();
-    if (r - nearest).abs() <= STEP_TOLERANCE * nearest.max(1.0) {
-        nearest as u64
-    } else {
-        r.ceil() as u64
-    }
+/// Whether a Courant number beyond the stability limit is refused.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Stability {
+    /// Refused (the default): the scheme would diverge.
+    #[default]
+    Enforce,
+    /// Accepted, to watch the scheme diverge (`--allow-unstable`).
+    AllowUnstable,
 }
 
 fn out_of_range(key: &str, value: f64, accepted: &str) -> InputError {
@@ -230,7 +47,7 @@ pub const MAX_H_OVER_DX: f64 = 10.0;
 impl Scenario {
     /// Checks every value and derives dx, dt, C and the number of steps. A
     /// Courant number above 1 is refused unless `allow_unstable`.
-    pub fn plan(&self, allow_unstable: bool) -> Result<Plan, InputError> {
+    pub fn plan(&self, stability: Stability) -> Result<Plan, InputError> {
         let length = self.bar.length;
         positive("bar.length", length)?;
         if self.bar.particles < 3 {
@@ -278,7 +95,7 @@ impl Scenario {
             }
         };
         let courant = c * dt / dx;
-        if courant > 1.0 + 1e-12 && !allow_unstable {
+        if courant > 1.0 + 1e-12 && stability == Stability::Enforce {
             return Err(InputError::Unstable {
                 key: key.into(),
                 courant,
@@ -339,28 +156,21 @@ impl Scenario {
         })
     }
 
-    /// A lower bound on the memory a run of this scenario with `plan` holds at
-    /// once, by part: a caller can refuse a run that cannot fit before it
-    /// allocates anything.
-    pub fn memory_needed(&self, plan: &Plan) -> MemoryNeed {
-        let sample = std::mem::size_of::<crate::simulation::Sample>() as f64;
-        let n = self.bar.particles as f64;
-        MemoryNeed {
-            bar: n * BAR_BYTES_PER_PARTICLE,
-            probes: (plan.steps + 1) as f64 * self.output.probes.len() as f64 * sample,
-            snapshots: self.output.snapshots.len() as f64 * n * sample,
-        }
-    }
-
     fn check_material(&self) -> Result<(), InputError> {
         let key = |k: &str| format!("material.{k}");
         positive(&key("density"), self.material.density())?;
         positive(&key("young_modulus"), self.material.young_modulus())?;
-        let (yield_stress, hardening, fluidity, exponent) = match &self.material {
+        if let Some(nu) = self.material.elastic().poisson_ratio {
+            return Err(out_of_range(
+                &key("poisson_ratio"),
+                nu,
+                "a bar is in uniaxial stress, where Poisson's ratio has no effect: remove the key \
+                 (it is read for bodies in two dimensions)",
+            ));
+        }
+        let viscoplastic = match &self.material {
             Material::Elastic(_) => return Ok(()),
-            Material::Viscoplastic(m) => {
-                (m.yield_stress, m.hardening_modulus, m.fluidity, m.exponent)
-            }
+            Material::Viscoplastic(m) => m,
             Material::ViscoplasticDamage(m) => {
                 positive(&key("damage_alpha"), m.damage_alpha)?;
                 if !(m.damage_threshold >= 0.0 && m.damage_threshold.is_finite()) {
@@ -377,9 +187,15 @@ impl Scenario {
                         "must lie in (0, 1]",
                     ));
                 }
-                (m.yield_stress, m.hardening_modulus, m.fluidity, m.exponent)
+                &m.viscoplastic
             }
         };
+        let (yield_stress, hardening, fluidity, exponent) = (
+            viscoplastic.yield_stress,
+            viscoplastic.hardening_modulus,
+            viscoplastic.fluidity,
+            viscoplastic.exponent,
+        );
         positive(&key("yield_stress"), yield_stress)?;
         finite(&key("hardening_modulus"), hardening)?;
         positive(&key("fluidity"), fluidity)?;
@@ -428,26 +244,6 @@ impl Scenario {
         }
         Ok(())
     }
-}
-
-/// The largest stress the loads can produce, Z |v| or |sigma|, at least 1 Pa.
-pub fn load_scale(s: &Scenario, impedance: f64) -> f64 {
-    let mut scale: f64 = 1.0;
-    for iv in &s.initial {
-        scale = scale
-            .max(iv.stress.abs())
-            .max(impedance * iv.velocity.abs());
-    }
-    for end in [&s.left, &s.right] {
-        if let Some(h) = end.history() {
-            let factor = match end.prescribed() {
-                crate::boundary::Prescribed::Stress => 1.0,
-                crate::boundary::Prescribed::Velocity => impedance,
-            };
-            scale = scale.max(factor * h.max_abs());
-        }
-    }
-    scale
 }
 
 fn check_history(key: &str, history: &History) -> Result<(), InputError> {

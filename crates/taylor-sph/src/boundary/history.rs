@@ -1,8 +1,4 @@
-//! Essential boundary conditions at the ends of the bar and their load histories.
-//!
-//! With stress and velocity as unknowns only essential conditions are needed
-//! (paper, end of section 3.3): each end prescribes either the stress or the
-//! velocity as a function of time.
+//! Load histories: prescribed functions of time.
 
 use serde::{Deserialize, Serialize};
 
@@ -18,17 +14,40 @@ const JUMP_TOLERANCE: f64 = 1e-9;
 #[serde(tag = "shape", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum History {
     /// `value` at all times.
-    Constant { value: f64 },
+    Constant {
+        /// The value.
+        value: f64,
+    },
     /// `amplitude` for 0 < t < `duration`, then 0: the paper's H(t0 - t).
-    Pulse { amplitude: f64, duration: f64 },
+    Pulse {
+        /// The value during the pulse.
+        amplitude: f64,
+        /// Its length (s).
+        duration: f64,
+    },
     /// `amplitude * sin^4(pi t / duration)` on [0, `duration`], then 0: a C3 pulse
     /// for convergence studies.
-    SmoothPulse { amplitude: f64, duration: f64 },
+    SmoothPulse {
+        /// The peak value.
+        amplitude: f64,
+        /// Its length (s).
+        duration: f64,
+    },
     /// Piecewise linear through (`times[k]`, `values[k]`), constant beyond the ends.
-    Table { times: Vec<f64>, values: Vec<f64> },
+    Table {
+        /// The times (s), increasing.
+        times: Vec<f64>,
+        /// The values at those times.
+        values: Vec<f64>,
+    },
 }
 
 impl History {
+    /// Zero at all times.
+    pub fn zero() -> Self {
+        History::Constant { value: 0.0 }
+    }
+
     /// The value at time t, the mean of both sides at a jump.
     pub fn value(&self, t: f64) -> f64 {
         0.5 * (self.limit(t, Side::Before) + self.limit(t, Side::After))
@@ -110,55 +129,6 @@ fn table_value(times: &[f64], values: &[f64], t: f64) -> f64 {
     values[k - 1] + s * (values[k] - values[k - 1])
 }
 
-/// The condition at one end of the bar.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum Boundary {
-    /// A free end: stress 0.
-    Free,
-    /// A fixed end: velocity 0.
-    Fixed,
-    /// Prescribed velocity (m/s).
-    Velocity { history: History },
-    /// Prescribed stress (Pa, tension positive).
-    Stress { history: History },
-}
-
-/// Which unknown an end prescribes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Prescribed {
-    Stress,
-    Velocity,
-}
-
-impl Boundary {
-    /// Which unknown this end prescribes.
-    pub fn prescribed(&self) -> Prescribed {
-        match self {
-            Boundary::Free | Boundary::Stress { .. } => Prescribed::Stress,
-            Boundary::Fixed | Boundary::Velocity { .. } => Prescribed::Velocity,
-        }
-    }
-
-    /// The prescribed value at time t (the mean of both sides at a jump).
-    pub fn value(&self, t: f64) -> f64 {
-        self.history().map_or(0.0, |h| h.value(t))
-    }
-
-    /// The prescribed value just after time t.
-    pub fn value_after(&self, t: f64) -> f64 {
-        self.history().map_or(0.0, |h| h.value_after(t))
-    }
-
-    /// The history of a loaded end; `None` for free and fixed ends.
-    pub fn history(&self) -> Option<&History> {
-        match self {
-            Boundary::Free | Boundary::Fixed => None,
-            Boundary::Velocity { history } | Boundary::Stress { history } => Some(history),
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -203,13 +173,5 @@ mod tests {
         assert_eq!(t.value(2.0), 0.0);
         assert_eq!(t.value(9.0), -2.0);
         assert_eq!(t.max_abs(), 2.0);
-    }
-
-    #[test]
-    fn free_and_fixed_ends_prescribe_zero_stress_and_zero_velocity() {
-        assert_eq!(Boundary::Free.prescribed(), Prescribed::Stress);
-        assert_eq!(Boundary::Fixed.prescribed(), Prescribed::Velocity);
-        assert_eq!(Boundary::Free.value(1.0), 0.0);
-        assert_eq!(Boundary::Fixed.value_after(0.0), 0.0);
     }
 }

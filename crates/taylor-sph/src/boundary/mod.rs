@@ -1,0 +1,180 @@
+//! Boundary conditions: what is prescribed, direction by direction, on sets of
+//! boundary particles, with their load histories.
+//!
+//! With stress and velocity as unknowns only essential conditions are needed
+//! (paper, end of section 3.3). In each direction d, a particle of a boundary
+//! with its outward normal along axis a has either its velocity component v_d
+//! or the stress component σ_ad prescribed as a function of time: the normal
+//! stress for d = a, the shear stress otherwise. A [`Region`] gives them for a
+//! set of particles: the two ends of a bar are two regions of one particle.
+
+mod history;
+
+pub use history::History;
+
+use crate::dimension::{Dim, Dimension};
+use serde::{Deserialize, Serialize};
+
+/// What a boundary prescribes in one direction.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Condition {
+    /// The velocity component v_d (m/s).
+    Velocity(History),
+    /// The stress component σ_ad on the boundary, a its normal's axis (Pa,
+    /// tension positive).
+    Stress(History),
+}
+
+impl Condition {
+    /// The history of the prescribed value.
+    pub fn history(&self) -> &History {
+        match self {
+            Condition::Velocity(h) | Condition::Stress(h) => h,
+        }
+    }
+}
+
+/// A boundary condition on a set of boundary particles, direction by direction.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Region<const D: usize> {
+    /// The scenario key the region comes from (`left`), for messages.
+    pub key: String,
+    /// Its real particles.
+    pub particles: Vec<usize>,
+    /// The axis of its outward normal.
+    pub axis: usize,
+    /// The sign of its outward normal along `axis`: -1 or +1.
+    pub outward: f64,
+    /// What it prescribes in each direction.
+    pub conditions: [Condition; D],
+}
+
+/// A field of the state that a condition prescribes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Field {
+    /// The velocity component v_d.
+    Velocity(usize),
+    /// The stress component of index c (in the order of [`Dimension::STRESS`]).
+    Stress(usize),
+}
+
+/// One condition of a region, as a scheme imposes it: a field at a set of
+/// particles, with its history.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Prescribed {
+    /// The field prescribed.
+    pub field: Field,
+    /// The particles where it is.
+    pub particles: Vec<usize>,
+    /// Its value as a function of time.
+    pub history: History,
+}
+
+impl<const D: usize> Region<D>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// The fields this region prescribes, one entry per direction.
+    pub fn prescribed(&self) -> impl Iterator<Item = Prescribed> + '_ {
+        self.conditions.iter().enumerate().map(|(d, condition)| {
+            let field = match condition {
+                Condition::Velocity(_) => Field::Velocity(d),
+                Condition::Stress(_) => Field::Stress(Dim::<D>::component(self.axis, d)),
+            };
+            Prescribed {
+                field,
+                particles: self.particles.clone(),
+                history: condition.history().clone(),
+            }
+        })
+    }
+}
+
+/// The condition at one end of a bar (scenario keys `[left]` and `[right]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum Boundary {
+    /// A free end: stress 0.
+    Free,
+    /// A fixed end: velocity 0.
+    Fixed,
+    /// Prescribed velocity (m/s).
+    Velocity {
+        /// The velocity as a function of time.
+        history: History,
+    },
+    /// Prescribed stress (Pa, tension positive).
+    Stress {
+        /// The stress as a function of time.
+        history: History,
+    },
+}
+
+impl Boundary {
+    /// What this end prescribes along the bar.
+    pub fn condition(&self) -> Condition {
+        match self {
+            Boundary::Free => Condition::Stress(History::zero()),
+            Boundary::Fixed => Condition::Velocity(History::zero()),
+            Boundary::Velocity { history } => Condition::Velocity(history.clone()),
+            Boundary::Stress { history } => Condition::Stress(history.clone()),
+        }
+    }
+
+    /// The history of a loaded end; `None` for free and fixed ends.
+    pub fn history(&self) -> Option<&History> {
+        match self {
+            Boundary::Free | Boundary::Fixed => None,
+            Boundary::Velocity { history } | Boundary::Stress { history } => Some(history),
+        }
+    }
+
+    /// The prescribed value at time t (the mean of both sides at a jump).
+    pub fn value(&self, t: f64) -> f64 {
+        self.history().map_or(0.0, |h| h.value(t))
+    }
+
+    /// The prescribed value just after time t.
+    pub fn value_after(&self, t: f64) -> f64 {
+        self.history().map_or(0.0, |h| h.value_after(t))
+    }
+
+    /// Whether this end prescribes the velocity (else the stress).
+    pub fn prescribes_velocity(&self) -> bool {
+        matches!(self, Boundary::Fixed | Boundary::Velocity { .. })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn free_and_fixed_ends_prescribe_zero_stress_and_zero_velocity() {
+        let Condition::Stress(free) = Boundary::Free.condition() else {
+            panic!("a free end prescribes the stress");
+        };
+        let Condition::Velocity(fixed) = Boundary::Fixed.condition() else {
+            panic!("a fixed end prescribes the velocity");
+        };
+        assert_eq!(free.value(1.0), 0.0);
+        assert_eq!(fixed.value_after(0.0), 0.0);
+    }
+
+    #[test]
+    fn a_region_prescribes_one_field_per_direction() {
+        let region = Region::<2> {
+            key: "top".into(),
+            particles: vec![7, 8],
+            axis: 1,
+            outward: 1.0,
+            conditions: [
+                Condition::Stress(History::zero()),
+                Condition::Velocity(History::zero()),
+            ],
+        };
+        let fields: Vec<Field> = region.prescribed().map(|p| p.field).collect();
+        // The shear stress sxy along x, the velocity vy along the normal.
+        assert_eq!(fields, [Field::Stress(2), Field::Velocity(1)]);
+    }
+}

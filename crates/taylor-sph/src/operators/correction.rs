@@ -1,0 +1,105 @@
+//! The corrected weights of one target (eq. 27-32): Shepard's interpolation,
+//! the first-order corrected gradient and, optionally, the linearly corrected
+//! interpolation.
+
+use super::{OperatorError, Stencils};
+use crate::kernel::{norm, Kernel};
+use crate::particles::ParticleSet;
+use nalgebra::{SMatrix, SVector};
+
+impl<const D: usize> Stencils<D> {
+    /// Appends the corrected stencil of `target` at `x_i` from the sources
+    /// `found`, with the kernel, its smoothing length h and its support radius.
+    pub(super) fn push_target<K: Kernel<D>>(
+        &mut self,
+        target: usize,
+        x_i: [f64; D],
+        found: &[u32],
+        sources: &ParticleSet<D>,
+        (kernel, h, radius): (K, f64, f64),
+    ) -> Result<(), OperatorError> {
+        let start = self.neighbours.len();
+        let mut shepard = 0.0;
+        let mut correction = SMatrix::<f64, D, D>::zeros();
+        for &j in found {
+            let j_us = j as usize;
+            let x_j = sources.positions[j_us];
+            let omega = sources.volumes[j_us];
+            let x_ij: [f64; D] = std::array::from_fn(|a| x_i[a] - x_j[a]);
+            let w = omega * kernel.value(norm(x_ij), h);
+            let grad_w = SVector::<f64, D>::from(kernel.gradient(x_ij, h)) * omega;
+            let x_ji = -SVector::<f64, D>::from(x_ij);
+            correction += grad_w * x_ji.transpose();
+            shepard += w;
+            self.neighbours.push(j);
+            self.value.push(w);
+            self.gradient.push(grad_w.into());
+        }
+        let position = || x_i.to_vec();
+        if shepard <= 0.0 {
+            return Err(OperatorError::NoNeighbours {
+                target,
+                position: position(),
+                radius,
+            });
+        }
+        // A condition number (Frobenius) above 1e10 leaves fewer than six
+        // significant digits in the weights: treat it as singular.
+        let inverse = correction
+            .try_inverse()
+            .filter(|inv| (inv.norm() * correction.norm()).is_finite())
+            .filter(|inv| inv.norm() * correction.norm() < 1e10)
+            .ok_or_else(|| OperatorError::SingularCorrection {
+                target,
+                position: position(),
+                neighbours: found.len(),
+            })?;
+        let mut self_weight = SVector::<f64, D>::zeros();
+        for k in start..self.neighbours.len() {
+            self.value[k] /= shepard;
+            let g = inverse * SVector::<f64, D>::from(self.gradient[k]);
+            self_weight -= g;
+            self.gradient[k] = g.into();
+        }
+        self.self_gradient.push(self_weight.into());
+        self.offsets.push(self.neighbours.len());
+        Ok(())
+    }
+
+    /// Replaces the Shepard weights of `target` by first-order corrected ones,
+    /// phi_J = w_J (alpha + beta . d_J) with d_J = x_J - x_I and w_J the Shepard
+    /// weights: sum phi_J = 1 and sum phi_J d_J = 0 give, with the moments
+    /// m0 = sum w, m1 = sum w d, M2 = sum w d d^T,
+    /// alpha = 1 / (m0 - m1^T M2^-1 m1) and beta = -alpha M2^-1 m1.
+    pub(super) fn correct_linearly(&mut self, x_i: [f64; D], sources: &ParticleSet<D>) {
+        let e = self.self_gradient.len() - 1;
+        let range = self.offsets[e]..self.offsets[e + 1];
+        let offset = |k: usize| {
+            let x_j = sources.positions[self.neighbours[k] as usize];
+            SVector::<f64, D>::from(std::array::from_fn(|a| x_j[a] - x_i[a]))
+        };
+        let (mut m0, mut m1, mut m2) = (
+            0.0,
+            SVector::<f64, D>::zeros(),
+            SMatrix::<f64, D, D>::zeros(),
+        );
+        for k in range.clone() {
+            let (w, d) = (self.value[k], offset(k));
+            m0 += w;
+            m1 += d * w;
+            m2 += d * d.transpose() * w;
+        }
+        let Some(inverse) = m2.try_inverse().filter(|inv| inv.norm() * m2.norm() < 1e10) else {
+            return;
+        };
+        let schur = m0 - (m1.transpose() * inverse * m1)[0];
+        if schur.is_nan() || schur <= 1e-10 * m0 {
+            return;
+        }
+        let alpha = 1.0 / schur;
+        let beta = inverse * m1 * (-alpha);
+        for k in range {
+            self.value[k] *= alpha + beta.dot(&offset(k));
+        }
+    }
+}

@@ -1,0 +1,243 @@
+//! Corrected SPH operators from one particle set to another, stored as compact stencils.
+//!
+//! With a Lagrangian kernel (paper, section 3.2.1) the neighbours never change,
+//! so every weight of the corrected interpolation (eq. 27-28) and of the
+//! first-order corrected gradient (eq. 31-32) is computed once:
+//! - `neighbours.rs`: which sources lie in a target's support;
+//! - `correction.rs`: the corrected weights of one target (eq. 27-32);
+//! - `uniform.rs`: one stored copy of the interior stencil of a uniform lattice;
+//! - `stencils.rs`: their storage and the queries the schemes make.
+
+mod correction;
+mod neighbours;
+mod stencils;
+mod uniform;
+
+pub use stencils::{Neighbour, Stencils};
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Which correction the interpolation carries.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Interpolation {
+    /// Shepard's zeroth-order correction, eq. 27-28: exact for constant fields.
+    /// On a stencil that is not symmetric (near the ends of a bar) it is first
+    /// order only, which limits the global accuracy to O(dx) on fine grids.
+    #[default]
+    Shepard,
+    /// First-order correction: weights Omega_J W_IJ (alpha + beta . (x_J - x_I))
+    /// with alpha, beta chosen so that linear fields are exact. Identical to
+    /// Shepard on a symmetric stencil; where the neighbours cannot fix a linear
+    /// field (a single neighbour, or all on one line in 2D), it falls back to
+    /// Shepard.
+    Linear,
+}
+
+/// Why a set of corrected weights could not be built.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum OperatorError {
+    /// The kernel support of a target particle holds no source particle with a
+    /// positive weight, so the Shepard denominator of eq. 28 vanishes.
+    #[error("particle {target} at {position:?} has no neighbour inside the kernel support (radius {radius:.6e} m)")]
+    NoNeighbours {
+        /// The target particle.
+        target: usize,
+        /// Its position (m).
+        position: Vec<f64>,
+        /// The support radius 2h (m).
+        radius: f64,
+    },
+    /// The gradient correction matrix of eq. 32 is singular: the neighbours do
+    /// not span the D directions (too few of them, or all on one line or plane).
+    #[error("particle {target} at {position:?} has {neighbours} neighbours that do not span every direction: the gradient correction (eq. 32) is singular")]
+    SingularCorrection {
+        /// The target particle.
+        target: usize,
+        /// Its position (m).
+        position: Vec<f64>,
+        /// The sources in its support.
+        neighbours: usize,
+    },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kernel::CubicBSpline;
+    use crate::particles::ParticleSet;
+
+    /// A lattice and the same lattice shifted by half a spacing along every axis
+    /// (the D-dimensional analogue of the real and virtual particles of the bar).
+    fn staggered<const D: usize>(n: usize) -> (ParticleSet<D>, ParticleSet<D>) {
+        let sources = ParticleSet::lattice([0.0; D], 0.1, [n; D]);
+        let targets = ParticleSet::lattice([0.05; D], 0.1, [n - 1; D]);
+        (sources, targets)
+    }
+
+    fn check_linear_reproduction<const D: usize>(n: usize, h_over_dx: f64) {
+        let (sources, targets) = staggered::<D>(n);
+        let b: [f64; D] = std::array::from_fn(|a| 0.7 - 1.3 * a as f64);
+        let linear = |x: [f64; D]| 2.5 + (0..D).map(|a| b[a] * x[a]).sum::<f64>();
+        // Both directions: sources -> targets and targets -> sources, the end
+        // particles (lattice corners, whose stencils are one-sided) included.
+        for (from, to) in [(&sources, &targets), (&targets, &sources)] {
+            let st = Stencils::build(
+                to,
+                from,
+                CubicBSpline,
+                h_over_dx * 0.1,
+                Interpolation::Shepard,
+            )
+            .unwrap();
+            let f: Vec<f64> = from.positions.iter().map(|&x| linear(x)).collect();
+            let ones = vec![1.0; from.len()];
+            for (i, &x) in to.positions.iter().enumerate() {
+                // Shepard interpolation reproduces constants everywhere (eq. 27).
+                assert!((st.interpolate_at(i, &ones) - 1.0).abs() < 1e-12);
+                // The corrected gradient of a linear field is exact everywhere (eq. 31).
+                let g = st.gradient_at(i, &f, linear(x));
+                for a in 0..D {
+                    assert!((g[a] - b[a]).abs() < 1e-12, "D={D} i={i}: {g:?} vs {b:?}");
+                }
+                let g0 = st.gradient_at(i, &ones, 1.0);
+                assert!(g0.iter().all(|c| c.abs() < 1e-12));
+            }
+        }
+    }
+
+    #[test]
+    fn operators_reproduce_constant_and_linear_fields_in_1d() {
+        for h in [0.3, 0.6, 1.0, 1.5, 2.5] {
+            check_linear_reproduction::<1>(21, h);
+        }
+    }
+
+    #[test]
+    fn operators_reproduce_constant_and_linear_fields_in_2d() {
+        for h in [0.9, 1.0, 1.5] {
+            check_linear_reproduction::<2>(9, h);
+        }
+    }
+
+    #[test]
+    fn operators_reproduce_constant_and_linear_fields_in_3d() {
+        for h in [0.9, 1.0, 1.3] {
+            check_linear_reproduction::<3>(6, h);
+        }
+    }
+
+    #[test]
+    fn interpolation_reproduces_linear_fields_where_the_stencil_is_symmetric() {
+        let (sources, targets) = staggered::<2>(9);
+        // 2h = 0.12 reaches the four corners of each cell (0.0707 away) and no further (0.158).
+        let st = Stencils::build(
+            &targets,
+            &sources,
+            CubicBSpline,
+            0.06,
+            Interpolation::Shepard,
+        )
+        .unwrap();
+        let f: Vec<f64> = sources
+            .positions
+            .iter()
+            .map(|x| 1.0 + 3.0 * x[0] - x[1])
+            .collect();
+        // Every target of the staggered lattice sits at the centre of its 2 x 2 stencil.
+        for (i, x) in targets.positions.iter().enumerate() {
+            assert!((st.interpolate_at(i, &f) - (1.0 + 3.0 * x[0] - x[1])).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn a_support_that_reaches_no_source_is_an_error_not_a_nan() {
+        let (sources, targets) = staggered::<1>(11);
+        // 2h = 0.04 < 0.05, the distance to the nearest source.
+        let err = Stencils::build(
+            &targets,
+            &sources,
+            CubicBSpline,
+            0.02,
+            Interpolation::Shepard,
+        )
+        .unwrap_err();
+        assert!(
+            matches!(err, OperatorError::NoNeighbours { target: 0, .. }),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn a_lattice_corner_with_a_single_neighbour_cannot_correct_a_2d_gradient() {
+        let (sources, targets) = staggered::<2>(9);
+        // 2h = 0.12: the corner source (0, 0) sees only the target (0.05, 0.05).
+        let err = Stencils::build(
+            &sources,
+            &targets,
+            CubicBSpline,
+            0.06,
+            Interpolation::Shepard,
+        )
+        .unwrap_err();
+        assert!(
+            matches!(
+                err,
+                OperatorError::SingularCorrection {
+                    target: 0,
+                    neighbours: 1,
+                    ..
+                }
+            ),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn neighbours_on_one_line_cannot_correct_a_2d_gradient() {
+        let sources = ParticleSet::<2>::lattice([0.0, 0.0], 0.1, [5, 1]);
+        let targets = ParticleSet::<2>::lattice([0.2, 0.0], 0.1, [1, 1]);
+        let err = Stencils::build(
+            &targets,
+            &sources,
+            CubicBSpline,
+            0.1,
+            Interpolation::Shepard,
+        )
+        .unwrap_err();
+        assert!(
+            matches!(err, OperatorError::SingularCorrection { .. }),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn nearest_neighbour_stencils_of_the_bar_are_centred_differences() {
+        let bar = crate::particles::Body::bar(1.0, 11);
+        let dx = bar.spacing;
+        let st = Stencils::build(
+            &bar.virtual_,
+            &bar.real,
+            CubicBSpline,
+            0.7 * dx,
+            Interpolation::Shepard,
+        )
+        .unwrap();
+        assert_eq!(st.max_neighbours(), 2);
+        let f: Vec<f64> = (0..11).map(|i| (i * i) as f64).collect();
+        for i in 0..10 {
+            let mid = st.interpolate_at(i, &f);
+            assert!(
+                (mid - 0.5 * (f[i] + f[i + 1])).abs() < 1e-13 * f[i + 1],
+                "{i}: {mid}"
+            );
+            let d = st.derivative_at(i, &f, mid);
+            let centred = (f[i + 1] - f[i]) / dx;
+            assert!(
+                (d - centred).abs() < 1e-13 * centred,
+                "{i}: {d} vs {centred}"
+            );
+        }
+    }
+}

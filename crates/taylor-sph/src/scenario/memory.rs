@@ -1,0 +1,149 @@
+//! A lower bound on the memory of a run, so that a run that cannot fit is
+//! refused before it allocates anything.
+
+use super::{InputError, Plan, Scenario};
+
+/// What a run holds at least, in bytes ([`Scenario::memory_needed`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MemoryNeed {
+    /// The bar: [`BAR_BYTES_PER_PARTICLE`] per real particle.
+    pub bar: f64,
+    /// The probe histories: one sample per probe and step, from step 0.
+    pub probes: f64,
+    /// The snapshots: one sample per real particle each.
+    pub snapshots: f64,
+}
+
+impl MemoryNeed {
+    /// All parts together.
+    pub fn total(&self) -> f64 {
+        self.bar + self.probes + self.snapshots
+    }
+}
+
+/// The bytes per real particle that any bar holds at least: the state at t^n
+/// and the one being built for t^{n+1}, each five f64 fields and one flag per
+/// particle, and the particle's position. (The stencils, the virtual particles
+/// and the scratch come on top: `tsph bench` measures 88-122 bytes in all.)
+pub const BAR_BYTES_PER_PARTICLE: f64 = {
+    use std::mem::size_of;
+    (2 * (5 * size_of::<f64>() + size_of::<bool>()) + size_of::<f64>()) as f64
+};
+
+impl Scenario {
+    /// A lower bound on the memory a run of this scenario with `plan` holds at
+    /// once, by part: a caller can refuse a run that cannot fit before it
+    /// allocates anything.
+    pub fn memory_needed(&self, plan: &Plan) -> MemoryNeed {
+        let sample = std::mem::size_of::<crate::records::Sample<1>>() as f64;
+        let n = self.bar.particles as f64;
+        MemoryNeed {
+            bar: n * BAR_BYTES_PER_PARTICLE,
+            probes: (plan.steps + 1) as f64 * self.output.probes.len() as f64 * sample,
+            snapshots: self.output.snapshots.len() as f64 * n * sample,
+        }
+    }
+
+    /// Refuses the run if `runs` runs of it at once need more than
+    /// `available` bytes, naming the key of the largest part of the need.
+    pub fn check_memory(&self, plan: &Plan, available: f64, runs: usize) -> Result<(), InputError> {
+        let need = self.memory_needed(plan);
+        let total = runs as f64 * need.total();
+        if total <= available {
+            return Ok(());
+        }
+        let parts = [
+            (need.bar, "bar.particles", self.bar.particles.to_string()),
+            (
+                need.probes,
+                "output.probes",
+                format!("{} probes", self.output.probes.len()),
+            ),
+            (
+                need.snapshots,
+                "output.snapshots",
+                format!("{} snapshots", self.output.snapshots.len()),
+            ),
+        ];
+        let (_, key, value) = parts
+            .into_iter()
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .expect("three parts");
+        let gb = |bytes: f64| format!("{:.1} GB", bytes / 1e9);
+        let at_once = if runs > 1 {
+            format!(", {runs} runs at once")
+        } else {
+            String::new()
+        };
+        Err(InputError::Invalid {
+            key: key.to_string(),
+            message: format!(
+                "{value}: the run needs at least {} of memory (the bar {}, the probe histories {} over \
+                 {} steps, the snapshots {}{at_once}), more than the {} available; use fewer particles, \
+                 probes, steps or snapshots{}",
+                gb(total),
+                gb(need.bar),
+                gb(need.probes),
+                plan.steps,
+                gb(need.snapshots),
+                gb(available),
+                if runs > 1 { ", or fewer --jobs" } else { "" }
+            ),
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::problems::damage_bar;
+
+    fn bar(particles: usize) -> Scenario {
+        let mut s = damage_bar();
+        s.bar.particles = particles;
+        s.time.end = 1e-9;
+        s.output = Default::default();
+        s
+    }
+
+    /// The memory check of a bar's plan.
+    fn check(s: &Scenario, runs: usize, available: f64) -> Result<(), InputError> {
+        let plan = s.plan(Default::default()).unwrap();
+        s.check_memory(&plan, available, runs)
+    }
+
+    #[test]
+    fn a_bar_beyond_the_available_memory_is_refused_naming_its_particles() {
+        // 2e9 particles of at least 90 bytes: 180 GB.
+        let err = check(&bar(2_000_000_000), 1, 64e9).unwrap_err();
+        assert_eq!(err.key(), "bar.particles");
+        let text = err.to_string();
+        assert!(text.starts_with("`bar.particles`: 2000000000: "), "{text}");
+        assert!(text.contains("at least 180.0 GB"), "{text}");
+        assert!(text.contains("more than the 64.0 GB available"), "{text}");
+        assert!(check(&bar(2_000_000_000), 1, 200e9).is_ok());
+        // Two runs at once need twice as much.
+        assert!(check(&bar(1_000_000_000), 1, 100e9).is_ok());
+        let text = check(&bar(1_000_000_000), 2, 100e9)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            text.contains("2 runs at once") && text.contains("--jobs"),
+            "{text}"
+        );
+    }
+
+    #[test]
+    fn long_probe_histories_and_many_snapshots_are_blamed_on_their_keys() {
+        let mut s = bar(1_000_001);
+        s.output.snapshots = vec![1e-9; 1000];
+        // 1000 snapshots of 1e6 samples of 56 bytes: 56 GB, against 0.09 GB of bar.
+        assert_eq!(check(&s, 1, 20e9).unwrap_err().key(), "output.snapshots");
+        let mut s = bar(1001);
+        s.time.end = 1.0;
+        s.output.probes = vec![0.0; 100];
+        // 1.9e6 steps of 100 probes: 10.9 GB.
+        assert_eq!(check(&s, 1, 1e9).unwrap_err().key(), "output.probes");
+        assert!(check(&s, 1, 20e9).is_ok());
+    }
+}

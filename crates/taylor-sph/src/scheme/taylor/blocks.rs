@@ -1,0 +1,90 @@
+//! The blocks of a fused step: ranges of real particles advanced together,
+//! with the virtual particles their second step reads and the real particles
+//! the first step of those reads.
+
+use crate::operators::Stencils;
+use std::ops::Range;
+
+/// Real particles per block of the fused step: a block's fields at its virtual
+/// particles (up to 13 arrays of about BLOCK values in 1D) stay in the core's
+/// cache.
+pub(crate) const BLOCK: usize = 1024;
+
+/// its second step reads and the real particles their first step reads.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Block {
+    pub(super) reals: Range<usize>,
+    pub(super) virtuals: Range<usize>,
+    pub(super) sources: Range<usize>,
+    /// The reach of the first and of the second step's stencils ([`extent`]).
+    pub(super) reach: [Reach; 2],
+}
+
+/// Target i of a block reads only sources in [i - behind, i + ahead].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Reach {
+    behind: isize,
+    ahead: isize,
+}
+
+/// The smallest range that holds both `a` and `b`; `a` if `b` is empty.
+pub(super) fn hull(a: Range<usize>, b: Range<usize>) -> Range<usize> {
+    match (a.is_empty(), b.is_empty()) {
+        (_, true) => a,
+        (true, false) => b,
+        _ => a.start.min(b.start)..a.end.max(b.end),
+    }
+}
+
+/// The targets of `targets` whose stencils (of reach `reach`) may read a source
+/// of `sources`, as a range (empty at `targets.start` if none).
+pub(super) fn reading(sources: Range<usize>, reach: Reach, targets: Range<usize>) -> Range<usize> {
+    if sources.is_empty() || reach.behind == isize::MIN {
+        return targets.start..targets.start;
+    }
+    let clamp = |x: isize| (x.max(targets.start as isize) as usize).min(targets.end);
+    let lo = clamp(sources.start as isize - reach.ahead);
+    let hi = clamp(sources.end as isize + reach.behind);
+    lo..hi.max(lo)
+}
+
+/// The smallest range of sources that holds every neighbour of `targets`
+/// (`0..0` if none), and how far their stencils reach (the [`Reach`] of the
+/// block), from one walk over the stencils.
+fn extent<const D: usize>(stencils: &Stencils<D>, targets: Range<usize>) -> (Range<usize>, Reach) {
+    let (mut lo, mut hi) = (usize::MAX, 0);
+    let (mut behind, mut ahead) = (isize::MIN, isize::MIN);
+    for i in targets {
+        stencils.for_each_neighbour(i, |j, _, _| {
+            lo = lo.min(j);
+            hi = hi.max(j + 1);
+            let d = j as isize - i as isize;
+            behind = behind.max(-d);
+            ahead = ahead.max(d);
+        });
+    }
+    let span = if lo < hi { lo..hi } else { 0..0 };
+    (span, Reach { behind, ahead })
+}
+
+/// The blocks of `nr` real particles.
+pub(super) fn blocks<const D: usize>(
+    nr: usize,
+    real_to_virtual: &Stencils<D>,
+    virtual_to_real: &Stencils<D>,
+) -> Vec<Block> {
+    (0..nr)
+        .step_by(BLOCK)
+        .map(|a| {
+            let reals = a..(a + BLOCK).min(nr);
+            let (virtuals, second) = extent(virtual_to_real, reals.clone());
+            let (sources, first) = extent(real_to_virtual, virtuals.clone());
+            Block {
+                reals,
+                virtuals,
+                sources,
+                reach: [first, second],
+            }
+        })
+        .collect()
+}

@@ -1,0 +1,391 @@
+//! The two-step Taylor scheme of the paper (eq. 16-23) with the corrected SPH
+//! space discretisation (eq. 33-34), for the balance laws of
+//! [`crate::balance`] in D dimensions.
+//!
+//! First step (eq. 19, 33), at the virtual particles:
+//!   U^{n+1/2} = U^n + dt/2 (S - A U_x)^n,
+//! with U^n, S^n and the gradients of U^n interpolated from the real particles
+//! (eq. 27, 31). Second step (eq. 23, 34), at the real particles:
+//!   U^{n+1} = U^n + dt (S^{n+1/2} + A^n U_x^n - A^{n+1/2} U_x^n - A^n U_x^{n+1/2}),
+//! with the half-step fields interpolated from the virtual particles. The
+//! internal variables follow the same two steps: κ^{n+1/2} = κ^n + dt/2 κ̇^n and
+//! κ^{n+1} = κ^n + dt κ̇^{n+1/2}, ε likewise with sym(∇v); the damage is D(κ)
+//! (eq. 9) at each stage.
+//!
+//! A step is fused over blocks of real particles (`blocks.rs`): a block
+//! gathers, at the virtual particles its real particles read, the fields at
+//! t^n and takes the half step there, then gathers those at its real particles
+//! and takes the full step (`kernel.rs`), so that nothing at the virtual
+//! particles leaves the core's cache. The virtual particles next to a block's
+//! edges are computed by both neighbouring blocks, from the same data: the
+//! result depends neither on the blocks nor on the threads that run them. The
+//! material rates of the new state, which the failure prediction and the
+//! energy account read, are found once and kept with the state for the next
+//! step's first stage.
+
+mod blocks;
+mod kernel;
+mod rest;
+mod scratch;
+
+pub(crate) use blocks::BLOCK;
+
+use super::observe::{Observer, Unobserved};
+use super::step::{end_step, field_value, Failed, Problem, SchemeError, StepInfo, PARALLEL_MIN};
+use crate::dimension::{Dim, Dimension};
+use crate::material::{Material, Model};
+use crate::operators::Stencils;
+use crate::parallel::run_tasks;
+use crate::state::{MaterialRates, State};
+use blocks::{blocks, Block};
+use kernel::{advance, Constraint, Out, Outcome, PerStrain, PerStress, StepContext};
+use rest::moving_range;
+use scratch::Scratch;
+use std::sync::{Mutex, PoisonError};
+
+/// Blocks per parallel task of a step: a step is cut into many tasks, so that
+/// a worker that is done takes over blocks of one that is behind; with a few
+/// large tasks a worker slowed by the machine held up every step
+/// (`docs/performance.md`).
+const BLOCKS_PER_TASK: usize = 4;
+
+/// The scheme for one body: its problem, operators and work arrays. It holds
+/// no state of the body between steps.
+#[derive(Debug, Clone)]
+pub struct TaylorScheme<const D: usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    problem: Problem<D>,
+    real_to_virtual: Stencils<D>,
+    virtual_to_real: Stencils<D>,
+    work: Work<D>,
+}
+
+/// Work arrays of the steps, allocated once.
+#[derive(Debug, Clone)]
+struct Work<const D: usize> {
+    blocks: Vec<Block>,
+    /// The longest virtual and real ranges of a block.
+    scratch_len: (usize, usize),
+    /// One per worker.
+    scratch: Vec<Scratch>,
+    /// The prescribed fields, sorted by particle: (particle, field, which
+    /// entry of `Problem::prescribed`).
+    order: Vec<(usize, crate::boundary::Field, usize)>,
+    /// The prescribed fields of the step being taken, in the order of `order`.
+    constraints: Vec<Constraint>,
+    /// The next state at the real particles.
+    next: State<D>,
+}
+
+impl<const D: usize> TaylorScheme<D>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// The scheme of `problem` with the corrected stencils from the real to
+    /// the virtual particles and back.
+    pub fn new(
+        problem: Problem<D>,
+        (real_to_virtual, virtual_to_real): (Stencils<D>, Stencils<D>),
+    ) -> Self {
+        let nr = virtual_to_real.len();
+        let blocks = blocks(nr, &real_to_virtual, &virtual_to_real);
+        let scratch_len = blocks.iter().fold((0, 0), |(v, r), b| {
+            (v.max(b.virtuals.len()), r.max(b.reals.len()))
+        });
+        let inelastic = problem.material.is_inelastic();
+        let mut order: Vec<_> = problem
+            .prescribed
+            .iter()
+            .enumerate()
+            .flat_map(|(k, p)| p.particles.iter().map(move |&i| (i, p.field, k)))
+            .collect();
+        order.sort_by_key(|&(i, _, _)| i);
+        let mut next = State::zeros(nr);
+        next.rates = if inelastic {
+            rates_arrays::<D>(nr, blocks.len())
+        } else {
+            MaterialRates {
+                active: vec![0..0; blocks.len()],
+                ..MaterialRates::default()
+            }
+        };
+        let work = Work {
+            scratch: vec![Scratch::new::<D>(inelastic, scratch_len)],
+            blocks,
+            scratch_len,
+            constraints: Vec::with_capacity(order.len()),
+            order,
+            next,
+        };
+        Self {
+            problem,
+            real_to_virtual,
+            virtual_to_real,
+            work,
+        }
+    }
+
+    /// The problem: time step, material, prescribed fields.
+    pub fn problem(&self) -> &Problem<D> {
+        &self.problem
+    }
+
+    /// The time step (s).
+    pub fn dt(&self) -> f64 {
+        self.problem.dt
+    }
+
+    /// The stencils from the real to the virtual particles.
+    pub fn real_to_virtual(&self) -> &Stencils<D> {
+        &self.real_to_virtual
+    }
+
+    /// The stencils from the virtual to the real particles.
+    pub fn virtual_to_real(&self) -> &Stencils<D> {
+        &self.virtual_to_real
+    }
+
+    /// Bytes of the work arrays: the next state, and the scratch of one worker
+    /// per thread of the current pool.
+    pub fn work_bytes(&self) -> usize {
+        let w = &self.work;
+        let workers = rayon::current_num_threads().max(w.scratch.len());
+        w.next.heap_bytes()
+            + workers * w.scratch[0].bytes()
+            + w.blocks.capacity() * std::mem::size_of::<Block>()
+    }
+
+    /// Advances `state` by one step, or leaves it untouched and says why not.
+    pub fn step(&mut self, state: &mut State<D>) -> Result<StepInfo<D>, SchemeError> {
+        self.step_observed(state, None::<&Unobserved>)
+            .map(|(info, _)| info)
+    }
+
+    /// As [`TaylorScheme::step`], with `observer` watching each block of the
+    /// new state as the step writes it; its summary of the whole new state.
+    pub fn step_observed<O: Observer<D>>(
+        &mut self,
+        state: &mut State<D>,
+        observer: Option<&O>,
+    ) -> Result<(StepInfo<D>, Option<O::Summary>), SchemeError> {
+        match self.problem.material.clone() {
+            Material::Elastic(m) => self.step_with::<false, _, O>(&m, state, observer),
+            Material::Viscoplastic(m) => self.step_with::<true, _, O>(&m, state, observer),
+            Material::ViscoplasticDamage(m) => self.step_with::<true, _, O>(&m, state, observer),
+        }
+    }
+
+    /// The prescribed fields over the step from `state` to t_next.
+    fn constrain(&mut self, state: &State<D>, t_next: f64) {
+        let next: Vec<f64> = self
+            .problem
+            .prescribed
+            .iter()
+            .map(|p| p.history.value(t_next))
+            .collect();
+        let constraints = &mut self.work.constraints;
+        constraints.clear();
+        constraints.extend(self.work.order.iter().map(|&(i, field, k)| Constraint {
+            particle: i,
+            field,
+            centred: 0.5 * (field_value(state, field, i) + next[k]),
+            next: next[k],
+        }));
+    }
+
+    /// One step with the model `material` (that of the body), block by block:
+    /// on the calling thread for short bodies or a pool of one thread, else in
+    /// tasks of a few blocks on the caller's rayon pool.
+    fn step_with<const INELASTIC: bool, M: Model, O: Observer<D>>(
+        &mut self,
+        material: &M,
+        state: &mut State<D>,
+        observer: Option<&O>,
+    ) -> Result<(StepInfo<D>, Option<O::Summary>), SchemeError> {
+        let t_next = (state.step + 1) as f64 * self.problem.dt;
+        if INELASTIC && !state.rates.known {
+            find_rates(material, state, &self.work.blocks);
+        }
+        // The state becomes the next step's work: one range of kept rates per block.
+        state.rates.active.resize(self.work.blocks.len(), 0..0);
+        self.constrain(state, t_next);
+        let Work {
+            blocks,
+            scratch_len,
+            scratch,
+            next,
+            constraints,
+            ..
+        } = &mut self.work;
+        let context = StepContext {
+            dt: self.problem.dt,
+            material,
+            balance: &self.problem.balance,
+            real_to_virtual: &self.real_to_virtual,
+            virtual_to_real: &self.virtual_to_real,
+            state,
+            constraints,
+            bounds: self.problem.bounds,
+            observer,
+        };
+        let n = state.len();
+        let mut outcomes = vec![Outcome::<O::Summary>::default(); blocks.len()];
+        let threads = rayon::current_num_threads();
+        let mut outs = cut(next);
+        if n >= PARALLEL_MIN && threads > 1 {
+            while scratch.len() < threads {
+                scratch.push(Scratch::new::<D>(INELASTIC, *scratch_len));
+            }
+            // One scratch per worker, found by the worker's index in the pool; the
+            // lock is never contended, it only proves that to the compiler.
+            let slots: Vec<Mutex<&mut Scratch>> = scratch.iter_mut().map(Mutex::new).collect();
+            let (context, slots) = (&context, &slots);
+            run_tasks(
+                outs.chunks_mut(BLOCKS_PER_TASK)
+                    .zip(blocks.chunks(BLOCKS_PER_TASK))
+                    .zip(outcomes.chunks_mut(BLOCKS_PER_TASK))
+                    .map(|((outs, blocks), outcomes)| {
+                        move || {
+                            let worker = rayon::current_thread_index().unwrap_or(0) % slots.len();
+                            let mut scratch =
+                                slots[worker].lock().unwrap_or_else(PoisonError::into_inner);
+                            for ((out, block), outcome) in outs.iter_mut().zip(blocks).zip(outcomes)
+                            {
+                                *outcome = advance::<D, INELASTIC, M, O>(
+                                    context,
+                                    block,
+                                    &mut scratch,
+                                    out,
+                                );
+                            }
+                        }
+                    }),
+            );
+        } else {
+            for ((out, block), outcome) in
+                outs.iter_mut().zip(blocks.iter()).zip(outcomes.iter_mut())
+            {
+                *outcome = advance::<D, INELASTIC, M, O>(&context, block, &mut scratch[0], out);
+            }
+        }
+        drop(outs);
+        let newly_failed = if INELASTIC && outcomes.iter().any(|o| o.failures) {
+            Failed::newly(state, next)
+        } else {
+            Vec::new()
+        };
+        let suspect = outcomes.iter().any(|o| !o.finite);
+        let summary = observer.and_then(|_| outcomes.iter().map(|o| o.summary).reduce(O::then));
+        next.rates.known = INELASTIC;
+        let info = end_step(&self.problem, (state, next, t_next), suspect, newly_failed)?;
+        Ok((info, summary))
+    }
+}
+
+/// Arrays for the material rates of `n` particles in `blocks` blocks, all zero.
+fn rates_arrays<const D: usize>(n: usize, blocks: usize) -> MaterialRates
+where
+    Dim<D>: Dimension<D>,
+{
+    MaterialRates {
+        known: false,
+        source: (0..Dim::<D>::STRESS.len()).map(|_| vec![0.0; n]).collect(),
+        kappa: vec![0.0; n],
+        active: vec![0..0; blocks],
+    }
+}
+
+/// Finds the material rates of `state` where no step has: the particles that
+/// are not at rest, block by block, and the rates of those that have not
+/// failed.
+fn find_rates<const D: usize, M: Model>(material: &M, state: &mut State<D>, blocks: &[Block])
+where
+    Dim<D>: Dimension<D>,
+{
+    let mut rates = rates_arrays::<D>(state.len(), blocks.len());
+    let mut rest = Vec::new();
+    for (b, block) in blocks.iter().enumerate() {
+        let reals = block.reals.clone();
+        rest.clear();
+        rest.extend(
+            reals
+                .clone()
+                .map(|i| u8::from(!state.failed[i] & material.at_rest(&state.point(i)))),
+        );
+        let moving = moving_range(&rest);
+        for m in moving.clone() {
+            let i = reals.start + m;
+            if rest[m] == 0 && !state.failed[i] {
+                let r = material.rates(&state.point(i));
+                rates.kappa[i] = r.kappa;
+                for (c, source) in rates.source.iter_mut().enumerate() {
+                    source[i] = r.source[c];
+                }
+            }
+        }
+        rates.active[b] = moving;
+    }
+    rates.known = true;
+    state.rates = rates;
+}
+
+/// `next` cut into the blocks' parts.
+fn cut<const D: usize>(next: &mut State<D>) -> Vec<Out<'_, D>>
+where
+    Dim<D>: Dimension<D>,
+{
+    use crate::dimension::Components;
+    let State {
+        velocity,
+        stress,
+        strain,
+        kappa,
+        damage,
+        failed,
+        rates,
+        ..
+    } = next;
+    let blocks = kappa.len().div_ceil(BLOCK);
+    let mut v: [_; D] = {
+        let mut arrays = velocity.iter_mut();
+        std::array::from_fn(|_| arrays.next().expect("D components").chunks_mut(BLOCK))
+    };
+    let mut s = {
+        let mut arrays = stress.iter_mut();
+        PerStress::<D, _>::from_fn(|_| arrays.next().expect("a component").chunks_mut(BLOCK))
+    };
+    let mut e = {
+        let mut arrays = strain.iter_mut();
+        PerStrain::<D, _>::from_fn(|_| arrays.next().expect("a component").chunks_mut(BLOCK))
+    };
+    // The kept rates of an elastic body are empty.
+    let mut source = {
+        let mut arrays = rates.source.iter_mut();
+        PerStress::<D, _>::from_fn(|_| arrays.next().map(|a| a.chunks_mut(BLOCK)))
+    };
+    let mut kappa = kappa.chunks_mut(BLOCK);
+    let mut damage = damage.chunks_mut(BLOCK);
+    let mut failed = failed.chunks_mut(BLOCK);
+    let mut kappa_rate = rates.kappa.chunks_mut(BLOCK);
+    let mut active = rates.active.iter_mut();
+    (0..blocks)
+        .map(|_| Out {
+            velocity: std::array::from_fn(|a| v[a].next().expect("a block")),
+            stress: PerStress::<D, &mut [f64]>::from_fn(|c| s[c].next().expect("a block")),
+            strain: PerStrain::<D, &mut [f64]>::from_fn(|c| e[c].next().expect("a block")),
+            kappa: kappa.next().expect("a block"),
+            damage: damage.next().expect("a block"),
+            failed: failed.next().expect("a block"),
+            source: PerStress::<D, &mut [f64]>::from_fn(|c| {
+                source[c]
+                    .as_mut()
+                    .and_then(|s| s.next())
+                    .unwrap_or_default()
+            }),
+            kappa_rate: kappa_rate.next().unwrap_or_default(),
+            active: active.next().expect("a range per block"),
+        })
+        .collect()
+}

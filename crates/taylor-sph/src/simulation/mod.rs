@@ -1,0 +1,265 @@
+//! A validated problem ready to run: particles, operators, scheme and state,
+//! and the loop that runs it and records what it does.
+
+mod build;
+
+pub use build::{Checks, MemoryLimit};
+
+use crate::boundary::Region;
+use crate::dimension::{Dim, Dimension};
+use crate::energy::EnergyMeter;
+use crate::exact::Exact;
+use crate::material::Material;
+use crate::norms::{relative_energy, relative_l2};
+use crate::particles::Body;
+use crate::records::{Errors, Recorder, Records, Sample};
+use crate::scenario::{first_step_at_or_after, Plan};
+use crate::scheme::{Failed, Scheme, SchemeError, PARALLEL_MIN};
+use crate::state::State;
+use std::ops::ControlFlow;
+use std::sync::Arc;
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RunError {
+    /// The scheme diverged.
+    #[error(transparent)]
+    Diverged(#[from] SchemeError),
+    /// The caller asked to stop.
+    #[error("interrupted at step {step} of {steps} (t = {time:.6e} s)")]
+    Interrupted {
+        /// The last step taken.
+        step: u64,
+        /// The steps of the whole run.
+        steps: u64,
+        /// The time reached (s).
+        time: f64,
+    },
+}
+
+/// A run that stopped early: why, and what it had recorded up to the last good
+/// state (still held by the [`Simulation`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{error}")]
+pub struct RunFailure<const D: usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// Why.
+    pub error: RunError,
+    /// The records up to the last good state.
+    pub records: Box<Records<D>>,
+}
+
+/// A body ready to run, in D dimensions.
+#[derive(Debug, Clone)]
+pub struct Simulation<const D: usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    plan: Plan,
+    body: Body<D>,
+    material: Material,
+    regions: Vec<Region<D>>,
+    scheme: Scheme<D>,
+    state: State<D>,
+    probes: Vec<usize>,
+    snapshots: Vec<f64>,
+    exact: Option<Arc<dyn Exact<D>>>,
+}
+
+impl<const D: usize> Simulation<D>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// The derived numbers: dx, dt, C, c, steps.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// The particle sets and their quadrature weights.
+    pub fn body(&self) -> &Body<D> {
+        &self.body
+    }
+
+    /// The material.
+    pub fn material(&self) -> &Material {
+        &self.material
+    }
+
+    /// The boundary conditions.
+    pub fn regions(&self) -> &[Region<D>] {
+        &self.regions
+    }
+
+    /// The scheme with its operators.
+    pub fn scheme(&self) -> &Scheme<D> {
+        &self.scheme
+    }
+
+    /// The current state (the last good one after a failure).
+    pub fn state(&self) -> &State<D> {
+        &self.state
+    }
+
+    /// The real-particle indices of the probes.
+    pub fn probe_indices(&self) -> &[usize] {
+        &self.probes
+    }
+
+    /// Bytes held on the heap by the solver: stencils, state and work arrays
+    /// (records of probes and snapshots not included).
+    pub fn solver_bytes(&self) -> usize {
+        let (nr, nv) = (self.body.real.len(), self.body.virtual_.len());
+        let stencils: usize = self
+            .scheme
+            .stencils()
+            .iter()
+            .map(|(_, s)| s.heap_bytes())
+            .sum();
+        // Positions and volumes of both sets, and the scheme's copy of the positions.
+        let point = std::mem::size_of::<[f64; D]>();
+        let particles = (nr + nv) * (point + 8) + nr * point;
+        stencils + particles + self.state.heap_bytes() + self.scheme.work_bytes()
+    }
+
+    /// The exact solution, where the problem has one (a linear elastic bar).
+    pub fn exact(&self) -> Option<Arc<dyn Exact<D>>> {
+        self.exact.clone()
+    }
+
+    /// Advances one step; returns the particles that failed in it.
+    pub fn step(&mut self) -> Result<Vec<Failed<D>>, SchemeError> {
+        self.scheme.step(&mut self.state).map(|info| info.failed)
+    }
+
+    /// The samples of the real particles `indices` in the current state.
+    pub fn samples(&self, indices: impl IntoIterator<Item = usize>) -> Vec<Sample<D>> {
+        let positions = &self.body.real.positions;
+        indices
+            .into_iter()
+            .map(|i| Sample::of(&self.state, i, positions[i]))
+            .collect()
+    }
+
+    /// Relative errors of the current state against `exact` (eq. 35, 36).
+    pub fn errors(&self, exact: &dyn Exact<D>) -> Errors {
+        errors(&self.body, exact, &self.state)
+    }
+
+    /// Runs to the end, recording probes at every step, the snapshots, the peak
+    /// damage, the first failure and the energy account; `progress(step, steps)`
+    /// is called after every step.
+    pub fn run(
+        &mut self,
+        mut progress: impl FnMut(u64, u64) + Send,
+    ) -> Result<Records<D>, RunFailure<D>> {
+        self.run_until(|step, steps| {
+            progress(step, steps);
+            ControlFlow::Continue(())
+        })
+    }
+
+    /// Whether this body is large enough (2^14 real particles or more) for its
+    /// steps to run in parallel, on a caller's rayon pool of two threads or
+    /// more; a run of such steps keeps the pool's workers awake
+    /// ([`crate::parallel::with_workers_awake`]).
+    pub fn steps_in_parallel(&self) -> bool {
+        self.state.len() >= PARALLEL_MIN
+    }
+
+    /// As [`Simulation::run`], but `progress` may stop the run after any step by
+    /// returning `ControlFlow::Break`: the run then fails with
+    /// [`RunError::Interrupted`] and the last state is kept.
+    ///
+    /// A body large enough for parallel steps runs on a worker of the caller's
+    /// rayon pool (the global pool when called from outside one) and keeps the
+    /// other workers awake for the whole run
+    /// ([`crate::parallel::with_workers_awake`]).
+    pub fn run_until(
+        &mut self,
+        progress: impl FnMut(u64, u64) -> ControlFlow<()> + Send,
+    ) -> Result<Records<D>, RunFailure<D>> {
+        crate::parallel::with_workers_awake_if(self.steps_in_parallel(), || {
+            self.run_steps(progress)
+        })
+    }
+
+    /// The loop of [`Simulation::run_until`]: after every step the recorder
+    /// takes the records of the new state.
+    fn run_steps(
+        &mut self,
+        mut progress: impl FnMut(u64, u64) -> ControlFlow<()>,
+    ) -> Result<Records<D>, RunFailure<D>> {
+        let (dt, steps) = (self.plan.dt, self.plan.steps);
+        let pending = self
+            .snapshots
+            .iter()
+            .map(|&t| (t, first_step_at_or_after(t, dt)))
+            .collect();
+        let meter = EnergyMeter::new(
+            &self.material,
+            &self.state,
+            self.body.weights.clone(),
+            self.regions.clone(),
+        );
+        let mut recorder = Recorder::new(
+            self.material.clone(),
+            meter,
+            (self.probes.clone(), pending),
+            self.body.real.positions.clone(),
+        );
+        loop {
+            let (body, exact) = (&self.body, self.exact.as_deref());
+            recorder.record(&self.state, |state| exact.map(|e| errors(body, e, state)));
+            if self.state.step >= steps {
+                return Ok(recorder.into_records());
+            }
+            let observer = recorder.observer();
+            let (info, totals) = match self.scheme.step_observed(&mut self.state, &observer) {
+                Ok(step) => step,
+                Err(error) => {
+                    return Err(RunFailure {
+                        error: error.into(),
+                        records: Box::new(recorder.into_records()),
+                    })
+                }
+            };
+            recorder.step(&self.state, dt, &info.failed, totals);
+            if progress(self.state.step, steps).is_break() {
+                return Err(RunFailure {
+                    error: RunError::Interrupted {
+                        step: self.state.step,
+                        steps,
+                        time: self.state.time,
+                    },
+                    records: Box::new(recorder.into_records()),
+                });
+            }
+        }
+    }
+}
+
+/// Relative errors of `state` of `body` against `exact` (eq. 35, 36).
+fn errors<const D: usize>(body: &Body<D>, exact: &dyn Exact<D>, state: &State<D>) -> Errors
+where
+    Dim<D>: Dimension<D>,
+{
+    let t = state.time;
+    let n = state.len();
+    let stresses = Dim::<D>::STRESS.len();
+    let (mut v, mut sigma) = (vec![vec![0.0; n]; D], vec![vec![0.0; n]; stresses]);
+    for (i, x) in body.real.positions.iter().enumerate() {
+        let (velocity, stress) = exact.fields(x, t);
+        for (v, value) in v.iter_mut().zip(velocity) {
+            v[i] = value;
+        }
+        for (sigma, value) in sigma.iter_mut().zip(stress.as_ref()) {
+            sigma[i] = *value;
+        }
+    }
+    Errors {
+        l2_velocity: relative_l2(&v, &state.velocity, &body.weights),
+        energy: relative_energy(&sigma, &state.stress, &body.weights),
+    }
+}

@@ -1,6 +1,6 @@
 //! Isotropic damage coupled to Perzyna viscoplasticity (eq. 8-13).
 
-use super::{Elastic, Model, Perzyna, Point, Rates};
+use super::{Elastic, Flow, Model, Perzyna, Point, Rates};
 use crate::dimension::{Components, Dim, Dimension, Tensor};
 use serde::{Deserialize, Serialize};
 
@@ -114,15 +114,15 @@ impl ViscoplasticDamage {
     }
 }
 
-impl Model for ViscoplasticDamage {
-    fn elastic(&self) -> &Elastic {
-        &self.viscoplastic.elastic
+impl Flow for ViscoplasticDamage {
+    fn exponent(&self) -> f64 {
+        self.viscoplastic.exponent
     }
 
     /// The rates of a point of damage D < 1 (eq. 10-13 with `NOTES.md`,
     /// point 1); none (all +0) where it does not flow, where D >= 1 or f0 <= 0.
     #[inline]
-    fn rates<const D: usize>(&self, point: &Point<D>) -> Rates<D>
+    fn rates_with<const D: usize, const LINEAR: bool>(&self, point: &Point<D>) -> Rates<D>
     where
         Dim<D>: Dimension<D>,
     {
@@ -133,18 +133,13 @@ impl Model for ViscoplasticDamage {
         } = *point;
         let f0 = self.viscoplastic.current_yield(kappa);
         let intact = 1.0 - damage;
-        if f0 <= 0.0 || intact <= 0.0 {
-            return Rates::default();
-        }
         // σ / 1 is σ: an undamaged point needs no division.
         let effective = if damage == 0.0 {
             stress
         } else {
             Tensor::<D>::from_fn(|c| stress[c] / intact)
         };
-        let Some((kappa_rate, plastic)) = self.viscoplastic.flow(&effective, f0) else {
-            return Rates::default();
-        };
+        let (flows, kappa_rate, plastic) = self.viscoplastic.flow::<D, LINEAR>(&effective, f0);
         let slope = if kappa >= self.damage_threshold {
             self.damage_alpha
         } else {
@@ -152,12 +147,32 @@ impl Model for ViscoplasticDamage {
         };
         let stiffness = Dim::<D>::scaled(&self.elastic().stiffness::<D>(), intact);
         let elastic = Dim::<D>::apply(&stiffness, &plastic);
-        Rates {
+        let rates = Rates {
             source: Tensor::<D>::from_fn(|c| -elastic[c] - slope * stress[c] * kappa_rate),
             kappa: kappa_rate,
             plastic,
             damage: slope * intact * kappa_rate,
+        };
+        // Written without early returns, as `Perzyna::flow`.
+        if (f0 > 0.0) & (intact > 0.0) & flows {
+            rates
+        } else {
+            Rates::default()
         }
+    }
+}
+
+impl Model for ViscoplasticDamage {
+    fn elastic(&self) -> &Elastic {
+        &self.viscoplastic.elastic
+    }
+
+    #[inline]
+    fn rates<const D: usize>(&self, point: &Point<D>) -> Rates<D>
+    where
+        Dim<D>: Dimension<D>,
+    {
+        self.rates_with::<D, false>(point)
     }
 
     #[inline]

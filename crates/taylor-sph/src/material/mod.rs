@@ -122,6 +122,67 @@ pub trait Model: Sync {
     }
 }
 
+/// A viscoplastic model, whose flow function Φ = ((q - f0) / f0)^N (eq. 4)
+/// a step can be compiled for with N = 1 known, so that no power is taken.
+pub trait Flow: Model {
+    /// The exponent N.
+    fn exponent(&self) -> f64;
+
+    /// [`Model::rates`], with N = 1 known where `LINEAR` (then the exponent
+    /// must be 1).
+    fn rates_with<const D: usize, const LINEAR: bool>(&self, point: &Point<D>) -> Rates<D>
+    where
+        Dim<D>: Dimension<D>;
+}
+
+/// A viscoplastic model whose exponent is N = 1 ([`Linear::of`]), with the
+/// rates of [`Flow::rates_with`] for a known linear flow: the same bits.
+#[derive(Debug, Clone, Copy)]
+pub struct Linear<M>(M);
+
+impl<M: Flow> Linear<M> {
+    /// The model with its linear flow known, if its exponent is 1.
+    pub fn of(model: M) -> Option<Self> {
+        (model.exponent() == 1.0).then_some(Linear(model))
+    }
+}
+
+impl<M: Flow> Model for Linear<M> {
+    fn elastic(&self) -> &Elastic {
+        self.0.elastic()
+    }
+
+    #[inline]
+    fn rates<const D: usize>(&self, point: &Point<D>) -> Rates<D>
+    where
+        Dim<D>: Dimension<D>,
+    {
+        self.0.rates_with::<D, true>(point)
+    }
+
+    #[inline]
+    fn damage(&self, kappa: f64) -> f64 {
+        self.0.damage(kappa)
+    }
+
+    #[inline]
+    fn has_failed(&self, kappa: f64, damage: f64) -> bool {
+        self.0.has_failed(kappa, damage)
+    }
+
+    fn damage_limits(&self) -> Option<(f64, f64)> {
+        self.0.damage_limits()
+    }
+
+    #[inline]
+    fn at_rest<const D: usize>(&self, point: &Point<D>) -> bool
+    where
+        Dim<D>: Dimension<D>,
+    {
+        self.0.at_rest(point)
+    }
+}
+
 /// The material of the body, selected by `model`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "model", rename_all = "kebab-case")]

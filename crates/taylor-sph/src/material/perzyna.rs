@@ -1,7 +1,7 @@
 //! Perzyna elasto-viscoplasticity with the von Mises criterion in J2 form
 //! (eq. 2-6).
 
-use super::{Elastic, Model, Point, Rates};
+use super::{Elastic, Flow, Model, Point, Rates};
 use crate::dimension::{Components, Dim, Dimension, Tensor};
 use serde::{Deserialize, Serialize};
 
@@ -93,29 +93,70 @@ impl Perzyna {
 
     /// The flow of a stress `stress` (the effective stress of a damaged point)
     /// at a current yield stress `f0 > 0`: κ̇ = γ <Φ> and ε̇_vp = κ̇ (3/2) s / q
-    /// (eq. 3-5); `None` where there is no flow (q <= f0, or Φ = 0).
+    /// (eq. 3-5), with whether it flows at all (q > f0 and Φ > 0); the rates
+    /// mean nothing where it does not.
+    ///
+    /// Written without early returns, so that a loop over points can take the
+    /// flow of several at once; the caller selects the rates where it flows.
+    /// `LINEAR` says that N = 1, known where the caller is compiled.
     #[inline]
-    pub fn flow<const D: usize>(&self, stress: &Tensor<D>, f0: f64) -> Option<(f64, Tensor<D>)>
+    pub fn flow<const D: usize, const LINEAR: bool>(
+        &self,
+        stress: &Tensor<D>,
+        f0: f64,
+    ) -> (bool, f64, Tensor<D>)
     where
         Dim<D>: Dimension<D>,
     {
         let q = Dim::<D>::von_mises(stress);
-        if q <= f0 {
-            return None;
-        }
         let ratio = (q - f0) / f0;
         // pow(x, 1) is x exactly: the common N = 1 skips the power.
-        let phi = if self.exponent == 1.0 {
+        let phi = if LINEAR || self.exponent == 1.0 {
             ratio
         } else {
-            ratio.powf(self.exponent)
+            power(ratio, self.exponent)
         };
         let rate = self.fluidity * phi;
-        if rate == 0.0 {
-            return None;
-        }
         let direction = Dim::<D>::flow_direction(stress, q);
-        Some((rate, Tensor::<D>::from_fn(|c| rate * direction[c])))
+        let flows = (q > f0) & (rate != 0.0);
+        (flows, rate, Tensor::<D>::from_fn(|c| rate * direction[c]))
+    }
+}
+
+/// x^n, kept out of line: a loop over points whose flow is linear (N = 1)
+/// then never computes it, where the compiler would otherwise compute it at
+/// every point and select.
+#[inline(never)]
+fn power(x: f64, n: f64) -> f64 {
+    x.powf(n)
+}
+
+impl Flow for Perzyna {
+    fn exponent(&self) -> f64 {
+        self.exponent
+    }
+
+    /// S = -C : ε̇_vp, κ̇ = γ <Φ>; no rates at or inside the yield surface
+    /// (all +0) or where f0 <= 0.
+    #[inline]
+    fn rates_with<const D: usize, const LINEAR: bool>(&self, point: &Point<D>) -> Rates<D>
+    where
+        Dim<D>: Dimension<D>,
+    {
+        let f0 = self.current_yield(point.kappa);
+        let (flows, kappa, plastic) = self.flow::<D, LINEAR>(&point.stress, f0);
+        let elastic = Dim::<D>::apply(&self.elastic.stiffness::<D>(), &plastic);
+        let rates = Rates {
+            source: Tensor::<D>::from_fn(|c| -elastic[c]),
+            kappa,
+            plastic,
+            damage: 0.0,
+        };
+        if (f0 > 0.0) & flows {
+            rates
+        } else {
+            Rates::default()
+        }
     }
 }
 
@@ -124,27 +165,12 @@ impl Model for Perzyna {
         &self.elastic
     }
 
-    /// S = -C : ε̇_vp, κ̇ = γ <Φ>; no rates at or inside the yield surface
-    /// (all +0) or where f0 <= 0.
     #[inline]
     fn rates<const D: usize>(&self, point: &Point<D>) -> Rates<D>
     where
         Dim<D>: Dimension<D>,
     {
-        let f0 = self.current_yield(point.kappa);
-        if f0 <= 0.0 {
-            return Rates::default();
-        }
-        let Some((kappa, plastic)) = self.flow(&point.stress, f0) else {
-            return Rates::default();
-        };
-        let elastic = Dim::<D>::apply(&self.elastic.stiffness::<D>(), &plastic);
-        Rates {
-            source: Tensor::<D>::from_fn(|c| -elastic[c]),
-            kappa,
-            plastic,
-            damage: 0.0,
-        }
+        self.rates_with::<D, false>(point)
     }
 
     #[inline]

@@ -318,27 +318,25 @@ where
     let rest = &scratch.rest[..nv];
     let damage_half = &mut scratch.damage_half[..nv];
     let kappa_rate_half = &mut scratch.kappa_rate_half[..nv];
-    let mut source_half: PerStress<D, &mut [f64]> = parts_mut(&mut scratch.source_half, 0..nv);
+    let source_half: PerStress<D, &mut [f64]> = parts_mut(&mut scratch.source_half, 0..nv);
     // The others through the model.
     let moving_half = moving_range(rest);
-    for_each_moving(rest, moving_half.clone(), |k| {
-        let d = cx.material.damage(kappa[k]).max(damage[k]).min(1.0);
-        let r = if cx.material.has_failed(kappa[k], d) {
-            Default::default()
-        } else {
-            let point = Point {
-                stress: Tensor::<D>::from_fn(|c| stress_half[c][k]),
-                kappa: kappa[k],
-                damage: d,
-            };
-            cx.material.rates(&point)
-        };
-        damage_half[k] = d;
-        kappa_rate_half[k] = r.kappa;
-        for c in 0..Dim::<D>::STRESS.len() {
-            source_half[c][k] = r.source[c];
-        }
-    });
+    let mut points = HalfPoints {
+        stress: stress_half,
+        kappa,
+        damage,
+        damage_half,
+        kappa_rate_half,
+        source_half,
+    };
+    if dense(rest, &moving_half) {
+        half_step_model_dense(cx.material, moving_half.clone(), points);
+    } else {
+        for_each_moving(rest, moving_half.clone(), |k| {
+            points.damage_at(cx.material, k);
+            points.rates_at(cx.material, k);
+        });
+    }
     (active, moving_half)
 }
 
@@ -648,49 +646,209 @@ fn second_step<const D: usize, const INELASTIC: bool, M: Model, O: Observer<D>>(
     // at the new state are kept for the next step.
     let moving = moving_range(rest);
     let old = std::mem::replace(out.active, moving.clone());
-    clear_rates::<D>(out, hull(old, moving.clone()));
+    let dense = dense(rest, &moving);
+    // The rates kept by the state of two steps back, where this one keeps
+    // none; where it does, every point of `moving` is written when dense.
+    for part in outside(old, &moving) {
+        clear_rates::<D>(out, part);
+    }
     let dissipation = &mut r.dissipation[..nr];
-    dissipation[moving.clone()].fill(0.0);
+    if !dense {
+        clear_rates::<D>(out, moving.clone());
+        dissipation[moving.clone()].fill(0.0);
+    }
     let elastic = cx.material.elastic();
-    let moduli = (elastic.young_modulus, elastic.poisson());
-    for_each_moving(rest, moving, |m| {
-        if failed_now[m] {
-            // A failed particle's material state, its strain with it, is frozen.
-            for c in 0..Dim::<D>::STRAIN.len() {
-                out.strain[c][m] = strain_now[c][m];
-            }
-            for c in 0..Dim::<D>::STRESS.len() {
-                out.stress[c][m] = 0.0;
-            }
-            out.kappa[m] = kappa_now[m];
-            out.damage[m] = 1.0;
-            out.failed[m] = true;
-            return;
-        }
-        let kappa = out.kappa[m];
-        let mut point = Point {
-            stress: Tensor::<D>::from_fn(|c| out.stress[c][m]),
+    let mut points = NewPoints {
+        moduli: (elastic.young_modulus, elastic.poisson()),
+        dt,
+        strain_now,
+        kappa_now,
+        damage_now,
+        failed_now,
+        stress: reborrow::<D, _>(out.stress.as_mut()),
+        strain: reborrow::<D, _>(out.strain.as_mut()),
+        kappa: &mut *out.kappa,
+        damage: &mut *out.damage,
+        failed: &mut *out.failed,
+        source: reborrow::<D, _>(out.source.as_mut()),
+        kappa_rate: &mut *out.kappa_rate,
+        dissipation,
+    };
+    if dense {
+        new_state_model_dense(cx.material, moving, points);
+    } else {
+        for_each_moving(rest, moving, |m| {
+            points.damage_at(cx.material, m);
+            points.finish_at(cx.material, m);
+        });
+    }
+}
+
+/// Whether most points of `range` are not at rest: then the model runs at
+/// every point of the range, in loops the compiler vectorises, rather than at
+/// the moving ones alone. At a point at rest it gives what the pass as if at
+/// rest gave, to the bit: no rates, D(κ) = 0, no failure.
+#[inline(always)]
+fn dense(rest: &[u8], range: &Range<usize>) -> bool {
+    let at_rest: usize = rest[range.clone()].iter().map(|&r| usize::from(r)).sum();
+    2 * at_rest < range.len()
+}
+
+/// The virtual points of a block at the half step, for the model pass.
+struct HalfPoints<'a, const D: usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    stress: PerStress<D, &'a [f64]>,
+    kappa: &'a [f64],
+    /// D^n interpolated.
+    damage: &'a [f64],
+    damage_half: &'a mut [f64],
+    kappa_rate_half: &'a mut [f64],
+    source_half: PerStress<D, &'a mut [f64]>,
+}
+
+impl<const D: usize> HalfPoints<'_, D>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// D^{n+1/2} = max(D(κ^{n+1/2}), D^n) at point k, at most 1.
+    #[inline(always)]
+    fn damage_at<M: Model>(&mut self, material: &M, k: usize) {
+        self.damage_half[k] = material.damage(self.kappa[k]).max(self.damage[k]).min(1.0);
+    }
+
+    /// The rates at point k at the half step, with its D^{n+1/2} (none where
+    /// failed).
+    #[inline(always)]
+    fn rates_at<M: Model>(&mut self, material: &M, k: usize) {
+        let (kappa, d) = (self.kappa[k], self.damage_half[k]);
+        let point = Point {
+            stress: Tensor::<D>::from_fn(|c| self.stress[c][k]),
             kappa,
-            damage: cx.material.damage(kappa).max(damage_now[m]),
+            damage: d,
         };
-        let rates = cx.material.rates(&point);
-        let failed = fails_within(cx.material, &point, &rates, dt);
-        if failed {
-            point.stress = Tensor::<D>::default();
-            point.damage = 1.0;
+        let rates = material.rates(&point);
+        let r = if material.has_failed(kappa, d) {
+            Default::default()
         } else {
-            out.kappa_rate[m] = rates.kappa;
-            for c in 0..Dim::<D>::STRESS.len() {
-                out.source[c][m] = rates.source[c];
-            }
-            dissipation[m] = rates.dissipation(&point.stress, point.damage, moduli);
-        }
+            rates
+        };
+        self.kappa_rate_half[k] = r.kappa;
         for c in 0..Dim::<D>::STRESS.len() {
-            out.stress[c][m] = point.stress[c];
+            self.source_half[c][k] = r.source[c];
         }
-        out.damage[m] = point.damage;
-        out.failed[m] = failed;
-    });
+    }
+}
+
+/// The model at every virtual point of `range` at the half step: the damage
+/// (a library call), then the rates, in a loop of their own.
+#[inline(always)]
+fn half_step_model_dense<const D: usize, M: Model>(
+    material: &M,
+    range: Range<usize>,
+    mut points: HalfPoints<'_, D>,
+) where
+    Dim<D>: Dimension<D>,
+{
+    for k in range.clone() {
+        points.damage_at(material, k);
+    }
+    for k in range {
+        points.rates_at(material, k);
+    }
+}
+
+/// The real points of a block after the second step, for the model pass.
+struct NewPoints<'a, const D: usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// Young's modulus and Poisson's ratio, for the dissipation.
+    moduli: (f64, f64),
+    dt: f64,
+    strain_now: PerStrain<D, &'a [f64]>,
+    kappa_now: &'a [f64],
+    damage_now: &'a [f64],
+    failed_now: &'a [bool],
+    stress: PerStress<D, &'a mut [f64]>,
+    strain: PerStrain<D, &'a mut [f64]>,
+    kappa: &'a mut [f64],
+    damage: &'a mut [f64],
+    failed: &'a mut [bool],
+    source: PerStress<D, &'a mut [f64]>,
+    kappa_rate: &'a mut [f64],
+    dissipation: &'a mut [f64],
+}
+
+impl<const D: usize> NewPoints<'_, D>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// D^{n+1} = max(D(κ^{n+1}), D^n) at point m; 1 where it had failed.
+    #[inline(always)]
+    fn damage_at<M: Model>(&mut self, material: &M, m: usize) {
+        self.damage[m] = if self.failed_now[m] {
+            1.0
+        } else {
+            material.damage(self.kappa[m]).max(self.damage_now[m])
+        };
+    }
+
+    /// The rest of the new state at point m, with its D^{n+1}: a point that
+    /// had failed stays frozen, its strain with it; one that fails within the
+    /// next step fails now, with no stress; the rates of the others, which the
+    /// next step and the energy account read, are kept.
+    #[inline(always)]
+    fn finish_at<M: Model>(&mut self, material: &M, m: usize) {
+        let frozen = self.failed_now[m];
+        let point = Point {
+            stress: Tensor::<D>::from_fn(|c| self.stress[c][m]),
+            kappa: self.kappa[m],
+            damage: self.damage[m],
+        };
+        let rates = material.rates(&point);
+        let dead = frozen | fails_within(material, &point, &rates, self.dt);
+        let dissipation = rates.dissipation(&point.stress, point.damage, self.moduli);
+        for c in 0..Dim::<D>::STRESS.len() {
+            self.stress[c][m] = if dead { 0.0 } else { point.stress[c] };
+            self.source[c][m] = if dead { 0.0 } else { rates.source[c] };
+        }
+        for c in 0..Dim::<D>::STRAIN.len() {
+            self.strain[c][m] = if frozen {
+                self.strain_now[c][m]
+            } else {
+                self.strain[c][m]
+            };
+        }
+        self.kappa[m] = if frozen {
+            self.kappa_now[m]
+        } else {
+            point.kappa
+        };
+        self.damage[m] = if dead { 1.0 } else { point.damage };
+        self.failed[m] = dead;
+        self.kappa_rate[m] = if dead { 0.0 } else { rates.kappa };
+        self.dissipation[m] = if dead { 0.0 } else { dissipation };
+    }
+}
+
+/// The model at every real point of `range` after the second step: the
+/// damage (a library call), then the rest, in a loop of its own.
+#[inline(always)]
+fn new_state_model_dense<const D: usize, M: Model>(
+    material: &M,
+    range: Range<usize>,
+    mut points: NewPoints<'_, D>,
+) where
+    Dim<D>: Dimension<D>,
+{
+    for m in range.clone() {
+        points.damage_at(material, m);
+    }
+    for m in range {
+        points.finish_at(material, m);
+    }
 }
 
 /// Mutable slices, one per component, reborrowed from `parts`.
@@ -807,6 +965,16 @@ fn full_step_inelastic<const D: usize, M: Model, const NEAR: bool>(
         out.damage[m] = 0.0f64.max(damage_now[m]);
         out.failed[m] = false;
     }
+}
+
+/// The parts of `range` outside `inner` (empty ranges where none).
+fn outside(range: Range<usize>, inner: &Range<usize>) -> [Range<usize>; 2] {
+    if inner.is_empty() {
+        return [range, 0..0];
+    }
+    let before = range.start..range.end.min(inner.start);
+    let after = range.start.max(inner.end)..range.end;
+    [before, after].map(|r| if r.is_empty() { 0..0 } else { r })
 }
 
 /// Zeros the rates kept at the particles `range` of the block.

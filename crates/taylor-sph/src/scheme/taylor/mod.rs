@@ -33,7 +33,7 @@ pub(crate) use blocks::BLOCK;
 use super::observe::{Observer, Unobserved};
 use super::step::{end_step, field_value, Failed, Problem, SchemeError, StepInfo, PARALLEL_MIN};
 use crate::dimension::{Dim, Dimension};
-use crate::material::{Material, Model};
+use crate::material::{Linear, Material, Model};
 use crate::operators::Stencils;
 use crate::parallel::run_tasks;
 use crate::state::{MaterialRates, State};
@@ -170,10 +170,17 @@ where
         state: &mut State<D>,
         observer: Option<&O>,
     ) -> Result<(StepInfo<D>, Option<O::Summary>), SchemeError> {
+        // Compiled for the model, and for a linear flow where N = 1.
         match self.problem.material.clone() {
             Material::Elastic(m) => self.step_with::<false, _, O>(&m, state, observer),
-            Material::Viscoplastic(m) => self.step_with::<true, _, O>(&m, state, observer),
-            Material::ViscoplasticDamage(m) => self.step_with::<true, _, O>(&m, state, observer),
+            Material::Viscoplastic(m) => match Linear::of(m) {
+                Some(linear) => self.step_with::<true, _, O>(&linear, state, observer),
+                None => self.step_with::<true, _, O>(&m, state, observer),
+            },
+            Material::ViscoplasticDamage(m) => match Linear::of(m) {
+                Some(linear) => self.step_with::<true, _, O>(&linear, state, observer),
+                None => self.step_with::<true, _, O>(&m, state, observer),
+            },
         }
     }
 

@@ -14,6 +14,7 @@ pub(super) fn all_at_rest(chunk: &[u8]) -> bool {
 
 /// Calls `f(k)` for every k of `range` with `rest[k] == 0`, in order, skipping
 /// eight points at rest at a time.
+#[inline(always)]
 pub(super) fn for_each_moving(rest: &[u8], range: Range<usize>, mut f: impl FnMut(usize)) {
     for (c, chunk) in rest[range.clone()].chunks(8).enumerate() {
         if !all_at_rest(chunk) {

@@ -424,28 +424,35 @@ where
     // sum w |v|² and sum w σ : C⁻¹ : σ E / (1 - D): the constant factors come last.
     let (mut kinetic, mut elastic, mut top) = ([0.0; LANES], [0.0; LANES], [0.0f64; LANES]);
     // Whole chunks of LANES points, lane k taking the k-th of each, then the rest.
-    let v4: [&[[f64; LANES]]; D] = std::array::from_fn(|a| part.velocity[a].as_chunks().0);
+    let chunks = len / LANES;
+    let v4: [&[[f64; LANES]]; D] = std::array::from_fn(|a| part.velocity[a][..len].as_chunks().0);
     let s4 = <Dim<D> as Dimension<D>>::PerStress::<&[[f64; LANES]]>::from_fn(|c| {
-        part.stress[c].as_chunks().0
+        part.stress[c][..len].as_chunks().0
     });
     let (d4, f4, w4) = (
         damage.as_chunks::<LANES>().0,
         failed.as_chunks::<LANES>().0,
         w.as_chunks::<LANES>().0,
     );
-    let chunks = len / LANES;
     for c in 0..chunks {
         let weights = if WEIGHTED { w4[c] } else { [1.0; LANES] };
+        let v: [[f64; LANES]; D] = std::array::from_fn(|a| v4[a][c]);
+        let stress = <Dim<D> as Dimension<D>>::PerStress::<[f64; LANES]>::from_fn(|i| s4[i][c]);
+        let (d, f) = if INELASTIC {
+            (d4[c], f4[c])
+        } else {
+            ([0.0; LANES], [false; LANES])
+        };
         for k in 0..LANES {
-            for v in &v4 {
-                kinetic[k] += weights[k] * v[c][k] * v[c][k];
+            for v in &v {
+                kinetic[k] += weights[k] * v[k] * v[k];
             }
-            let sigma = crate::dimension::Tensor::<D>::from_fn(|i| s4[i][c][k]);
+            let sigma = crate::dimension::Tensor::<D>::from_fn(|i| stress[i][k]);
             let stored = Dim::<D>::weighted_complementary(weights[k], &sigma, nu);
             if INELASTIC {
-                let stored = stored / (1.0 - d4[c][k]);
-                elastic[k] += if f4[c][k] { 0.0 } else { stored };
-                top[k] = top[k].max(d4[c][k]);
+                let stored = stored / (1.0 - d[k]);
+                elastic[k] += if f[k] { 0.0 } else { stored };
+                top[k] = top[k].max(d[k]);
             } else {
                 elastic[k] += stored;
             }

@@ -12,7 +12,7 @@
 //! bits do not depend on where the gathers stop.
 
 use super::blocks::{hull, reading, Block};
-use super::rest::{for_each_moving, moving_range};
+use super::rest::{moving_points, moving_range};
 use super::scratch::Scratch;
 use crate::balance::{Balance, HalfStepTerms};
 use crate::boundary::Field;
@@ -332,10 +332,10 @@ where
     if dense(rest, &moving_half) {
         half_step_model_dense(cx.material, moving_half.clone(), points);
     } else {
-        for_each_moving(rest, moving_half.clone(), |k| {
+        for k in moving_points(rest, moving_half.clone()) {
             points.damage_at(cx.material, k);
             points.rates_at(cx.material, k);
-        });
+        }
     }
     (active, moving_half)
 }
@@ -677,10 +677,10 @@ fn second_step<const D: usize, const INELASTIC: bool, M: Model, O: Observer<D>>(
     if dense {
         new_state_model_dense(cx.material, moving, points);
     } else {
-        for_each_moving(rest, moving, |m| {
+        for m in moving_points(rest, moving) {
             points.damage_at(cx.material, m);
             points.finish_at(cx.material, m);
-        });
+        }
     }
 }
 

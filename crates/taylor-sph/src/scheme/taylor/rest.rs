@@ -3,28 +3,32 @@
 
 use std::ops::Range;
 
-/// Whether a chunk of up to eight points of a mask of [`Scratch::rest`] is
+/// Whether a chunk of up to eight points of a mask of `Scratch::rest` is
 /// all at rest; eight at a time for a whole chunk.
-pub(super) fn all_at_rest(chunk: &[u8]) -> bool {
+#[inline(always)]
+fn all_at_rest(chunk: &[u8]) -> bool {
     match <[u8; 8]>::try_from(chunk) {
         Ok(eight) => u64::from_ne_bytes(eight) == u64::from_ne_bytes([1; 8]),
         Err(_) => chunk.iter().all(|&r| r == 1),
     }
 }
 
-/// Calls `f(k)` for every k of `range` with `rest[k] == 0`, in order, skipping
-/// eight points at rest at a time.
+/// Every k of `range` with `rest[k] == 0`, in order, skipping eight points at
+/// rest at a time: a loop over them is a plain loop, its body inlined.
 #[inline(always)]
-pub(super) fn for_each_moving(rest: &[u8], range: Range<usize>, mut f: impl FnMut(usize)) {
-    for (c, chunk) in rest[range.clone()].chunks(8).enumerate() {
-        if !all_at_rest(chunk) {
-            for (j, &r) in chunk.iter().enumerate() {
-                if r == 0 {
-                    f(range.start + 8 * c + j);
-                }
-            }
-        }
-    }
+pub(super) fn moving_points(rest: &[u8], range: Range<usize>) -> impl Iterator<Item = usize> + '_ {
+    let start = range.start;
+    rest[range]
+        .chunks(8)
+        .enumerate()
+        .filter(|(_, chunk)| !all_at_rest(chunk))
+        .flat_map(move |(c, chunk)| {
+            chunk
+                .iter()
+                .enumerate()
+                .filter(|(_, &r)| r == 0)
+                .map(move |(j, _)| start + 8 * c + j)
+        })
 }
 
 /// Mask bytes compared at once where [`moving_range`] skips points at rest.

@@ -20,13 +20,8 @@ impl ScenarioFile {
         let shown = path.display().to_string();
         let text = std::fs::read_to_string(path)
             .map_err(|e| BadInput(format!("{shown}: cannot read the scenario file: {e}")))?;
-        let scenario = toml::from_str::<Scenario>(&text).map_err(|e| {
-            let place = e
-                .span()
-                .map(|s| format!(":{}", line_col(&text, s.start)))
-                .unwrap_or_default();
-            BadInput(format!("{shown}{place}: {}", e.message().trim_end()))
-        })?;
+        let scenario =
+            toml::from_str::<Scenario>(&text).map_err(|e| parse_error(&shown, &text, &e))?;
         Ok(Self {
             path: shown,
             text,
@@ -103,11 +98,12 @@ impl ScenarioFile {
         }
         let text = doc.to_string();
         let scenario = toml::from_str::<Scenario>(&text).map_err(|e| {
-            BadInput(format!(
-                "{} with --set: {}",
-                self.path,
-                e.message().trim_end()
-            ))
+            // The key, not the line: the text with the overrides is not the file.
+            let message = e.message().trim_end();
+            match e.span().and_then(|s| key_at(&text, s.start, message)) {
+                Some(key) => BadInput(format!("{} with --set: `{key}`: {message}", self.path)),
+                None => BadInput(format!("{} with --set: {message}", self.path)),
+            }
         })?;
         self.text = text;
         self.scenario = scenario;
@@ -121,6 +117,170 @@ impl ScenarioFile {
             .unwrap_or_default();
         BadInput(format!("{}{place}: {err}", self.path))
     }
+}
+
+/// A scenario that does not parse: the file, line and column, the dotted key
+/// at fault where it can be found, and the parser's message.
+fn parse_error(shown: &str, text: &str, e: &toml::de::Error) -> BadInput {
+    let message = e.message().trim_end();
+    let Some(span) = e.span() else {
+        return BadInput(format!("{shown}: {message}"));
+    };
+    match key_at(text, span.start, message) {
+        Some(key) => {
+            // The key's own line where the file spells it out.
+            let at = span_of_key(text, &key)
+                .filter(|s| s.start >= span.start)
+                .map_or(span.start, |s| s.start);
+            BadInput(format!(
+                "{shown}:{}: `{key}`: {message}",
+                line_col(text, at)
+            ))
+        }
+        None => BadInput(format!("{shown}:{}: {message}", line_col(text, span.start))),
+    }
+}
+
+/// The dotted key of the entry of `text` at byte `offset`: the deepest value
+/// whose span holds it, or the key of a table whose header does, refined by
+/// the entry of that table that holds the value `message` quotes (`invalid
+/// type: string "fifty"`, ``unknown variant `sliding` ``), or that it names as
+/// missing or unknown.
+fn key_at(text: &str, offset: usize, message: &str) -> Option<String> {
+    let doc = toml_edit::Document::parse(text).ok()?;
+    let mut path = Vec::new();
+    let found = descend(doc.as_table(), offset, &mut path);
+    let table = match found {
+        Found::Value => return Some(path.join(".")),
+        Found::Table(table) => table,
+        Found::Nothing => doc.as_table(),
+    };
+    let named = |marker: &str| {
+        let (_, rest) = message.split_once(marker)?;
+        Some(rest.split('`').next()?.to_string())
+    };
+    if let Some(field) = named("missing field `").or_else(|| named("unknown field `")) {
+        path.push(field);
+    } else if let Some(quoted) = quoted(message) {
+        path.extend(find_value(table, &quoted)?);
+    }
+    (!path.is_empty()).then(|| path.join("."))
+}
+
+/// What [`descend`] found at an offset.
+enum Found<'a> {
+    /// A value, whose key is the path.
+    Value,
+    /// The header of a table, whose key is the path.
+    Table(&'a dyn toml_edit::TableLike),
+    Nothing,
+}
+
+/// Walks `table` down to the entry at `offset`, pushing the keys of the way.
+fn descend<'a>(
+    table: &'a dyn toml_edit::TableLike,
+    offset: usize,
+    path: &mut Vec<String>,
+) -> Found<'a> {
+    let holds = |span: Option<Range<usize>>| span.is_some_and(|s| s.contains(&offset));
+    for (key, item) in table.iter() {
+        path.push(key.to_string());
+        let at_key = table
+            .get_key_value(key)
+            .is_some_and(|(k, _)| holds(k.span()));
+        let found = match item {
+            _ if at_key => Found::Value,
+            toml_edit::Item::Value(value) => descend_value(value, offset, path),
+            toml_edit::Item::Table(inner) if holds(inner.span()) => Found::Table(inner),
+            toml_edit::Item::Table(inner) => descend(inner, offset, path),
+            toml_edit::Item::ArrayOfTables(tables) => {
+                let mut found = Found::Nothing;
+                for (i, inner) in tables.iter().enumerate() {
+                    path.last_mut()
+                        .expect("the key")
+                        .push_str(&format!("[{i}]"));
+                    found = if holds(inner.span()) {
+                        Found::Table(inner)
+                    } else {
+                        descend(inner, offset, path)
+                    };
+                    if !matches!(found, Found::Nothing) {
+                        break;
+                    }
+                    let key = path.last_mut().expect("the key");
+                    key.truncate(key.rfind('[').unwrap_or(key.len()));
+                }
+                found
+            }
+            toml_edit::Item::None => Found::Nothing,
+        };
+        if !matches!(found, Found::Nothing) {
+            return found;
+        }
+        path.pop();
+    }
+    Found::Nothing
+}
+
+/// [`descend`] into a value: an inline table or an array, or the value itself.
+fn descend_value<'a>(
+    value: &'a toml_edit::Value,
+    offset: usize,
+    path: &mut Vec<String>,
+) -> Found<'a> {
+    let holds = |span: Option<Range<usize>>| span.is_some_and(|s| s.contains(&offset));
+    if !holds(value.span()) {
+        return Found::Nothing;
+    }
+    match value {
+        toml_edit::Value::InlineTable(inner) => match descend(inner, offset, path) {
+            Found::Nothing => Found::Table(inner),
+            found => found,
+        },
+        toml_edit::Value::Array(array) => {
+            for (i, element) in array.iter().enumerate() {
+                if holds(element.span()) {
+                    path.last_mut()
+                        .expect("the key")
+                        .push_str(&format!("[{i}]"));
+                    return descend_value(element, offset, path);
+                }
+            }
+            Found::Value
+        }
+        _ => Found::Value,
+    }
+}
+
+/// The value a parser's message quotes: `"fifty"` of `invalid type: string
+/// "fifty"`, `sliding` of ``unknown variant `sliding` ``.
+fn quoted(message: &str) -> Option<String> {
+    if let Some((_, rest)) = message.split_once("string \"") {
+        return Some(rest.split('"').next()?.to_string());
+    }
+    let (_, rest) = message.split_once("unknown variant `")?;
+    Some(rest.split('`').next()?.to_string())
+}
+
+/// The keys, from `table` down, of the first string value equal to `wanted`.
+fn find_value(table: &dyn toml_edit::TableLike, wanted: &str) -> Option<Vec<String>> {
+    for (key, item) in table.iter() {
+        let found = match item {
+            toml_edit::Item::Value(toml_edit::Value::String(s)) if s.value() == wanted => {
+                Some(Vec::new())
+            }
+            toml_edit::Item::Value(toml_edit::Value::InlineTable(inner)) => {
+                find_value(inner, wanted)
+            }
+            toml_edit::Item::Table(inner) => find_value(inner, wanted),
+            _ => None,
+        };
+        if let Some(mut rest) = found {
+            rest.insert(0, key.to_string());
+            return Some(rest);
+        }
+    }
+    None
 }
 
 /// "line L, column C" of a byte offset.

@@ -38,7 +38,11 @@ fn an_unknown_key_is_named_with_its_line() {
     );
     refused(
         &file,
-        &[&at, "unknown field `particle_count`", "`particles`"],
+        &[
+            &at,
+            "`bar.particle_count`: unknown field `particle_count`",
+            "`particles`",
+        ],
     );
 }
 
@@ -55,7 +59,29 @@ fn a_wrong_type_is_named_with_its_line() {
         "dyka_bar.toml:{}:",
         line_of("dyka_bar.toml", "particles = 41")
     );
-    refused(&file, &[&at, "invalid type", "\"many\""]);
+    refused(&file, &[&at, "`bar.particles`: invalid type", "\"many\""]);
+}
+
+/// Inside the internally tagged tables (the material, the histories) the
+/// parser places an error at the table; the message still names the key, at
+/// its own line.
+#[test]
+fn a_wrong_type_inside_the_material_names_its_key_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = edited(
+        dir.path(),
+        "damage_bar.toml",
+        "fluidity = 5.0",
+        "fluidity = \"fast\"",
+    );
+    let at = format!(
+        "damage_bar.toml:{}:",
+        line_of("damage_bar.toml", "fluidity = 5.0")
+    );
+    refused(
+        &file,
+        &[&at, "`material.fluidity`: invalid type: string \"fast\""],
+    );
 }
 
 #[test]
@@ -67,7 +93,10 @@ fn a_missing_key_is_named() {
         "length = 0.1333       # m\n",
         "",
     );
-    refused(&file, &["dyka_bar.toml:", "missing field `length`"]);
+    refused(
+        &file,
+        &["dyka_bar.toml:", "`bar.length`: missing field `length`"],
+    );
 }
 
 #[test]
@@ -123,7 +152,7 @@ fn an_unknown_boundary_type_lists_the_accepted_ones() {
         &file,
         &[
             "dyka_bar.toml:",
-            "clamped",
+            "`left.type`: unknown variant `clamped`",
             "free",
             "fixed",
             "velocity",
@@ -267,7 +296,7 @@ fn an_unknown_history_shape_lists_the_accepted_ones() {
     refused(
         &file,
         &[
-            "unknown variant `ramp`",
+            "`left.history.shape`: unknown variant `ramp`",
             "constant",
             "pulse",
             "smooth-pulse",

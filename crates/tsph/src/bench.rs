@@ -244,6 +244,7 @@ fn scaling_figure(bars: &[Measurement]) -> Figure {
                 y_label: "ns per particle-step".into(),
                 series,
                 log_y: false,
+                y_limits: None,
             }
         })
         .collect();

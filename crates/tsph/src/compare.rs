@@ -168,10 +168,32 @@ pub fn figures(
     }
     let name = base.name.clone().unwrap_or_else(|| "scenario".into());
     let x = base.output.probes.first().copied().unwrap_or(0.0);
-    let panel = |title: String, x_label: &str, series| Panel {
+    // A scheme that diverged would set the axis to its runaway values: the
+    // axis keeps to the range of the exact solution and of the schemes that
+    // completed.
+    let diverged: Vec<bool> = outcomes.iter().map(|o| o.status != "completed").collect();
+    let limits = |series: &[Series]| {
+        // A series' colour is its scheme's index; the exact solution's is past them.
+        let finite = series
+            .iter()
+            .filter(|s| {
+                !s.colour
+                    .and_then(|k| diverged.get(k))
+                    .copied()
+                    .unwrap_or(false)
+            })
+            .flat_map(|s| s.points.iter().map(|p| p.1));
+        let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
+            (a.min(y), b.max(y))
+        });
+        let pad = 0.1 * (hi - lo).max(hi.abs().max(lo.abs()) * 1e-6);
+        (diverged.contains(&true) && lo.is_finite()).then_some((lo - pad, hi + pad))
+    };
+    let panel = |title: String, x_label: &str, series: Vec<Series>| Panel {
         title,
         x_label: x_label.into(),
         y_label: "stress (Pa)".into(),
+        y_limits: limits(&series),
         series,
         log_y: false,
     };

@@ -249,6 +249,7 @@ fn panel(title: String, x: &str, y: &str, series: Vec<Series>) -> Panel {
         y_label: y.into(),
         series,
         log_y: false,
+        y_limits: None,
     }
 }
 

@@ -49,6 +49,11 @@ pub struct Panel {
     pub series: Vec<Series>,
     /// Logarithmic y axis (positive values only are drawn).
     pub log_y: bool,
+    /// The y axis's range, where the data's would hide the curves that
+    /// matter (a scheme that diverges): a curve is drawn up to where it
+    /// leaves the range, and a dashed vertical line marks where it did. The
+    /// data of the figure keeps every point.
+    pub y_limits: Option<(f64, f64)>,
 }
 
 /// Panels stacked vertically, written as `stem.svg` and `stem.png` into a directory.
@@ -194,6 +199,46 @@ fn tick(v: f64, (lo, hi): (f64, f64)) -> String {
 }
 
 impl Panel {
+    /// Where series `s` first leaves the y limits: its index and x.
+    fn exit(&self, s: &Series) -> Option<(usize, f64)> {
+        let (lo, hi) = self.y_limits?;
+        s.points
+            .iter()
+            .position(|p| !(lo..=hi).contains(&p.1))
+            .map(|i| (i, s.points[i].0))
+    }
+
+    /// A dashed vertical line, in the series' colour, where each series
+    /// leaves the y limits.
+    fn draw_exits<DB: DrawingBackend, X, Y>(
+        &self,
+        chart: &mut ChartContext<'_, DB, Cartesian2d<X, Y>>,
+        (lo, hi): (f64, f64),
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>>
+    where
+        X: Ranged<ValueType = f64>,
+        Y: Ranged<ValueType = f64>,
+    {
+        for (k, s) in self.series.iter().enumerate() {
+            let Some((_, x)) = self.exit(s) else {
+                continue;
+            };
+            let colour = COLOURS[s.colour.unwrap_or(k) % COLOURS.len()];
+            chart
+                .draw_series(DashedLineSeries::new(
+                    vec![(x, lo), (x, hi)],
+                    4,
+                    4,
+                    colour.stroke_width(1),
+                ))?
+                .label(format!("{}: off the axis from {x:.3e}", s.label))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(1))
+                });
+        }
+        Ok(())
+    }
+
     fn draw<DB: DrawingBackend>(
         &self,
         area: &DrawingArea<DB, Shift>,
@@ -245,7 +290,7 @@ impl Panel {
                 .series
                 .iter()
                 .flat_map(|s| s.points.iter().map(|p| p.1));
-            let (y0, y1) = padded(ys);
+            let (y0, y1) = self.y_limits.unwrap_or_else(|| padded(ys));
             let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1)?;
             let (xr, yr) = ((x0, x1), (y0, y1));
             chart
@@ -257,6 +302,9 @@ impl Panel {
                 .label_style(("sans-serif", 14))
                 .draw()?;
             self.draw_series(&mut chart, |_| true)?;
+            if let Some(limits) = self.y_limits {
+                self.draw_exits(&mut chart, limits)?;
+            }
             chart
                 .configure_series_labels()
                 .border_style(BLACK)
@@ -278,7 +326,12 @@ impl Panel {
     {
         for (k, s) in self.series.iter().enumerate() {
             let colour = COLOURS[s.colour.unwrap_or(k) % COLOURS.len()];
-            let points: Vec<(f64, f64)> = s.points.iter().copied().filter(|p| keep(p)).collect();
+            let inside = self.exit(s).map_or(s.points.len(), |(i, _)| i);
+            let points: Vec<(f64, f64)> = s.points[..inside]
+                .iter()
+                .copied()
+                .filter(|p| keep(p))
+                .collect();
             let style = colour.stroke_width(2);
             let drawn = match s.stroke {
                 Stroke::Solid => chart.draw_series(LineSeries::new(points, style))?,
@@ -339,6 +392,7 @@ mod tests {
                     colour: None,
                 }],
                 log_y: false,
+                y_limits: None,
             }],
         };
         figure.write(dir.path(), "test").unwrap();

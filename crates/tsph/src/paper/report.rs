@@ -53,6 +53,7 @@ pub(super) fn panel(title: &str, x: &str, y: &str, series: Vec<Series>, log_y: b
         y_label: y.into(),
         series,
         log_y,
+        y_limits: None,
     }
 }
 

@@ -7,12 +7,15 @@
 //!
 //! Only what depends on the machine is left out: the wall times (the
 //! `wall_seconds` line of `summary.json`, the `wall_seconds` columns of
-//! `compare.csv` and `sweep.csv`, the wall column of `compare.md`) and the
-//! figures' pixels. Everything else is compared byte for byte.
+//! `compare.csv` and `sweep.csv`, the wall column of `compare.md`), the
+//! figures' pixels, and where the checkout is (the scenario paths that
+//! `compare.md` and `sweep.json` name are written from the checkout's root).
+//! Everything else is compared byte for byte.
 //!
 //! The hashes were recorded with the code before the dimension-generic core
-//! (`TSPH_GOLDEN=record cargo test --release -p tsph --test cli golden`); they
-//! are never to be recorded again for a change that keeps the 1D results.
+//! (`TSPH_GOLDEN=record cargo test --release -p tsph --test cli golden`, with
+//! this file, at bf72180); they are never to be recorded again for a change
+//! that keeps the 1D results.
 
 use crate::{scenario, tsph};
 use sha2::{Digest, Sha256};
@@ -85,6 +88,11 @@ fn without_wall_cells(text: &str) -> String {
     out
 }
 
+/// `text` with the checkout's own path replaced by `<checkout>`.
+fn without_checkout(text: &str) -> String {
+    text.replace(env!("CARGO_MANIFEST_DIR"), "<checkout>/crates/tsph")
+}
+
 /// Hashes every file of `dir` (recursively) whose name ends in one of
 /// `extensions`, normalised as the module says.
 fn hash_dir(case: &str, dir: &Path, hashes: &mut Hashes) {
@@ -103,7 +111,11 @@ fn hash_dir(case: &str, dir: &Path, hashes: &mut Hashes) {
         let normalised: Vec<u8> = match name.as_str() {
             "summary.json" => without_wall_line(&String::from_utf8(bytes).unwrap()).into_bytes(),
             "compare.csv" | "sweep.csv" => without_wall_column(&bytes),
-            "compare.md" => without_wall_cells(&String::from_utf8(bytes).unwrap()).into_bytes(),
+            "compare.md" => {
+                without_checkout(&without_wall_cells(&String::from_utf8(bytes).unwrap()))
+                    .into_bytes()
+            }
+            "sweep.json" => without_checkout(&String::from_utf8(bytes).unwrap()).into_bytes(),
             _ if name.ends_with(".csv") || name.ends_with(".md") || name.ends_with(".json") => {
                 bytes
             }

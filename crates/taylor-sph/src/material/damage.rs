@@ -182,9 +182,10 @@ impl Model for ViscoplasticDamage {
 
     #[inline]
     fn has_failed(&self, kappa: f64, damage: f64) -> bool {
-        damage >= self.critical_damage || self.viscoplastic.current_yield(kappa) <= 0.0
+        (damage >= self.critical_damage) | (self.viscoplastic.current_yield(kappa) <= 0.0)
     }
 
+    #[inline]
     fn damage_limits(&self) -> Option<(f64, f64)> {
         Some((self.damage_threshold, self.critical_damage))
     }

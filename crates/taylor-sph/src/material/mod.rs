@@ -170,6 +170,7 @@ impl<M: Flow> Model for Linear<M> {
         self.0.has_failed(kappa, damage)
     }
 
+    #[inline]
     fn damage_limits(&self) -> Option<(f64, f64)> {
         self.0.damage_limits()
     }

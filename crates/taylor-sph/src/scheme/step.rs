@@ -288,8 +288,13 @@ pub fn fails_within<M: Model, const D: usize>(
 where
     Dim<D>: Dimension<D>,
 {
-    model.has_failed(point.kappa, point.damage)
-        || model.damage_limits().is_some_and(|(threshold, critical)| {
-            point.kappa >= threshold && point.damage + dt * rates.damage >= critical
-        })
+    // `|` and `&`, not `||` and `&&`: no branches, so that a loop over
+    // points vectorises.
+    let predicted = match model.damage_limits() {
+        Some((threshold, critical)) => {
+            (point.kappa >= threshold) & (point.damage + dt * rates.damage >= critical)
+        }
+        None => false,
+    };
+    model.has_failed(point.kappa, point.damage) | predicted
 }

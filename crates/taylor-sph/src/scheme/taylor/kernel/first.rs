@@ -1,0 +1,316 @@
+//! The first step, eq. 19 and 33: the gathers at a block's virtual particles
+//! and the half step there.
+
+use super::model::{dense, half_step_model_dense, HalfPoints};
+use super::slices::{gather_components, parts, parts_mut, Gathered};
+use super::{PerStress, StepContext};
+use crate::balance::Balance;
+use crate::dimension::{Components, Dim, Dimension, Tensor};
+use crate::material::{Model, Point};
+use crate::scheme::gather::values;
+use crate::scheme::observe::Observer;
+use crate::scheme::taylor::blocks::{hull, reading, Block};
+use crate::scheme::taylor::rest::{moving_points, moving_range};
+use crate::scheme::taylor::scratch::Scratch;
+use crate::scheme::taylor::BLOCK;
+use std::ops::Range;
+
+/// The first step, eq. 19 and 33: U^{n+1/2} at the block's virtual particles.
+/// Returns the block's sources that are not at rest at t^n (global indices)
+/// and its virtual particles not at rest at the half step (local indices).
+#[inline(always)]
+pub(super) fn first_step<const D: usize, const INELASTIC: bool, M: Model, O: Observer<D>>(
+    cx: &StepContext<'_, D, M, O>,
+    block: &Block,
+    scratch: &mut Scratch,
+) -> (Range<usize>, Range<usize>)
+where
+    Dim<D>: Dimension<D>,
+{
+    let nv = block.virtuals.len();
+    gather_fields(cx, block, scratch);
+    if !INELASTIC {
+        let s = &mut *scratch;
+        half_step_elastic(
+            (cx.balance, 0.5 * cx.dt, nv),
+            Gathered::new([&s.stress, &s.velocity, &s.grad_v, &s.grad_stress], nv),
+            parts_mut(&mut s.stress_half, 0..nv),
+            parts_mut(&mut s.velocity_half, 0..nv),
+        );
+        return (0..0, 0..0);
+    }
+    // The sources that are not at rest at t^n, from the rates the state keeps.
+    let active = kept_active(&cx.state.rates.active, block.sources.clone());
+    let near = gather_internal(cx, block, scratch, active.clone());
+    // Over `near`, then, where the damage and the rates are zeros, outside it.
+    for (range, near) in [
+        (near.clone(), true),
+        (0..near.start, false),
+        (near.end..nv, false),
+    ] {
+        half_step_pass(cx, scratch, nv, (range, near));
+    }
+    let moving_half = half_step_model(cx.material, scratch, nv);
+    (active, moving_half)
+}
+
+/// The stress and the velocity at t^n, with their gradients, at the block's
+/// virtual particles (eq. 33).
+#[inline(always)]
+fn gather_fields<const D: usize, M, O>(
+    cx: &StepContext<'_, D, M, O>,
+    block: &Block,
+    scratch: &mut Scratch,
+) where
+    Dim<D>: Dimension<D>,
+{
+    let (state, sources) = (cx.state, block.sources.clone());
+    let s0 = sources.start;
+    let stress: PerStress<D, &[f64]> = parts(&state.stress, sources.clone());
+    let velocity: [&[f64]; D] = parts(&state.velocity, sources);
+    let virtuals = block.virtuals.clone();
+    let rv = cx.real_to_virtual;
+    let fields = (s0, stress.as_ref());
+    gather_components(
+        rv,
+        virtuals.clone(),
+        fields,
+        &mut scratch.stress,
+        &mut scratch.grad_stress,
+    );
+    let fields = (s0, &velocity[..]);
+    gather_components(
+        rv,
+        virtuals,
+        fields,
+        &mut scratch.velocity,
+        &mut scratch.grad_v,
+    );
+}
+
+/// κ^n at the block's virtual particles, and the damage and the rates kept at
+/// t^n where a virtual particle may read a source of `active`, the range
+/// returned (local indices); elsewhere the damage is zero and the rates are
+/// not read.
+#[inline(always)]
+fn gather_internal<const D: usize, M, O>(
+    cx: &StepContext<'_, D, M, O>,
+    block: &Block,
+    scratch: &mut Scratch,
+    active: Range<usize>,
+) -> Range<usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    let (state, rv, sources) = (cx.state, cx.real_to_virtual, block.sources.clone());
+    let (s0, v0, nv) = (sources.start, block.virtuals.start, block.virtuals.len());
+    let near = reading(active, block.reach[0], block.virtuals.clone());
+    let near_local = near.start - v0..near.end - v0;
+    let kappa = [&state.kappa[sources.clone()]];
+    values(
+        rv,
+        block.virtuals.clone(),
+        s0,
+        kappa,
+        [&mut scratch.kappa[..nv]],
+    );
+    let (damage, kappa_rate) = (&mut scratch.damage[..nv], &mut scratch.kappa_rate[..nv]);
+    // A point outside `near` may start to flow at the half step: it reads
+    // D^n = 0 there (the scratch holds another block's damage).
+    damage[..near_local.start].fill(0.0);
+    damage[near_local.end..].fill(0.0);
+    values(
+        rv,
+        near.clone(),
+        s0,
+        [
+            &state.damage[sources.clone()],
+            &state.rates.kappa[sources.clone()],
+        ],
+        [
+            &mut damage[near_local.clone()],
+            &mut kappa_rate[near_local.clone()],
+        ],
+    );
+    for (field, source) in state.rates.source.iter().zip(scratch.source.iter_mut()) {
+        values(
+            rv,
+            near.clone(),
+            s0,
+            [&field[sources.clone()]],
+            [&mut source[near_local.clone()]],
+        );
+    }
+    near_local
+}
+
+/// The first step of an inelastic body at the virtual points `range` of the
+/// block's `nv`, every point as if at rest, the kept rates read where `near`.
+#[inline(always)]
+fn half_step_pass<const D: usize, M: Model, O>(
+    cx: &StepContext<'_, D, M, O>,
+    scratch: &mut Scratch,
+    nv: usize,
+    (range, near): (Range<usize>, bool),
+) where
+    Dim<D>: Dimension<D>,
+{
+    let s = scratch;
+    let gathered = Gathered::new([&s.stress, &s.velocity, &s.grad_v, &s.grad_stress], nv);
+    let now = (
+        parts(&s.source, 0..nv),
+        &s.damage[..nv],
+        &s.kappa_rate[..nv],
+    );
+    let out = HalfOut {
+        stress: parts_mut(&mut s.stress_half, 0..nv),
+        velocity: parts_mut(&mut s.velocity_half, 0..nv),
+        rest: &mut s.rest[..nv],
+        damage: &mut s.damage_half[..nv],
+        source: parts_mut(&mut s.source_half, 0..nv),
+        kappa_rate: &mut s.kappa_rate_half[..nv],
+    };
+    let setting = (cx.material, cx.balance, 0.5 * cx.dt, range);
+    let kappa = &mut s.kappa[..nv];
+    if near {
+        half_step_inelastic::<D, M, true>(setting, gathered, now, kappa, out);
+    } else {
+        half_step_inelastic::<D, M, false>(setting, gathered, now, kappa, out);
+    }
+}
+
+/// The model at the block's virtual points that are not at rest at the half
+/// step: D^{n+1/2} and the rates there. Returns the range they span.
+#[inline(always)]
+fn half_step_model<const D: usize, M: Model>(
+    material: &M,
+    scratch: &mut Scratch,
+    nv: usize,
+) -> Range<usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    let rest = &scratch.rest[..nv];
+    let moving_half = moving_range(rest);
+    let mut points = HalfPoints::<D> {
+        stress: parts(&scratch.stress_half, 0..nv),
+        kappa: &scratch.kappa[..nv],
+        damage: &scratch.damage[..nv],
+        damage_half: &mut scratch.damage_half[..nv],
+        kappa_rate_half: &mut scratch.kappa_rate_half[..nv],
+        source_half: parts_mut(&mut scratch.source_half, 0..nv),
+    };
+    if dense(rest, &moving_half) {
+        half_step_model_dense(material, moving_half.clone(), points);
+    } else {
+        for k in moving_points(rest, moving_half.clone()) {
+            points.damage_at(material, k);
+            points.rates_at(material, k);
+        }
+    }
+    moving_half
+}
+
+/// The half-step fields a first step writes at a block's virtual particles.
+struct HalfOut<'a, const D: usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    stress: PerStress<D, &'a mut [f64]>,
+    velocity: [&'a mut [f64]; D],
+    rest: &'a mut [u8],
+    damage: &'a mut [f64],
+    source: PerStress<D, &'a mut [f64]>,
+    kappa_rate: &'a mut [f64],
+}
+
+/// The first step (eq. 19) of an elastic body at `n` points.
+#[inline(always)]
+fn half_step_elastic<const D: usize>(
+    (balance, half_dt, n): (&Balance<D>, f64, usize),
+    f: Gathered<'_, D>,
+    mut stress_half: PerStress<D, &mut [f64]>,
+    velocity_half: [&mut [f64]; D],
+) where
+    Dim<D>: Dimension<D>,
+{
+    let stiffness = balance.stiffness();
+    for k in 0..n {
+        let s =
+            Balance::<D>::half_step_stress(half_dt, &f.stress(k), None, stiffness, &f.grad_v(k));
+        let v = balance.velocity(half_dt, &f.velocity(k), &f.div_stress(k));
+        for (c, s) in s.as_ref().iter().enumerate() {
+            stress_half[c][k] = *s;
+        }
+        for (a, v) in v.iter().enumerate() {
+            velocity_half[a][k] = *v;
+        }
+    }
+}
+
+/// The first step (eq. 19) of an inelastic body at the points `range`, every
+/// point as if at rest, with the interpolated rates at t^n `(source, damage,
+/// κ̇)`, read where `NEAR`, else all zero: κ becomes κ^{n+1/2} (κ + 0 is κ, a
+/// gather is never -0), and `out.rest` says which points are at rest.
+#[inline(always)]
+fn half_step_inelastic<const D: usize, M: Model, const NEAR: bool>(
+    (material, balance, half_dt, range): (&M, &Balance<D>, f64, Range<usize>),
+    f: Gathered<'_, D>,
+    (source, damage, kappa_rate): (PerStress<D, &[f64]>, &[f64], &[f64]),
+    kappa: &mut [f64],
+    mut out: HalfOut<'_, D>,
+) where
+    Dim<D>: Dimension<D>,
+{
+    for k in range {
+        let s_n = Tensor::<D>::from_fn(|c| if NEAR { source[c][k] } else { 0.0 });
+        let d = if NEAR { damage[k] } else { 0.0 };
+        let s = Balance::<D>::half_step_stress(
+            half_dt,
+            &f.stress(k),
+            Some(&s_n),
+            &balance.damaged(d),
+            &f.grad_v(k),
+        );
+        let v = balance.velocity(half_dt, &f.velocity(k), &f.div_stress(k));
+        if NEAR {
+            kappa[k] += half_dt * kappa_rate[k];
+        }
+        let point = Point {
+            stress: s,
+            kappa: kappa[k],
+            damage: d,
+        };
+        // At rest D(κ) = 0 and the rates vanish.
+        out.rest[k] = u8::from(material.at_rest(&point));
+        out.damage[k] = 0.0f64.max(d).min(1.0);
+        out.kappa_rate[k] = 0.0;
+        for (c, s) in s.as_ref().iter().enumerate() {
+            out.stress[c][k] = *s;
+            out.source[c][k] = 0.0;
+        }
+        for (a, v) in v.iter().enumerate() {
+            out.velocity[a][k] = *v;
+        }
+    }
+}
+
+/// The particles of `sources` that the kept rates say are not at rest: the
+/// hull of the blocks' active ranges that meet them, clipped to them (empty
+/// if none).
+fn kept_active(active: &[Range<usize>], sources: Range<usize>) -> Range<usize> {
+    if sources.is_empty() {
+        return 0..0;
+    }
+    let first = sources.start / BLOCK;
+    let last = (sources.end - 1) / BLOCK;
+    let mut hulled = 0..0;
+    for (b, range) in active.iter().enumerate().take(last + 1).skip(first) {
+        let global = b * BLOCK + range.start..b * BLOCK + range.end;
+        let clipped = global.start.max(sources.start)..global.end.min(sources.end);
+        if !clipped.is_empty() {
+            hulled = hull(hulled, clipped);
+        }
+    }
+    hulled
+}

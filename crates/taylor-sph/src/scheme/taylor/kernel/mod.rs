@@ -1,0 +1,141 @@
+//! Both steps of the Taylor scheme for the real particles of one block, fused:
+//! the gathers of eq. 33 at the block's virtual particles, the first step
+//! (eq. 19) there, the gathers of eq. 34 at its real particles and the second
+//! step (eq. 23), each pointwise update the one of [`crate::balance`].
+//!
+//! Each gather and each pointwise update is a plain loop over the block. An
+//! inelastic update runs in two passes: the first treats every point as at
+//! rest (no rates, no damage) and vectorises; the second calls the model at
+//! the points that are not, and only there. The damage and the rates are
+//! gathered only where a point may read a source that is not at rest;
+//! elsewhere they are zeros, which is what a gather of zeros gives (+0): the
+//! bits do not depend on where the gathers stop.
+//!
+//! The first step is in `first`, the second in `second`, the model's passes
+//! of both in `model`, the prescribed fields and the checks that end a block
+//! in `finish`, and the slicing of the scratch arrays in `slices`.
+
+mod finish;
+mod first;
+mod model;
+mod second;
+mod slices;
+
+use super::blocks::Block;
+use super::scratch::Scratch;
+use crate::balance::Balance;
+use crate::boundary::Field;
+use crate::dimension::{Dim, Dimension};
+use crate::material::Model;
+use crate::operators::Stencils;
+use crate::scheme::observe::Observer;
+use crate::state::State;
+use finish::{check, constrain, keep_rates};
+use first::first_step;
+use second::second_step;
+use std::ops::Range;
+
+/// One `T` per stress component of D dimensions.
+pub(super) type PerStress<const D: usize, T> = <Dim<D> as Dimension<D>>::PerStress<T>;
+/// One `T` per strain component of D dimensions.
+pub(super) type PerStrain<const D: usize, T> = <Dim<D> as Dimension<D>>::PerStrain<T>;
+
+/// A prescribed field at one real particle over a step: its value centred
+/// between t^n and t^{n+1} (exact at C = 1, `NOTES.md`), and at t^{n+1}.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Constraint {
+    pub(super) particle: usize,
+    pub(super) field: Field,
+    pub(super) centred: f64,
+    pub(super) next: f64,
+}
+
+/// What every block of one step reads.
+pub(super) struct StepContext<'a, const D: usize, M, O>
+where
+    Dim<D>: Dimension<D>,
+{
+    pub(super) dt: f64,
+    pub(super) material: &'a M,
+    pub(super) balance: &'a Balance<D>,
+    pub(super) real_to_virtual: &'a Stencils<D>,
+    pub(super) virtual_to_real: &'a Stencils<D>,
+    pub(super) state: &'a State<D>,
+    /// The prescribed fields, sorted by particle.
+    pub(super) constraints: &'a [Constraint],
+    pub(super) bounds: (f64, f64),
+    /// What watches each block of the new state, if anything.
+    pub(super) observer: Option<&'a O>,
+}
+
+/// The next state of one block's real particles, with its material rates.
+pub(super) struct Out<'a, const D: usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    pub(super) velocity: [&'a mut [f64]; D],
+    pub(super) stress: PerStress<D, &'a mut [f64]>,
+    pub(super) strain: PerStrain<D, &'a mut [f64]>,
+    pub(super) kappa: &'a mut [f64],
+    pub(super) damage: &'a mut [f64],
+    pub(super) failed: &'a mut [bool],
+    /// The rates kept with the state: zero outside `active`.
+    pub(super) source: PerStress<D, &'a mut [f64]>,
+    pub(super) kappa_rate: &'a mut [f64],
+    /// The block's particles that are not at rest: on entry those of the
+    /// state these arrays held before (two steps back), on return those of the
+    /// new state (local indices).
+    pub(super) active: &'a mut Range<usize>,
+}
+
+impl<const D: usize, M, O> StepContext<'_, D, M, O>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// The prescribed fields at the real particles `reals`.
+    fn constraints_in(&self, reals: &Range<usize>) -> &[Constraint] {
+        let lo = self
+            .constraints
+            .partition_point(|c| c.particle < reals.start);
+        let hi = self.constraints.partition_point(|c| c.particle < reals.end);
+        &self.constraints[lo..hi]
+    }
+}
+
+/// What the checks of one block found in its new values.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Outcome<S> {
+    /// All finite and within bounds.
+    pub(super) finite: bool,
+    /// A particle failed in this step.
+    pub(super) failures: bool,
+    /// What the observer made of the block, if it was asked.
+    pub(super) summary: S,
+}
+
+/// Both steps for the real particles of `block`, into `out`. `INELASTIC =
+/// false` leaves out the source, the damage and the internal variables, which
+/// vanish for the elastic material; the arithmetic of the rest is the same, so
+/// an inelastic body below its yield stress gives the elastic bits.
+///
+/// Compiled also for x86-64 with AVX2 and chosen at run time where the
+/// processor has it: the plain loops then run four lanes wide. Rust never fuses
+/// a multiply and an add, so both versions give the same bits.
+#[multiversion::multiversion(targets("x86_64+avx2"))]
+pub(super) fn advance<const D: usize, const INELASTIC: bool, M: Model, O: Observer<D>>(
+    cx: &StepContext<'_, D, M, O>,
+    block: &Block,
+    scratch: &mut Scratch,
+    out: &mut Out<'_, D>,
+) -> Outcome<O::Summary>
+where
+    Dim<D>: Dimension<D>,
+{
+    let (active, moving_half) = first_step::<D, INELASTIC, M, O>(cx, block, scratch);
+    second_step::<D, INELASTIC, M, O>(cx, block, scratch, out, (active, moving_half));
+    let constrained = constrain::<D, INELASTIC, M, O>(cx, block, out);
+    if INELASTIC {
+        keep_rates::<D, M, O>(cx, block, scratch, out, constrained);
+    }
+    check::<D, INELASTIC, O>(cx, block, scratch, out)
+}

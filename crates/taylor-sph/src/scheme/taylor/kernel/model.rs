@@ -1,0 +1,210 @@
+//! The model's pass of each step: the rates and the damage at the points that
+//! are not at rest, in loops of their own over a dense range.
+
+use super::slices::{cut, cut_mut};
+use super::{PerStrain, PerStress};
+use crate::dimension::{Components, Dim, Dimension, Tensor};
+use crate::material::{Model, Point};
+use crate::scheme::step::fails_within;
+use std::ops::Range;
+
+/// Whether most points of `range` are not at rest: then the model runs at
+/// every point of the range, in loops the compiler vectorises, rather than at
+/// the moving ones alone. At a point at rest it gives what the pass as if at
+/// rest gave, to the bit: no rates, D(κ) = 0, no failure.
+#[inline(always)]
+pub(super) fn dense(rest: &[u8], range: &Range<usize>) -> bool {
+    let at_rest: usize = rest[range.clone()].iter().map(|&r| usize::from(r)).sum();
+    2 * at_rest < range.len()
+}
+
+/// The virtual points of a block at the half step, for the model pass.
+pub(super) struct HalfPoints<'a, const D: usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    pub(super) stress: PerStress<D, &'a [f64]>,
+    pub(super) kappa: &'a [f64],
+    /// D^n interpolated.
+    pub(super) damage: &'a [f64],
+    pub(super) damage_half: &'a mut [f64],
+    pub(super) kappa_rate_half: &'a mut [f64],
+    pub(super) source_half: PerStress<D, &'a mut [f64]>,
+}
+
+impl<'a, const D: usize> HalfPoints<'a, D>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// The points `range`, numbered from 0, every slice of the range's
+    /// length: a loop over them then needs no bounds checks, and vectorises.
+    #[inline(always)]
+    fn cut(self, range: Range<usize>) -> Self {
+        HalfPoints {
+            stress: cut(self.stress, &range),
+            kappa: &self.kappa[range.clone()],
+            damage: &self.damage[range.clone()],
+            damage_half: &mut self.damage_half[range.clone()],
+            kappa_rate_half: &mut self.kappa_rate_half[range.clone()],
+            source_half: cut_mut(self.source_half, &range),
+        }
+    }
+
+    /// D^{n+1/2} = max(D(κ^{n+1/2}), D^n) at point k, at most 1.
+    #[inline(always)]
+    pub(super) fn damage_at<M: Model>(&mut self, material: &M, k: usize) {
+        self.damage_half[k] = material.damage(self.kappa[k]).max(self.damage[k]).min(1.0);
+    }
+
+    /// The rates at point k at the half step, with its D^{n+1/2} (none where
+    /// failed).
+    #[inline(always)]
+    pub(super) fn rates_at<M: Model>(&mut self, material: &M, k: usize) {
+        let (kappa, d) = (self.kappa[k], self.damage_half[k]);
+        let point = Point {
+            stress: Tensor::<D>::from_fn(|c| self.stress[c][k]),
+            kappa,
+            damage: d,
+        };
+        let rates = material.rates(&point);
+        let r = if material.has_failed(kappa, d) {
+            Default::default()
+        } else {
+            rates
+        };
+        self.kappa_rate_half[k] = r.kappa;
+        for c in 0..Dim::<D>::STRESS.len() {
+            self.source_half[c][k] = r.source[c];
+        }
+    }
+}
+
+/// The model at every virtual point of `range` at the half step: the damage
+/// (a library call), then the rates, in a loop of their own.
+#[inline(always)]
+pub(super) fn half_step_model_dense<const D: usize, M: Model>(
+    material: &M,
+    range: Range<usize>,
+    points: HalfPoints<'_, D>,
+) where
+    Dim<D>: Dimension<D>,
+{
+    let n = range.len();
+    let mut points = points.cut(range);
+    for k in 0..n {
+        points.damage_at(material, k);
+    }
+    for k in 0..n {
+        points.rates_at(material, k);
+    }
+}
+
+/// The real points of a block after the second step, for the model pass.
+pub(super) struct NewPoints<'a, const D: usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// Young's modulus and Poisson's ratio, for the dissipation.
+    pub(super) moduli: (f64, f64),
+    pub(super) dt: f64,
+    pub(super) strain_now: PerStrain<D, &'a [f64]>,
+    pub(super) kappa_now: &'a [f64],
+    pub(super) damage_now: &'a [f64],
+    pub(super) failed_now: &'a [bool],
+    pub(super) stress: PerStress<D, &'a mut [f64]>,
+    pub(super) strain: PerStrain<D, &'a mut [f64]>,
+    pub(super) kappa: &'a mut [f64],
+    pub(super) damage: &'a mut [f64],
+    pub(super) failed: &'a mut [bool],
+    pub(super) source: PerStress<D, &'a mut [f64]>,
+    pub(super) kappa_rate: &'a mut [f64],
+    pub(super) dissipation: &'a mut [f64],
+}
+
+impl<'a, const D: usize> NewPoints<'a, D>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// The points `range`, numbered from 0, as [`HalfPoints::cut`].
+    #[inline(always)]
+    fn cut(self, range: Range<usize>) -> Self {
+        NewPoints {
+            moduli: self.moduli,
+            dt: self.dt,
+            strain_now: cut(self.strain_now, &range),
+            kappa_now: &self.kappa_now[range.clone()],
+            damage_now: &self.damage_now[range.clone()],
+            failed_now: &self.failed_now[range.clone()],
+            stress: cut_mut(self.stress, &range),
+            strain: cut_mut(self.strain, &range),
+            kappa: &mut self.kappa[range.clone()],
+            damage: &mut self.damage[range.clone()],
+            failed: &mut self.failed[range.clone()],
+            source: cut_mut(self.source, &range),
+            kappa_rate: &mut self.kappa_rate[range.clone()],
+            dissipation: &mut self.dissipation[range.clone()],
+        }
+    }
+
+    /// D^{n+1} = max(D(κ^{n+1}), D^n) at point m; 1 where it had failed.
+    #[inline(always)]
+    pub(super) fn damage_at<M: Model>(&mut self, material: &M, m: usize) {
+        self.damage[m] = if self.failed_now[m] {
+            1.0
+        } else {
+            material.damage(self.kappa[m]).max(self.damage_now[m])
+        };
+    }
+
+    /// The rest of the new state at point m, with its D^{n+1}: a point that
+    /// had failed stays frozen, its strain with it; one that fails within the
+    /// next step fails now, with no stress; the rates of the others, which the
+    /// next step and the energy account read, are kept.
+    #[inline(always)]
+    pub(super) fn finish_at<M: Model>(&mut self, material: &M, m: usize) {
+        let frozen = self.failed_now[m];
+        let point = Point {
+            stress: Tensor::<D>::from_fn(|c| self.stress[c][m]),
+            kappa: self.kappa[m],
+            damage: self.damage[m],
+        };
+        let rates = material.rates(&point);
+        let dead = frozen | fails_within(material, &point, &rates, self.dt);
+        let dissipation = rates.dissipation(&point.stress, point.damage, self.moduli);
+        for c in 0..Dim::<D>::STRESS.len() {
+            self.stress[c][m] = if dead { 0.0 } else { point.stress[c] };
+            self.source[c][m] = if dead { 0.0 } else { rates.source[c] };
+        }
+        // Both values read before one is chosen: a select, not a branch.
+        for c in 0..Dim::<D>::STRAIN.len() {
+            let (now, new) = (self.strain_now[c][m], self.strain[c][m]);
+            self.strain[c][m] = if frozen { now } else { new };
+        }
+        let kappa_now = self.kappa_now[m];
+        self.kappa[m] = if frozen { kappa_now } else { point.kappa };
+        self.damage[m] = if dead { 1.0 } else { point.damage };
+        self.failed[m] = dead;
+        self.kappa_rate[m] = if dead { 0.0 } else { rates.kappa };
+        self.dissipation[m] = if dead { 0.0 } else { dissipation };
+    }
+}
+
+/// The model at every real point of `range` after the second step: the
+/// damage (a library call), then the rest, in a loop of its own.
+#[inline(always)]
+pub(super) fn new_state_model_dense<const D: usize, M: Model>(
+    material: &M,
+    range: Range<usize>,
+    points: NewPoints<'_, D>,
+) where
+    Dim<D>: Dimension<D>,
+{
+    let n = range.len();
+    let mut points = points.cut(range);
+    for m in 0..n {
+        points.damage_at(material, m);
+    }
+    for m in 0..n {
+        points.finish_at(material, m);
+    }
+}

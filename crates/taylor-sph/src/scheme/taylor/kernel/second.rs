@@ -1,0 +1,376 @@
+//! The second step, eq. 23 and 34: the gathers at a block's real particles
+//! and the new state there.
+
+use super::finish::{clear_rates, outside};
+use super::model::{dense, new_state_model_dense, NewPoints};
+use super::slices::{at, gather_components, grid, parts, reborrow, Gathered, Grid};
+use super::{Out, PerStrain, PerStress, StepContext};
+use crate::balance::{Balance, HalfStepTerms};
+use crate::boundary::Field;
+use crate::dimension::{Components, Dim, Dimension, Strain, Tensor};
+use crate::material::{Model, Point};
+use crate::scheme::gather::values;
+use crate::scheme::observe::Observer;
+use crate::scheme::taylor::blocks::{hull, reading, Block};
+use crate::scheme::taylor::rest::{moving_points, moving_range};
+use crate::scheme::taylor::scratch::Scratch;
+use std::ops::Range;
+
+/// The second step, eq. 23 and 34: U^{n+1} at the block's real particles,
+/// into `out`; the failure of each particle that flows. `active` and
+/// `moving_half` are what [`super::first::first_step`] returned.
+#[inline(always)]
+pub(super) fn second_step<const D: usize, const INELASTIC: bool, M: Model, O: Observer<D>>(
+    cx: &StepContext<'_, D, M, O>,
+    block: &Block,
+    scratch: &mut Scratch,
+    out: &mut Out<'_, D>,
+    (active, moving_half): (Range<usize>, Range<usize>),
+) where
+    Dim<D>: Dimension<D>,
+{
+    let (state, dt) = (cx.state, cx.dt);
+    let (reals, nr) = (block.reals.clone(), block.reals.len());
+    gather_fields(cx, block, scratch);
+    let r = &scratch.at_real;
+    let half = Gathered::new([&r.stress, &r.velocity, &r.grad_v, &r.grad_stress], nr);
+    full_step_kinematics(
+        (cx.balance, dt, nr),
+        &half,
+        (
+            parts(&state.velocity, reals.clone()),
+            parts(&state.strain, reals.clone()),
+        ),
+        (
+            reborrow::<D, _>(&mut out.velocity),
+            reborrow::<D, _>(out.strain.as_mut()),
+        ),
+    );
+    if !INELASTIC {
+        full_step_elastic(
+            (cx.balance, dt, nr),
+            &half.grad_v,
+            parts(&state.stress, reals),
+            reborrow::<D, _>(out.stress.as_mut()),
+        );
+        return;
+    }
+    drop(half);
+    let near = gather_internal(cx, block, scratch, (active, moving_half));
+    // Over `near`, then, where the damage and the rates are zeros, outside it.
+    for (range, near) in [
+        (near.clone(), true),
+        (0..near.start, false),
+        (near.end..nr, false),
+    ] {
+        full_step_pass(cx, block, scratch, out, (range, near));
+    }
+    new_state_model(cx, block, scratch, out);
+}
+
+/// The stress and the velocity at the half step, with their gradients, at the
+/// block's real particles (eq. 34); at a prescribed field, its self-value in
+/// its gradient is its value centred over the step.
+#[inline(always)]
+fn gather_fields<const D: usize, M, O>(
+    cx: &StepContext<'_, D, M, O>,
+    block: &Block,
+    scratch: &mut Scratch,
+) where
+    Dim<D>: Dimension<D>,
+{
+    let vr = cx.virtual_to_real;
+    let (v0, nv, a) = (
+        block.virtuals.start,
+        block.virtuals.len(),
+        block.reals.start,
+    );
+    let r = &mut scratch.at_real;
+    let half_stress: PerStress<D, &[f64]> = parts(&scratch.stress_half, 0..nv);
+    let half_velocity: [&[f64]; D] = parts(&scratch.velocity_half, 0..nv);
+    let fields = (v0, half_stress.as_ref());
+    let reals = block.reals.clone();
+    gather_components(vr, reals.clone(), fields, &mut r.stress, &mut r.grad_stress);
+    let fields = (v0, &half_velocity[..]);
+    gather_components(vr, reals, fields, &mut r.velocity, &mut r.grad_v);
+    for constraint in cx.constraints_in(&block.reals) {
+        let m = constraint.particle - a;
+        let (values, gradients, half) = match constraint.field {
+            Field::Velocity(d) => (&mut r.velocity[d], &mut r.grad_v[d * D..], half_velocity[d]),
+            Field::Stress(c) => (
+                &mut r.stress[c],
+                &mut r.grad_stress[c * D..],
+                half_stress[c],
+            ),
+        };
+        let mut sums = [0.0; D];
+        let s = vr.for_each_neighbour(constraint.particle, |j, _, g| {
+            for (sum, g) in sums.iter_mut().zip(g) {
+                *sum += g * half[j - v0];
+            }
+        });
+        values[m] = constraint.centred;
+        for b in 0..D {
+            gradients[b][m] = sums[b] + s[b] * values[m];
+        }
+    }
+}
+
+/// The damage and the rates at the half step, and ∇v^n, at the real particles
+/// that may read a virtual one not at rest at the half step (of
+/// `moving_half`), or that were not at rest at t^n themselves (of `active`;
+/// the sources are the real particles): the range returned (local indices).
+/// Elsewhere they are zeros, and not read.
+#[inline(always)]
+fn gather_internal<const D: usize, M, O>(
+    cx: &StepContext<'_, D, M, O>,
+    block: &Block,
+    scratch: &mut Scratch,
+    (active, moving_half): (Range<usize>, Range<usize>),
+) -> Range<usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    let vr = cx.virtual_to_real;
+    let (v0, nv) = (block.virtuals.start, block.virtuals.len());
+    let (a, nr) = (block.reals.start, block.reals.len());
+    let moving_half = v0 + moving_half.start..v0 + moving_half.end;
+    let near = reading(moving_half, block.reach[1], block.reals.clone());
+    let was_active = active.start.max(a)..active.end.min(a + nr);
+    let near = if was_active.is_empty() {
+        near
+    } else {
+        hull(near, was_active)
+    };
+    let near_local = near.start - a..near.end - a;
+    let r = &mut scratch.at_real;
+    values(
+        vr,
+        near.clone(),
+        v0,
+        [&scratch.damage_half[..nv], &scratch.kappa_rate_half[..nv]],
+        [
+            &mut r.damage[near_local.clone()],
+            &mut r.kappa_rate[near_local.clone()],
+        ],
+    );
+    let halves = scratch.source_half.iter().zip(r.source.iter_mut());
+    let gradients = scratch.grad_v.iter().zip(r.grad_v_now.iter_mut());
+    for (from, to) in halves.chain(gradients) {
+        values(
+            vr,
+            near.clone(),
+            v0,
+            [&from[..nv]],
+            [&mut to[near_local.clone()]],
+        );
+    }
+    near_local
+}
+
+/// The second step of an inelastic body at the real points `range` of the
+/// block, every point as if at rest, the half-step rates read where `near`.
+#[inline(always)]
+fn full_step_pass<const D: usize, M: Model, O>(
+    cx: &StepContext<'_, D, M, O>,
+    block: &Block,
+    scratch: &mut Scratch,
+    out: &mut Out<'_, D>,
+    (range, near): (Range<usize>, bool),
+) where
+    Dim<D>: Dimension<D>,
+{
+    let (state, reals, nr) = (cx.state, block.reals.clone(), block.reals.len());
+    let r = &scratch.at_real;
+    let grads = (
+        &grid::<D>(&r.grad_v, 0..nr),
+        &grid::<D>(&r.grad_v_now, 0..nr),
+    );
+    let stress_now: PerStress<D, &[f64]> = parts(&state.stress, reals.clone());
+    let halves = (
+        parts(&r.source, 0..nr),
+        &r.damage[..nr],
+        &r.kappa_rate[..nr],
+    );
+    let out = FullOut {
+        stress: reborrow::<D, _>(out.stress.as_mut()),
+        kappa: &mut *out.kappa,
+        damage: &mut *out.damage,
+        failed: &mut *out.failed,
+        rest: &mut scratch.rest[..nr],
+    };
+    let setting = (cx.material, cx.balance, cx.dt, range);
+    let now = (
+        &state.failed[reals.clone()],
+        &state.kappa[reals.clone()],
+        &state.damage[reals],
+    );
+    if near {
+        full_step_inelastic::<D, M, true>(setting, grads, stress_now, halves, now, out);
+    } else {
+        full_step_inelastic::<D, M, false>(setting, grads, stress_now, halves, now, out);
+    }
+}
+
+/// The model at the block's real points that are not at rest after the second
+/// step: failed ones frozen, the rest through the model, whose rates at the
+/// new state are kept for the next step; `out.active` becomes their range.
+#[inline(always)]
+fn new_state_model<const D: usize, M: Model, O>(
+    cx: &StepContext<'_, D, M, O>,
+    block: &Block,
+    scratch: &mut Scratch,
+    out: &mut Out<'_, D>,
+) where
+    Dim<D>: Dimension<D>,
+{
+    let (state, reals, nr) = (cx.state, block.reals.clone(), block.reals.len());
+    let rest = &scratch.rest[..nr];
+    let moving = moving_range(rest);
+    let old = std::mem::replace(out.active, moving.clone());
+    let dense = dense(rest, &moving);
+    // The rates kept by the state of two steps back, where this one keeps
+    // none; where it does, every point of `moving` is written when dense.
+    for part in outside(old, &moving) {
+        clear_rates::<D>(out, part);
+    }
+    let dissipation = &mut scratch.at_real.dissipation[..nr];
+    if !dense {
+        clear_rates::<D>(out, moving.clone());
+        dissipation[moving.clone()].fill(0.0);
+    }
+    let elastic = cx.material.elastic();
+    let mut points = NewPoints {
+        moduli: (elastic.young_modulus, elastic.poisson()),
+        dt: cx.dt,
+        strain_now: parts(&state.strain, reals.clone()),
+        kappa_now: &state.kappa[reals.clone()],
+        damage_now: &state.damage[reals.clone()],
+        failed_now: &state.failed[reals],
+        stress: reborrow::<D, _>(out.stress.as_mut()),
+        strain: reborrow::<D, _>(out.strain.as_mut()),
+        kappa: &mut *out.kappa,
+        damage: &mut *out.damage,
+        failed: &mut *out.failed,
+        source: reborrow::<D, _>(out.source.as_mut()),
+        kappa_rate: &mut *out.kappa_rate,
+        dissipation,
+    };
+    if dense {
+        new_state_model_dense(cx.material, moving, points);
+    } else {
+        for m in moving_points(rest, moving) {
+            points.damage_at(cx.material, m);
+            points.finish_at(cx.material, m);
+        }
+    }
+}
+
+/// v^{n+1} and ε^{n+1} (eq. 23, 34) at `n` points, from the half-step
+/// gradients `half` and the fields at t^n.
+#[inline(always)]
+fn full_step_kinematics<const D: usize>(
+    (balance, dt, n): (&Balance<D>, f64, usize),
+    half: &Gathered<'_, D>,
+    (velocity_now, strain_now): ([&[f64]; D], PerStrain<D, &[f64]>),
+    (velocity, mut strain): ([&mut [f64]; D], PerStrain<D, &mut [f64]>),
+) where
+    Dim<D>: Dimension<D>,
+{
+    for m in 0..n {
+        let v_n: [f64; D] = std::array::from_fn(|a| velocity_now[a][m]);
+        let v = balance.velocity(dt, &v_n, &half.div_stress(m));
+        let e_n = Strain::<D>::from_fn(|c| strain_now[c][m]);
+        let e = Balance::<D>::strain(dt, &e_n, &half.grad_v(m));
+        for (a, v) in v.iter().enumerate() {
+            velocity[a][m] = *v;
+        }
+        for (c, e) in e.as_ref().iter().enumerate() {
+            strain[c][m] = *e;
+        }
+    }
+}
+
+/// σ^{n+1} (eq. 23) of an elastic body at `n` points.
+#[inline(always)]
+fn full_step_elastic<const D: usize>(
+    (balance, dt, n): (&Balance<D>, f64, usize),
+    grad_v_half: &[[&[f64]; D]; D],
+    stress_now: PerStress<D, &[f64]>,
+    mut stress: PerStress<D, &mut [f64]>,
+) where
+    Dim<D>: Dimension<D>,
+{
+    let stiffness = balance.stiffness();
+    for m in 0..n {
+        let sigma = Tensor::<D>::from_fn(|c| stress_now[c][m]);
+        let s = Balance::<D>::full_step_stress(dt, &sigma, None, stiffness, &at(grad_v_half, m));
+        for (c, s) in s.as_ref().iter().enumerate() {
+            stress[c][m] = *s;
+        }
+    }
+}
+
+/// The new state a second step writes at a block's real particles.
+struct FullOut<'a, const D: usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    stress: PerStress<D, &'a mut [f64]>,
+    kappa: &'a mut [f64],
+    damage: &'a mut [f64],
+    failed: &'a mut [bool],
+    rest: &'a mut [u8],
+}
+
+/// σ^{n+1} and κ^{n+1} (eq. 23) of an inelastic body at the points `range`,
+/// every point as if at rest (D(κ) = 0, no failure), with the gradients
+/// `(∇v^{n+1/2}, ∇v^n)`, the interpolated half-step `(S, D, κ̇)` (and ∇v^n)
+/// read where `NEAR`, else all zero, and the state at t^n `(failed, κ, D)`;
+/// `out.rest` says which points are at rest.
+#[inline(always)]
+fn full_step_inelastic<const D: usize, M: Model, const NEAR: bool>(
+    (material, balance, dt, range): (&M, &Balance<D>, f64, Range<usize>),
+    (grad_v_half, grad_v_now): (&Grid<'_, D>, &Grid<'_, D>),
+    stress_now: PerStress<D, &[f64]>,
+    (source_half, damage_half, kappa_rate_half): (PerStress<D, &[f64]>, &[f64], &[f64]),
+    (failed_now, kappa_now, damage_now): (&[bool], &[f64], &[f64]),
+    mut out: FullOut<'_, D>,
+) where
+    Dim<D>: Dimension<D>,
+{
+    for m in range {
+        let sigma = Tensor::<D>::from_fn(|c| stress_now[c][m]);
+        let s_half = Tensor::<D>::from_fn(|c| if NEAR { source_half[c][m] } else { 0.0 });
+        let grad_now = if NEAR {
+            at(grad_v_now, m)
+        } else {
+            [[0.0; D]; D]
+        };
+        let half = HalfStepTerms {
+            source: &s_half,
+            stiffness: &balance.damaged(if NEAR { damage_half[m] } else { 0.0 }),
+            grad_v: &grad_now,
+        };
+        let s = Balance::<D>::full_step_stress(
+            dt,
+            &sigma,
+            Some(half),
+            &balance.damaged(damage_now[m]),
+            &at(grad_v_half, m),
+        );
+        let kappa = kappa_now[m] + dt * if NEAR { kappa_rate_half[m] } else { 0.0 };
+        let point = Point {
+            stress: s,
+            kappa,
+            damage: damage_now[m],
+        };
+        out.rest[m] = u8::from(!failed_now[m] & material.at_rest(&point));
+        for (c, s) in s.as_ref().iter().enumerate() {
+            out.stress[c][m] = *s;
+        }
+        out.kappa[m] = kappa;
+        out.damage[m] = 0.0f64.max(damage_now[m]);
+        out.failed[m] = false;
+    }
+}

@@ -263,3 +263,6 @@ where
         energy: relative_energy(&sigma, &state.stress, &body.weights),
     }
 }
+
+#[cfg(test)]
+mod tests;

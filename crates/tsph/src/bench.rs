@@ -8,6 +8,8 @@ use crate::plot::{Figure, Panel, Series, Stroke};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::{Duration, Instant};
+use taylor_sph::initial::Interval;
+use taylor_sph::material::Material;
 use taylor_sph::parallel::with_workers_awake_if;
 use taylor_sph::problems::{damage_bar, smooth_pulse_bar};
 use taylor_sph::{Scenario, Simulation};
@@ -141,12 +143,29 @@ fn section_4_3(repeat: usize) -> anyhow::Result<Section43> {
     })
 }
 
+/// The bars measured: the elastic bar of Fig. 6, the damage bar of section 4.3
+/// (at rest but where the wave has come, as a run of it mostly is), and that
+/// bar flowing and damaging at every particle (κ0 = 0 and a stress of -15 MPa
+/// everywhere, past the yield stress of 10 MPa: the model at every point).
+const CASES: [&str; 3] = ["elastic", "damage", "flowing"];
+
 fn scenario(case: &str, particles: usize, h_over_dx: f64) -> Scenario {
     let mut s = if case == "elastic" {
         smooth_pulse_bar(particles, h_over_dx, 1.0)
     } else {
         damage_bar()
     };
+    if case == "flowing" {
+        if let Material::ViscoplasticDamage(m) = &mut s.material {
+            m.damage_threshold = 0.0;
+        }
+        s.initial = vec![Interval {
+            from: 0.0,
+            to: s.bar.length,
+            velocity: 0.0,
+            stress: -1.5e7,
+        }];
+    }
     s.bar.particles = particles;
     s.kernel.h_over_dx = h_over_dx;
     s.output = Default::default();
@@ -211,7 +230,7 @@ fn measure(
 
 /// Nanoseconds per real-particle step against log10 N, one panel per bar.
 fn scaling_figure(bars: &[Measurement]) -> Figure {
-    let panels = ["elastic", "damage"]
+    let panels = CASES
         .iter()
         .map(|&case| {
             let mut series = Vec::new();
@@ -292,7 +311,7 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
     let mut bars = Vec::new();
     // Largest first, so that the memory of a bar is measured on a fresh heap.
     for &particles in sizes.iter().rev() {
-        for case in ["elastic", "damage"] {
+        for case in CASES {
             for h_over_dx in [0.6, 1.0] {
                 for threads in [1, 2] {
                     // About 3e7 particle-steps per repetition, at least 5 steps.
@@ -335,4 +354,22 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
         say!("{}", serde_json::to_string_pretty(&report)?);
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The flowing bar is what its name says: after one step every particle
+    /// has flowed (κ > 0) and damaged (D > 0), and none has failed, so that
+    /// the model runs at every point of every step measured.
+    #[test]
+    fn the_flowing_bar_flows_and_damages_at_every_particle() {
+        let mut sim = Simulation::try_from(&scenario("flowing", 1001, 1.0)).unwrap();
+        sim.step().unwrap();
+        let state = sim.state();
+        assert!(state.kappa().iter().all(|&k| k > 0.0));
+        assert!(state.damage().iter().all(|&d| d > 0.0));
+        assert!(state.failed().iter().all(|&f| !f));
+    }
 }

@@ -324,6 +324,7 @@ fn an_unknown_scheme_lists_the_accepted_ones() {
 
 #[test]
 fn bench_reports_bandwidth_section_4_3_steps_per_second_and_memory_as_json() {
+    const CASES: [&str; 3] = ["elastic", "damage", "flowing"];
     let out = tsph()
         .args([
             "bench",
@@ -353,8 +354,11 @@ fn bench_reports_bandwidth_section_4_3_steps_per_second_and_memory_as_json() {
         assert!(section[key].as_f64().unwrap() > 0.0);
     }
     let rows = report["bars"].as_array().unwrap();
-    // Elastic and damage, h/dx = 0.6 and 1.0, 1 and 2 threads, N = 1001.
-    assert_eq!(rows.len(), 8);
+    // Elastic, damage and flowing, h/dx = 0.6 and 1.0, 1 and 2 threads, N = 1001.
+    assert_eq!(rows.len(), 12);
+    for case in CASES {
+        assert_eq!(rows.iter().filter(|r| r["case"] == case).count(), 4);
+    }
     for r in rows {
         assert_eq!(r["particles"], 1001);
         assert!(r["particle_steps_per_second"].as_f64().unwrap() > 0.0);

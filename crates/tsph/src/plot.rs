@@ -2,6 +2,7 @@
 //! labelled axes and units. PNG text uses a font built into the binary, so no
 //! system font is needed.
 
+use crate::export::{cell, table_csv};
 use anyhow::{anyhow, Context};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -101,21 +102,23 @@ impl Figure {
 
     /// The data of every curve, as CSV with the columns `panel,series,x,y`.
     pub fn data_csv(&self) -> anyhow::Result<Vec<u8>> {
-        let mut w = csv::Writer::from_writer(Vec::new());
-        w.write_record(["panel", "series", "x", "y"])?;
-        for p in &self.panels {
-            for s in &p.series {
-                for (x, y) in &s.points {
-                    w.write_record([
-                        p.title.as_str(),
-                        s.label.as_str(),
-                        &format!("{x:?}"),
-                        &format!("{y:?}"),
-                    ])?;
-                }
-            }
-        }
-        Ok(w.into_inner()?)
+        let header = ["panel", "series", "x", "y"].map(String::from);
+        let rows: Vec<[String; 4]> = self
+            .panels
+            .iter()
+            .flat_map(|p| p.series.iter().map(move |s| (p, s)))
+            .flat_map(|(p, s)| {
+                s.points.iter().map(move |&(x, y)| {
+                    [
+                        p.title.clone(),
+                        s.label.clone(),
+                        cell(Some(x)),
+                        cell(Some(y)),
+                    ]
+                })
+            })
+            .collect();
+        table_csv(&header, &rows)
     }
 
     fn height(&self, width: u32) -> u32 {

@@ -210,61 +210,58 @@ fn ranges(rows: &[TableRow]) -> Ranges {
 
 /// Figs. 6 and 7.
 fn figures(st: &Stability) -> Vec<Fig> {
-    let (rows, t2rows) = (&st.rows, &st.t2rows);
-    let mut figures = Vec::new();
-    let series = |which: usize, k: usize, label: &str, colour: usize| {
-        let pts = rows
-            .iter()
-            .map(|r| (r.0, if which == 0 { r.1[k].1 } else { r.2[k].1 }))
-            .collect();
-        line(label, pts, Stroke::Points, colour)
-    };
-    figures.push(Fig {
-        stem: "fig06_table1_h",
-        caption: "Fig. 6 / Table 1: L2 error against h0/dx at C = 1, both readings of h0/dx, at 4 ms and 7.5 ms".into(),
+    let fig06 = error_figure(
+        ("fig06_table1_h", "Fig. 6 / Table 1: L2 error against h0/dx at C = 1, both readings of h0/dx, at 4 ms and 7.5 ms"),
+        ("Fig. 6: relative L2 error of velocity against h0/dx (C = 1)", "h0/dx (paper)"),
+        &st.rows,
+        ["h/dx = h0/dx", "h/dx = h0/(2 dx)"],
+    );
+    let fig07 = error_figure(
+        (
+            "fig07_table2_courant",
+            "Fig. 7 / Table 2: L2 error against the Courant number, h0/dx = 1.5 in both readings",
+        ),
+        (
+            "Fig. 7: relative L2 error of velocity against C",
+            "Courant number C",
+        ),
+        &st.t2rows,
+        ["h/dx = 1.5", "h/dx = 0.75"],
+    );
+    vec![fig06, fig07]
+}
+
+/// A figure of one panel: the relative L2 error of velocity at 4 ms and
+/// 7.5 ms against the rows' abscissa, for the two readings of h0/dx
+/// (`readings`, the series' labels), on a log scale.
+fn error_figure(
+    (stem, caption): (&'static str, &str),
+    (title, x_label): (&str, &str),
+    rows: &[TableRow],
+    readings: [&str; 2],
+) -> Fig {
+    let mut series = Vec::new();
+    for (which, reading) in readings.iter().enumerate() {
+        for (k, time) in ["4 ms", "7.5 ms"].iter().enumerate() {
+            let pts = rows
+                .iter()
+                .map(|r| (r.0, if which == 0 { r.1[k].1 } else { r.2[k].1 }))
+                .collect();
+            series.push(line(
+                &format!("{reading}, {time}"),
+                pts,
+                Stroke::Points,
+                2 * which + k,
+            ));
+        }
+    }
+    Fig {
+        stem,
+        caption: caption.into(),
         figure: Figure {
-            panels: vec![panel(
-                "Fig. 6: relative L2 error of velocity against h0/dx (C = 1)",
-                "h0/dx (paper)",
-                "relative L2 error",
-                vec![
-                    series(0, 0, "h/dx = h0/dx, 4 ms", 0),
-                    series(0, 1, "h/dx = h0/dx, 7.5 ms", 1),
-                    series(1, 0, "h/dx = h0/(2 dx), 4 ms", 2),
-                    series(1, 1, "h/dx = h0/(2 dx), 7.5 ms", 3),
-                ],
-                true,
-            )],
+            panels: vec![panel(title, x_label, "relative L2 error", series, true)],
         },
-    });
-    let t2series = |which: usize, k: usize, label: &str, colour: usize| {
-        let pts = t2rows
-            .iter()
-            .map(|r| (r.0, if which == 0 { r.1[k].1 } else { r.2[k].1 }))
-            .collect();
-        line(label, pts, Stroke::Points, colour)
-    };
-    figures.push(Fig {
-        stem: "fig07_table2_courant",
-        caption:
-            "Fig. 7 / Table 2: L2 error against the Courant number, h0/dx = 1.5 in both readings"
-                .into(),
-        figure: Figure {
-            panels: vec![panel(
-                "Fig. 7: relative L2 error of velocity against C",
-                "Courant number C",
-                "relative L2 error",
-                vec![
-                    t2series(0, 0, "h/dx = 1.5, 4 ms", 0),
-                    t2series(0, 1, "h/dx = 1.5, 7.5 ms", 1),
-                    t2series(1, 0, "h/dx = 0.75, 4 ms", 2),
-                    t2series(1, 1, "h/dx = 0.75, 7.5 ms", 3),
-                ],
-                true,
-            )],
-        },
-    });
-    figures
+    }
 }
 
 /// The text of section 4.2, with Tables 1 and 2.

@@ -9,7 +9,7 @@ use crate::kernel::norm;
 use crate::particles::ParticleSet;
 
 /// The stencil shared by the targets `lo..hi`: target i has the neighbours
-/// i + shift[k] with weights value[k] and gradient[k].
+/// i + `shift[k]` with weights `value[k]` and `gradient[k]`.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct Uniform<const D: usize> {
     pub(super) lo: usize,

@@ -59,7 +59,7 @@ where
 
 /// The rates kept at the constrained particles of the block (`constrained`,
 /// local indices), from their state as constrained: the rest of the block's
-/// were found by [`second_step`].
+/// were found by [`super::second::second_step`].
 pub(super) fn keep_rates<const D: usize, M: Model, O: Observer<D>>(
     cx: &StepContext<'_, D, M, O>,
     block: &Block,

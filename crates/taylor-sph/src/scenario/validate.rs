@@ -48,8 +48,38 @@ impl Scenario {
     /// Checks every value and derives dx, dt, C and the number of steps. A
     /// Courant number above 1 is refused unless `allow_unstable`.
     pub fn plan(&self, stability: Stability) -> Result<Plan, InputError> {
-        let length = self.bar.length;
-        positive("bar.length", length)?;
+        self.check_bar_and_kernel()?;
+        self.check_material()?;
+        let dx = self.bar.length / (self.bar.particles - 1) as f64;
+        let (dt, courant) = self.time_step(dx, stability)?;
+        positive("time.end", self.time.end)?;
+        let steps = first_step_at_or_after(self.time.end, dt);
+        if steps > u32::MAX as u64 {
+            return Err(out_of_range(
+                "time.end",
+                self.time.end,
+                &format!("needs {steps} steps of {dt:.3e} s: at most 2^32 steps"),
+            ));
+        }
+        self.check_initial()?;
+        for (key, end) in [("left", &self.left), ("right", &self.right)] {
+            if let Some(history) = end.history() {
+                check_history(&format!("{key}.history"), history)?;
+            }
+        }
+        self.check_output()?;
+        Ok(Plan {
+            dx,
+            dt,
+            courant,
+            wave_speed: self.material.wave_speed(),
+            steps,
+            t_end: steps as f64 * dt,
+        })
+    }
+
+    fn check_bar_and_kernel(&self) -> Result<(), InputError> {
+        positive("bar.length", self.bar.length)?;
         if self.bar.particles < 3 {
             return Err(out_of_range(
                 "bar.particles",
@@ -75,8 +105,13 @@ impl Scenario {
                 ),
             ));
         }
-        self.check_material()?;
-        let dx = length / (self.bar.particles - 1) as f64;
+        Ok(())
+    }
+
+    /// The time step and the Courant number at spacing `dx`: given as one or
+    /// the other, within the stability limit unless `stability` allows it,
+    /// and resolving the fastest viscoplastic relaxation.
+    fn time_step(&self, dx: f64, stability: Stability) -> Result<(f64, f64), InputError> {
         let c = self.material.wave_speed();
         let (dt, key) = match (self.time.courant, self.time.dt) {
             (Some(courant), None) => {
@@ -113,21 +148,11 @@ impl Scenario {
                 dt_max: 1.0 / relaxation_rate,
             });
         }
-        positive("time.end", self.time.end)?;
-        let steps = first_step_at_or_after(self.time.end, dt);
-        if steps > u32::MAX as u64 {
-            return Err(out_of_range(
-                "time.end",
-                self.time.end,
-                &format!("needs {steps} steps of {dt:.3e} s: at most 2^32 steps"),
-            ));
-        }
-        self.check_initial()?;
-        for (key, end) in [("left", &self.left), ("right", &self.right)] {
-            if let Some(history) = end.history() {
-                check_history(&format!("{key}.history"), history)?;
-            }
-        }
+        Ok((dt, courant))
+    }
+
+    fn check_output(&self) -> Result<(), InputError> {
+        let length = self.bar.length;
         for (k, &x) in self.output.probes.iter().enumerate() {
             if !(x >= 0.0 && x <= length) {
                 return Err(out_of_range(
@@ -146,14 +171,7 @@ impl Scenario {
                 ));
             }
         }
-        Ok(Plan {
-            dx,
-            dt,
-            courant,
-            wave_speed: c,
-            steps,
-            t_end: steps as f64 * dt,
-        })
+        Ok(())
     }
 
     fn check_material(&self) -> Result<(), InputError> {

@@ -75,6 +75,8 @@ struct Work<const D: usize> {
     order: Vec<(usize, crate::boundary::Field, usize)>,
     /// The prescribed fields of the step being taken, in the order of `order`.
     constraints: Vec<Constraint>,
+    /// The value of each entry of `Problem::prescribed` at the step's end.
+    prescribed_next: Vec<f64>,
     /// The next state at the real particles.
     next: State<D>,
 }
@@ -116,6 +118,7 @@ where
             blocks,
             scratch_len,
             constraints: Vec::with_capacity(order.len()),
+            prescribed_next: Vec::with_capacity(problem.prescribed.len()),
             order,
             next,
         };
@@ -186,12 +189,14 @@ where
 
     /// The prescribed fields over the step from `state` to t_next.
     fn constrain(&mut self, state: &State<D>, t_next: f64) {
-        let next: Vec<f64> = self
-            .problem
-            .prescribed
-            .iter()
-            .map(|p| p.history.value(t_next))
-            .collect();
+        let next = &mut self.work.prescribed_next;
+        next.clear();
+        next.extend(
+            self.problem
+                .prescribed
+                .iter()
+                .map(|p| p.history.value(t_next)),
+        );
         let constraints = &mut self.work.constraints;
         constraints.clear();
         constraints.extend(self.work.order.iter().map(|&(i, field, k)| Constraint {

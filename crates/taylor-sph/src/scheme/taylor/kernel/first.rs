@@ -2,7 +2,7 @@
 //! and the half step there.
 
 use super::model::{dense, half_step_model_dense, HalfPoints};
-use super::slices::{gather_components, parts, parts_mut, Gathered};
+use super::slices::{gather_stress_and_velocity, near_first, parts, parts_mut, Gathered};
 use super::{PerStress, StepContext};
 use crate::balance::Balance;
 use crate::dimension::{Components, Dim, Dimension, Tensor};
@@ -43,11 +43,7 @@ where
     let active = kept_active(&cx.state.rates.active, block.sources.clone());
     let near = gather_internal(cx, block, scratch, active.clone());
     // Over `near`, then, where the damage and the rates are zeros, outside it.
-    for (range, near) in [
-        (near.clone(), true),
-        (0..near.start, false),
-        (near.end..nv, false),
-    ] {
+    for (range, near) in near_first(&near, nv) {
         half_step_pass(cx, scratch, nv, (range, near));
     }
     let moving_half = half_step_model(cx.material, scratch, nv);
@@ -65,26 +61,14 @@ fn gather_fields<const D: usize, M, O>(
     Dim<D>: Dimension<D>,
 {
     let (state, sources) = (cx.state, block.sources.clone());
-    let s0 = sources.start;
     let stress: PerStress<D, &[f64]> = parts(&state.stress, sources.clone());
-    let velocity: [&[f64]; D] = parts(&state.velocity, sources);
-    let virtuals = block.virtuals.clone();
-    let rv = cx.real_to_virtual;
-    let fields = (s0, stress.as_ref());
-    gather_components(
-        rv,
-        virtuals.clone(),
-        fields,
-        &mut scratch.stress,
-        &mut scratch.grad_stress,
-    );
-    let fields = (s0, &velocity[..]);
-    gather_components(
-        rv,
-        virtuals,
-        fields,
-        &mut scratch.velocity,
-        &mut scratch.grad_v,
+    let velocity: [&[f64]; D] = parts(&state.velocity, sources.clone());
+    gather_stress_and_velocity(
+        cx.real_to_virtual,
+        block.virtuals.clone(),
+        (sources.start, stress.as_ref(), &velocity),
+        (&mut scratch.stress, &mut scratch.grad_stress),
+        (&mut scratch.velocity, &mut scratch.grad_v),
     );
 }
 

@@ -3,7 +3,9 @@
 
 use super::finish::{clear_rates, outside};
 use super::model::{dense, new_state_model_dense, NewPoints};
-use super::slices::{at, gather_components, grid, parts, reborrow, Gathered, Grid};
+use super::slices::{
+    at, gather_stress_and_velocity, grid, near_first, parts, reborrow, Gathered, Grid,
+};
 use super::{Out, PerStrain, PerStress, StepContext};
 use crate::balance::{Balance, HalfStepTerms};
 use crate::boundary::Field;
@@ -58,11 +60,7 @@ pub(super) fn second_step<const D: usize, const INELASTIC: bool, M: Model, O: Ob
     drop(half);
     let near = gather_internal(cx, block, scratch, (active, moving_half));
     // Over `near`, then, where the damage and the rates are zeros, outside it.
-    for (range, near) in [
-        (near.clone(), true),
-        (0..near.start, false),
-        (near.end..nr, false),
-    ] {
+    for (range, near) in near_first(&near, nr) {
         full_step_pass(cx, block, scratch, out, (range, near));
     }
     new_state_model(cx, block, scratch, out);
@@ -88,11 +86,13 @@ fn gather_fields<const D: usize, M, O>(
     let r = &mut scratch.at_real;
     let half_stress: PerStress<D, &[f64]> = parts(&scratch.stress_half, 0..nv);
     let half_velocity: [&[f64]; D] = parts(&scratch.velocity_half, 0..nv);
-    let fields = (v0, half_stress.as_ref());
-    let reals = block.reals.clone();
-    gather_components(vr, reals.clone(), fields, &mut r.stress, &mut r.grad_stress);
-    let fields = (v0, &half_velocity[..]);
-    gather_components(vr, reals, fields, &mut r.velocity, &mut r.grad_v);
+    gather_stress_and_velocity(
+        vr,
+        block.reals.clone(),
+        (v0, half_stress.as_ref(), &half_velocity),
+        (&mut r.stress, &mut r.grad_stress),
+        (&mut r.velocity, &mut r.grad_v),
+    );
     for constraint in cx.constraints_in(&block.reals) {
         let m = constraint.particle - a;
         let (values, gradients, half) = match constraint.field {

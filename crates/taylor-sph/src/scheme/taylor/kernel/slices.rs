@@ -41,11 +41,39 @@ pub(super) fn at<const D: usize>(grid: &[[&[f64]; D]; D], k: usize) -> [[f64; D]
     grid.map(|row| row.map(|g| g[k]))
 }
 
+/// The stress and the velocity of the sources from `base`, with their
+/// gradients, at the targets (eq. 33 and 34): into the arrays
+/// `(σ, ∇σ)` and `(v, ∇v)`, as [`gather_components`] lays them out.
+#[inline(always)]
+pub(super) fn gather_stress_and_velocity<const D: usize>(
+    stencils: &Stencils<D>,
+    targets: Range<usize>,
+    (base, stress, velocity): (usize, &[&[f64]], &[&[f64]]),
+    (stress_out, grad_stress): (&mut [Vec<f64>], &mut [Vec<f64>]),
+    (velocity_out, grad_v): (&mut [Vec<f64>], &mut [Vec<f64>]),
+) {
+    let fields = (base, stress);
+    gather_components(stencils, targets.clone(), fields, stress_out, grad_stress);
+    gather_components(stencils, targets, (base, velocity), velocity_out, grad_v);
+}
+
+/// The passes of a pointwise update over `0..n`: the range `near`, where the
+/// interpolated rates are read (`true`), then the parts outside it, where
+/// they are zeros.
+#[inline(always)]
+pub(super) fn near_first(near: &Range<usize>, n: usize) -> [(Range<usize>, bool); 3] {
+    [
+        (near.clone(), true),
+        (0..near.start, false),
+        (near.end..n, false),
+    ]
+}
+
 /// Value and gradient of each of the component fields `fields` (of the
 /// sources from `base`) at the targets, into `values` and `gradients`
 /// (component c's gradient along b in `gradients[c * D + b]`).
 #[inline(always)]
-pub(super) fn gather_components<const D: usize>(
+fn gather_components<const D: usize>(
     stencils: &Stencils<D>,
     targets: Range<usize>,
     (base, fields): (usize, &[&[f64]]),

@@ -143,7 +143,7 @@ fn section_4_3(repeat: usize) -> anyhow::Result<Section43> {
     })
 }
 
-/// The bars measured: the elastic bar of Fig. 6, the damage bar of section 4.3
+/// The bars measured: the elastic smooth pulse bar, the damage bar of section 4.3
 /// (at rest but where the wave has come, as a run of it mostly is), and that
 /// bar flowing and damaging at every particle (κ0 = 0 and a stress of -15 MPa
 /// everywhere, past the yield stress of 10 MPa: the model at every point).

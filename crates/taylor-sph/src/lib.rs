@@ -16,6 +16,7 @@ pub mod boundary;
 pub mod dimension;
 pub mod energy;
 pub mod exact;
+pub mod formula;
 pub mod initial;
 pub mod kernel;
 pub mod material;

@@ -3,7 +3,9 @@
 
 use crate::boundary::{Boundary, History};
 use crate::initial::Interval;
-use crate::material::{Elastic, Material, Perzyna, ViscoplasticDamage, DEFAULT_CRITICAL_DAMAGE};
+use crate::material::{
+    Elastic, Material, Model, Perzyna, ViscoplasticDamage, DEFAULT_CRITICAL_DAMAGE,
+};
 use crate::operators::Interpolation;
 use crate::scenario::{BarSpec, KernelSpec, OutputSpec, Scenario, TimeSpec};
 use crate::scheme::SchemeKind;
@@ -251,6 +253,99 @@ pub fn ramped_viscoplastic_bar(particles: usize) -> Scenario {
         output: OutputSpec {
             probes: vec![2.0],
             snapshots: vec![6.0e-4, 9.0e-4, 1.2e-3],
+        },
+    }
+}
+
+/// The plane P wave of `../shared/design/2d.md`, case 1: a 1 m by 0.1 m body
+/// in plane strain (rho = 2000 kg/m^3, E = 8e7 Pa, nu = 0.3: c_p = 232 m/s)
+/// with rollers on its long sides, pushed at x = 0 by a 1 m/s velocity pulse
+/// of 1 ms and free at x = Lx; 101 by 11 real particles, C = 1, h/dx = 0.6.
+/// Row by row it is the bar of [`plane_p_wave_bar`].
+pub fn plane_p_wave() -> crate::scenario::PlaneScenario {
+    use crate::boundary::{Edge, EdgeBoundary, EdgeCondition};
+    use crate::scenario::{BodySpec, PlaneOutputSpec, PlaneScenario};
+    let roller = |edge| EdgeBoundary {
+        edge,
+        segment: None,
+        condition: EdgeCondition::Roller,
+    };
+    PlaneScenario {
+        name: Some("plane-p-wave".into()),
+        body: BodySpec {
+            size: [1.0, 0.1],
+            particles: [101, 11],
+        },
+        kernel: KernelSpec {
+            h_over_dx: 0.6,
+            interpolation: Interpolation::Shepard,
+        },
+        material: Material::Elastic(Elastic {
+            density: 2000.0,
+            young_modulus: 8.0e7,
+            poisson_ratio: Some(0.3),
+        }),
+        time: TimeSpec {
+            courant: Some(1.0),
+            dt: None,
+            end: 6.0e-3,
+        },
+        initial: vec![],
+        boundary: vec![
+            EdgeBoundary {
+                edge: Edge::Left,
+                segment: None,
+                condition: EdgeCondition::Velocity {
+                    vx: Some(History::Pulse {
+                        amplitude: 1.0,
+                        duration: 1.0e-3,
+                    }),
+                    vy: None,
+                },
+            },
+            roller(Edge::Bottom),
+            roller(Edge::Top),
+        ],
+        output: PlaneOutputSpec {
+            probes: vec![[0.5, 0.05], [1.0, 0.0]],
+            snapshots: vec![2.0e-3, 6.0e-3],
+        },
+    }
+}
+
+/// The bar that [`plane_p_wave`] is row by row: its length, particles,
+/// kernel, time and loads, with E replaced by the P-wave modulus
+/// λ + 2μ = E (1 - ν) / ((1 + ν)(1 - 2ν)).
+pub fn plane_p_wave_bar() -> Scenario {
+    let plane = plane_p_wave();
+    let elastic = *plane.material.elastic();
+    let nu = elastic.poisson();
+    let modulus = elastic.young_modulus * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
+    Scenario {
+        name: Some("plane-p-wave-bar".into()),
+        scheme: SchemeKind::Taylor,
+        bar: BarSpec {
+            length: plane.body.size[0],
+            particles: plane.body.particles[0],
+        },
+        kernel: plane.kernel,
+        material: Material::Elastic(Elastic {
+            density: elastic.density,
+            young_modulus: modulus,
+            poisson_ratio: None,
+        }),
+        time: plane.time,
+        initial: vec![],
+        left: Boundary::Velocity {
+            history: History::Pulse {
+                amplitude: 1.0,
+                duration: 1.0e-3,
+            },
+        },
+        right: Boundary::Free,
+        output: OutputSpec {
+            probes: vec![0.5, 1.0],
+            snapshots: plane.output.snapshots,
         },
     }
 }

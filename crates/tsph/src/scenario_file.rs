@@ -2,26 +2,49 @@
 //! every error placed at its file, line and key.
 
 use crate::cli::{BadInput, ScenarioArgs};
+use serde::de::DeserializeOwned;
+use serde::Serialize;
 use std::ops::Range;
 use std::path::Path;
+use taylor_sph::scenario::PlaneScenario;
 use taylor_sph::{InputError, Scenario, Simulation};
 
-/// A scenario read from a file, with its text kept to place later errors.
-pub struct ScenarioFile {
+/// A scenario read from a file, with its text kept to place later errors: a
+/// bar ([`Scenario`]) or a body in plane strain ([`PlaneScenario`]).
+pub struct ScenarioFile<S = Scenario> {
     pub path: String,
     pub text: String,
-    pub scenario: Scenario,
+    pub scenario: S,
 }
 
-impl ScenarioFile {
+/// Whether the scenario file at `path` describes a body in plane strain (it
+/// has a `[body]` table); a file that cannot be read or parsed counts as a
+/// bar, whose reader then says what is wrong.
+pub fn is_plane(path: &Path) -> bool {
+    std::fs::read_to_string(path)
+        .ok()
+        .and_then(|text| text.parse::<toml_edit::DocumentMut>().ok())
+        .is_some_and(|doc| doc.contains_key("body"))
+}
+
+impl ScenarioFile<PlaneScenario> {
+    /// As [`ScenarioFile::load`], for a body in plane strain.
+    pub fn load_plane(args: &ScenarioArgs) -> Result<(Self, Simulation<2>), BadInput> {
+        let file = Self::read(&args.scenario)?.with_overrides(&args.overrides)?;
+        let checks = crate::runner::checks(crate::runner::stability(args.allow_unstable), 1);
+        let sim = Simulation::build_plane(&file.scenario, &checks).map_err(|e| file.place(&e))?;
+        Ok((file, sim))
+    }
+}
+
+impl<S: DeserializeOwned + Serialize + Clone> ScenarioFile<S> {
     /// Reads and parses `path`; a malformed file, an unknown, missing or
     /// mistyped key is a [`BadInput`] naming the line.
     pub fn read(path: &Path) -> Result<Self, BadInput> {
         let shown = path.display().to_string();
         let text = std::fs::read_to_string(path)
             .map_err(|e| BadInput(format!("{shown}: cannot read the scenario file: {e}")))?;
-        let scenario =
-            toml::from_str::<Scenario>(&text).map_err(|e| parse_error(&shown, &text, &e))?;
+        let scenario = toml::from_str::<S>(&text).map_err(|e| parse_error(&shown, &text, &e))?;
         Ok(Self {
             path: shown,
             text,
@@ -29,17 +52,8 @@ impl ScenarioFile {
         })
     }
 
-    /// Reads the scenario of `args`, applies its overrides and builds the
-    /// simulation, with every check.
-    pub fn load(args: &ScenarioArgs) -> Result<(Self, Simulation<1>), BadInput> {
-        let file = Self::read(&args.scenario)?.with_overrides(&args.overrides)?;
-        let checks = crate::runner::checks(crate::runner::stability(args.allow_unstable), 1);
-        let sim = crate::runner::build(&file, &checks)?;
-        Ok((file, sim))
-    }
-
     /// A scenario built in code, given a text (TOML) so that overrides apply.
-    pub fn from_scenario(path: &str, scenario: &Scenario) -> Result<Self, BadInput> {
+    pub fn from_scenario(path: &str, scenario: &S) -> Result<Self, BadInput> {
         let text = toml::to_string(scenario)
             .map_err(|e| BadInput(format!("{path}: cannot write the scenario as TOML: {e}")))?;
         Ok(Self {
@@ -97,7 +111,7 @@ impl ScenarioFile {
                 .insert(last, toml_edit::Item::Value(value));
         }
         let text = doc.to_string();
-        let scenario = toml::from_str::<Scenario>(&text).map_err(|e| {
+        let scenario = toml::from_str::<S>(&text).map_err(|e| {
             // The key, not the line: the text with the overrides is not the file.
             let message = e.message().trim_end();
             match e.span().and_then(|s| key_at(&text, s.start, message)) {
@@ -116,6 +130,17 @@ impl ScenarioFile {
             .map(|s| format!(":{}", line_col(&self.text, s.start)))
             .unwrap_or_default();
         BadInput(format!("{}{place}: {err}", self.path))
+    }
+}
+
+impl ScenarioFile {
+    /// Reads the scenario of `args`, applies its overrides and builds the
+    /// simulation, with every check.
+    pub fn load(args: &ScenarioArgs) -> Result<(Self, Simulation<1>), BadInput> {
+        let file = Self::read(&args.scenario)?.with_overrides(&args.overrides)?;
+        let checks = crate::runner::checks(crate::runner::stability(args.allow_unstable), 1);
+        let sim = crate::runner::build(&file, &checks)?;
+        Ok((file, sim))
     }
 }
 

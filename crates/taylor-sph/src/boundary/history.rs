@@ -1,5 +1,6 @@
 //! Load histories: prescribed functions of time.
 
+use crate::formula::Formula;
 use serde::{Deserialize, Serialize};
 
 /// Relative tolerance within which a time counts as the instant of a jump.
@@ -40,7 +41,15 @@ pub enum History {
         /// The values at those times.
         values: Vec<f64>,
     },
+    /// A formula of t (s), in the syntax of [`crate::formula`].
+    Expression {
+        /// The formula.
+        value: Formula,
+    },
 }
+
+/// Samples of an expression history over [0, end] for its largest magnitude.
+const EXPRESSION_SAMPLES: usize = 1000;
 
 impl History {
     /// Zero at all times.
@@ -58,9 +67,17 @@ impl History {
         self.limit(t, Side::After)
     }
 
-    /// The largest magnitude the history takes.
-    pub fn max_abs(&self) -> f64 {
+    /// The largest magnitude the history takes up to `end` (s); that of an
+    /// expression from samples, 1000 over [0, end].
+    pub fn max_abs(&self, end: f64) -> f64 {
         match self {
+            History::Expression { value } => (0..=EXPRESSION_SAMPLES)
+                .map(|k| {
+                    value
+                        .eval(&[("t", end * k as f64 / EXPRESSION_SAMPLES as f64)])
+                        .abs()
+                })
+                .fold(0.0, f64::max),
             History::Constant { value } => value.abs(),
             History::Pulse { amplitude, .. } | History::SmoothPulse { amplitude, .. } => {
                 amplitude.abs()
@@ -105,6 +122,7 @@ impl History {
                 ref times,
                 ref values,
             } => table_value(times, values, t),
+            History::Expression { ref value } => value.eval(&[("t", t)]),
         }
     }
 }
@@ -172,6 +190,6 @@ mod tests {
         assert_eq!(t.value(1.0), 2.0);
         assert_eq!(t.value(2.0), 0.0);
         assert_eq!(t.value(9.0), -2.0);
-        assert_eq!(t.max_abs(), 2.0);
+        assert_eq!(t.max_abs(9.0), 2.0);
     }
 }

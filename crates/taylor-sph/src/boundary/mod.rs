@@ -8,8 +8,10 @@
 //! stress for d = a, the shear stress otherwise. A [`Region`] gives them for a
 //! set of particles: the two ends of a bar are two regions of one particle.
 
+mod edges;
 mod history;
 
+pub use edges::{Edge, EdgeBoundary, EdgeCondition, EdgeParticles, EdgeRegions, Overlap};
 pub use history::History;
 
 use crate::dimension::{Dim, Dimension};
@@ -41,6 +43,10 @@ pub struct Region<const D: usize> {
     pub key: String,
     /// Its real particles.
     pub particles: Vec<usize>,
+    /// The measure of the boundary each particle represents, for the power
+    /// through it: 1 at the end of a bar, a length (m) on an edge in plane
+    /// strain.
+    pub weights: Vec<f64>,
     /// The axis of its outward normal.
     pub axis: usize,
     /// The sign of its outward normal along `axis`: -1 or +1.
@@ -50,7 +56,7 @@ pub struct Region<const D: usize> {
 }
 
 /// A field of the state that a condition prescribes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Field {
     /// The velocity component v_d.
     Velocity(usize),
@@ -66,6 +72,12 @@ pub struct Prescribed {
     pub field: Field,
     /// The particles where it is.
     pub particles: Vec<usize>,
+    /// For each particle, the axes (bit a for axis a) of the boundaries
+    /// through it that prescribe this field: along those the field is odd
+    /// about the prescribed value (its gradient there takes the prescribed
+    /// value as the particle's own), along the others even (the interpolated
+    /// value).
+    pub axes: Vec<u8>,
     /// Its value as a function of time.
     pub history: History,
 }
@@ -74,19 +86,26 @@ impl<const D: usize> Region<D>
 where
     Dim<D>: Dimension<D>,
 {
+    /// The field its condition in direction d prescribes: v_d, or σ_ad with a
+    /// the axis of its normal.
+    pub fn field(&self, d: usize) -> Field {
+        match self.conditions[d] {
+            Condition::Velocity(_) => Field::Velocity(d),
+            Condition::Stress(_) => Field::Stress(Dim::<D>::component(self.axis, d)),
+        }
+    }
+
     /// The fields this region prescribes, one entry per direction.
     pub fn prescribed(&self) -> impl Iterator<Item = Prescribed> + '_ {
-        self.conditions.iter().enumerate().map(|(d, condition)| {
-            let field = match condition {
-                Condition::Velocity(_) => Field::Velocity(d),
-                Condition::Stress(_) => Field::Stress(Dim::<D>::component(self.axis, d)),
-            };
-            Prescribed {
-                field,
+        self.conditions
+            .iter()
+            .enumerate()
+            .map(|(d, condition)| Prescribed {
+                field: self.field(d),
                 particles: self.particles.clone(),
+                axes: vec![1 << self.axis; self.particles.len()],
                 history: condition.history().clone(),
-            }
-        })
+            })
     }
 }
 
@@ -166,6 +185,7 @@ mod tests {
         let region = Region::<2> {
             key: "top".into(),
             particles: vec![7, 8],
+            weights: vec![0.5, 0.5],
             axis: 1,
             outward: 1.0,
             conditions: [

@@ -488,8 +488,9 @@ where
     ]
 }
 
-/// The power through the boundaries, sum over their particles of (σ · n) · v:
-/// σ(L) v(L) - σ(0) v(0) in a bar.
+/// The power through the boundaries, sum over their particles of w (σ · n) · v,
+/// w the measure of the boundary each represents: σ(L) v(L) - σ(0) v(0) in a
+/// bar (w = 1, which changes no bit).
 fn power<const D: usize>(state: &State<D>, regions: &[Region<D>]) -> f64
 where
     Dim<D>: Dimension<D>,
@@ -497,12 +498,15 @@ where
     regions
         .iter()
         .flat_map(|r| {
-            r.particles.iter().flat_map(move |&i| {
-                (0..D).map(move |d| {
-                    let c = Dim::<D>::component(r.axis, d);
-                    r.outward * (state.stress[c][i] * state.velocity[d][i])
+            r.particles
+                .iter()
+                .zip(&r.weights)
+                .flat_map(move |(&i, &w)| {
+                    (0..D).map(move |d| {
+                        let c = Dim::<D>::component(r.axis, d);
+                        w * (r.outward * (state.stress[c][i] * state.velocity[d][i]))
+                    })
                 })
-            })
         })
         .reduce(|a, b| a + b)
         .unwrap_or(0.0)

@@ -7,6 +7,29 @@ use crate::kernel::{norm, Kernel};
 use crate::particles::ParticleSet;
 use nalgebra::{SMatrix, SVector};
 
+/// The inverse of the correction matrix of eq. 32. A condition number
+/// (Frobenius) above 1e10 leaves fewer than six significant digits in the
+/// weights: that counts as singular.
+fn full_inverse<const D: usize>(m: &SMatrix<f64, D, D>) -> Option<SMatrix<f64, D, D>> {
+    m.try_inverse()
+        .filter(|inv| (inv.norm() * m.norm()).is_finite())
+        .filter(|inv| inv.norm() * m.norm() < 1e10)
+}
+
+/// The inverse of the diagonal of a singular correction matrix whose every
+/// axis is spanned (each diagonal entry positive): the correction of a target
+/// whose neighbours all lie in one quadrant, a corner of a lattice with
+/// nearest-neighbour stencils, which reads one cell. Each axis then takes its
+/// one-sided difference, (f_J - f_I) / (x_J - x_I) along it, which is what
+/// mirroring the cell across both edges gives (`docs/theory.md`). In one
+/// dimension the matrix is its diagonal: this is never reached there.
+fn diagonal_inverse<const D: usize>(m: &SMatrix<f64, D, D>) -> Option<SMatrix<f64, D, D>> {
+    let largest = m.diagonal().amax();
+    let spanned = (0..D).all(|a| m[(a, a)].is_finite() && m[(a, a)] > 1e-8 * largest);
+    (largest > 0.0 && spanned)
+        .then(|| SMatrix::<f64, D, D>::from_diagonal(&m.diagonal().map(|d| 1.0 / d)))
+}
+
 impl<const D: usize> Stencils<D> {
     /// Appends the corrected stencil of `target` at `x_i` from the sources
     /// `found`, with the kernel, its smoothing length h and its support radius.
@@ -43,12 +66,8 @@ impl<const D: usize> Stencils<D> {
                 radius,
             });
         }
-        // A condition number (Frobenius) above 1e10 leaves fewer than six
-        // significant digits in the weights: treat it as singular.
-        let inverse = correction
-            .try_inverse()
-            .filter(|inv| (inv.norm() * correction.norm()).is_finite())
-            .filter(|inv| inv.norm() * correction.norm() < 1e10)
+        let inverse = full_inverse(&correction)
+            .or_else(|| diagonal_inverse(&correction))
             .ok_or_else(|| OperatorError::SingularCorrection {
                 target,
                 position: position(),

@@ -6,9 +6,11 @@
 //! builder of [`crate::Simulation`] calls both.
 
 mod memory;
+mod plane;
 mod validate;
 
 pub use memory::{MemoryNeed, BAR_BYTES_PER_PARTICLE};
+pub use plane::{BodySpec, PlaneOutputSpec, PlaneScenario};
 pub use validate::{Stability, MAX_H_OVER_DX, MIN_H_OVER_DX};
 
 use crate::boundary::Boundary;
@@ -219,7 +221,7 @@ pub fn load_scale(s: &Scenario, impedance: f64) -> f64 {
             } else {
                 1.0
             };
-            scale = scale.max(factor * h.max_abs());
+            scale = scale.max(factor * h.max_abs(s.time.end));
         }
     }
     scale

@@ -1,6 +1,6 @@
 //! The checks of a scenario's values, each error naming its dotted key.
 
-use super::{first_step_at_or_after, load_scale, InputError, Plan, Scenario};
+use super::{first_step_at_or_after, load_scale, InputError, Plan, Scenario, TimeSpec};
 use crate::boundary::History;
 use crate::material::{Material, Model};
 
@@ -14,7 +14,7 @@ pub enum Stability {
     AllowUnstable,
 }
 
-fn out_of_range(key: &str, value: f64, accepted: &str) -> InputError {
+pub(super) fn out_of_range(key: &str, value: f64, accepted: &str) -> InputError {
     InputError::OutOfRange {
         key: key.to_string(),
         value,
@@ -22,7 +22,7 @@ fn out_of_range(key: &str, value: f64, accepted: &str) -> InputError {
     }
 }
 
-fn positive(key: &str, value: f64) -> Result<(), InputError> {
+pub(super) fn positive(key: &str, value: f64) -> Result<(), InputError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
@@ -30,7 +30,7 @@ fn positive(key: &str, value: f64) -> Result<(), InputError> {
     }
 }
 
-fn finite(key: &str, value: f64) -> Result<(), InputError> {
+pub(super) fn finite(key: &str, value: f64) -> Result<(), InputError> {
     if value.is_finite() {
         Ok(())
     } else {
@@ -43,6 +43,53 @@ fn finite(key: &str, value: f64) -> Result<(), InputError> {
 pub const MIN_H_OVER_DX: f64 = 0.25;
 /// The largest h/dx accepted: 2h = 20 dx already holds 41 neighbours.
 pub const MAX_H_OVER_DX: f64 = 10.0;
+
+impl TimeSpec {
+    /// The key that sets the time step.
+    pub(super) fn key(&self) -> &'static str {
+        if self.courant.is_some() {
+            "time.courant"
+        } else {
+            "time.dt"
+        }
+    }
+
+    /// The time step and the Courant number c dt / dx at spacing `dx` and
+    /// wave speed `c`: given as one or the other, within the stability limit
+    /// C <= 1 unless `stability` allows more.
+    pub(super) fn step(
+        &self,
+        dx: f64,
+        c: f64,
+        stability: Stability,
+    ) -> Result<(f64, f64), InputError> {
+        let (dt, key) = match (self.courant, self.dt) {
+            (Some(courant), None) => {
+                positive("time.courant", courant)?;
+                (courant * dx / c, "time.courant")
+            }
+            (None, Some(dt)) => {
+                positive("time.dt", dt)?;
+                (dt, "time.dt")
+            }
+            _ => {
+                return Err(InputError::Invalid {
+                    key: "time".into(),
+                    message: "give exactly one of `courant` (C = c dt / dx) and `dt` (s)".into(),
+                })
+            }
+        };
+        let courant = c * dt / dx;
+        if courant > 1.0 + 1e-12 && stability == Stability::Enforce {
+            return Err(InputError::Unstable {
+                key: key.into(),
+                courant,
+                dt_max: dx / c,
+            });
+        }
+        Ok((dt, courant))
+    }
+}
 
 impl Scenario {
     /// Checks every value and derives dx, dt, C and the number of steps. A
@@ -112,31 +159,8 @@ impl Scenario {
     /// the other, within the stability limit unless `stability` allows it,
     /// and resolving the fastest viscoplastic relaxation.
     fn time_step(&self, dx: f64, stability: Stability) -> Result<(f64, f64), InputError> {
-        let c = self.material.wave_speed();
-        let (dt, key) = match (self.time.courant, self.time.dt) {
-            (Some(courant), None) => {
-                positive("time.courant", courant)?;
-                (courant * dx / c, "time.courant")
-            }
-            (None, Some(dt)) => {
-                positive("time.dt", dt)?;
-                (dt, "time.dt")
-            }
-            _ => {
-                return Err(InputError::Invalid {
-                    key: "time".into(),
-                    message: "give exactly one of `courant` (C = c dt / dx) and `dt` (s)".into(),
-                })
-            }
-        };
-        let courant = c * dt / dx;
-        if courant > 1.0 + 1e-12 && stability == Stability::Enforce {
-            return Err(InputError::Unstable {
-                key: key.into(),
-                courant,
-                dt_max: dx / c,
-            });
-        }
+        let (dt, courant) = self.time.step(dx, self.material.wave_speed(), stability)?;
+        let key = self.time.key();
         let relaxation_rate = self
             .material
             .relaxation_rate(2.0 * load_scale(self, self.material.impedance()));
@@ -264,8 +288,16 @@ impl Scenario {
     }
 }
 
-fn check_history(key: &str, history: &History) -> Result<(), InputError> {
+pub(crate) fn check_history(key: &str, history: &History) -> Result<(), InputError> {
     match history {
+        History::Expression { value } => {
+            value
+                .check_variables(&["t"])
+                .map_err(|message| InputError::Invalid {
+                    key: format!("{key}.value"),
+                    message,
+                })
+        }
         History::Constant { value } => finite(&format!("{key}.value"), *value),
         History::Pulse {
             amplitude,

@@ -12,13 +12,13 @@ use crate::operators::Stencils;
 use crate::state::State;
 
 /// The value and the gradient of `field` at target `i` of `stencils` (eq. 27,
-/// 31), its self-value in the gradient `self_value` where given, else the
-/// interpolated value.
+/// 31), its self-value in the gradient along the axes of `self_value` (value,
+/// bit a for axis a) where given, else the interpolated value.
 fn gather<const D: usize>(
     stencils: &Stencils<D>,
     i: usize,
     field: &[f64],
-    self_value: Option<f64>,
+    self_value: Option<(f64, u8)>,
 ) -> (f64, [f64; D]) {
     let (mut value, mut sums) = (0.0, [0.0; D]);
     let s = stencils.for_each_neighbour(i, |j, w, g| {
@@ -27,8 +27,11 @@ fn gather<const D: usize>(
             *sum += g * field[j];
         }
     });
-    let at = self_value.unwrap_or(value);
-    (value, std::array::from_fn(|b| sums[b] + s[b] * at))
+    let at = |b: usize| match self_value {
+        Some((v, axes)) if axes >> b & 1 == 1 => v,
+        _ => value,
+    };
+    (value, std::array::from_fn(|b| sums[b] + s[b] * at(b)))
 }
 
 /// The fields at the virtual particles after the first step.
@@ -162,13 +165,14 @@ where
     let (material, balance, dt) = (&problem.material, &problem.balance, problem.dt);
     let t_next = (now.step + 1) as f64 * dt;
     // Each prescribed field's value centred over the step, at its particles.
-    let centred = |field: Field, i: usize| -> Option<f64> {
-        problem
-            .prescribed
-            .iter()
-            .rev()
-            .find(|p| p.field == field && p.particles.contains(&i))
-            .map(|p| 0.5 * (field_value(now, field, i) + p.history.value(t_next)))
+    let centred = |field: Field, i: usize| -> Option<(f64, u8)> {
+        problem.prescribed.iter().rev().find_map(|p| {
+            let k = p.particles.iter().position(|&j| j == i)?;
+            (p.field == field).then(|| {
+                let value = 0.5 * (field_value(now, field, i) + p.history.value(t_next));
+                (value, p.axes[k])
+            })
+        })
     };
     let mut next = now.clone();
     for i in 0..now.len() {

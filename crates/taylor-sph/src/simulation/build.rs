@@ -11,13 +11,13 @@ use crate::kernel::CubicBSpline;
 use crate::material::Material;
 use crate::operators::{OperatorError, Stencils};
 use crate::particles::{Body, ParticleSet};
-use crate::scenario::{load_scale, InputError, Plan, Scenario, Stability};
+use crate::scenario::{load_scale, InputError, KernelSpec, Plan, Scenario, Stability};
 use crate::scheme::{CollocatedScheme, Problem, RungeKutta, Scheme, SchemeKind, TaylorScheme};
 use crate::state::State;
 use std::sync::Arc;
 
 /// Results beyond this multiple of the largest load count as runaway.
-const RUNAWAY_FACTOR: f64 = 1e6;
+pub(super) const RUNAWAY_FACTOR: f64 = 1e6;
 
 /// What a scenario is checked against besides its own values: the stability
 /// limit, and the memory the machine has.
@@ -84,16 +84,9 @@ impl Simulation<1> {
             body.real.positions.clone(),
             bounds,
         );
-        // The kernel of every operator of the run: the cubic B-spline (eq. 25).
-        let kernel = CubicBSpline;
         let h = s.kernel.h_over_dx * body.spacing;
         let stencils = |targets: &ParticleSet<1>, sources: &ParticleSet<1>| {
-            Stencils::build(targets, sources, kernel, h, s.kernel.interpolation).map_err(
-                |reason: OperatorError| InputError::Operators {
-                    h_over_dx: s.kernel.h_over_dx,
-                    reason: reason.to_string(),
-                },
-            )
+            stencils(targets, sources, h, &s.kernel)
         };
         let scheme = match s.scheme {
             SchemeKind::Taylor => Scheme::Taylor(Box::new(TaylorScheme::new(
@@ -158,6 +151,7 @@ fn end(boundary: &Boundary, key: &str, particle: usize, outward: f64) -> Region<
     Region {
         key: key.to_string(),
         particles: vec![particle],
+        weights: vec![1.0],
         axis: 0,
         outward,
         conditions: [boundary.condition()],
@@ -198,15 +192,9 @@ fn bar_state(s: &Scenario, positions: &[f64]) -> State<1> {
     let z = s.material.impedance();
     for (end, i, at_left) in [(&s.left, 0, true), (&s.right, n - 1, false)] {
         let (sigma_i, v) = (sigma[i], velocity[i]);
-        // The invariant leaving the bar: w = σ + Z v at x = 0, z = σ - Z v at x = L.
         let sign = if at_left { 1.0 } else { -1.0 };
-        let leaving = sigma_i + sign * z * v;
         let g = end.value_after(0.0);
-        let (sigma_end, v_end) = if end.prescribes_velocity() {
-            (leaving - sign * z * g, g)
-        } else {
-            (g, sign * (leaving - g) / z)
-        };
+        let (sigma_end, v_end) = after_start(sign, z, (sigma_i, v), g, end.prescribes_velocity());
         sigma[i] = 0.5 * (sigma_i + sigma_end);
         velocity[i] = 0.5 * (v + v_end);
     }
@@ -216,4 +204,42 @@ fn bar_state(s: &Scenario, positions: &[f64]) -> State<1> {
         *eps = sigma / e;
     }
     state
+}
+
+/// The (σ, v) that a boundary condition makes of the state (σ, v) of a
+/// boundary particle just after t = 0: the prescribed one of the pair from its
+/// history's value `g` there, the other from the invariant leaving the body
+/// along the boundary's normal, σ + sign Z v (sign = 1 where the normal points
+/// to -x, as at x = 0 of a bar; -1 where it points to +x). `z` is the
+/// impedance of the wave that carries the pair.
+pub(super) fn after_start(
+    sign: f64,
+    z: f64,
+    (sigma, v): (f64, f64),
+    g: f64,
+    velocity_prescribed: bool,
+) -> (f64, f64) {
+    let leaving = sigma + sign * z * v;
+    if velocity_prescribed {
+        (leaving - sign * z * g, g)
+    } else {
+        (g, sign * (leaving - g) / z)
+    }
+}
+
+/// The corrected stencils from `sources` to `targets` with smoothing length
+/// `h` and the interpolation of `kernel`; the kernel of every operator of a
+/// run is the cubic B-spline (eq. 25).
+pub(super) fn stencils<const D: usize>(
+    targets: &ParticleSet<D>,
+    sources: &ParticleSet<D>,
+    h: f64,
+    kernel: &KernelSpec,
+) -> Result<Stencils<D>, InputError> {
+    Stencils::build(targets, sources, CubicBSpline, h, kernel.interpolation).map_err(
+        |reason: OperatorError| InputError::Operators {
+            h_over_dx: kernel.h_over_dx,
+            reason: reason.to_string(),
+        },
+    )
 }

@@ -2,6 +2,7 @@
 //! and the loop that runs it and records what it does.
 
 mod build;
+mod build_plane;
 
 pub use build::{Checks, MemoryLimit};
 

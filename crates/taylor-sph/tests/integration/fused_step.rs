@@ -113,6 +113,7 @@ fn ends(n: usize, (left, right): (Boundary, Boundary)) -> Vec<Region<1>> {
         .map(|(b, i, outward, key)| Region {
             key: key.into(),
             particles: vec![i],
+            weights: vec![1.0],
             axis: 0,
             outward,
             conditions: [b.condition()],
@@ -261,6 +262,7 @@ fn in_two_dimensions_the_fused_step_equals_the_reference_step() {
     let left: Vec<usize> = (0..ny).map(|j| j * nx).collect();
     let fixed = Region::<2> {
         key: "left".into(),
+        weights: vec![dx; left.len()],
         particles: left,
         axis: 0,
         outward: -1.0,

@@ -8,6 +8,7 @@ mod fused_step;
 mod materials;
 mod operators;
 mod paper_bars;
+mod plane;
 mod schemes;
 mod support;
 mod validation;

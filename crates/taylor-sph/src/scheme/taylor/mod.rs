@@ -72,7 +72,7 @@ struct Work<const D: usize> {
     scratch: Vec<Scratch>,
     /// The prescribed fields, sorted by particle: (particle, field, which
     /// entry of `Problem::prescribed`).
-    order: Vec<(usize, crate::boundary::Field, usize)>,
+    order: Vec<(usize, crate::boundary::Field, usize, u8)>,
     /// The prescribed fields of the step being taken, in the order of `order`.
     constraints: Vec<Constraint>,
     /// The value of each entry of `Problem::prescribed` at the step's end.
@@ -101,9 +101,14 @@ where
             .prescribed
             .iter()
             .enumerate()
-            .flat_map(|(k, p)| p.particles.iter().map(move |&i| (i, p.field, k)))
+            .flat_map(|(k, p)| {
+                p.particles
+                    .iter()
+                    .zip(&p.axes)
+                    .map(move |(&i, &axes)| (i, p.field, k, axes))
+            })
             .collect();
-        order.sort_by_key(|&(i, _, _)| i);
+        order.sort_by_key(|&(i, _, _, _)| i);
         let mut next = State::zeros(nr);
         next.rates = if inelastic {
             rates_arrays::<D>(nr, blocks.len())
@@ -199,12 +204,18 @@ where
         );
         let constraints = &mut self.work.constraints;
         constraints.clear();
-        constraints.extend(self.work.order.iter().map(|&(i, field, k)| Constraint {
-            particle: i,
-            field,
-            centred: 0.5 * (field_value(state, field, i) + next[k]),
-            next: next[k],
-        }));
+        constraints.extend(
+            self.work
+                .order
+                .iter()
+                .map(|&(i, field, k, axes)| Constraint {
+                    particle: i,
+                    field,
+                    centred: 0.5 * (field_value(state, field, i) + next[k]),
+                    next: next[k],
+                    axes,
+                }),
+        );
     }
 
     /// One step with the model `material` (that of the body), block by block:

@@ -48,6 +48,9 @@ pub(super) struct Constraint {
     pub(super) field: Field,
     pub(super) centred: f64,
     pub(super) next: f64,
+    /// The axes (bit a for axis a) along which the gradient takes `centred`
+    /// as the particle's own value ([`crate::boundary::Prescribed::axes`]).
+    pub(super) axes: u8,
 }
 
 /// What every block of one step reads.

@@ -110,7 +110,9 @@ fn gather_fields<const D: usize, M, O>(
             }
         });
         values[m] = constraint.centred;
-        for b in 0..D {
+        // Along the other axes the gradient keeps the interpolated value as
+        // the particle's own, as gathered.
+        for b in (0..D).filter(|b| constraint.axes >> b & 1 == 1) {
             gradients[b][m] = sums[b] + s[b] * values[m];
         }
     }

@@ -1,4 +1,10 @@
-//! Piecewise-constant initial conditions on intervals of the bar.
+//! Initial conditions: piecewise-constant intervals of a bar (here), and
+//! regions of a body in plane strain with constants or formulas of x and y
+//! (`regions.rs`).
+
+mod regions;
+
+pub use regions::{initial_fields, InitialRegion, Rectangle};
 
 use serde::{Deserialize, Serialize};
 

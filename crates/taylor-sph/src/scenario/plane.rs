@@ -1,0 +1,262 @@
+//! The description of a run of a rectangular body in plane strain (a
+//! `[body]` table where a bar has `[bar]`), and the checks of its values,
+//! each error naming its dotted key.
+
+use super::validate::{check_history, finite, out_of_range, positive};
+use super::{first_step_at_or_after, InputError, KernelSpec, Plan, Stability, TimeSpec};
+use super::{MAX_H_OVER_DX, MIN_H_OVER_DX};
+use crate::boundary::{EdgeBoundary, EdgeCondition};
+use crate::dimension::{Dim, Dimension};
+use crate::initial::InitialRegion;
+use crate::material::{Material, Model};
+use serde::{Deserialize, Serialize};
+
+/// Everything that defines a run of a body in plane strain.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlaneScenario {
+    /// Optional label.
+    #[serde(default)]
+    pub name: Option<String>,
+    /// The rectangle and its particles.
+    pub body: BodySpec,
+    /// The smoothing kernel; h = `h_over_dx` min(dx, dy).
+    pub kernel: KernelSpec,
+    /// The material, with `poisson_ratio`.
+    pub material: Material,
+    /// The time step (C = c_p dt / min(dx, dy)) and the end time.
+    pub time: TimeSpec,
+    /// Initial fields; zero where no entry holds.
+    #[serde(default)]
+    pub initial: Vec<InitialRegion>,
+    /// Conditions on edges and segments of edges; an edge without one is free.
+    #[serde(default)]
+    pub boundary: Vec<EdgeBoundary>,
+    /// What the run records.
+    #[serde(default)]
+    pub output: PlaneOutputSpec,
+}
+
+/// A rectangle [0, Lx] x [0, Ly] and its real particles.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// Lx, Ly (m).
+    pub size: [f64; 2],
+    /// Real particles along x and y, nx, ny >= 2: dx = Lx / (nx - 1),
+    /// dy = Ly / (ny - 1).
+    pub particles: [usize; 2],
+}
+
+/// What a run of a body records.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlaneOutputSpec {
+    /// Points (m) whose history is recorded at every step, each snapped to
+    /// the nearest real particle.
+    #[serde(default)]
+    pub probes: Vec<[f64; 2]>,
+    /// Times (s) at which all real particles are recorded, at the first step
+    /// at or after each.
+    #[serde(default)]
+    pub snapshots: Vec<f64>,
+}
+
+/// The most real particles a body may have.
+const MAX_PARTICLES: usize = u32::MAX as usize;
+
+impl PlaneScenario {
+    /// The spacings dx, dy (m).
+    pub fn spacing(&self) -> [f64; 2] {
+        let [lx, ly] = self.body.size;
+        let [nx, ny] = self.body.particles;
+        [lx / (nx - 1) as f64, ly / (ny - 1) as f64]
+    }
+
+    /// The P-wave speed c_p = sqrt((λ + 2μ) / ρ) (m/s).
+    pub fn p_wave_speed(&self) -> f64 {
+        let stiffness = self.material.elastic().stiffness::<2>();
+        (Dim::<2>::p_wave_modulus(&stiffness) / self.material.density()).sqrt()
+    }
+
+    /// Checks every value and derives dx (the smaller spacing), dt, C and the
+    /// number of steps. A Courant number above 1 is refused unless
+    /// `stability` allows it.
+    pub fn plan(&self, stability: Stability) -> Result<Plan, InputError> {
+        self.check_body_and_kernel()?;
+        self.check_material()?;
+        let [dx, dy] = self.spacing();
+        let spacing = dx.min(dy);
+        let c = self.p_wave_speed();
+        let (dt, courant) = self.time.step(spacing, c, stability)?;
+        positive("time.end", self.time.end)?;
+        let steps = first_step_at_or_after(self.time.end, dt);
+        if steps > u32::MAX as u64 {
+            return Err(out_of_range(
+                "time.end",
+                self.time.end,
+                &format!("needs {steps} steps of {dt:.3e} s: at most 2^32 steps"),
+            ));
+        }
+        self.check_initial()?;
+        self.check_boundary()?;
+        self.check_output()?;
+        Ok(Plan {
+            dx: spacing,
+            dt,
+            courant,
+            wave_speed: c,
+            steps,
+            t_end: steps as f64 * dt,
+        })
+    }
+
+    fn check_body_and_kernel(&self) -> Result<(), InputError> {
+        for (a, axis) in ["x", "y"].iter().enumerate() {
+            positive(&format!("body.size[{a}]"), self.body.size[a])?;
+            if self.body.particles[a] < 2 {
+                return Err(out_of_range(
+                    &format!("body.particles[{a}]"),
+                    self.body.particles[a] as f64,
+                    &format!("must be at least 2 real particles along {axis}"),
+                ));
+            }
+        }
+        let total = self.body.particles[0].saturating_mul(self.body.particles[1]);
+        if total > MAX_PARTICLES {
+            return Err(out_of_range(
+                "body.particles",
+                total as f64,
+                "nx ny must be below 2^32",
+            ));
+        }
+        let h = self.kernel.h_over_dx;
+        if !(h > MIN_H_OVER_DX && h <= MAX_H_OVER_DX) {
+            return Err(out_of_range(
+                "kernel.h_over_dx",
+                h,
+                &format!(
+                    "must be in ({MIN_H_OVER_DX}, {MAX_H_OVER_DX}]: the support 2h must reach \
+                     past half the diagonal of a cell"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    fn check_material(&self) -> Result<(), InputError> {
+        let key = |k: &str| format!("material.{k}");
+        positive(&key("density"), self.material.density())?;
+        positive(&key("young_modulus"), self.material.young_modulus())?;
+        let Some(nu) = self.material.elastic().poisson_ratio else {
+            return Err(InputError::Invalid {
+                key: "material".into(),
+                message: "a body in plane strain needs `poisson_ratio`, in (-1, 0.5)".into(),
+            });
+        };
+        if !(nu > -1.0 && nu < 0.5) {
+            return Err(out_of_range(
+                &key("poisson_ratio"),
+                nu,
+                "must lie in (-1, 0.5): at 0.5 the material is incompressible and c_p infinite",
+            ));
+        }
+        if !matches!(self.material, Material::Elastic(_)) {
+            return Err(InputError::Invalid {
+                key: "material.model".into(),
+                message: "a body in plane strain takes `model = \"elastic\"`: the viscoplastic \
+                          models are verified in 1D only"
+                    .into(),
+            });
+        }
+        Ok(())
+    }
+
+    fn check_initial(&self) -> Result<(), InputError> {
+        let [lx, ly] = self.body.size;
+        for (k, entry) in self.initial.iter().enumerate() {
+            let key = |f: &str| format!("initial[{k}].{f}");
+            if let Some(r) = entry.region {
+                for (axis, [from, to], length) in [("x", r.x, lx), ("y", r.y, ly)] {
+                    finite(&key(&format!("region.{axis}[0]")), from)?;
+                    finite(&key(&format!("region.{axis}[1]")), to)?;
+                    if !(from < to && to > 0.0 && from < length) {
+                        return Err(InputError::Invalid {
+                            key: key(&format!("region.{axis}")),
+                            message: format!(
+                                "[{from}, {to}] must be increasing and overlap the body's [0, {length}] m"
+                            ),
+                        });
+                    }
+                }
+            }
+            for (name, value) in entry.fields() {
+                match value {
+                    crate::formula::Value::Number(v) => finite(&key(name), *v)?,
+                    crate::formula::Value::Formula(f) => {
+                        f.check_variables(&["x", "y"])
+                            .map_err(|message| InputError::Invalid {
+                                key: key(name),
+                                message,
+                            })?
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn check_boundary(&self) -> Result<(), InputError> {
+        for (k, b) in self.boundary.iter().enumerate() {
+            let length = self.body.size[1 - b.edge.axis()];
+            if let Some([from, to]) = b.segment {
+                finite(&format!("boundary[{k}].segment[0]"), from)?;
+                finite(&format!("boundary[{k}].segment[1]"), to)?;
+                if !(from >= 0.0 && from < to && to <= length) {
+                    return Err(InputError::Invalid {
+                        key: format!("boundary[{k}].segment"),
+                        message: format!(
+                            "[{from}, {to}] must be increasing and lie on the {} edge, in [0, {length}] m",
+                            b.edge.name()
+                        ),
+                    });
+                }
+            }
+            for (name, history) in b.condition.histories() {
+                check_history(&format!("boundary[{k}].{name}"), history)?;
+            }
+            if let EdgeCondition::Velocity { vx: None, vy: None } = b.condition {
+                return Err(InputError::Invalid {
+                    key: format!("boundary[{k}]"),
+                    message: "a `velocity` boundary needs `vx`, `vy` or both".into(),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn check_output(&self) -> Result<(), InputError> {
+        let [lx, ly] = self.body.size;
+        for (k, p) in self.output.probes.iter().enumerate() {
+            for (a, length) in [lx, ly].into_iter().enumerate() {
+                if !(p[a] >= 0.0 && p[a] <= length) {
+                    return Err(out_of_range(
+                        &format!("output.probes[{k}][{a}]"),
+                        p[a],
+                        &format!("must lie in the body, in [0, {lx}] x [0, {ly}] m"),
+                    ));
+                }
+            }
+        }
+        for (k, &t) in self.output.snapshots.iter().enumerate() {
+            if !(t >= 0.0 && t <= self.time.end) {
+                return Err(out_of_range(
+                    &format!("output.snapshots[{k}]"),
+                    t,
+                    &format!("must lie in [0, time.end = {}] s", self.time.end),
+                ));
+            }
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,176 @@
+//! Where a scenario of a body in plane strain becomes a simulation: the
+//! checks of its values, the lattice and its edges, the boundary regions and
+//! what holds where they meet, the operators, the initial state and the
+//! scheme.
+
+use super::build::{after_start, stencils, Checks, RUNAWAY_FACTOR};
+use super::Simulation;
+use crate::boundary::{Condition, EdgeRegions, Overlap};
+use crate::dimension::{Dim, Dimension};
+use crate::initial::initial_fields;
+use crate::material::Model;
+use crate::particles::{rectangle_edges, Body};
+use crate::scenario::{InputError, PlaneScenario};
+use crate::scheme::{Problem, Scheme, TaylorScheme};
+use crate::state::State;
+
+impl TryFrom<&PlaneScenario> for Simulation<2> {
+    type Error = InputError;
+
+    /// The simulation of a body, with the default [`Checks`].
+    fn try_from(scenario: &PlaneScenario) -> Result<Self, InputError> {
+        Self::build_plane(scenario, &Checks::default())
+    }
+}
+
+impl Simulation<2> {
+    /// Validates `scenario` against the stability limit of `checks` and builds
+    /// its particles, boundary regions, operators and initial state.
+    pub fn build_plane(scenario: &PlaneScenario, checks: &Checks) -> Result<Self, InputError> {
+        let s = scenario;
+        let plan = s.plan(checks.stability)?;
+        let body = Body::rectangle(s.body.size, s.body.particles);
+        let edges = rectangle_edges(s.body.size, s.body.particles, &body);
+        let regions =
+            EdgeRegions::new(&s.boundary, &edges).map_err(|Overlap(a, b)| InputError::Invalid {
+                key: format!("boundary[{b}].segment"),
+                message: format!(
+                    "overlaps boundary[{a}] on the {} edge: segments of one edge may touch but not \
+                     overlap",
+                    s.boundary[b].edge.name()
+                ),
+            })?;
+        let material = s.material.clone();
+        let state = plane_state(s, &body, &regions);
+        let bounds = runaway_bounds(s, &state, plan.t_end);
+        let problem = Problem::new(
+            plan.dt,
+            material.clone(),
+            regions.prescribed(),
+            body.real.positions.clone(),
+            bounds,
+        );
+        let h = s.kernel.h_over_dx * body.spacing;
+        let operators = (
+            stencils(&body.virtual_, &body.real, h, &s.kernel)?,
+            stencils(&body.real, &body.virtual_, h, &s.kernel)?,
+        );
+        let scheme = Scheme::Taylor(Box::new(TaylorScheme::new(problem, operators)));
+        let probes = s
+            .output
+            .probes
+            .iter()
+            .map(|&p| nearest(&body.real.positions, p))
+            .collect();
+        Ok(Self {
+            plan,
+            body,
+            material,
+            regions: regions.regions,
+            scheme,
+            state,
+            probes,
+            snapshots: s.output.snapshots.clone(),
+            exact: None,
+        })
+    }
+}
+
+/// The index of the real particle nearest to `p` (the lowest on a tie).
+fn nearest(positions: &[[f64; 2]], p: [f64; 2]) -> usize {
+    let distance = |q: &[f64; 2]| (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
+    let mut best = 0;
+    for (i, q) in positions.iter().enumerate() {
+        if distance(q) < distance(&positions[best]) {
+            best = i;
+        }
+    }
+    best
+}
+
+/// The largest |σ| and |v| that count as finite: a million times the largest
+/// stress the initial state and the loads produce (ρ c_p |v| for a velocity).
+fn runaway_bounds(s: &PlaneScenario, state: &State<2>, t_end: f64) -> (f64, f64) {
+    let z = s.material.density() * s.p_wave_speed();
+    let largest = |fields: &[Vec<f64>]| {
+        fields
+            .iter()
+            .flatten()
+            .fold(0.0, |m: f64, v| m.max(v.abs()))
+    };
+    let mut scale = largest(state.stress()).max(z * largest(state.velocity()));
+    for b in &s.boundary {
+        let factor = if b.condition.prescribes_velocity() {
+            z
+        } else {
+            1.0
+        };
+        for (_, h) in b.condition.histories() {
+            scale = scale.max(factor * h.max_abs(t_end));
+        }
+    }
+    let load = scale.max(1.0);
+    (RUNAWAY_FACTOR * load, RUNAWAY_FACTOR * load / z)
+}
+
+/// The initial state at the real particles of a body.
+///
+/// Every particle takes the `[[initial]]` entries. A boundary particle then
+/// takes, in each direction, the mean of two states, as the ends of a bar do
+/// ([`super::build`]): the initial data, and the state its condition makes of
+/// it just after t = 0, the pair (v_d, σ_ad) across the wave that carries it
+/// (P along the normal, S across it); a jump of the normal stress σ_aa carries
+/// λ / (λ + 2μ) of itself into the other normal stresses, as a P wave does.
+/// The total strain is the elastic strain of the initial stress.
+fn plane_state(s: &PlaneScenario, body: &Body<2>, regions: &EdgeRegions) -> State<2> {
+    let n = body.real.len();
+    let mut state = State::<2>::zeros(n);
+    let elastic = *s.material.elastic();
+    let stiffness = elastic.stiffness::<2>();
+    let (lambda, mu, rho) = (stiffness.lambda, stiffness.mu, elastic.density);
+    let modulus = Dim::<2>::p_wave_modulus(&stiffness);
+    let f = state.fields_mut();
+    for (i, &p) in body.real.positions.iter().enumerate() {
+        let values = initial_fields(&s.initial, s.body.size, p);
+        for (v, &value) in f.velocity.iter_mut().zip(&values[..2]) {
+            v[i] = value;
+        }
+        for (s, &value) in f.stress.iter_mut().zip(&values[2..]) {
+            s[i] = value;
+        }
+    }
+    for (region, holds) in regions.regions.iter().zip(&regions.holds) {
+        let (a, sign) = (region.axis, -region.outward);
+        for (d, particles) in holds.iter().enumerate() {
+            let normal = d == a;
+            let m = if normal { modulus } else { mu };
+            let z = rho * (m / rho).sqrt();
+            let c = Dim::<2>::component(a, d);
+            let condition = &region.conditions[d];
+            let g = condition.history().value_after(0.0);
+            let velocity_prescribed = matches!(condition, Condition::Velocity(_));
+            for &i in particles {
+                let (sigma, v) = (f.stress[c][i], f.velocity[d][i]);
+                let (sigma_end, v_end) = after_start(sign, z, (sigma, v), g, velocity_prescribed);
+                let new = 0.5 * (sigma + sigma_end);
+                f.stress[c][i] = new;
+                f.velocity[d][i] = 0.5 * (v + v_end);
+                if normal {
+                    let carried = lambda / modulus * (new - sigma);
+                    f.stress[Dim::<2>::component(1 - a, 1 - a)][i] += carried;
+                    f.stress[3][i] += carried;
+                }
+            }
+        }
+    }
+    // Plane-strain compliance: ε = ((1 + ν) / E) (σ - ν (σxx + σyy) I) in the plane.
+    let (e, nu) = (elastic.young_modulus, elastic.poisson());
+    for i in 0..n {
+        let (sxx, syy, sxy) = (f.stress[0][i], f.stress[1][i], f.stress[2][i]);
+        let trace = nu * (sxx + syy);
+        f.strain[0][i] = (1.0 + nu) / e * (sxx - trace);
+        f.strain[1][i] = (1.0 + nu) / e * (syy - trace);
+        f.strain[2][i] = (1.0 + nu) / e * sxy;
+    }
+    state
+}

@@ -99,13 +99,32 @@ impl<'de> Deserialize<'de> for Formula {
 }
 
 /// A number, or a formula.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum Value {
     /// A constant.
     Number(f64),
     /// A formula.
     Formula(Formula),
+}
+
+impl<'de> Deserialize<'de> for Value {
+    /// A number, or a string that parses as a formula (its error says why
+    /// not).
+    fn deserialize<De: Deserializer<'de>>(deserializer: De) -> Result<Self, De::Error> {
+        #[derive(Deserialize)]
+        #[serde(untagged)]
+        enum Given {
+            Number(f64),
+            Text(String),
+        }
+        match Given::deserialize(deserializer)? {
+            Given::Number(v) => Ok(Value::Number(v)),
+            Given::Text(text) => Formula::parse(&text)
+                .map(Value::Formula)
+                .map_err(serde::de::Error::custom),
+        }
+    }
 }
 
 impl Default for Value {

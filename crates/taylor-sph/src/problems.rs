@@ -268,7 +268,7 @@ pub fn plane_p_wave() -> crate::scenario::PlaneScenario {
     let roller = |edge| EdgeBoundary {
         edge,
         segment: None,
-        condition: EdgeCondition::Roller,
+        condition: EdgeCondition::Roller {},
     };
     PlaneScenario {
         name: Some("plane-p-wave".into()),

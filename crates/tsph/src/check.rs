@@ -2,11 +2,16 @@
 
 use crate::cli::CheckArgs;
 use crate::scenario_file::ScenarioFile;
-use taylor_sph::material::Material;
+use taylor_sph::boundary::Field;
+use taylor_sph::dimension::{Dim, Dimension};
+use taylor_sph::material::{Material, Model};
 use taylor_sph::operators::Interpolation;
 use taylor_sph::scenario::load_scale;
 
 pub fn check(args: CheckArgs) -> anyhow::Result<()> {
+    if crate::scenario_file::is_plane(&args.scenario.scenario) {
+        return check_plane(args);
+    }
     let (file, sim) = ScenarioFile::load(&args.scenario)?;
     let s = &file.scenario;
     let plan = sim.plan();
@@ -91,6 +96,89 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
     } else {
         format!(
             "stable: C = {:.4} <= 1 (Taylor-SPH diverges for C > 1, paper section 4.2)",
+            plan.courant
+        )
+    };
+    say!("stability  {verdict}");
+    Ok(())
+}
+
+/// `tsph check` of a body in plane strain.
+fn check_plane(args: CheckArgs) -> anyhow::Result<()> {
+    let (file, sim) = ScenarioFile::load_plane(&args.scenario)?;
+    let s = &file.scenario;
+    let plan = sim.plan();
+    let elastic = s.material.elastic();
+    let stiffness = elastic.stiffness::<2>();
+    let label = s
+        .name
+        .as_deref()
+        .map(|n| format!(" ({n})"))
+        .unwrap_or_default();
+    let ([nx, ny], [dx, dy]) = (s.body.particles, s.spacing());
+    say!("scenario   {}{label}", file.path);
+    say!(
+        "material   elastic, plane strain: rho = {} kg/m^3, E = {:e} Pa, nu = {}, c_p = {:.4} m/s, c_s = {:.4} m/s",
+        elastic.density,
+        elastic.young_modulus,
+        elastic.poisson(),
+        plan.wave_speed,
+        (stiffness.mu / elastic.density).sqrt()
+    );
+    say!(
+        "body       {} m x {} m, {nx} x {ny} = {} real + {} virtual particles, dx = {dx:.6e} m, dy = {dy:.6e} m",
+        s.body.size[0],
+        s.body.size[1],
+        nx * ny,
+        (nx - 1) * (ny - 1)
+    );
+    let h = s.kernel.h_over_dx;
+    say!(
+        "kernel     cubic B-spline, h = {h} min(dx, dy) = {:.6e} m",
+        h * plan.dx
+    );
+    let counts: Vec<String> = sim
+        .scheme()
+        .stencils()
+        .iter()
+        .map(|(name, st)| {
+            format!(
+                "{name}: {} to {} neighbours",
+                st.min_neighbours(),
+                st.max_neighbours()
+            )
+        })
+        .collect();
+    say!("stencils   {}", counts.join("; "));
+    for region in sim.regions().iter().filter(|r| !r.particles.is_empty()) {
+        let fields: Vec<String> = region
+            .prescribed()
+            .map(|p| match p.field {
+                Field::Velocity(d) => format!("v{}", ["x", "y"][d]),
+                Field::Stress(c) => <Dim<2> as Dimension<2>>::STRESS[c].to_string(),
+            })
+            .collect();
+        say!(
+            "boundary   {}: {} particles, prescribes {}",
+            region.key,
+            region.particles.len(),
+            fields.join(", ")
+        );
+    }
+    say!(
+        "time       dt = {:.6e} s, C = c_p dt / min(dx, dy) = {:.4}, {} steps to t = {:.6e} s",
+        plan.dt,
+        plan.courant,
+        plan.steps,
+        plan.t_end
+    );
+    say!("memory     about {} (solver)", bytes(sim.solver_bytes()));
+    let verdict = if plan.courant > 1.0 + 1e-12 {
+        "UNSTABLE: C > 1; accepted only because of --allow-unstable".to_string()
+    } else {
+        format!(
+            "C = {:.4} <= 1, the interior's limit with nearest-neighbour stencils \
+             (docs/theory.md); free edges meeting at a corner can lower it",
             plan.courant
         )
     };

@@ -22,12 +22,14 @@ mod fit;
 mod memory;
 mod output;
 mod paper;
+mod plane;
 mod plot;
 mod progress;
 mod run;
 mod runner;
 mod scenario_file;
 mod sweep;
+mod vtu;
 
 fn main() -> ExitCode {
     match cli::run() {

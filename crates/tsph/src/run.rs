@@ -4,9 +4,12 @@ use crate::cli::{Interrupted, RunArgs, RunFailed};
 use crate::export::{samples_csv, snapshots_csv, ProbeSummary, Summary};
 use crate::output::OutputDir;
 use crate::progress::{catch_interrupts, interrupted, Progress};
-use crate::runner::End;
+use crate::runner::{End, Outcome};
 use crate::scenario_file::ScenarioFile;
 use std::ops::ControlFlow;
+use taylor_sph::dimension::{Dim, Dimension};
+use taylor_sph::scheme::SchemeError;
+use taylor_sph::Simulation;
 
 /// The files a run writes; a failed run writes `last_state.csv` too.
 pub const RESULT_FILES: [&str; 5] = [
@@ -18,35 +21,14 @@ pub const RESULT_FILES: [&str; 5] = [
 ];
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
+    if crate::scenario_file::is_plane(&args.scenario.scenario) {
+        return crate::plane::run(args);
+    }
     let (file, sim) = ScenarioFile::load(&args.scenario)?;
     let out = OutputDir::prepare(&args.output.out, args.output.force)?;
-    catch_interrupts();
-    let mut progress = Progress::new(sim.plan().steps, "steps", args.quiet);
-    let outcome = crate::runner::run(sim, |step, _| {
-        progress.set(step);
-        if interrupted() {
-            ControlFlow::Break(())
-        } else {
-            ControlFlow::Continue(())
-        }
-    });
-    progress.finish();
+    let outcome = run_with_progress(sim, args.quiet);
     let (sim, records) = (&outcome.sim, &outcome.records);
-    let failure = match &outcome.end {
-        End::Completed => None,
-        End::Interrupted => {
-            let state = sim.state();
-            return Err(Interrupted(format!(
-                "{}: interrupted at step {} of {} (t = {:.6e} s); nothing was written",
-                file.path,
-                state.step,
-                sim.plan().steps,
-                state.time
-            ))
-            .into());
-        }
-        End::Diverged(error) => Some(error),
-    };
+    let failure = failure(&file.path, &outcome)?;
     let mut summary = Summary::new(&file.scenario, sim.plan(), records);
     summary.wall_seconds = outcome.wall_seconds;
     summary.probes = file
@@ -90,5 +72,51 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
             args.output.out.join("last_state.csv").display()
         ))
         .into()),
+    }
+}
+
+/// Runs `sim` to its end with a progress bar (none if `quiet`); Ctrl-C stops
+/// it after a whole step.
+pub fn run_with_progress<const D: usize>(sim: Simulation<D>, quiet: bool) -> Outcome<D>
+where
+    Dim<D>: Dimension<D>,
+{
+    catch_interrupts();
+    let mut progress = Progress::new(sim.plan().steps, "steps", quiet);
+    let outcome = crate::runner::run(sim, |step, _| {
+        progress.set(step);
+        if interrupted() {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    });
+    progress.finish();
+    outcome
+}
+
+/// How the run of the scenario at `path` ended: `None` if it completed, the
+/// divergence if it diverged; an interrupted run is an error, and nothing is
+/// written.
+pub fn failure<'a, const D: usize>(
+    path: &str,
+    outcome: &'a Outcome<D>,
+) -> anyhow::Result<Option<&'a SchemeError>>
+where
+    Dim<D>: Dimension<D>,
+{
+    match &outcome.end {
+        End::Completed => Ok(None),
+        End::Interrupted => {
+            let state = outcome.sim.state();
+            Err(Interrupted(format!(
+                "{path}: interrupted at step {} of {} (t = {:.6e} s); nothing was written",
+                state.step,
+                outcome.sim.plan().steps,
+                state.time
+            ))
+            .into())
+        }
+        End::Diverged(error) => Ok(Some(error)),
     }
 }

@@ -6,6 +6,7 @@ use crate::cli::BadInput;
 use crate::scenario_file::ScenarioFile;
 use std::ops::ControlFlow;
 use std::time::Instant;
+use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::scenario::Stability;
 use taylor_sph::scheme::SchemeError;
 use taylor_sph::{Checks, InputError, MemoryLimit, Records, RunError, Scenario, Simulation};
@@ -21,12 +22,15 @@ pub enum End {
     Interrupted,
 }
 
-/// A run of a scenario.
-pub struct Outcome {
+/// A run of a scenario (of a bar, D = 1, unless said).
+pub struct Outcome<const D: usize = 1>
+where
+    Dim<D>: Dimension<D>,
+{
     /// The simulation after the run.
-    pub sim: Simulation<1>,
+    pub sim: Simulation<D>,
     /// What it recorded, up to its last good state.
-    pub records: Records<1>,
+    pub records: Records<D>,
     /// How it ended.
     pub end: End,
     /// Wall time of the run, building not included (s).
@@ -57,10 +61,13 @@ pub fn build(file: &ScenarioFile, checks: &Checks) -> Result<Simulation<1>, BadI
 }
 
 /// Runs `sim` to its end; `progress(step, steps)` may stop it after any step.
-pub fn run(
-    mut sim: Simulation<1>,
+pub fn run<const D: usize>(
+    mut sim: Simulation<D>,
     progress: impl FnMut(u64, u64) -> ControlFlow<()> + Send,
-) -> Outcome {
+) -> Outcome<D>
+where
+    Dim<D>: Dimension<D>,
+{
     let start = Instant::now();
     let result = sim.run_until(progress);
     let wall_seconds = start.elapsed().as_secs_f64();

@@ -61,12 +61,14 @@ impl Edge {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum EdgeCondition {
+    // Empty struct variants, not unit ones: serde then refuses a key they do
+    // not take (`vx` under a free edge).
     /// No traction: the normal and the shear stress are 0.
-    Free,
+    Free {},
     /// No velocity.
-    Fixed,
+    Fixed {},
     /// A symmetry plane: no normal velocity, no shear stress.
-    Roller,
+    Roller {},
     /// Prescribed velocity components (m/s); a component left out is free of
     /// traction.
     Velocity {
@@ -97,10 +99,10 @@ impl EdgeCondition {
         let zero = || Condition::Stress(History::zero());
         let given = |h: &Option<History>| h.clone().map_or_else(zero, Condition::Stress);
         std::array::from_fn(|d| match self {
-            EdgeCondition::Free => zero(),
-            EdgeCondition::Fixed => Condition::Velocity(History::zero()),
-            EdgeCondition::Roller if d == axis => Condition::Velocity(History::zero()),
-            EdgeCondition::Roller => zero(),
+            EdgeCondition::Free {} => zero(),
+            EdgeCondition::Fixed {} => Condition::Velocity(History::zero()),
+            EdgeCondition::Roller {} if d == axis => Condition::Velocity(History::zero()),
+            EdgeCondition::Roller {} => zero(),
             EdgeCondition::Velocity { vx, vy } => {
                 let h = if d == 0 { vx } else { vy };
                 h.clone().map_or_else(zero, Condition::Velocity)
@@ -114,7 +116,9 @@ impl EdgeCondition {
     /// The histories it holds, with their keys (`vx`, `normal`).
     pub fn histories(&self) -> Vec<(&'static str, &History)> {
         match self {
-            EdgeCondition::Free | EdgeCondition::Fixed | EdgeCondition::Roller => Vec::new(),
+            EdgeCondition::Free {} | EdgeCondition::Fixed {} | EdgeCondition::Roller {} => {
+                Vec::new()
+            }
             EdgeCondition::Velocity { vx, vy } => [("vx", vx), ("vy", vy)]
                 .into_iter()
                 .filter_map(|(k, h)| h.as_ref().map(|h| (k, h)))
@@ -133,8 +137,9 @@ impl EdgeCondition {
 }
 
 /// One `[[boundary]]` entry: a condition on an edge or a segment of it.
+/// (Unknown keys are refused by the condition, which takes every key but
+/// `edge` and `segment`: serde's `flatten` cannot deny them here.)
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct EdgeBoundary {
     /// The edge.
     pub edge: Edge,
@@ -240,7 +245,7 @@ impl EdgeRegions {
                 .unzip();
             regions.push(region(
                 e.edge,
-                &EdgeCondition::Free,
+                &EdgeCondition::Free {},
                 e.edge.name(),
                 particles,
                 weights,
@@ -396,7 +401,7 @@ mod tests {
         };
         let entries = [
             entry(Edge::Left, None, pushed),
-            entry(Edge::Bottom, None, EdgeCondition::Roller),
+            entry(Edge::Bottom, None, EdgeCondition::Roller {}),
         ];
         let r = EdgeRegions::new(&entries, &edges()).unwrap();
         // The corner (0, 0): vx from the left, vy from the roller; the shear
@@ -421,7 +426,7 @@ mod tests {
 
     #[test]
     fn segments_share_the_particle_where_they_meet_and_may_not_overlap() {
-        let load = |segment| entry(Edge::Top, Some(segment), EdgeCondition::Fixed);
+        let load = |segment| entry(Edge::Top, Some(segment), EdgeCondition::Fixed {});
         let r = EdgeRegions::new(&[load([0.0, 1.0])], &edges()).unwrap();
         let top_rest = &r.regions[3];
         assert_eq!(top_rest.particles, [7, 8]);

@@ -3,6 +3,7 @@
 mod commands;
 mod errors;
 mod golden;
+mod plane;
 mod run;
 mod scenarios;
 

@@ -25,4 +25,7 @@ fn shipped_scenarios_are_the_papers_problems() {
         damage_bar_viscoplastic()
     );
     assert_eq!(read("damage_bar_elastic.toml"), damage_bar_elastic());
+    let plane: taylor_sph::scenario::PlaneScenario =
+        toml::from_str(&std::fs::read_to_string(scenario("plane_p_wave.toml")).unwrap()).unwrap();
+    assert_eq!(plane, taylor_sph::problems::plane_p_wave());
 }

@@ -1,0 +1,227 @@
+//! `tsph run` of a body in plane strain: `probes.csv`, `snapshots.csv`, the
+//! snapshots as VTK files (`snapshots/*.vtu` and `snapshots.pvd`), and
+//! `summary.json`, each written whole.
+
+use crate::cli::{BadInput, RunArgs, RunFailed};
+use crate::output::OutputDir;
+use crate::run::{failure, run_with_progress};
+use crate::scenario_file::ScenarioFile;
+use serde::Serialize;
+use taylor_sph::energy::EnergyAccount;
+use taylor_sph::scenario::PlaneScenario;
+use taylor_sph::{Plan, Records, Sample, Snapshot};
+
+/// The columns of every sample file of a body.
+pub const COLUMNS: [&str; 9] = ["t", "x", "y", "vx", "vy", "sxx", "syy", "sxy", "szz"];
+
+/// The files a run of a body writes besides `snapshots/`; a failed run
+/// writes `last_state.csv` too.
+const RESULT_FILES: [&str; 6] = [
+    "probes.csv",
+    "snapshots.csv",
+    "snapshots.pvd",
+    "summary.json",
+    "scenario.toml",
+    "last_state.csv",
+];
+
+/// CSV with the header of [`COLUMNS`], one row per sample.
+pub fn samples_csv<'a>(
+    samples: impl IntoIterator<Item = &'a Sample<2>>,
+) -> anyhow::Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(COLUMNS)?;
+    for s in samples {
+        let [x, y] = s.position;
+        let [vx, vy] = s.velocity;
+        let [sxx, syy, sxy, szz] = s.stress;
+        w.serialize((s.t, x, y, vx, vy, sxx, syy, sxy, szz))?;
+    }
+    Ok(w.into_inner()?)
+}
+
+/// What `summary.json` says of a run of a body.
+#[derive(Debug, Serialize)]
+struct PlaneSummary<'a> {
+    name: Option<&'a str>,
+    /// "completed" or "failed".
+    status: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error: Option<String>,
+    /// Real particles along x and y.
+    particles: [usize; 2],
+    real_particles: usize,
+    virtual_particles: usize,
+    h_over_dx: f64,
+    /// dx, dy (m).
+    spacing: [f64; 2],
+    dt: f64,
+    /// c_p dt / min(dx, dy).
+    courant: f64,
+    /// c_p (m/s).
+    p_wave_speed: f64,
+    steps: u64,
+    t_end: f64,
+    wall_seconds: f64,
+    probes: Vec<ProbeSummary>,
+    snapshots: Vec<SnapshotSummary>,
+    /// Kinetic, stored elastic and dissipated energy, and the work through the
+    /// edges (J/m: per metre of depth).
+    energy: EnergyAccount,
+}
+
+#[derive(Debug, Serialize)]
+struct ProbeSummary {
+    requested: [f64; 2],
+    x: f64,
+    y: f64,
+    particle: usize,
+}
+
+#[derive(Debug, Serialize)]
+struct SnapshotSummary {
+    requested: f64,
+    t: f64,
+    step: u64,
+    file: String,
+}
+
+impl<'a> PlaneSummary<'a> {
+    fn new(
+        s: &'a PlaneScenario,
+        plan: &Plan,
+        records: &Records<2>,
+        files: &[(f64, String)],
+    ) -> Self {
+        let [nx, ny] = s.body.particles;
+        PlaneSummary {
+            name: s.name.as_deref(),
+            status: "completed",
+            error: None,
+            particles: [nx, ny],
+            real_particles: nx * ny,
+            virtual_particles: (nx - 1) * (ny - 1),
+            h_over_dx: s.kernel.h_over_dx,
+            spacing: s.spacing(),
+            dt: plan.dt,
+            courant: plan.courant,
+            p_wave_speed: plan.wave_speed,
+            steps: plan.steps,
+            t_end: plan.t_end,
+            wall_seconds: 0.0,
+            probes: Vec::new(),
+            snapshots: records
+                .snapshots
+                .iter()
+                .zip(files)
+                .map(|(snapshot, (_, file))| SnapshotSummary {
+                    requested: snapshot.requested,
+                    t: snapshot.time,
+                    step: snapshot.step,
+                    file: file.clone(),
+                })
+                .collect(),
+            energy: records.energy,
+        }
+    }
+}
+
+/// The name of snapshot `k` of `count` in `snapshots/`, numbered from 0 with
+/// as many digits as the last needs.
+fn snapshot_file(k: usize, count: usize) -> String {
+    let width = count.saturating_sub(1).to_string().len();
+    format!("snapshot_{k:0width$}.vtu")
+}
+
+/// Writes the VTK files of `snapshots` into `snapshots/` of `out`, and
+/// returns their times and paths relative to `out`.
+fn write_vtk(
+    out: &OutputDir,
+    snapshots: &[Snapshot<2>],
+    particles: [usize; 2],
+) -> anyhow::Result<Vec<(f64, String)>> {
+    let dir = out.path().join("snapshots");
+    let vtk = OutputDir::existing(&dir);
+    if dir.exists() {
+        for entry in std::fs::read_dir(&dir)? {
+            let path = entry?.path();
+            if path.extension().is_some_and(|e| e == "vtu") {
+                std::fs::remove_file(path)?;
+            }
+        }
+    }
+    std::fs::create_dir_all(&dir)?;
+    let cells = crate::vtu::lattice_cells(particles);
+    let mut files = Vec::new();
+    for (k, snapshot) in snapshots.iter().enumerate() {
+        let name = snapshot_file(k, snapshots.len());
+        vtk.write(&name, &crate::vtu::vtu(snapshot, &cells))?;
+        files.push((snapshot.time, format!("snapshots/{name}")));
+    }
+    Ok(files)
+}
+
+pub fn run(args: RunArgs) -> anyhow::Result<()> {
+    let (file, sim) = ScenarioFile::load_plane(&args.scenario)?;
+    if args.plot {
+        return Err(BadInput(format!(
+            "{}: --plot draws the figures of a bar; open snapshots.pvd of a body in ParaView",
+            file.path
+        ))
+        .into());
+    }
+    let out = OutputDir::prepare(&args.output.out, args.output.force)?;
+    let outcome = run_with_progress(sim, args.quiet);
+    let (sim, records) = (&outcome.sim, &outcome.records);
+    let failure = failure(&file.path, &outcome)?;
+    let s = &file.scenario;
+    for name in RESULT_FILES {
+        out.remove_stale(name)?;
+    }
+    let files = write_vtk(&out, &records.snapshots, s.body.particles)?;
+    let mut summary = PlaneSummary::new(s, sim.plan(), records, &files);
+    summary.wall_seconds = outcome.wall_seconds;
+    summary.probes = s
+        .output
+        .probes
+        .iter()
+        .zip(sim.probe_indices())
+        .map(|(&requested, &i)| {
+            let [x, y] = sim.body().real.positions[i];
+            ProbeSummary {
+                requested,
+                x,
+                y,
+                particle: i,
+            }
+        })
+        .collect();
+    out.write("scenario.toml", file.text.as_bytes())?;
+    out.write("probes.csv", &samples_csv(&records.probes)?)?;
+    let all = records.snapshots.iter().flat_map(|s| &s.samples);
+    out.write("snapshots.csv", &samples_csv(all)?)?;
+    out.write("snapshots.pvd", &crate::vtu::pvd(&files))?;
+    if let Some(error) = &failure {
+        let state = sim.state();
+        summary.status = "failed";
+        summary.error = Some(error.to_string());
+        summary.steps = state.step;
+        summary.t_end = state.time;
+        out.write(
+            "last_state.csv",
+            &samples_csv(&sim.samples(0..state.len()))?,
+        )?;
+    }
+    let mut json = serde_json::to_vec_pretty(&summary)?;
+    json.push(b'\n');
+    out.write("summary.json", &json)?;
+    match failure {
+        None => Ok(()),
+        Some(error) => Err(RunFailed(format!(
+            "{}: {error}; the last finite state is in {}",
+            file.path,
+            args.output.out.join("last_state.csv").display()
+        ))
+        .into()),
+    }
+}

@@ -1,0 +1,143 @@
+//! VTK XML files of a body in plane strain, for ParaView, meshio and pyvista:
+//! one unstructured grid per snapshot (`.vtu`: the real particles as points,
+//! the lattice's cells as quadrilaterals, every field as point data) and a
+//! collection (`.pvd`) that opens them as a time series.
+
+use std::fmt::Write as _;
+use taylor_sph::Snapshot;
+
+/// VTK's cell type of a quadrilateral.
+const VTK_QUAD: u8 = 9;
+
+/// The quadrilateral cells of a lattice of `[nx, ny]` real particles numbered
+/// i + nx j, counter-clockwise.
+pub fn lattice_cells([nx, ny]: [usize; 2]) -> Vec<[usize; 4]> {
+    let mut cells = Vec::with_capacity((nx - 1) * (ny - 1));
+    for j in 0..ny - 1 {
+        for i in 0..nx - 1 {
+            let k = i + nx * j;
+            cells.push([k, k + 1, k + 1 + nx, k + nx]);
+        }
+    }
+    cells
+}
+
+/// One data array of `values`, `components` per point, in ASCII with every
+/// digit of each f64.
+fn data_array(out: &mut String, name: &str, components: usize, values: impl Iterator<Item = f64>) {
+    let _ = write!(
+        out,
+        "        <DataArray type=\"Float64\" Name=\"{name}\" NumberOfComponents=\"{components}\" format=\"ascii\">\n         "
+    );
+    for v in values {
+        let _ = write!(out, " {v:?}");
+    }
+    out.push_str("\n        </DataArray>\n");
+}
+
+/// The snapshot as a VTK unstructured grid on the cells `cells`: the point
+/// data `velocity` (m/s, with a zero z component), `sxx`, `syy`, `sxy`, `szz`
+/// (Pa), `exx`, `eyy`, `exy` (tensor strain), `kappa` and `damage`.
+pub fn vtu(snapshot: &Snapshot<2>, cells: &[[usize; 4]]) -> Vec<u8> {
+    let samples = &snapshot.samples;
+    let mut out = String::new();
+    out.push_str("<?xml version=\"1.0\"?>\n");
+    out.push_str(
+        "<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n",
+    );
+    let _ = writeln!(
+        out,
+        "  <UnstructuredGrid>\n    <FieldData>\n      <DataArray type=\"Float64\" Name=\"TimeValue\" NumberOfTuples=\"1\" format=\"ascii\"> {:?} </DataArray>\n    </FieldData>",
+        snapshot.time
+    );
+    let _ = writeln!(
+        out,
+        "    <Piece NumberOfPoints=\"{}\" NumberOfCells=\"{}\">",
+        samples.len(),
+        cells.len()
+    );
+    out.push_str("      <PointData Vectors=\"velocity\">\n");
+    data_array(
+        &mut out,
+        "velocity",
+        3,
+        samples
+            .iter()
+            .flat_map(|s| [s.velocity[0], s.velocity[1], 0.0]),
+    );
+    for (c, name) in ["sxx", "syy", "sxy", "szz"].iter().enumerate() {
+        data_array(&mut out, name, 1, samples.iter().map(|s| s.stress[c]));
+    }
+    for (c, name) in ["exx", "eyy", "exy"].iter().enumerate() {
+        data_array(&mut out, name, 1, samples.iter().map(|s| s.strain[c]));
+    }
+    data_array(&mut out, "kappa", 1, samples.iter().map(|s| s.kappa));
+    data_array(&mut out, "damage", 1, samples.iter().map(|s| s.damage));
+    out.push_str("      </PointData>\n      <Points>\n");
+    data_array(
+        &mut out,
+        "position",
+        3,
+        samples
+            .iter()
+            .flat_map(|s| [s.position[0], s.position[1], 0.0]),
+    );
+    out.push_str("      </Points>\n      <Cells>\n");
+    let ints =
+        |out: &mut String, name: &str, kind: &str, values: &mut dyn Iterator<Item = usize>| {
+            let _ = write!(
+                out,
+                "        <DataArray type=\"{kind}\" Name=\"{name}\" format=\"ascii\">\n         "
+            );
+            for v in values {
+                let _ = write!(out, " {v}");
+            }
+            out.push_str("\n        </DataArray>\n");
+        };
+    ints(
+        &mut out,
+        "connectivity",
+        "Int64",
+        &mut cells.iter().flatten().copied(),
+    );
+    ints(
+        &mut out,
+        "offsets",
+        "Int64",
+        &mut (1..=cells.len()).map(|k| 4 * k),
+    );
+    ints(
+        &mut out,
+        "types",
+        "UInt8",
+        &mut cells.iter().map(|_| usize::from(VTK_QUAD)),
+    );
+    out.push_str("      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
+    out.into_bytes()
+}
+
+/// The collection of `files` (time, path relative to the `.pvd`).
+pub fn pvd(files: &[(f64, String)]) -> Vec<u8> {
+    let mut out = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n",
+    );
+    for (t, file) in files {
+        let _ = writeln!(
+            out,
+            "    <DataSet timestep=\"{t:?}\" group=\"\" part=\"0\" file=\"{file}\"/>"
+        );
+    }
+    out.push_str("  </Collection>\n</VTKFile>\n");
+    out.into_bytes()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lattice_cells_are_counter_clockwise_quadrilaterals() {
+        let cells = lattice_cells([3, 2]);
+        assert_eq!(cells, [[0, 1, 4, 3], [1, 2, 5, 4]]);
+    }
+}

@@ -1,0 +1,131 @@
+//! `tsph run` and `tsph check` of a body in plane strain: the files, their
+//! columns and VTK structure, and bad input refused with the key named.
+
+use crate::{scenario, tsph};
+
+fn read(path: &std::path::Path) -> String {
+    std::fs::read_to_string(path).unwrap()
+}
+
+/// The numbers of the data array `name` of a VTK XML document.
+fn array(doc: &roxmltree::Document, name: &str) -> Vec<f64> {
+    let node = doc
+        .descendants()
+        .find(|n| n.has_tag_name("DataArray") && n.attribute("Name") == Some(name))
+        .unwrap_or_else(|| panic!("no array {name}"));
+    node.text()
+        .unwrap_or("")
+        .split_whitespace()
+        .map(|v| v.parse().unwrap())
+        .collect()
+}
+
+#[test]
+fn a_body_run_writes_csv_vtu_files_with_a_pvd_and_a_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    tsph()
+        .args([
+            "run",
+            scenario("plane_p_wave.toml").to_str().unwrap(),
+            "-q",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let probes = read(&out.join("probes.csv"));
+    let rows: Vec<&str> = probes.lines().collect();
+    assert_eq!(rows[0], "t,x,y,vx,vy,sxx,syy,sxy,szz");
+    // Two probes at t = 0 and at each of the 140 steps.
+    assert_eq!(rows.len(), 1 + 2 * 141);
+    assert!(rows[1].starts_with("0.0,0.5,0.05,"), "{}", rows[1]);
+    let snapshots = read(&out.join("snapshots.csv"));
+    assert_eq!(snapshots.lines().count(), 1 + 2 * 101 * 11);
+    let summary: serde_json::Value =
+        serde_json::from_str(&read(&out.join("summary.json"))).unwrap();
+    assert_eq!(summary["status"], "completed");
+    assert_eq!(summary["real_particles"], 1111);
+    assert_eq!(summary["courant"], 1.0);
+    assert_eq!(summary["probes"][1]["particle"], 100);
+    // The energy account closes to round-off: no dissipation at C = 1.
+    let imbalance = summary["energy"]["relative_imbalance"].as_f64().unwrap();
+    assert!(imbalance.abs() < 1e-12, "{imbalance}");
+    let pvd_text = read(&out.join("snapshots.pvd"));
+    let pvd = roxmltree::Document::parse(&pvd_text).unwrap();
+    let files: Vec<&str> = pvd
+        .descendants()
+        .filter(|n| n.has_tag_name("DataSet"))
+        .map(|n| n.attribute("file").unwrap())
+        .collect();
+    assert_eq!(
+        files,
+        ["snapshots/snapshot_0.vtu", "snapshots/snapshot_1.vtu"]
+    );
+    let vtu_text = read(&out.join(files[1]));
+    let vtu = roxmltree::Document::parse(&vtu_text).unwrap();
+    let piece = vtu.descendants().find(|n| n.has_tag_name("Piece")).unwrap();
+    assert_eq!(piece.attribute("NumberOfPoints"), Some("1111"));
+    assert_eq!(piece.attribute("NumberOfCells"), Some("1000"));
+    assert_eq!(array(&vtu, "velocity").len(), 3 * 1111);
+    assert_eq!(array(&vtu, "position").len(), 3 * 1111);
+    assert_eq!(array(&vtu, "connectivity").len(), 4 * 1000);
+    // The VTU holds the same numbers as the CSV: the last snapshot's sxx.
+    let sxx = array(&vtu, "sxx");
+    let csv_sxx: Vec<f64> = snapshots
+        .lines()
+        .skip(1 + 1111)
+        .map(|l| l.split(',').nth(5).unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(sxx, csv_sxx);
+}
+
+#[test]
+fn bad_body_input_exits_2_names_the_key_and_writes_nothing() {
+    let text = read(&scenario("plane_p_wave.toml"));
+    let cases = [
+        ("poisson_ratio = 0.3", "poisson_ratio = 0.5", "material.poisson_ratio"),
+        ("probes = [[0.5, 0.05]", "probes = [[0.5, 0.2]", "output.probes[0][1]"),
+        ("type = \"roller\"", "type = \"sliding\"", "boundary[1].type"),
+        ("duration = 1.0e-3 }", "duration = 1.0e-3 }\nsegment = [0.0, 0.08]\n[[boundary]]\nedge = \"left\"\ntype = \"free\"\nsegment = [0.05, 0.1]", "boundary[1].segment"),
+        (
+            "vx = { shape = \"pulse\", amplitude = 1.0, duration = 1.0e-3 }",
+            "vx = { shape = \"expression\", value = \"sin(2 * pi * x)\" }",
+            "boundary[0].vx.value",
+        ),
+        ("courant = 1.0 ", "courant = 1.1 ", "time.courant"),
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    for (find, replace, key) in cases {
+        assert!(text.contains(find), "{find}");
+        let path = dir.path().join("bad.toml");
+        std::fs::write(&path, text.replacen(find, replace, 1)).unwrap();
+        let out = dir.path().join("out");
+        let assert = tsph()
+            .args(["run", path.to_str().unwrap(), "-q", "--out"])
+            .arg(&out)
+            .assert()
+            .code(2);
+        let stderr = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
+        assert!(stderr.contains(&format!("`{key}`")), "{key}: {stderr}");
+        assert!(!out.exists(), "{key}: nothing is written");
+    }
+}
+
+#[test]
+fn check_prints_the_plan_of_a_body() {
+    let assert = tsph()
+        .args(["check", scenario("plane_p_wave.toml").to_str().unwrap()])
+        .assert()
+        .success();
+    let stdout = String::from_utf8_lossy(&assert.get_output().stdout).to_string();
+    assert!(
+        stdout.contains("101 x 11 = 1111 real + 1000 virtual particles"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("boundary[0]: 11 particles, prescribes vx, sxy"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("140 steps"), "{stdout}");
+}

@@ -170,28 +170,30 @@ mod tests {
     }
 
     #[test]
-    fn a_lattice_corner_with_a_single_neighbour_cannot_correct_a_2d_gradient() {
+    fn a_lattice_corner_with_a_single_neighbour_takes_one_sided_differences() {
         let (sources, targets) = staggered::<2>(9);
-        // 2h = 0.12: the corner source (0, 0) sees only the target (0.05, 0.05).
-        let err = Stencils::build(
+        // 2h = 0.12: the corner source (0, 0) sees only the target (0.05, 0.05),
+        // whose correction matrix is singular: its diagonal is taken instead.
+        let st = Stencils::build(
             &sources,
             &targets,
             CubicBSpline,
             0.06,
             Interpolation::Shepard,
         )
-        .unwrap_err();
-        assert!(
-            matches!(
-                err,
-                OperatorError::SingularCorrection {
-                    target: 0,
-                    neighbours: 1,
-                    ..
-                }
-            ),
-            "{err}"
-        );
+        .unwrap();
+        assert_eq!((st.min_neighbours(), st.max_neighbours()), (1, 4));
+        let mut f = vec![0.0; targets.len()];
+        f[0] = 3.0;
+        // The particle's own value 1: (3 - 1) / 0.05 along each axis.
+        let g = st.gradient_at(0, &f, 1.0);
+        for a in 0..2 {
+            assert!((g[a] - 40.0).abs() < 1e-11, "{g:?}");
+        }
+        // Its interpolated value as its own: no gradient (a mirror image even
+        // across both edges).
+        let g = st.gradient_at(0, &f, st.interpolate_at(0, &f));
+        assert!(g.iter().all(|c| c.abs() < 1e-12), "{g:?}");
     }
 
     #[test]

@@ -54,3 +54,131 @@ fn plane_p_wave_with_rollers_is_the_bar_of_the_p_wave_modulus_row_by_row() {
         .fold(0.0f64, |m, v| m.max(v.abs()));
     assert!(peak > 0.5, "the pulse is in the body: {peak}");
 }
+
+/// A standing mode of the rectangle [0, 1] x [0, 0.5] with rollers on every
+/// side (design case 3), k = π/Lx, l = π/Ly: u = (A sin kx cos ly, B cos kx
+/// sin ly) cos ωt, started at rest with the stress of u; its exact velocity at
+/// the state's time, and the relative L2 error of the velocity there.
+struct Mode {
+    /// (A, B) and ω for the P mode (`p`) or the S mode.
+    p: bool,
+}
+
+impl Mode {
+    const SIZE: [f64; 2] = [1.0, 0.5];
+
+    fn material() -> (f64, f64, f64) {
+        // rho, lambda, mu of E = 8e7, nu = 0.3.
+        let (rho, e, nu) = (2000.0, 8.0e7, 0.3);
+        let lambda = e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+        (rho, lambda, e / (2.0 * (1.0 + nu)))
+    }
+
+    fn wave_numbers() -> (f64, f64) {
+        let pi = std::f64::consts::PI;
+        (pi / Self::SIZE[0], pi / Self::SIZE[1])
+    }
+
+    /// (A, B) of a unit mode, and ω.
+    fn shape(&self) -> ((f64, f64), f64) {
+        let (rho, lambda, mu) = Self::material();
+        let (k, l) = Self::wave_numbers();
+        let q = (k * k + l * l).sqrt();
+        let amplitude = 1e-4;
+        if self.p {
+            (
+                (amplitude * k / q, amplitude * l / q),
+                q * ((lambda + 2.0 * mu) / rho).sqrt(),
+            )
+        } else {
+            (
+                (amplitude * l / q, -amplitude * k / q),
+                q * (mu / rho).sqrt(),
+            )
+        }
+    }
+
+    fn scenario(&self, nx: usize, h_over_dx: f64) -> taylor_sph::scenario::PlaneScenario {
+        use taylor_sph::boundary::{Edge, EdgeBoundary, EdgeCondition};
+        use taylor_sph::formula::{Formula, Value};
+        use taylor_sph::initial::InitialRegion;
+        let mut s = plane_p_wave();
+        let ((a, b), omega) = self.shape();
+        let (_, lambda, mu) = Self::material();
+        let (k, l) = Self::wave_numbers();
+        s.body.size = Self::SIZE;
+        s.body.particles = [nx, (nx - 1) / 2 + 1];
+        s.kernel.h_over_dx = h_over_dx;
+        s.time.courant = Some(0.5);
+        s.time.end = 0.25 * 2.0 * std::f64::consts::PI / omega;
+        // Strains of u at t = 0, as formulas of x and y.
+        let cc = format!("cos({k:?} * x) * cos({l:?} * y)");
+        let ss = format!("sin({k:?} * x) * sin({l:?} * y)");
+        let (exx, eyy, exy) = (a * k, b * l, -0.5 * (a * l + b * k));
+        let f = |coefficient: f64, field: &str| {
+            Value::Formula(Formula::parse(&format!("{coefficient:?} * {field}")).unwrap())
+        };
+        s.initial = vec![InitialRegion {
+            sxx: f(lambda * (exx + eyy) + 2.0 * mu * exx, &cc),
+            syy: f(lambda * (exx + eyy) + 2.0 * mu * eyy, &cc),
+            sxy: f(2.0 * mu * exy, &ss),
+            szz: f(lambda * (exx + eyy), &cc),
+            ..Default::default()
+        }];
+        s.boundary = Edge::ALL
+            .map(|edge| EdgeBoundary {
+                edge,
+                segment: None,
+                condition: EdgeCondition::Roller {},
+            })
+            .to_vec();
+        s.output = Default::default();
+        s
+    }
+
+    /// The relative L2 error of the velocity at the end of the run with nx
+    /// particles along x.
+    fn error(&self, nx: usize, h_over_dx: f64) -> f64 {
+        let mut sim = Simulation::try_from(&self.scenario(nx, h_over_dx)).expect("valid body");
+        sim.run(|_, _| {}).expect("stable");
+        let ((a, b), omega) = self.shape();
+        let (k, l) = Self::wave_numbers();
+        let t = sim.state().time;
+        let (mut error, mut norm) = (0.0, 0.0);
+        for (i, p) in sim.body().real.positions.iter().enumerate() {
+            let w = sim.body().weights[i];
+            let factor = -omega * (omega * t).sin();
+            let exact = [
+                factor * a * (k * p[0]).sin() * (l * p[1]).cos(),
+                factor * b * (k * p[0]).cos() * (l * p[1]).sin(),
+            ];
+            for (d, e) in exact.iter().enumerate() {
+                error += w * (sim.state().velocity()[d][i] - e).powi(2);
+                norm += w * e * e;
+            }
+        }
+        (error / norm).sqrt()
+    }
+}
+
+/// Design case 3: the standing P mode (h/dx = 0.6) and S mode (h/dx = 1.0) of
+/// a roller-bounded rectangle converge at second order, boundaries included,
+/// at C = 0.5 over nx = 21, 41, 81.
+#[test]
+fn standing_modes_of_a_roller_bounded_rectangle_converge_at_second_order() {
+    for (mode, h_over_dx, name) in [(Mode { p: true }, 0.6, "P"), (Mode { p: false }, 1.0, "S")] {
+        let errors: Vec<f64> = [21, 41, 81]
+            .iter()
+            .map(|&nx| mode.error(nx, h_over_dx))
+            .collect();
+        let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
+        println!("{name} mode: errors {errors:?}, orders {orders:?}");
+        assert!(errors[2] < 1e-2, "{name}: {errors:?}");
+        for order in &orders {
+            assert!(
+                *order >= 1.9,
+                "{name} mode: orders {orders:?}, errors {errors:?}"
+            );
+        }
+    }
+}

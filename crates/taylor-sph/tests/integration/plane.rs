@@ -182,3 +182,78 @@ fn standing_modes_of_a_roller_bounded_rectangle_converge_at_second_order() {
         }
     }
 }
+
+/// Case 2: the plane S wave along x (vy, σxy) pushed at x = 0, with vx = 0
+/// and σyy = 0 on the long sides (`velocity` with `vx` only), is the bar with
+/// E = μ at the same dt (C = c_s / c_p in the bar's terms) to round-off.
+#[test]
+fn plane_s_wave_is_the_bar_of_the_shear_modulus_at_the_same_time_step() {
+    use taylor_sph::boundary::{Boundary, Edge, EdgeBoundary, EdgeCondition, History};
+    use taylor_sph::material::{Elastic, Material};
+    let mut plane = plane_p_wave();
+    let pulse = History::Pulse {
+        amplitude: 1.0,
+        duration: 1.0e-3,
+    };
+    let sliding = |edge| EdgeBoundary {
+        edge,
+        segment: None,
+        condition: EdgeCondition::Velocity {
+            vx: Some(History::zero()),
+            vy: None,
+        },
+    };
+    plane.boundary = vec![
+        EdgeBoundary {
+            edge: Edge::Left,
+            segment: None,
+            condition: EdgeCondition::Velocity {
+                vx: None,
+                vy: Some(pulse.clone()),
+            },
+        },
+        sliding(Edge::Bottom),
+        sliding(Edge::Top),
+    ];
+    let mut sim = Simulation::try_from(&plane).expect("valid body");
+    let elastic = *plane.material.elastic();
+    let mu = elastic.young_modulus / (2.0 * (1.0 + elastic.poisson()));
+    let mut bar_scenario = plane_p_wave_bar();
+    bar_scenario.material = Material::Elastic(Elastic {
+        young_modulus: mu,
+        ..*bar_scenario.material.elastic()
+    });
+    bar_scenario.time.courant = None;
+    bar_scenario.time.dt = Some(sim.plan().dt);
+    bar_scenario.left = Boundary::Velocity { history: pulse };
+    let mut bar = Simulation::try_from(&bar_scenario).expect("valid bar");
+    let [nx, ny] = plane.body.particles;
+    let mut worst = [0.0f64; 3];
+    for _ in 0..sim.plan().steps {
+        sim.step().expect("stable");
+        bar.step().expect("stable");
+        let (s2, s1) = (sim.state(), bar.state());
+        let scale = |f: &[f64]| f.iter().fold(1e-30f64, |m, v| m.max(v.abs()));
+        let (sigma_scale, v_scale) = (scale(&s1.stress()[0]), scale(&s1.velocity()[0]));
+        for j in 0..ny {
+            for i in 0..nx {
+                let k = i + nx * j;
+                worst[0] =
+                    worst[0].max((s2.stress()[2][k] - s1.stress()[0][i]).abs() / sigma_scale);
+                worst[1] =
+                    worst[1].max((s2.velocity()[1][k] - s1.velocity()[0][i]).abs() / v_scale);
+                worst[2] = worst[2].max(s2.velocity()[0][k].abs() / v_scale).max(
+                    [0, 1, 3]
+                        .iter()
+                        .map(|&c| s2.stress()[c][k].abs())
+                        .fold(0.0, f64::max)
+                        / sigma_scale,
+                );
+            }
+        }
+    }
+    for (w, what) in worst.iter().zip(["sxy", "vy", "vx, sxx, syy, szz"]) {
+        println!("{what}: {w:e}");
+        assert!(*w < 1e-12, "{what}: {w:e}");
+    }
+}

@@ -2,7 +2,7 @@
 //! `[body]` table where a bar has `[bar]`), and the checks of its values,
 //! each error naming its dotted key.
 
-use super::validate::{check_history, finite, out_of_range, positive};
+use super::validate::{check_history, check_snapshots, finite, out_of_range, positive};
 use super::{first_step_at_or_after, InputError, KernelSpec, Plan, Stability, TimeSpec};
 use super::{MAX_H_OVER_DX, MIN_H_OVER_DX};
 use crate::boundary::{EdgeBoundary, EdgeCondition};
@@ -248,15 +248,6 @@ impl PlaneScenario {
                 }
             }
         }
-        for (k, &t) in self.output.snapshots.iter().enumerate() {
-            if !(t >= 0.0 && t <= self.time.end) {
-                return Err(out_of_range(
-                    &format!("output.snapshots[{k}]"),
-                    t,
-                    &format!("must lie in [0, time.end = {}] s", self.time.end),
-                ));
-            }
-        }
-        Ok(())
+        check_snapshots(&self.output.snapshots, self.time.end)
     }
 }

@@ -186,16 +186,7 @@ impl Scenario {
                 ));
             }
         }
-        for (k, &t) in self.output.snapshots.iter().enumerate() {
-            if !(t >= 0.0 && t <= self.time.end) {
-                return Err(out_of_range(
-                    &format!("output.snapshots[{k}]"),
-                    t,
-                    &format!("must lie in [0, time.end = {}] s", self.time.end),
-                ));
-            }
-        }
-        Ok(())
+        check_snapshots(&self.output.snapshots, self.time.end)
     }
 
     fn check_material(&self) -> Result<(), InputError> {
@@ -286,6 +277,20 @@ impl Scenario {
         }
         Ok(())
     }
+}
+
+/// Every snapshot time within [0, `end`].
+pub(super) fn check_snapshots(snapshots: &[f64], end: f64) -> Result<(), InputError> {
+    for (k, &t) in snapshots.iter().enumerate() {
+        if !(t >= 0.0 && t <= end) {
+            return Err(out_of_range(
+                &format!("output.snapshots[{k}]"),
+                t,
+                &format!("must lie in [0, time.end = {end}] s"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 pub(crate) fn check_history(key: &str, history: &History) -> Result<(), InputError> {

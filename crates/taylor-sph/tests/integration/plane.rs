@@ -257,3 +257,58 @@ fn plane_s_wave_is_the_bar_of_the_shear_modulus_at_the_same_time_step() {
         assert!(*w < 1e-12, "{what}: {w:e}");
     }
 }
+
+/// Energy with fixed, free and roller edges: a smooth bump of σxx released in
+/// a body fixed at x = 0, rollers at the bottom, free at the right and top
+/// (a free corner at (Lx, Ly)), at C = 0.9 and h/dx = 0.6, against the same
+/// body with rollers on every edge. Nothing enters either body; what the
+/// account loses is the scheme's own dissipation of the shortest waves, which
+/// shrinks as the particles are refined, and it never gains energy.
+#[test]
+fn energy_of_a_body_with_fixed_free_and_roller_edges_only_decays() {
+    use taylor_sph::boundary::{Edge, EdgeBoundary, EdgeCondition};
+    use taylor_sph::formula::{Formula, Value};
+    use taylor_sph::initial::InitialRegion;
+    let kept = |nx: usize, mixed: bool| {
+        let mut s = plane_p_wave();
+        s.body.size = [1.0, 0.5];
+        s.body.particles = [nx, (nx - 1) / 2 + 1];
+        s.time.courant = Some(0.9);
+        s.time.end = 1.0e-2;
+        s.initial = vec![InitialRegion {
+            sxx: Value::Formula(
+                Formula::parse("-1e5 * exp(-((x - 0.5)^2 + (y - 0.25)^2) / 0.01)").unwrap(),
+            ),
+            ..Default::default()
+        }];
+        let edge = |edge, condition| EdgeBoundary {
+            edge,
+            segment: None,
+            condition,
+        };
+        s.boundary = if mixed {
+            vec![
+                edge(Edge::Left, EdgeCondition::Fixed {}),
+                edge(Edge::Bottom, EdgeCondition::Roller {}),
+            ]
+        } else {
+            Edge::ALL
+                .map(|e| edge(e, EdgeCondition::Roller {}))
+                .to_vec()
+        };
+        s.output = Default::default();
+        let mut sim = Simulation::try_from(&s).expect("valid body");
+        let e = sim.run(|_, _| {}).expect("stable").energy;
+        assert!(e.boundary_work.abs() < 1e-12 * e.initial, "{e:?}");
+        (e.kinetic + e.elastic) / e.initial
+    };
+    for mixed in [true, false] {
+        let fractions: Vec<f64> = [41, 81].iter().map(|&nx| kept(nx, mixed)).collect();
+        println!("mixed edges {mixed}: energy kept {fractions:?}");
+        assert!(fractions.iter().all(|&f| f <= 1.0), "{fractions:?}");
+        // The loss falls as the particles are refined: by 4.0 (mixed edges)
+        // and 6.1 (rollers) from nx = 41 to 81, near second order or above.
+        let ratio = (1.0 - fractions[0]) / (1.0 - fractions[1]);
+        assert!(ratio > 3.0, "the loss falls by {ratio} only: {fractions:?}");
+    }
+}

@@ -3,7 +3,7 @@
 //! each error naming its dotted key.
 
 use super::validate::{check_history, check_snapshots, finite, out_of_range, positive};
-use super::{first_step_at_or_after, InputError, KernelSpec, Plan, Stability, TimeSpec};
+use super::{InputError, KernelSpec, Plan, Stability, TimeSpec};
 use super::{MAX_H_OVER_DX, MIN_H_OVER_DX};
 use crate::boundary::{EdgeBoundary, EdgeCondition};
 use crate::dimension::{Dim, Dimension};
@@ -89,15 +89,7 @@ impl PlaneScenario {
         let spacing = dx.min(dy);
         let c = self.p_wave_speed();
         let (dt, courant) = self.time.step(spacing, c, stability)?;
-        positive("time.end", self.time.end)?;
-        let steps = first_step_at_or_after(self.time.end, dt);
-        if steps > u32::MAX as u64 {
-            return Err(out_of_range(
-                "time.end",
-                self.time.end,
-                &format!("needs {steps} steps of {dt:.3e} s: at most 2^32 steps"),
-            ));
-        }
+        let steps = self.time.steps(dt)?;
         self.check_initial()?;
         self.check_boundary()?;
         self.check_output()?;

@@ -45,6 +45,21 @@ pub const MIN_H_OVER_DX: f64 = 0.25;
 pub const MAX_H_OVER_DX: f64 = 10.0;
 
 impl TimeSpec {
+    /// The steps of `dt` to the end time: the first step at or after it, at
+    /// most 2^32.
+    pub(super) fn steps(&self, dt: f64) -> Result<u64, InputError> {
+        positive("time.end", self.end)?;
+        let steps = first_step_at_or_after(self.end, dt);
+        if steps > u32::MAX as u64 {
+            return Err(out_of_range(
+                "time.end",
+                self.end,
+                &format!("needs {steps} steps of {dt:.3e} s: at most 2^32 steps"),
+            ));
+        }
+        Ok(steps)
+    }
+
     /// The key that sets the time step.
     pub(super) fn key(&self) -> &'static str {
         if self.courant.is_some() {
@@ -99,15 +114,7 @@ impl Scenario {
         self.check_material()?;
         let dx = self.bar.length / (self.bar.particles - 1) as f64;
         let (dt, courant) = self.time_step(dx, stability)?;
-        positive("time.end", self.time.end)?;
-        let steps = first_step_at_or_after(self.time.end, dt);
-        if steps > u32::MAX as u64 {
-            return Err(out_of_range(
-                "time.end",
-                self.time.end,
-                &format!("needs {steps} steps of {dt:.3e} s: at most 2^32 steps"),
-            ));
-        }
+        let steps = self.time.steps(dt)?;
         self.check_initial()?;
         for (key, end) in [("left", &self.left), ("right", &self.right)] {
             if let Some(history) = end.history() {

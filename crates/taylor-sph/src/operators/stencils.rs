@@ -1,7 +1,7 @@
 //! The stencils of a target set: storage and the queries the schemes make.
 
 use super::neighbours::CellGrid;
-use super::uniform::Uniform;
+use super::uniform::{Run, Uniform};
 use super::{Interpolation, OperatorError};
 use crate::kernel::Kernel;
 use crate::particles::ParticleSet;
@@ -36,6 +36,42 @@ pub struct Stencils<const D: usize> {
     pub(super) self_gradient: Vec<[f64; D]>,
 }
 
+/// The target whose stencil is the candidate for the uniform one: the middle
+/// index of a bar; in more dimensions, the target nearest the centroid of the
+/// targets (the middle index of a lattice may lie on its edge).
+fn middle_target<const D: usize>(targets: &ParticleSet<D>) -> usize {
+    let n = targets.len();
+    if D == 1 || n == 0 {
+        return n / 2;
+    }
+    let mut centre = [0.0; D];
+    for p in &targets.positions {
+        for (c, x) in centre.iter_mut().zip(p) {
+            *c += x / n as f64;
+        }
+    }
+    let distance =
+        |p: &[f64; D]| -> f64 { p.iter().zip(&centre).map(|(x, c)| (x - c).powi(2)).sum() };
+    (0..n)
+        .min_by(|&a, &b| {
+            distance(&targets.positions[a]).total_cmp(&distance(&targets.positions[b]))
+        })
+        .unwrap_or(n / 2)
+}
+
+/// The stencil that the runs of [`Stencils::uniform_runs`] share.
+#[derive(Debug, Clone, Copy)]
+pub struct UniformStencil<'a, const D: usize> {
+    /// Source index minus target index minus the run's offset, per neighbour.
+    pub shift: &'a [isize],
+    /// Interpolation weights.
+    pub value: &'a [f64],
+    /// Gradient weights.
+    pub gradient: &'a [[f64; D]],
+    /// The self weight of the gradient.
+    pub self_gradient: [f64; D],
+}
+
 /// One neighbour of a stencil: source index, interpolation weight, gradient weight.
 pub type Neighbour<const D: usize> = (usize, f64, [f64; D]);
 
@@ -66,7 +102,7 @@ impl<const D: usize> Stencils<D> {
             Ok(())
         };
         // The candidate uniform stencil: that of the middle target.
-        let middle = targets.len() / 2;
+        let middle = middle_target(targets);
         let candidate = if targets.len() >= Uniform::<D>::MIN_TARGETS {
             let mut canonical = Self::empty();
             build_one(&mut canonical, middle)?;
@@ -79,22 +115,41 @@ impl<const D: usize> Stencils<D> {
             .map_or(0.0, |c| Uniform::tolerance(c, middle, targets, sources));
         let mut stencils = Self::empty();
         stencils.offsets.reserve(targets.len());
-        let mut range: Option<(usize, usize)> = None;
+        let mut runs: Vec<Run> = Vec::new();
         for target in 0..targets.len() {
             build_one(&mut stencils, target)?;
-            let extends = range.is_none_or(|(_, hi)| hi == target);
-            if let Some(canonical) = candidate.as_ref().filter(|_| extends) {
-                if stencils.last_matches(target, canonical, middle, tolerance) {
-                    stencils.pop_last();
-                    range = Some(range.map_or((target, target + 1), |(lo, _)| (lo, target + 1)));
+            let Some(canonical) = candidate.as_ref() else {
+                continue;
+            };
+            // A run that has ended is not resumed: in a bar the one run is the
+            // interior between the ends' own stencils.
+            let Some(delta) = stencils.last_matches(target, canonical, middle, tolerance) else {
+                continue;
+            };
+            let last = runs.last().map(|r| (r.hi == target, r.delta == delta));
+            if last == Some((false, true)) {
+                continue;
+            }
+            stencils.pop_last();
+            match runs.last_mut() {
+                Some(run) if run.hi == target && run.delta == delta => run.hi += 1,
+                last => {
+                    let before = last.map_or(0, |r| r.before + (r.hi - r.lo));
+                    runs.push(Run {
+                        lo: target,
+                        hi: target + 1,
+                        delta,
+                        before,
+                    });
                 }
             }
         }
         stencils.len = targets.len();
         stencils.shrink_to_fit();
-        stencils.uniform = range
-            .zip(candidate)
-            .map(|(range, canonical)| Uniform::new(range, &canonical, middle));
+        runs.shrink_to_fit();
+        stencils.uniform = candidate
+            .filter(|_| !runs.is_empty())
+            .map(|canonical| Uniform::new(runs, &canonical, middle));
         Ok(stencils)
     }
 
@@ -119,13 +174,14 @@ impl<const D: usize> Stencils<D> {
         self.self_gradient.shrink_to_fit();
     }
 
-    /// The explicit index of target i, or `None` inside the uniform range.
+    /// The explicit index of target i (`Ok`), or the offset of its run of the
+    /// uniform stencil (`Err`).
     #[inline]
-    fn explicit(&self, i: usize) -> Option<usize> {
-        match &self.uniform {
-            Some(u) if i >= u.lo && i < u.hi => None,
-            Some(u) if i >= u.hi => Some(i - (u.hi - u.lo)),
-            _ => Some(i),
+    fn explicit(&self, i: usize) -> Result<usize, isize> {
+        match self.run_at(i) {
+            Some(run) if i < run.hi => Err(run.delta),
+            Some(run) => Ok(i - (run.before + (run.hi - run.lo))),
+            None => Ok(i),
         }
     }
 
@@ -138,14 +194,15 @@ impl<const D: usize> Stencils<D> {
         mut f: impl FnMut(usize, f64, &[f64; D]),
     ) -> [f64; D] {
         match self.explicit(i) {
-            None => {
-                let u = self.uniform.as_ref().expect("a uniform range");
+            Err(delta) => {
+                let u = self.uniform.as_ref().expect("a uniform stencil");
+                let at = i as isize + delta;
                 for ((&shift, &w), g) in u.shift.iter().zip(&u.value).zip(&u.gradient) {
-                    f((i as isize + shift) as usize, w, g);
+                    f((at + shift) as usize, w, g);
                 }
                 u.self_gradient
             }
-            Some(e) => {
+            Ok(e) => {
                 let range = self.offsets[e]..self.offsets[e + 1];
                 for ((&j, &w), g) in self.neighbours[range.clone()]
                     .iter()
@@ -167,9 +224,49 @@ impl<const D: usize> Stencils<D> {
         (out, s)
     }
 
-    /// The targets `lo..hi` that share one stored stencil, if any.
-    pub fn uniform_range(&self) -> Option<std::ops::Range<usize>> {
-        self.uniform.as_ref().map(|u| u.lo..u.hi)
+    /// The runs of consecutive targets that share the stored uniform stencil,
+    /// in order, each with the offset `delta` of its sources: target i of a
+    /// run reads the sources i + delta + [`Stencils::uniform_shifts`].
+    pub fn uniform_runs(&self) -> impl Iterator<Item = (std::ops::Range<usize>, isize)> + '_ {
+        self.uniform
+            .iter()
+            .flat_map(|u| u.runs.iter().map(|r| (r.lo..r.hi, r.delta)))
+    }
+
+    /// Calls `f(part, delta)` for the parts of `targets` in order: a part of a
+    /// run of the uniform stencil with the run's offset (`Some(delta)`), or a
+    /// part between runs, whose targets keep their own stencils (`None`).
+    pub fn for_each_segment(
+        &self,
+        targets: std::ops::Range<usize>,
+        mut f: impl FnMut(std::ops::Range<usize>, Option<isize>),
+    ) {
+        let runs = self.uniform.as_ref().map_or(&[][..], |u| &u.runs[..]);
+        let first = runs.partition_point(|r| r.hi <= targets.start);
+        let mut at = targets.start;
+        for run in runs[first..].iter().take_while(|r| r.lo < targets.end) {
+            let (lo, hi) = (run.lo.max(at), run.hi.min(targets.end));
+            if at < lo {
+                f(at..lo, None);
+            }
+            f(lo..hi, Some(run.delta));
+            at = hi;
+        }
+        if at < targets.end {
+            f(at..targets.end, None);
+        }
+    }
+
+    /// The uniform stencil: the index shifts of its sources, their
+    /// interpolation and gradient weights, and the self weight of the
+    /// gradient; `None` if no target shares it.
+    pub fn uniform_stencil(&self) -> Option<UniformStencil<'_, D>> {
+        self.uniform.as_ref().map(|u| UniformStencil {
+            shift: &u.shift,
+            value: &u.value,
+            gradient: &u.gradient,
+            self_gradient: u.self_gradient,
+        })
     }
 
     /// Number of target particles.
@@ -184,7 +281,11 @@ impl<const D: usize> Stencils<D> {
 
     fn counts(&self) -> impl Iterator<Item = usize> + '_ {
         let explicit = self.offsets.windows(2).map(|w| w[1] - w[0]);
-        let uniform = self.uniform.iter().map(|u| u.shift.len());
+        let uniform = self
+            .uniform
+            .iter()
+            .filter(|u| !u.runs.is_empty())
+            .map(|u| u.shift.len());
         explicit.chain(uniform)
     }
 
@@ -201,10 +302,9 @@ impl<const D: usize> Stencils<D> {
     /// Total number of (target, source) pairs.
     pub fn pairs(&self) -> usize {
         self.neighbours.len()
-            + self
-                .uniform
-                .as_ref()
-                .map_or(0, |u| u.shift.len() * (u.hi - u.lo))
+            + self.uniform.as_ref().map_or(0, |u| {
+                u.shift.len() * u.runs.iter().map(|r| r.hi - r.lo).sum::<usize>()
+            })
     }
 
     /// Bytes held on the heap by the stencils.
@@ -214,6 +314,10 @@ impl<const D: usize> Stencils<D> {
             + self.neighbours.capacity() * size_of::<u32>()
             + self.value.capacity() * size_of::<f64>()
             + (self.gradient.capacity() + self.self_gradient.capacity()) * size_of::<[f64; D]>()
+            + self
+                .uniform
+                .as_ref()
+                .map_or(0, |u| u.runs.capacity() * size_of::<Run>())
     }
 
     /// Corrected interpolation of a source field at the target `i` (eq. 27).
@@ -262,10 +366,8 @@ impl<const D: usize> Stencils<D> {
     #[inline]
     pub fn window(&self, i: usize) -> Option<(usize, &[f64], &[f64], f64)> {
         let u = self.uniform.as_ref().filter(|_| D == 1)?;
-        if i < u.lo || i >= u.hi {
-            return None;
-        }
-        let start = (i as isize + u.window?) as usize;
+        let delta = self.explicit(i).err()?;
+        let start = (i as isize + delta + u.window?) as usize;
         Some((start, &u.value, &u.gradient_x, u.self_gradient[0]))
     }
 }

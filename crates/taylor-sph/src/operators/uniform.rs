@@ -1,19 +1,33 @@
 //! One stored copy of the interior stencil of a uniform lattice.
 //!
-//! On a uniform lattice the interior stencils are all alike: the targets of a
-//! contiguous range whose stencils equal that of the middle target (the same
-//! index shifts j - i, weights within a relative tolerance) share one copy.
+//! On a uniform lattice the interior stencils are all alike: the targets whose
+//! stencils equal that of the middle target (the same index shifts j - i up to
+//! one offset, weights within a relative tolerance) share one copy. They come
+//! in runs of consecutive targets with one offset each: one run in a bar, one
+//! per row of a rectangle, whose rows differ in the offset between the target
+//! and the source numbering.
 
 use super::Stencils;
 use crate::kernel::norm;
 use crate::particles::ParticleSet;
 
-/// The stencil shared by the targets `lo..hi`: target i has the neighbours
-/// i + `shift[k]` with weights `value[k]` and `gradient[k]`.
-#[derive(Debug, Clone, PartialEq)]
-pub(super) struct Uniform<const D: usize> {
+/// Consecutive targets `lo..hi` of the shared stencil: target i has the
+/// neighbours i + `delta` + `shift[k]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct Run {
     pub(super) lo: usize,
     pub(super) hi: usize,
+    pub(super) delta: isize,
+    /// The targets of the runs before this one.
+    pub(super) before: usize,
+}
+
+/// The stencil shared by the targets of `runs`: target i of a run has the
+/// neighbours i + delta + `shift[k]` with weights `value[k]` and `gradient[k]`.
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Uniform<const D: usize> {
+    /// In order of their targets.
+    pub(super) runs: Vec<Run>,
     pub(super) shift: Vec<isize>,
     /// The first shift when the shifts are consecutive (a window of sources).
     pub(super) window: Option<isize>,
@@ -32,9 +46,9 @@ impl<const D: usize> Uniform<D> {
     /// Fewer targets than this keep their own stencils.
     pub(super) const MIN_TARGETS: usize = 16;
 
-    /// The shared stencil of the targets `lo..hi`, that of target `middle`,
+    /// The shared stencil of the targets of `runs`, that of target `middle`,
     /// the only one of `canonical`.
-    pub(super) fn new((lo, hi): (usize, usize), canonical: &Stencils<D>, middle: usize) -> Self {
+    pub(super) fn new(runs: Vec<Run>, canonical: &Stencils<D>, middle: usize) -> Self {
         let k = canonical.offsets[1];
         let shift: Vec<isize> = canonical.neighbours[..k]
             .iter()
@@ -46,8 +60,7 @@ impl<const D: usize> Uniform<D> {
             .then(|| shift.first().copied())
             .flatten();
         Uniform {
-            lo,
-            hi,
+            runs,
             window,
             gradient_x: canonical.gradient[..k].iter().map(|g| g[0]).collect(),
             shift,
@@ -89,20 +102,32 @@ impl<const D: usize> Uniform<D> {
 }
 
 impl<const D: usize> Stencils<D> {
-    /// `middle` in `canonical` up to the shift of indices.
+    /// The run containing target i, or the last one before it.
+    #[inline]
+    pub(super) fn run_at(&self, i: usize) -> Option<&Run> {
+        let runs = &self.uniform.as_ref()?.runs;
+        let after = runs.partition_point(|r| r.lo <= i);
+        after.checked_sub(1).map(|r| &runs[r])
+    }
+
+    /// The offset `delta` by which the last explicit stencil, of `target`, is
+    /// that of `middle` in `canonical` (j - target = j' - middle + delta for
+    /// every neighbour), if it is.
     pub(super) fn last_matches(
         &self,
         target: usize,
         canonical: &Stencils<D>,
         middle: usize,
         tolerance: f64,
-    ) -> bool {
+    ) -> Option<isize> {
         let n = self.self_gradient.len();
         let range = self.offsets[n - 1]..self.offsets[n];
         let k = canonical.offsets[1];
         if range.len() != k {
-            return false;
+            return None;
         }
+        let delta = (self.neighbours[range.start] as isize - target as isize)
+            - (canonical.neighbours[0] as isize - middle as isize);
         let scale = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let wscale = scale(&canonical.value[..k]);
         let gscale = canonical.gradient[..k]
@@ -112,20 +137,22 @@ impl<const D: usize> Stencils<D> {
         let close = |a: f64, b: f64, s: f64| (a - b).abs() <= tolerance * s;
         for (m, at) in range.enumerate() {
             let shift = self.neighbours[at] as isize - target as isize;
-            if shift != canonical.neighbours[m] as isize - middle as isize
+            if shift != canonical.neighbours[m] as isize - middle as isize + delta
                 || !close(self.value[at], canonical.value[m], wscale)
                 || (0..D).any(|a| !close(self.gradient[at][a], canonical.gradient[m][a], gscale))
             {
-                return false;
+                return None;
             }
         }
-        (0..D).all(|a| {
-            close(
-                self.self_gradient[n - 1][a],
-                canonical.self_gradient[0][a],
-                gscale,
-            )
-        })
+        (0..D)
+            .all(|a| {
+                close(
+                    self.self_gradient[n - 1][a],
+                    canonical.self_gradient[0][a],
+                    gscale,
+                )
+            })
+            .then_some(delta)
     }
 
     /// Removes the last explicit stencil.

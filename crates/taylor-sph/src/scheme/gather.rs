@@ -29,19 +29,6 @@ macro_rules! with_width {
     };
 }
 
-/// The part of `targets` that reads a window of consecutive sources through the
-/// shared stencil: `(lo, hi)`, empty (`lo == hi == targets.end`) if none.
-fn windowed<const D: usize>(stencils: &Stencils<D>, targets: &Range<usize>) -> (usize, usize) {
-    match stencils.uniform_range() {
-        Some(u) if stencils.window(u.start).is_some() => {
-            let lo = u.start.clamp(targets.start, targets.end);
-            let hi = u.end.clamp(lo, targets.end);
-            (lo, hi)
-        }
-        _ => (targets.end, targets.end),
-    }
-}
-
 /// For the targets `targets`: `value[i - targets.start] = sum_j w_ij f_j` and,
 /// for each axis b, `gradient[b][i - targets.start] = sum_j g_ij,b f_j + s_i,b
 /// value_i`, with f_j = `field[j - base]`. Every neighbour of the targets must
@@ -69,33 +56,47 @@ pub(super) fn value_and_gradient<const D: usize>(
             gradient[i - t0] = b + s * a;
         }
     };
-    let (lo, hi) = windowed(stencils, &targets);
-    for i in t0..lo {
-        explicit(i, value, &mut gradient);
-    }
-    if lo < hi {
-        let (start, w, g, s) = stencils.window(lo).expect("a window");
-        let source = &field[start - base..];
-        let (value_part, gradient_part) = (
-            &mut value[lo - t0..hi - t0],
-            &mut gradient[0][lo - t0..hi - t0],
+    stencils.for_each_segment(targets, |part, delta| {
+        let Some(delta) = delta else {
+            part.for_each(|i| explicit(i, value, &mut gradient));
+            return;
+        };
+        let (lo, hi) = (part.start - t0, part.end - t0);
+        if let Some((start, w, g, s)) = stencils.window(part.start) {
+            let source = &field[start - base..];
+            with_width!(w.len(), W => window_value_and_gradient::<W>(
+                    w.try_into().expect("width"),
+                    g.try_into().expect("width"),
+                    s,
+                    source,
+                    &mut value[lo..hi],
+                    &mut gradient[0][lo..hi],
+                ),
+                _ => part.for_each(|i| explicit(i, value, &mut gradient))
+            );
+            return;
+        }
+        let u = stencils.uniform_stencil().expect("a uniform stencil");
+        let (shift, w, g, s) = (u.shift, u.value, u.gradient, u.self_gradient);
+        let first = part.start as isize + delta;
+        let n = hi - lo;
+        let sources = |k: usize| &field[(first + shift[k]) as usize - base..][..n];
+        with_width!(w.len(), K => {
+            let sources: [&[f64]; K] = std::array::from_fn(sources);
+            let mut out: [&mut [f64]; D] = {
+                let mut parts = gradient.iter_mut();
+                std::array::from_fn(|_| &mut parts.next().expect("D axes")[lo..hi])
+            };
+            shifted_value_and_gradient::<D, K>(
+                (w.try_into().expect("width"), g.try_into().expect("width"), s),
+                sources,
+                &mut value[lo..hi],
+                &mut out,
+            );
+        },
+            _ => part.for_each(|i| explicit(i, value, &mut gradient))
         );
-        with_width!(w.len(), W => window_value_and_gradient::<W>(
-                w.try_into().expect("width"),
-                g.try_into().expect("width"),
-                s,
-                source,
-                value_part,
-                gradient_part,
-            ),
-            _ => for i in lo..hi {
-                explicit(i, value, &mut gradient);
-            }
-        );
-    }
-    for i in hi..targets.end {
-        explicit(i, value, &mut gradient);
-    }
+    });
 }
 
 /// For the targets `targets` and each of F fields: `values[f][i - targets.start]
@@ -121,28 +122,81 @@ pub(super) fn values<const D: usize, const F: usize>(
             value[i - t0] = a;
         }
     };
-    let (lo, hi) = windowed(stencils, &targets);
-    for i in t0..lo {
-        explicit(i, &mut values);
-    }
-    if lo < hi {
-        let (start, w, _, _) = stencils.window(lo).expect("a window");
-        let sources = fields.map(|f| &f[start - base..]);
-        with_width!(w.len(), W => {
-            let n = hi - lo;
-            let sources = sources.map(|f| &f[..n + W - 1]);
-            let w: &[f64; W] = w.try_into().expect("width");
-            for (value, source) in values.iter_mut().zip(sources) {
-                window_value::<W>(w, source, &mut value[lo - t0..hi - t0]);
+    stencils.for_each_segment(targets, |part, delta| {
+        let Some(delta) = delta else {
+            part.for_each(|i| explicit(i, &mut values));
+            return;
+        };
+        let (lo, hi) = (part.start - t0, part.end - t0);
+        let n = hi - lo;
+        if let Some((start, w, _, _)) = stencils.window(part.start) {
+            let sources = fields.map(|f| &f[start - base..]);
+            with_width!(w.len(), W => {
+                let sources = sources.map(|f| &f[..n + W - 1]);
+                let w: &[f64; W] = w.try_into().expect("width");
+                for (value, source) in values.iter_mut().zip(sources) {
+                    window_value::<W>(w, source, &mut value[lo..hi]);
+                }
+            },
+                _ => part.for_each(|i| explicit(i, &mut values))
+            );
+            return;
+        }
+        let u = stencils.uniform_stencil().expect("a uniform stencil");
+        let (shift, w) = (u.shift, u.value);
+        let first = part.start as isize + delta;
+        with_width!(w.len(), K => {
+            let w: &[f64; K] = w.try_into().expect("width");
+            for (value, field) in values.iter_mut().zip(&fields) {
+                let sources: [&[f64]; K] =
+                    std::array::from_fn(|k| &field[(first + shift[k]) as usize - base..][..n]);
+                shifted_value::<K>(w, sources, &mut value[lo..hi]);
             }
         },
-            _ => for i in lo..hi {
-                explicit(i, &mut values);
-            }
+            _ => part.for_each(|i| explicit(i, &mut values))
         );
+    });
+}
+
+/// A run of the uniform stencil in any dimension: target t reads
+/// `sources[k][t]` for its neighbour k, summed in the order of the stencil.
+#[inline(always)]
+fn shifted_value_and_gradient<const D: usize, const K: usize>(
+    (w, g, s): (&[f64; K], &[[f64; D]; K], [f64; D]),
+    sources: [&[f64]; K],
+    value: &mut [f64],
+    gradient: &mut [&mut [f64]; D],
+) {
+    let n = value.len();
+    let gradient: [&mut [f64]; D] = gradient.each_mut().map(|g| &mut g[..n]);
+    let sources = sources.map(|f| &f[..n]);
+    for t in 0..n {
+        let (mut a, mut b) = (0.0, [0.0; D]);
+        for k in 0..K {
+            let f = sources[k][t];
+            a += w[k] * f;
+            for d in 0..D {
+                b[d] += g[k][d] * f;
+            }
+        }
+        value[t] = a;
+        for d in 0..D {
+            gradient[d][t] = b[d] + s[d] * a;
+        }
     }
-    for i in hi..targets.end {
-        explicit(i, &mut values);
+}
+
+/// A run of the uniform stencil: target t reads `sources[k][t]`.
+#[inline(always)]
+fn shifted_value<const K: usize>(w: &[f64; K], sources: [&[f64]; K], value: &mut [f64]) {
+    let n = value.len();
+    let sources = sources.map(|f| &f[..n]);
+    for (t, out) in value.iter_mut().enumerate() {
+        let mut a = 0.0;
+        for k in 0..K {
+            a += w[k] * sources[k][t];
+        }
+        *out = a;
     }
 }
 

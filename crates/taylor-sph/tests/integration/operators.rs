@@ -135,7 +135,10 @@ fn the_interior_of_a_uniform_bar_shares_one_stencil() {
             Interpolation::Shepard,
         )
         .unwrap();
-        let range = st.uniform_range().expect("a uniform interior");
+        let runs: Vec<_> = st.uniform_runs().collect();
+        assert_eq!(runs.len(), 1, "h/dx {h_over_dx}: one run");
+        let (range, delta) = runs[0].clone();
+        assert_eq!(delta, 0);
         // Only the few targets within 2h of an end keep stencils of their own.
         let edge = (2.0 * h_over_dx).ceil() as usize + 1;
         assert!(
@@ -151,5 +154,42 @@ fn the_interior_of_a_uniform_bar_shares_one_stencil() {
             st.pairs(),
             st.max_neighbours() * range.len() + (st.pairs() - st.max_neighbours() * range.len())
         );
+    }
+}
+
+/// In a rectangle the interior targets of each row share the one stored
+/// stencil, each row with its own offset between the target and the source
+/// numbering: only the edge targets keep stencils of their own, so the
+/// stencils' memory grows with the perimeter, not the area.
+#[test]
+fn the_rows_of_a_rectangle_share_one_stencil() {
+    for [nx, ny] in [[41usize, 21usize], [40, 20]] {
+        let body = Body::<2>::rectangle([0.4, 0.2], [nx, ny]);
+        let h = 0.6 * body.spacing;
+        let build = |t, s| Stencils::build(t, s, CubicBSpline, h, Interpolation::Shepard).unwrap();
+        for (st, rows, row_len, what) in [
+            (build(&body.virtual_, &body.real), ny - 1, nx - 1, "virtual"),
+            (build(&body.real, &body.virtual_), ny - 2, nx - 2, "real"),
+        ] {
+            let runs: Vec<_> = st.uniform_runs().collect();
+            assert_eq!(runs.len(), rows, "{nx} x {ny}, {what}: {runs:?}");
+            assert!(
+                runs.iter().all(|(r, _)| r.len() == row_len),
+                "{what}: {runs:?}"
+            );
+            let explicit = st.len() - rows * row_len;
+            assert!(
+                st.heap_bytes() < 200 * explicit + 2048,
+                "{what}: {} bytes",
+                st.heap_bytes()
+            );
+            // Each target reads the sources around it.
+            for (run, _) in &runs {
+                for i in run.clone() {
+                    let (neighbours, _) = st.stencil(i);
+                    assert_eq!(neighbours.len(), 4);
+                }
+            }
+        }
     }
 }

@@ -96,6 +96,21 @@ pub trait Dimension<const D: usize>: 'static {
     /// sym(∇v), the strain rate, in the strain layout.
     fn strain_rate(grad_v: &[[f64; D]; D]) -> Self::Strain;
 
+    /// The velocity gradient at a point of a traction boundary with its
+    /// normal derivatives taken from the rates of the prescribed tractions
+    /// instead of the stencil: `tractions[c]` = (axes, rate) of stress
+    /// component c, `axes` the normal axes (bit a for axis a) of the edges that
+    /// prescribe it (0: not prescribed), `rate` its prescribed σ̇ (Pa/s).
+    ///
+    /// A shear traction σ̇_nt = 2μ ε̇_nt gives ∂v_t/∂x_n = σ̇_nt/μ - ∂v_n/∂x_t;
+    /// the normal ones, with the other normal strain rates as the stencil gives
+    /// them, σ̇_nn = λ tr(ε̇) + 2μ ε̇_nn (`docs/plane-strain.md`).
+    fn traction_gradient(
+        stiffness: &Self::Stiffness,
+        grad_v: &mut [[f64; D]; D],
+        tractions: &Self::PerStress<(u8, f64)>,
+    );
+
     /// div σ, from the gradients of the stress components:
     /// `grad_stress[c][b]` = ∂σ_c/∂x_b.
     fn divergence(grad_stress: &Self::PerStress<[f64; D]>) -> [f64; D];
@@ -170,6 +185,13 @@ impl Dimension<1> for Dim<1> {
     #[inline(always)]
     fn strain_rate(grad_v: &[[f64; 1]; 1]) -> [f64; 1] {
         [grad_v[0][0]]
+    }
+
+    /// σ̇ = E ∂v/∂x.
+    fn traction_gradient(stiffness: &f64, grad_v: &mut [[f64; 1]; 1], tractions: &[(u8, f64); 1]) {
+        if let [(1, rate)] = tractions {
+            grad_v[0][0] = rate / stiffness;
+        }
     }
 
     #[inline(always)]
@@ -290,6 +312,38 @@ impl Dimension<2> for Dim<2> {
     #[inline(always)]
     fn strain_rate(g: &[[f64; 2]; 2]) -> [f64; 3] {
         [g[0][0], g[1][1], 0.5 * (g[0][1] + g[1][0])]
+    }
+
+    /// σ̇xy = μ (∂vx/∂y + ∂vy/∂x) gives the derivative normal to the edge (at
+    /// a corner, where both are, ∂vx/∂y). The normal ones are solved together:
+    /// with the k unknown normal strain rates and the known ones summing to T,
+    /// tr(ε̇) = (Σ σ̇_nn + 2μ T) / (k λ + 2μ) and ε̇_nn = (σ̇_nn - λ tr(ε̇)) / 2μ
+    /// (εzz = 0); at an edge, ∂vn/∂n = (σ̇nn - λ ∂vt/∂t) / (λ + 2μ).
+    fn traction_gradient(k: &Lame, g: &mut [[f64; 2]; 2], tractions: &[(u8, f64); 4]) {
+        let (axes, rate) = tractions[XY];
+        if axes & 0b10 != 0 {
+            g[0][1] = rate / k.mu - g[1][0];
+        } else if axes & 0b01 != 0 {
+            g[1][0] = rate / k.mu - g[0][1];
+        }
+        let unknown = [tractions[XX].0 & 0b01 != 0, tractions[YY].0 & 0b10 != 0];
+        let rates = [tractions[XX].1, tractions[YY].1];
+        let count = unknown.iter().filter(|&&u| u).count();
+        if count == 0 {
+            return;
+        }
+        let (mut sum, mut known) = (0.0, 0.0);
+        for a in 0..2 {
+            if unknown[a] {
+                sum += rates[a];
+            } else {
+                known += g[a][a];
+            }
+        }
+        let trace = (sum + 2.0 * k.mu * known) / (count as f64 * k.lambda + 2.0 * k.mu);
+        for a in (0..2).filter(|&a| unknown[a]) {
+            g[a][a] = (rates[a] - k.lambda * trace) / (2.0 * k.mu);
+        }
     }
 
     /// (∂σxx/∂x + ∂σxy/∂y, ∂σxy/∂x + ∂σyy/∂y).
@@ -421,5 +475,46 @@ mod tests {
         let grad = [[1.0, 0.0], [0.0, 2.0], [3.0, 5.0], [0.0, 0.0]];
         assert_eq!(Dim::<2>::divergence(&grad), [6.0, 5.0]);
         assert_eq!(Dim::<2>::component(1, 0), Dim::<2>::component(0, 1));
+    }
+
+    #[test]
+    fn the_traction_gradient_gives_the_prescribed_stress_rates() {
+        let k = Dim::<2>::stiffness(2.0e6, 0.3975);
+        let g0 = [[1.5, -0.7], [0.4, -2.0]];
+        let rate = |g: &[[f64; 2]; 2]| Dim::<2>::stress_rate(&k, g);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + b.abs());
+        // A bottom edge (normal y) prescribes syy and sxy; the tangential
+        // derivatives stay as the stencil gave them.
+        let mut g = g0;
+        Dim::<2>::traction_gradient(
+            &k,
+            &mut g,
+            &[(0, 0.0), (0b10, 3.0e5), (0b10, -1.0e5), (0, 0.0)],
+        );
+        let s = rate(&g);
+        assert!(close(s[1], 3.0e5) && close(s[2], -1.0e5), "{s:?}");
+        assert_eq!((g[0][0], g[1][0]), (g0[0][0], g0[1][0]));
+        // A free left edge (normal x): sxx = sxy = 0 rates, dvy/dy kept.
+        let mut g = g0;
+        Dim::<2>::traction_gradient(&k, &mut g, &[(0b01, 0.0), (0, 0.0), (0b01, 0.0), (0, 0.0)]);
+        let s = rate(&g);
+        assert!(close(s[0], 0.0) && close(s[2], 0.0), "{s:?}");
+        assert_eq!((g[1][1], g[0][1]), (g0[1][1], g0[0][1]));
+        // A corner of two traction edges: sxx, syy and sxy all as prescribed.
+        let mut g = g0;
+        let corner = [(0b01, 2.0e5), (0b10, -4.0e5), (0b11, 7.0e4), (0, 0.0)];
+        Dim::<2>::traction_gradient(&k, &mut g, &corner);
+        let s = rate(&g);
+        assert!(
+            close(s[0], 2.0e5) && close(s[1], -4.0e5) && close(s[2], 7.0e4),
+            "{s:?}"
+        );
+        // Nothing prescribed: nothing changes.
+        let mut g = g0;
+        Dim::<2>::traction_gradient(&k, &mut g, &[(0, 1.0); 4]);
+        assert_eq!(g, g0);
+        let mut g = [[0.3]];
+        Dim::<1>::traction_gradient(&5.0, &mut g, &[(1, 2.0)]);
+        assert_eq!(g, [[0.4]]);
     }
 }

@@ -349,3 +349,60 @@ pub fn plane_p_wave_bar() -> Scenario {
         },
     }
 }
+
+/// The cantilever plate of `scenarios/cantilever.toml` (design case 5; Gray,
+/// Monaghan & Swift 2001): L = 0.2 m, H = 0.02 m, ρ = 1000 kg/m^3, E = 2 MPa,
+/// ν = 0.3975, clamped at x = 0 and free elsewhere, 101 by 11 particles,
+/// started in the first bending mode of a clamped-free beam (kL = 1.8751)
+/// with a tip velocity of 0.01 m/s. Thin-plate theory gives the period
+/// [`cantilever_thin_plate_period`].
+pub fn cantilever() -> crate::scenario::PlaneScenario {
+    use crate::boundary::{Edge, EdgeBoundary, EdgeCondition};
+    use crate::formula::{Formula, Value};
+    use crate::initial::InitialRegion;
+    use crate::scenario::{BodySpec, PlaneOutputSpec, PlaneScenario};
+    let mode = "0.005 * (cosh(9.37552 * x) - cos(9.37552 * x) \
+                - 0.734096 * (sinh(9.37552 * x) - sin(9.37552 * x)))";
+    PlaneScenario {
+        name: Some("cantilever".into()),
+        body: BodySpec {
+            size: [0.2, 0.02],
+            particles: [101, 11],
+        },
+        kernel: KernelSpec {
+            h_over_dx: 0.6,
+            interpolation: Interpolation::Shepard,
+        },
+        material: Material::Elastic(Elastic {
+            density: 1000.0,
+            young_modulus: 2.0e6,
+            poisson_ratio: Some(0.3975),
+        }),
+        time: TimeSpec {
+            courant: Some(0.9),
+            dt: None,
+            end: 0.3,
+        },
+        initial: vec![InitialRegion {
+            vy: Value::Formula(Formula::parse(mode).expect("the mode shape parses")),
+            ..InitialRegion::default()
+        }],
+        boundary: vec![EdgeBoundary {
+            edge: Edge::Left,
+            segment: None,
+            condition: EdgeCondition::Fixed {},
+        }],
+        output: PlaneOutputSpec {
+            probes: vec![[0.2, 0.01], [0.1, 0.01]],
+            snapshots: vec![0.0635, 0.127],
+        },
+    }
+}
+
+/// The thin-plate period of the first mode of [`cantilever`]:
+/// T = 2π / sqrt(E H² k⁴ / (12 ρ (1 - ν²))), k = 1.8751/L (s).
+pub fn cantilever_thin_plate_period() -> f64 {
+    let (l, h, rho, e, nu) = (0.2, 0.02, 1000.0, 2.0e6, 0.3975f64);
+    let k: f64 = 1.875_104_068_7 / l;
+    2.0 * std::f64::consts::PI / (e * h * h * k.powi(4) / (12.0 * rho * (1.0 - nu * nu))).sqrt()
+}

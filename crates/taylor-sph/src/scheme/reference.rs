@@ -164,24 +164,38 @@ where
 {
     let (material, balance, dt) = (&problem.material, &problem.balance, problem.dt);
     let t_next = (now.step + 1) as f64 * dt;
-    // Each prescribed field's value centred over the step, at its particles.
-    let centred = |field: Field, i: usize| -> Option<(f64, u8)> {
+    // Each prescribed field at its particles: its value at t^n and t^{n+1}, and
+    // its axes.
+    let prescribed = |field: Field, i: usize| -> Option<(f64, f64, u8)> {
         problem.prescribed.iter().rev().find_map(|p| {
             let k = p.particles.iter().position(|&j| j == i)?;
             (p.field == field).then(|| {
-                let value = 0.5 * (field_value(now, field, i) + p.history.value(t_next));
-                (value, p.axes[k])
+                (
+                    field_value(now, field, i),
+                    p.history.value(t_next),
+                    p.axes[k],
+                )
             })
         })
+    };
+    let centred = |field: Field, i: usize| {
+        prescribed(field, i).map(|(now, next, axes)| (0.5 * (now + next), axes))
     };
     let mut next = now.clone();
     for i in 0..now.len() {
         let grad_stress = <Dim<D> as Dimension<D>>::PerStress::<[f64; D]>::from_fn(|c| {
             gather(vr, i, &h.stress[c], centred(Field::Stress(c), i)).1
         });
-        let grad_v: [[f64; D]; D] = std::array::from_fn(|a| {
+        let mut grad_v: [[f64; D]; D] = std::array::from_fn(|a| {
             gather(vr, i, &h.velocity[a], centred(Field::Velocity(a), i)).1
         });
+        if problem.traction_rates {
+            let tractions = <Dim<D> as Dimension<D>>::PerStress::<(u8, f64)>::from_fn(|c| {
+                prescribed(Field::Stress(c), i)
+                    .map_or((0, 0.0), |(now, next, axes)| (axes, (next - now) / dt))
+            });
+            Dim::<D>::traction_gradient(balance.stiffness(), &mut grad_v, &tractions);
+        }
         let velocity: [f64; D] = std::array::from_fn(|a| now.velocity[a][i]);
         let v = balance.velocity(dt, &velocity, &Dim::<D>::divergence(&grad_stress));
         for (velocity, v) in next.velocity.iter_mut().zip(v) {

@@ -38,6 +38,12 @@ where
     pub positions: Vec<[f64; D]>,
     /// The largest |σ| and |v| that count as finite results (Pa, m/s).
     pub bounds: (f64, f64),
+    /// Whether the second step takes the velocity gradient normal to a
+    /// traction edge from the rate of the traction
+    /// ([`Dimension::traction_gradient`]) instead of the stencil. A body's
+    /// edges do; a bar's ends keep the one-sided gradient of the paper, whose
+    /// only reader there is the end particle's strain (`NOTES.md`).
+    pub traction_rates: bool,
 }
 
 impl<const D: usize> Problem<D>
@@ -62,6 +68,7 @@ where
             positions,
             // Finite, so that |x| <= bound also rejects the infinities.
             bounds: (bounds.0.min(f64::MAX), bounds.1.min(f64::MAX)),
+            traction_rates: false,
         }
     }
 }

@@ -43,13 +43,16 @@ impl Simulation<2> {
         let material = s.material.clone();
         let state = plane_state(s, &body, &regions);
         let bounds = runaway_bounds(s, &state, plan.t_end);
-        let problem = Problem::new(
-            plan.dt,
-            material.clone(),
-            regions.prescribed(),
-            body.real.positions.clone(),
-            bounds,
-        );
+        let problem = Problem {
+            traction_rates: true,
+            ..Problem::new(
+                plan.dt,
+                material.clone(),
+                regions.prescribed(),
+                body.real.positions.clone(),
+                bounds,
+            )
+        };
         let h = s.kernel.h_over_dx * body.spacing;
         let operators = (
             stencils(&body.virtual_, &body.real, h, &s.kernel)?,

@@ -295,3 +295,68 @@ fn in_two_dimensions_the_fused_step_equals_the_reference_step() {
     let point = state.point(0);
     let _: &Point<2> = &point;
 }
+
+/// A body of every edge condition (a velocity edge, a traction pulse on a
+/// segment, a roller, a free edge and its corners), built as a scenario is:
+/// the traction edges' normal gradients from the rates of their tractions,
+/// over blocks of the fused step, give the reference step's bits.
+#[test]
+fn a_body_with_traction_edges_takes_the_reference_steps() {
+    use taylor_sph::boundary::{Edge, EdgeBoundary, EdgeCondition, History};
+    use taylor_sph::formula::{Formula, Value};
+    use taylor_sph::initial::InitialRegion;
+    use taylor_sph::scheme::Scheme;
+    use taylor_sph::Simulation;
+    let mut s = taylor_sph::problems::plane_p_wave();
+    s.body.size = [0.6, 0.4];
+    s.body.particles = [61, 41];
+    s.output.probes = vec![[0.3, 0.2]];
+    s.time.courant = Some(0.9);
+    s.boundary = vec![
+        EdgeBoundary {
+            edge: Edge::Top,
+            segment: Some([0.1, 0.3]),
+            condition: EdgeCondition::Traction {
+                normal: Some(History::Pulse {
+                    amplitude: -1.0e5,
+                    duration: 2.0e-4,
+                }),
+                shear: Some(History::Constant { value: 3.0e4 }),
+            },
+        },
+        EdgeBoundary {
+            edge: Edge::Left,
+            segment: None,
+            condition: EdgeCondition::Velocity {
+                vx: Some(History::Constant { value: 0.2 }),
+                vy: None,
+            },
+        },
+        EdgeBoundary {
+            edge: Edge::Bottom,
+            segment: None,
+            condition: EdgeCondition::Roller {},
+        },
+    ];
+    let formula = |f: &str| Value::Formula(Formula::parse(f).unwrap());
+    s.initial = vec![InitialRegion {
+        vy: formula("0.1 * sin(9 * x) * cos(7 * y)"),
+        sxy: formula("2e4 * cos(11 * x + 3 * y)"),
+        ..InitialRegion::default()
+    }];
+    let mut sim = Simulation::try_from(&s).expect("a valid body");
+    let Scheme::Taylor(scheme) = sim.scheme().clone() else {
+        panic!("the Taylor scheme");
+    };
+    assert!(scheme.problem().traction_rates);
+    let stencils = (scheme.real_to_virtual(), scheme.virtual_to_real());
+    for step in 0..25 {
+        let expected = reference_step(scheme.problem(), stencils, sim.state());
+        sim.step().expect("stable");
+        assert_eq!(
+            first_difference(sim.state(), &expected),
+            None,
+            "step {step}"
+        );
+    }
+}

@@ -306,9 +306,52 @@ fn energy_of_a_body_with_fixed_free_and_roller_edges_only_decays() {
         let fractions: Vec<f64> = [41, 81].iter().map(|&nx| kept(nx, mixed)).collect();
         println!("mixed edges {mixed}: energy kept {fractions:?}");
         assert!(fractions.iter().all(|&f| f <= 1.0), "{fractions:?}");
-        // The loss falls as the particles are refined: by 4.0 (mixed edges)
+        // The loss falls as the particles are refined: by 3.7 (mixed edges)
         // and 6.1 (rollers) from nx = 41 to 81, near second order or above.
         let ratio = (1.0 - fractions[0]) / (1.0 - fractions[1]);
         assert!(ratio > 3.0, "the loss falls by {ratio} only: {fractions:?}");
     }
+}
+
+/// The period of the cantilever plate of `scenarios/cantilever.toml` with
+/// `ny` particles through its thickness (dx = dy, C = 0.9): twice the time at
+/// which the tip's deflection, the integral of the tip's vy, first returns to
+/// zero (s).
+fn cantilever_period(ny: usize) -> f64 {
+    let mut s = taylor_sph::problems::cantilever();
+    s.body.particles = [10 * (ny - 1) + 1, ny];
+    let mut sim = Simulation::try_from(&s).expect("a valid plate");
+    let (tip, dt) = (sim.probe_indices()[0], sim.plan().dt);
+    let (mut deflection, mut v) = (0.0, sim.state().velocity()[1][tip]);
+    loop {
+        sim.step().expect("stable");
+        let v_next = sim.state().velocity()[1][tip];
+        let next = deflection + 0.5 * dt * (v + v_next);
+        if deflection > 0.0 && next <= 0.0 {
+            let t = sim.state().time;
+            return 2.0 * (t - dt * next / (next - deflection));
+        }
+        assert!(sim.state().time < 0.2, "{ny} rows: no half period by 0.2 s");
+        (deflection, v) = (next, v_next);
+    }
+}
+
+/// Design case 5: the cantilever plate's first period converges from above on
+/// thin-plate theory (0.2540 s), which leaves out the shear and rotary inertia
+/// that lengthen it slightly at H/L = 0.1. Measured: 0.2752, 0.2610 and
+/// 0.2567 s with 6, 11 and 21 rows; the prototype of the design page gave
+/// 0.264 (11 rows, C = 0.5) and 0.257 (21 rows).
+#[test]
+fn the_cantilever_plate_period_converges_on_thin_plate_theory() {
+    let thin = taylor_sph::problems::cantilever_thin_plate_period();
+    assert!((thin - 0.2540).abs() < 1e-4, "{thin}");
+    let periods: Vec<f64> = [6, 11, 21].map(cantilever_period).to_vec();
+    println!("periods {periods:?} against thin-plate {thin}");
+    assert!(periods.windows(2).all(|p| p[1] < p[0]), "{periods:?}");
+    assert!(periods[2] > thin, "{periods:?}");
+    // Within 1.5 % of thin-plate theory at 21 rows (measured 1.06 %); the
+    // step to 21 rows changes the period a third as much as the one to 11.
+    assert!((periods[2] - thin) / thin < 0.015, "{periods:?}");
+    let ratio = (periods[0] - periods[1]) / (periods[1] - periods[2]);
+    assert!(ratio > 2.5, "{periods:?}: ratio {ratio}");
 }

@@ -129,3 +129,55 @@ fn check_prints_the_plan_of_a_body() {
     );
     assert!(stdout.contains("140 steps"), "{stdout}");
 }
+
+/// The shipped cantilever runs as shipped: its tip probe's deflection (the
+/// integral of vy in probes.csv) returns to zero at half the period the
+/// library test measures with 11 rows (0.2610 s), and the plate's energy
+/// stays within 2 % of its start: the discrete energy swings by about 1.3 %
+/// with the motion (+1.3 % at 0.3 s, -0.5 % after ten periods, at 2.6 s, while
+/// the tip's velocity amplitude falls by 2.7 %).
+#[test]
+fn the_shipped_cantilever_swings_with_its_documented_period() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    tsph()
+        .args([
+            "run",
+            scenario("cantilever.toml").to_str().unwrap(),
+            "-q",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let probes = read(&out.join("probes.csv"));
+    let tip: Vec<(f64, f64)> = probes
+        .lines()
+        .skip(1)
+        .step_by(2)
+        .map(|l| {
+            let f: Vec<f64> = l.split(',').map(|v| v.parse().unwrap()).collect();
+            assert_eq!((f[1], f[2]), (0.2, 0.01));
+            (f[0], f[4])
+        })
+        .collect();
+    let mut deflection = 0.0;
+    let mut half = None;
+    for w in tip.windows(2) {
+        let next = deflection + 0.5 * (w[1].0 - w[0].0) * (w[0].1 + w[1].1);
+        if deflection > 0.0 && next <= 0.0 && half.is_none() {
+            half = Some(w[1].0 - (w[1].0 - w[0].0) * next / (next - deflection));
+        }
+        deflection = next;
+    }
+    let period = 2.0 * half.expect("a half period");
+    assert!((period - 0.2610).abs() < 5e-4, "{period}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&read(&out.join("summary.json"))).unwrap();
+    let energy = &summary["energy"];
+    let (kept, start) = (
+        energy["kinetic"].as_f64().unwrap() + energy["elastic"].as_f64().unwrap(),
+        energy["initial"].as_f64().unwrap(),
+    );
+    assert!((kept - start).abs() < 0.02 * start, "{kept} of {start}");
+}

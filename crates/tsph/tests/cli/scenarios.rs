@@ -28,4 +28,7 @@ fn shipped_scenarios_are_the_papers_problems() {
     let plane: taylor_sph::scenario::PlaneScenario =
         toml::from_str(&std::fs::read_to_string(scenario("plane_p_wave.toml")).unwrap()).unwrap();
     assert_eq!(plane, taylor_sph::problems::plane_p_wave());
+    let plate: taylor_sph::scenario::PlaneScenario =
+        toml::from_str(&std::fs::read_to_string(scenario("cantilever.toml")).unwrap()).unwrap();
+    assert_eq!(plate, taylor_sph::problems::cantilever());
 }

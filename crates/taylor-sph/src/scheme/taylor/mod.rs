@@ -194,6 +194,7 @@ where
 
     /// The prescribed fields over the step from `state` to t_next.
     fn constrain(&mut self, state: &State<D>, t_next: f64) {
+        let dt = self.problem.dt;
         let next = &mut self.work.prescribed_next;
         next.clear();
         next.extend(
@@ -204,18 +205,17 @@ where
         );
         let constraints = &mut self.work.constraints;
         constraints.clear();
-        constraints.extend(
-            self.work
-                .order
-                .iter()
-                .map(|&(i, field, k, axes)| Constraint {
-                    particle: i,
-                    field,
-                    centred: 0.5 * (field_value(state, field, i) + next[k]),
-                    next: next[k],
-                    axes,
-                }),
-        );
+        constraints.extend(self.work.order.iter().map(|&(i, field, k, axes)| {
+            let now = field_value(state, field, i);
+            Constraint {
+                particle: i,
+                field,
+                centred: 0.5 * (now + next[k]),
+                next: next[k],
+                rate: (next[k] - now) / dt,
+                axes,
+            }
+        }));
     }
 
     /// One step with the model `material` (that of the body), block by block:
@@ -251,6 +251,7 @@ where
             state,
             constraints,
             bounds: self.problem.bounds,
+            traction_rates: self.problem.traction_rates,
             observer,
         };
         let n = state.len();

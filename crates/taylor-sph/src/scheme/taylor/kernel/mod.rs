@@ -48,6 +48,8 @@ pub(super) struct Constraint {
     pub(super) field: Field,
     pub(super) centred: f64,
     pub(super) next: f64,
+    /// (next - value at t^n) / dt: the rate of a prescribed traction.
+    pub(super) rate: f64,
     /// The axes (bit a for axis a) along which the gradient takes `centred`
     /// as the particle's own value ([`crate::boundary::Prescribed::axes`]).
     pub(super) axes: u8,
@@ -67,6 +69,8 @@ where
     /// The prescribed fields, sorted by particle.
     pub(super) constraints: &'a [Constraint],
     pub(super) bounds: (f64, f64),
+    /// [`crate::scheme::Problem::traction_rates`].
+    pub(super) traction_rates: bool,
     /// What watches each block of the new state, if anything.
     pub(super) observer: Option<&'a O>,
 }

@@ -116,6 +116,43 @@ fn gather_fields<const D: usize, M, O>(
             gradients[b][m] = sums[b] + s[b] * values[m];
         }
     }
+    if cx.traction_rates {
+        traction_gradients(cx, block, &mut r.grad_v);
+    }
+}
+
+/// The velocity gradients at the block's particles of traction edges, their
+/// normal derivatives from the rates of the tractions
+/// ([`Dimension::traction_gradient`]).
+#[inline(always)]
+fn traction_gradients<const D: usize, M, O>(
+    cx: &StepContext<'_, D, M, O>,
+    block: &Block,
+    grad_v: &mut [Vec<f64>],
+) where
+    Dim<D>: Dimension<D>,
+{
+    let constraints = cx.constraints_in(&block.reals);
+    for at_particle in constraints.chunk_by(|a, b| a.particle == b.particle) {
+        let mut tractions = PerStress::<D, (u8, f64)>::from_fn(|_| (0, 0.0));
+        for constraint in at_particle {
+            if let Field::Stress(c) = constraint.field {
+                tractions[c] = (constraint.axes, constraint.rate);
+            }
+        }
+        if tractions.as_ref().iter().all(|&(axes, _)| axes == 0) {
+            continue;
+        }
+        let m = at_particle[0].particle - block.reals.start;
+        let mut g: [[f64; D]; D] =
+            std::array::from_fn(|a| std::array::from_fn(|b| grad_v[a * D + b][m]));
+        Dim::<D>::traction_gradient(cx.balance.stiffness(), &mut g, &tractions);
+        for (a, row) in g.iter().enumerate() {
+            for (b, g) in row.iter().enumerate() {
+                grad_v[a * D + b][m] = *g;
+            }
+        }
+    }
 }
 
 /// The damage and the rates at the half step, and ∇v^n, at the real particles

@@ -8,10 +8,12 @@ use crate::plot::{Figure, Panel, Series, Stroke};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::{Duration, Instant};
+use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::initial::Interval;
 use taylor_sph::material::Material;
 use taylor_sph::parallel::with_workers_awake_if;
-use taylor_sph::problems::{damage_bar, smooth_pulse_bar};
+use taylor_sph::problems::{damage_bar, plane_p_wave, smooth_pulse_bar};
+use taylor_sph::scenario::PlaneScenario;
 use taylor_sph::{Scenario, Simulation};
 
 /// The least time of a bar's warm-up steps before its timed repetitions.
@@ -172,18 +174,35 @@ fn scenario(case: &str, particles: usize, h_over_dx: f64) -> Scenario {
     s
 }
 
-/// One bar: built, warmed up, then `repeat` timed repetitions of `steps` steps.
-fn measure(
-    case: &'static str,
-    (particles, h_over_dx, threads): (usize, f64, usize),
-    steps: u64,
-    repeat: usize,
-) -> anyhow::Result<Measurement> {
+/// The elastic body of the plane row: a square of about `particles` real
+/// particles (side² for the side nearest sqrt(particles)) in plane strain,
+/// pushed on its left edge, rollers below and above, free on the right, at
+/// C = 0.9 and h/dx = 0.6.
+fn plane_scenario(particles: usize) -> PlaneScenario {
+    let side = ((particles as f64).sqrt().round() as usize).max(2);
+    let mut s = plane_p_wave();
+    s.body.size = [1.0, 1.0];
+    s.body.particles = [side, side];
+    s.time.courant = Some(0.9);
+    s.output = Default::default();
+    s
+}
+
+/// One body: built, warmed up, then `repeat` timed repetitions of `steps`
+/// steps.
+fn measure<const D: usize>(
+    (case, particles, h_over_dx, threads): (&'static str, usize, f64, usize),
+    (steps, repeat): (u64, usize),
+    build: impl FnOnce() -> Result<Simulation<D>, taylor_sph::scenario::InputError> + Send,
+) -> anyhow::Result<Measurement>
+where
+    Dim<D>: Dimension<D>,
+{
     pool(threads)?.install(|| {
         let before = resident_bytes();
         let start = Instant::now();
-        let mut sim = Simulation::try_from(&scenario(case, particles, h_over_dx))
-            .map_err(|e| anyhow::anyhow!("{case}, {particles} particles: {e}"))?;
+        let mut sim = build().map_err(|e| anyhow::anyhow!("{case}, {particles} particles: {e}"))?;
+        let particles = sim.state().len();
         let build_seconds = start.elapsed().as_secs_f64();
         // As a run does it (`Simulation::run_until`): the other workers stay
         // awake through the steps of a long bar.
@@ -228,10 +247,12 @@ fn measure(
     })
 }
 
-/// Nanoseconds per real-particle step against log10 N, one panel per bar.
+/// Nanoseconds per real-particle step against log10 N, one panel per bar and
+/// one for the plane-strain body.
 fn scaling_figure(bars: &[Measurement]) -> Figure {
     let panels = CASES
         .iter()
+        .chain(&["plane"])
         .map(|&case| {
             let mut series = Vec::new();
             for h_over_dx in [0.6, 1.0] {
@@ -249,6 +270,9 @@ fn scaling_figure(bars: &[Measurement]) -> Figure {
                         })
                         .collect();
                     points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                    if points.is_empty() {
+                        continue;
+                    }
                     series.push(Series {
                         label: format!("h/dx = {h_over_dx}, {threads} thread(s)"),
                         points,
@@ -258,7 +282,11 @@ fn scaling_figure(bars: &[Measurement]) -> Figure {
                 }
             }
             Panel {
-                title: format!("{case} bar: time per real-particle step"),
+                title: if case == "plane" {
+                    "plane-strain body: time per real-particle step".into()
+                } else {
+                    format!("{case} bar: time per real-particle step")
+                },
                 x_label: "log10 N (real particles)".into(),
                 y_label: "ns per particle-step".into(),
                 series,
@@ -268,6 +296,27 @@ fn scaling_figure(bars: &[Measurement]) -> Figure {
         })
         .collect();
     Figure { panels }
+}
+
+/// One line of the report, unless it goes out as JSON.
+fn report(m: &Measurement, json: bool) -> anyhow::Result<()> {
+    if json {
+        return Ok(());
+    }
+    say!(
+        "{:8} N = {:>9}  h/dx = {:.1}  {} thread{}  {:>10.3e} particle-steps/s  build {:.3} s{}",
+        m.case,
+        m.particles,
+        m.h_over_dx,
+        m.threads,
+        if m.threads == 1 { " " } else { "s" },
+        m.particle_steps_per_second,
+        m.build_seconds,
+        m.bytes_per_particle
+            .map(|b| format!("  {b:.0} B/particle"))
+            .unwrap_or_default()
+    );
+    Ok(())
 }
 
 pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
@@ -308,33 +357,45 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
             1e3 * section.run_seconds
         );
     }
+    let wanted = |case: &str| args.cases.is_empty() || args.cases.iter().any(|c| c == case);
     let mut bars = Vec::new();
     // Largest first, so that the memory of a bar is measured on a fresh heap.
     for &particles in sizes.iter().rev() {
-        for case in CASES {
+        for case in CASES.into_iter().filter(|&c| wanted(c)) {
             for h_over_dx in [0.6, 1.0] {
                 for threads in [1, 2] {
                     // About 3e7 particle-steps per repetition, at least 5 steps.
                     let steps = args
                         .steps
                         .unwrap_or(((3e7 / particles as f64) as u64).clamp(5, 20_000));
-                    let m = measure(case, (particles, h_over_dx, threads), steps, repeat)?;
-                    if !args.json {
-                        say!(
-                            "{:8} N = {:>9}  h/dx = {:.1}  {} thread{}  {:>10.3e} particle-steps/s  build {:.3} s{}",
-                            case,
-                            particles,
-                            h_over_dx,
-                            threads,
-                            if threads == 1 { " " } else { "s" },
-                            m.particle_steps_per_second,
-                            m.build_seconds,
-                            m.bytes_per_particle.map(|b| format!("  {b:.0} B/particle")).unwrap_or_default()
-                        );
-                    }
+                    let m = measure(
+                        (case, particles, h_over_dx, threads),
+                        (steps, repeat),
+                        || Simulation::try_from(&scenario(case, particles, h_over_dx)),
+                    )?;
+                    report(&m, args.json)?;
                     bars.push(m);
                 }
             }
+        }
+    }
+    // The plane-strain body, from 1e4 real particles up.
+    let plane_sizes = sizes
+        .iter()
+        .rev()
+        .filter(|&&n| n > 10_000 && wanted("plane"));
+    for &particles in plane_sizes {
+        for threads in [1, 2] {
+            let body = plane_scenario(particles - 1);
+            let n = body.body.particles[0] * body.body.particles[1];
+            let steps = args
+                .steps
+                .unwrap_or(((3e7 / n as f64) as u64).clamp(5, 20_000));
+            let m = measure(("plane", n, 0.6, threads), (steps, repeat), || {
+                Simulation::try_from(&body)
+            })?;
+            report(&m, args.json)?;
+            bars.push(m);
         }
     }
     if let Some(dir) = &args.plot {

@@ -255,6 +255,10 @@ pub struct BenchArgs {
     /// Print the measurements as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Measure only these rows (repeatable; default all): the elastic, damage
+    /// and flowing bars, and the plane-strain body.
+    #[arg(long = "case", value_parser = ["elastic", "damage", "flowing", "plane"])]
+    pub cases: Vec<String>,
 }
 
 /// A count of at least `min`; clap refuses smaller ones, with exit code 2.

@@ -13,7 +13,7 @@ mod neighbours;
 mod stencils;
 mod uniform;
 
-pub use stencils::{Neighbour, Stencils, UniformStencil};
+pub use stencils::{Neighbour, Segments, Stencils, UniformStencil};
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;

@@ -59,6 +59,43 @@ fn middle_target<const D: usize>(targets: &ParticleSet<D>) -> usize {
         .unwrap_or(n / 2)
 }
 
+/// The parts of a range of targets, in or between the runs of the uniform
+/// stencil ([`Stencils::segments`]).
+#[derive(Debug, Clone)]
+pub struct Segments<'a> {
+    /// The runs from the first that ends after `at`.
+    runs: &'a [Run],
+    at: usize,
+    end: usize,
+}
+
+impl Iterator for Segments<'_> {
+    type Item = (std::ops::Range<usize>, Option<isize>);
+
+    #[inline]
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.at >= self.end {
+            return None;
+        }
+        let at = self.at;
+        match self.runs.first().filter(|r| r.lo < self.end) {
+            Some(run) if run.lo > at => {
+                self.at = run.lo;
+                Some((at..run.lo, None))
+            }
+            Some(run) => {
+                self.at = run.hi.min(self.end);
+                self.runs = &self.runs[1..];
+                Some((at..self.at, Some(run.delta)))
+            }
+            None => {
+                self.at = self.end;
+                Some((at..self.end, None))
+            }
+        }
+    }
+}
+
 /// The stencil that the runs of [`Stencils::uniform_runs`] share.
 #[derive(Debug, Clone, Copy)]
 pub struct UniformStencil<'a, const D: usize> {
@@ -233,27 +270,17 @@ impl<const D: usize> Stencils<D> {
             .flat_map(|u| u.runs.iter().map(|r| (r.lo..r.hi, r.delta)))
     }
 
-    /// Calls `f(part, delta)` for the parts of `targets` in order: a part of a
-    /// run of the uniform stencil with the run's offset (`Some(delta)`), or a
-    /// part between runs, whose targets keep their own stencils (`None`).
-    pub fn for_each_segment(
-        &self,
-        targets: std::ops::Range<usize>,
-        mut f: impl FnMut(std::ops::Range<usize>, Option<isize>),
-    ) {
+    /// The parts of `targets` in order: a part of a run of the uniform
+    /// stencil with the run's offset (`Some(delta)`), or a part between runs,
+    /// whose targets keep their own stencils (`None`).
+    #[inline]
+    pub fn segments(&self, targets: std::ops::Range<usize>) -> Segments<'_> {
         let runs = self.uniform.as_ref().map_or(&[][..], |u| &u.runs[..]);
         let first = runs.partition_point(|r| r.hi <= targets.start);
-        let mut at = targets.start;
-        for run in runs[first..].iter().take_while(|r| r.lo < targets.end) {
-            let (lo, hi) = (run.lo.max(at), run.hi.min(targets.end));
-            if at < lo {
-                f(at..lo, None);
-            }
-            f(lo..hi, Some(run.delta));
-            at = hi;
-        }
-        if at < targets.end {
-            f(at..targets.end, None);
+        Segments {
+            runs: &runs[first..],
+            at: targets.start,
+            end: targets.end,
         }
     }
 

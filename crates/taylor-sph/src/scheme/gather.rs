@@ -13,10 +13,14 @@ use crate::operators::Stencils;
 use std::ops::Range;
 
 /// Runs `$body` with `$w` a constant equal to `$len` for the widths of the
-/// common smoothing lengths (h/dx up to 3), else `$fallback`.
+/// common smoothing lengths (h/dx up to 3), else `$fallback`; with `plane`,
+/// for the stencil sizes of a lattice in plane strain at h/dx = 0.6 and 1.0.
 macro_rules! with_width {
     ($len:expr, $w:ident => $body:expr, _ => $fallback:expr) => {
         with_width!(@ $len, $w, $body, $fallback, 1 2 3 4 5 6 7 8 9 10 11 12)
+    };
+    (plane $len:expr, $w:ident => $body:expr, _ => $fallback:expr) => {
+        with_width!(@ $len, $w, $body, $fallback, 4 12)
     };
     (@ $len:expr, $w:ident, $body:expr, $fallback:expr, $($n:literal)*) => {
         match $len {
@@ -56,13 +60,18 @@ pub(super) fn value_and_gradient<const D: usize>(
             gradient[i - t0] = b + s * a;
         }
     };
-    stencils.for_each_segment(targets, |part, delta| {
+    for (part, delta) in stencils.segments(targets) {
         let Some(delta) = delta else {
             part.for_each(|i| explicit(i, value, &mut gradient));
-            return;
+            continue;
         };
         let (lo, hi) = (part.start - t0, part.end - t0);
-        if let Some((start, w, g, s)) = stencils.window(part.start) {
+        // A bar's runs read windows of consecutive sources; a lattice's do not.
+        if D == 1 {
+            let Some((start, w, g, s)) = stencils.window(part.start) else {
+                part.for_each(|i| explicit(i, value, &mut gradient));
+                continue;
+            };
             let source = &field[start - base..];
             with_width!(w.len(), W => window_value_and_gradient::<W>(
                     w.try_into().expect("width"),
@@ -72,16 +81,16 @@ pub(super) fn value_and_gradient<const D: usize>(
                     &mut value[lo..hi],
                     &mut gradient[0][lo..hi],
                 ),
-                _ => part.for_each(|i| explicit(i, value, &mut gradient))
+                _ => part.clone().for_each(|i| explicit(i, value, &mut gradient))
             );
-            return;
+            continue;
         }
         let u = stencils.uniform_stencil().expect("a uniform stencil");
         let (shift, w, g, s) = (u.shift, u.value, u.gradient, u.self_gradient);
         let first = part.start as isize + delta;
         let n = hi - lo;
         let sources = |k: usize| &field[(first + shift[k]) as usize - base..][..n];
-        with_width!(w.len(), K => {
+        with_width!(plane w.len(), K => {
             let sources: [&[f64]; K] = std::array::from_fn(sources);
             let mut out: [&mut [f64]; D] = {
                 let mut parts = gradient.iter_mut();
@@ -96,7 +105,7 @@ pub(super) fn value_and_gradient<const D: usize>(
         },
             _ => part.for_each(|i| explicit(i, value, &mut gradient))
         );
-    });
+    }
 }
 
 /// For the targets `targets` and each of F fields: `values[f][i - targets.start]
@@ -122,14 +131,18 @@ pub(super) fn values<const D: usize, const F: usize>(
             value[i - t0] = a;
         }
     };
-    stencils.for_each_segment(targets, |part, delta| {
+    for (part, delta) in stencils.segments(targets) {
         let Some(delta) = delta else {
             part.for_each(|i| explicit(i, &mut values));
-            return;
+            continue;
         };
         let (lo, hi) = (part.start - t0, part.end - t0);
         let n = hi - lo;
-        if let Some((start, w, _, _)) = stencils.window(part.start) {
+        if D == 1 {
+            let Some((start, w, _, _)) = stencils.window(part.start) else {
+                part.for_each(|i| explicit(i, &mut values));
+                continue;
+            };
             let sources = fields.map(|f| &f[start - base..]);
             with_width!(w.len(), W => {
                 let sources = sources.map(|f| &f[..n + W - 1]);
@@ -138,14 +151,14 @@ pub(super) fn values<const D: usize, const F: usize>(
                     window_value::<W>(w, source, &mut value[lo..hi]);
                 }
             },
-                _ => part.for_each(|i| explicit(i, &mut values))
+                _ => part.clone().for_each(|i| explicit(i, &mut values))
             );
-            return;
+            continue;
         }
         let u = stencils.uniform_stencil().expect("a uniform stencil");
         let (shift, w) = (u.shift, u.value);
         let first = part.start as isize + delta;
-        with_width!(w.len(), K => {
+        with_width!(plane w.len(), K => {
             let w: &[f64; K] = w.try_into().expect("width");
             for (value, field) in values.iter_mut().zip(&fields) {
                 let sources: [&[f64]; K] =
@@ -155,7 +168,7 @@ pub(super) fn values<const D: usize, const F: usize>(
         },
             _ => part.for_each(|i| explicit(i, &mut values))
         );
-    });
+    }
 }
 
 /// A run of the uniform stencil in any dimension: target t reads

@@ -116,7 +116,7 @@ impl<const D: usize> Stencils<D> {
     /// Builds the corrected stencils of every target particle from the source
     /// particles within the kernel support `kernel.support() * h`. A contiguous
     /// range of targets whose stencils equal that of the middle target shares
-    /// one stored copy ([`Stencils::uniform_range`]).
+    /// one stored copy, in runs ([`Stencils::uniform_runs`]).
     pub fn build<K: Kernel<D>>(
         targets: &ParticleSet<D>,
         sources: &ParticleSet<D>,
@@ -263,7 +263,7 @@ impl<const D: usize> Stencils<D> {
 
     /// The runs of consecutive targets that share the stored uniform stencil,
     /// in order, each with the offset `delta` of its sources: target i of a
-    /// run reads the sources i + delta + [`Stencils::uniform_shifts`].
+    /// run reads the sources i + delta + the shifts of [`Stencils::uniform_stencil`].
     pub fn uniform_runs(&self) -> impl Iterator<Item = (std::ops::Range<usize>, isize)> + '_ {
         self.uniform
             .iter()

@@ -19,11 +19,12 @@ use crate::particles::ParticleSet;
 ///   linear field is exact. Written as `sum_J g_IJ f_J + s_I f_I`, the self weight is
 ///   `s_I = -sum_J g_IJ`.
 ///
-/// On a uniform lattice the interior stencils are all alike: a contiguous range
-/// of targets whose stencils equal that of the middle target (same index shifts
-/// j - i, weights within a relative 1e-13) shares one stored copy, and only the
-/// targets outside it keep their own. This is what makes the memory of a bar
-/// O(1) per particle for the stencils, and its interior loops plain.
+/// On a uniform lattice the interior stencils are all alike: the targets whose
+/// stencils equal that of the middle target (the same index shifts j - i up to
+/// one offset per run of consecutive targets, weights within a relative 1e-13)
+/// share one stored copy, and only the others keep their own: a bar's ends, a
+/// rectangle's edges. This is what makes the stencils' memory grow with the
+/// boundary, not the body, and the interior loops plain.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Stencils<const D: usize> {
     pub(super) len: usize,
@@ -114,9 +115,10 @@ pub type Neighbour<const D: usize> = (usize, f64, [f64; D]);
 
 impl<const D: usize> Stencils<D> {
     /// Builds the corrected stencils of every target particle from the source
-    /// particles within the kernel support `kernel.support() * h`. A contiguous
-    /// range of targets whose stencils equal that of the middle target shares
-    /// one stored copy, in runs ([`Stencils::uniform_runs`]).
+    /// particles within the kernel support `kernel.support() * h`. The targets
+    /// whose stencils equal that of the middle target, up to an offset of the
+    /// source indices, share one stored copy, in runs of consecutive targets
+    /// ([`Stencils::uniform_runs`]).
     pub fn build<K: Kernel<D>>(
         targets: &ParticleSet<D>,
         sources: &ParticleSet<D>,

@@ -20,20 +20,22 @@ fn array(doc: &roxmltree::Document, name: &str) -> Vec<f64> {
         .collect()
 }
 
-#[test]
-fn a_body_run_writes_csv_vtu_files_with_a_pvd_and_a_summary() {
+/// `tsph run` of the shipped scenario `name` into a temporary directory: the
+/// directory (kept while held) and the output's path.
+fn run_shipped(name: &str) -> (tempfile::TempDir, std::path::PathBuf) {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out");
     tsph()
-        .args([
-            "run",
-            scenario("plane_p_wave.toml").to_str().unwrap(),
-            "-q",
-            "--out",
-        ])
+        .args(["run", scenario(name).to_str().unwrap(), "-q", "--out"])
         .arg(&out)
         .assert()
         .success();
+    (dir, out)
+}
+
+#[test]
+fn a_body_run_writes_csv_vtu_files_with_a_pvd_and_a_summary() {
+    let (_dir, out) = run_shipped("plane_p_wave.toml");
     let probes = read(&out.join("probes.csv"));
     let rows: Vec<&str> = probes.lines().collect();
     assert_eq!(rows[0], "t,x,y,vx,vy,sxx,syy,sxy,szz");
@@ -138,18 +140,7 @@ fn check_prints_the_plan_of_a_body() {
 /// the tip's velocity amplitude falls by 2.7 %).
 #[test]
 fn the_shipped_cantilever_swings_with_its_documented_period() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("out");
-    tsph()
-        .args([
-            "run",
-            scenario("cantilever.toml").to_str().unwrap(),
-            "-q",
-            "--out",
-        ])
-        .arg(&out)
-        .assert()
-        .success();
+    let (_dir, out) = run_shipped("cantilever.toml");
     let probes = read(&out.join("probes.csv"));
     let tip: Vec<(f64, f64)> = probes
         .lines()

@@ -165,13 +165,9 @@ impl<const D: usize> Stencils<D> {
             let Some(delta) = stencils.last_matches(target, canonical, middle, tolerance) else {
                 continue;
             };
-            let last = runs.last().map(|r| (r.hi == target, r.delta == delta));
-            if last == Some((false, true)) {
-                continue;
-            }
-            stencils.pop_last();
             match runs.last_mut() {
-                Some(run) if run.hi == target && run.delta == delta => run.hi += 1,
+                Some(run) if run.delta == delta && run.hi == target => run.hi += 1,
+                Some(run) if run.delta == delta => continue,
                 last => {
                     let before = last.map_or(0, |r| r.before + (r.hi - r.lo));
                     runs.push(Run {
@@ -182,6 +178,7 @@ impl<const D: usize> Stencils<D> {
                     });
                 }
             }
+            stencils.pop_last();
         }
         stencils.len = targets.len();
         stencils.shrink_to_fit();
@@ -310,11 +307,7 @@ impl<const D: usize> Stencils<D> {
 
     fn counts(&self) -> impl Iterator<Item = usize> + '_ {
         let explicit = self.offsets.windows(2).map(|w| w[1] - w[0]);
-        let uniform = self
-            .uniform
-            .iter()
-            .filter(|u| !u.runs.is_empty())
-            .map(|u| u.shift.len());
+        let uniform = self.uniform.iter().map(|u| u.shift.len());
         explicit.chain(uniform)
     }
 

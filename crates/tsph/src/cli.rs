@@ -270,6 +270,15 @@ fn at_least(min: u64) -> clap::builder::RangedU64ValueParser<usize> {
 pub struct PlotArgs {
     /// A directory written by `tsph run` or `tsph sweep`.
     pub dir: PathBuf,
+    /// A body's run: the field mapped at the snapshots (repeatable; default
+    /// speed and mises): a column of snapshots.csv besides t, x and y, or
+    /// speed (|v|), mises (von Mises stress) or pressure.
+    #[arg(long = "field", value_name = "NAME")]
+    pub fields: Vec<String>,
+    /// A body's run: the snapshot mapped, numbered from 0 as in snapshots/
+    /// (repeatable; default every snapshot).
+    #[arg(long = "snapshot", value_name = "K")]
+    pub snapshots: Vec<usize>,
 }
 
 /// Parses the arguments and runs the subcommand.
@@ -283,6 +292,6 @@ pub fn run() -> anyhow::Result<()> {
         Command::Paper(args) => crate::paper::paper(args),
         Command::Fit(args) => crate::fit::fit_command(args),
         Command::Bench(args) => crate::bench::bench(args),
-        Command::Plot(args) => crate::figures::plot_dir(&args.dir),
+        Command::Plot(args) => crate::figures::plot_dir(&args),
     }
 }

@@ -1,7 +1,7 @@
 //! The figures of a run or sweep directory, drawn from its files.
 
 use crate::bar::exact_state;
-use crate::cli::BadInput;
+use crate::cli::{BadInput, PlotArgs};
 use crate::plot::{Figure, Panel, Series, Stroke};
 use anyhow::Context;
 use serde::Deserialize;
@@ -44,10 +44,34 @@ fn group_by(rows: &[Row], key: impl Fn(&Row) -> f64) -> Vec<(f64, Vec<Row>)> {
     groups
 }
 
-/// Draws the figures of whatever `dir` holds: a run or a sweep.
-pub fn plot_dir(dir: &Path) -> anyhow::Result<()> {
+/// Draws the figures of whatever `args.dir` holds: the run of a bar or of a
+/// body, or a sweep.
+pub fn plot_dir(args: &PlotArgs) -> anyhow::Result<()> {
+    let dir = args.dir.as_path();
+    let body = dir.join("probes.csv").is_file() && crate::plane_figures::is_body(dir);
+    let maps_chosen = !args.fields.is_empty() || !args.snapshots.is_empty();
+    if maps_chosen && !body {
+        return Err(BadInput(format!(
+            "{}: --field and --snapshot choose the colour maps of a body's run; this is not one",
+            dir.display()
+        ))
+        .into());
+    }
     if dir.join("sweep.csv").is_file() {
         plot_sweep(dir)
+    } else if body {
+        let fields = if args.fields.is_empty() {
+            crate::plane_figures::DEFAULT_FIELDS
+                .map(String::from)
+                .to_vec()
+        } else {
+            args.fields.clone()
+        };
+        let maps = crate::plane_figures::Maps {
+            fields: &fields,
+            snapshots: (!args.snapshots.is_empty()).then_some(args.snapshots.as_slice()),
+        };
+        crate::plane_figures::plot_body(dir, &run_name(dir), &maps)
     } else if dir.join("probes.csv").is_file() {
         plot_run(dir)
     } else {
@@ -66,6 +90,15 @@ fn series(label: String, points: Vec<(f64, f64)>, stroke: Stroke, colour: usize)
         stroke,
         colour: Some(colour),
     }
+}
+
+/// The `name` of the scenario kept in a run directory, or "run".
+pub fn run_name(dir: &Path) -> String {
+    std::fs::read_to_string(dir.join("scenario.toml"))
+        .ok()
+        .and_then(|text| text.parse::<toml::Table>().ok())
+        .and_then(|t| t.get("name")?.as_str().map(String::from))
+        .unwrap_or_else(|| "run".into())
 }
 
 /// probes.svg/png, snapshots.svg/png and stress_strain.svg/png of a run directory.

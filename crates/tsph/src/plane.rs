@@ -2,7 +2,7 @@
 //! snapshots as VTK files (`snapshots/*.vtu` and `snapshots.pvd`), and
 //! `summary.json`, each written whole.
 
-use crate::cli::{BadInput, RunArgs, RunFailed};
+use crate::cli::{RunArgs, RunFailed};
 use crate::output::OutputDir;
 use crate::run::{failure, run_with_progress};
 use crate::scenario_file::ScenarioFile;
@@ -163,13 +163,6 @@ fn write_vtk(
 
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let (file, sim) = ScenarioFile::load_plane(&args.scenario)?;
-    if args.plot {
-        return Err(BadInput(format!(
-            "{}: --plot draws the figures of a bar; open snapshots.pvd of a body in ParaView",
-            file.path
-        ))
-        .into());
-    }
     let out = OutputDir::prepare(&args.output.out, args.output.force)?;
     let outcome = run_with_progress(sim, args.quiet);
     let (sim, records) = (&outcome.sim, &outcome.records);
@@ -215,6 +208,15 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let mut json = serde_json::to_vec_pretty(&summary)?;
     json.push(b'\n');
     out.write("summary.json", &json)?;
+    if args.plot {
+        let fields = crate::plane_figures::DEFAULT_FIELDS.map(String::from);
+        let maps = crate::plane_figures::Maps {
+            fields: &fields,
+            snapshots: None,
+        };
+        let name = s.name.as_deref().unwrap_or("run");
+        crate::plane_figures::plot_body(out.path(), name, &maps)?;
+    }
     match failure {
         None => Ok(()),
         Some(error) => Err(RunFailed(format!(

@@ -13,7 +13,7 @@ use std::sync::Once;
 const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 static FONT_ONCE: Once = Once::new();
 
-fn register_font() {
+pub(crate) fn register_font() {
     FONT_ONCE.call_once(|| {
         // The font is a fixed asset of the binary; the unit test below checks that
         // it registers.
@@ -142,7 +142,7 @@ impl Figure {
 }
 
 /// PNG bytes of an RGB buffer.
-fn image_png(pixels: &[u8], width: u32, height: u32) -> anyhow::Result<Vec<u8>> {
+pub(crate) fn image_png(pixels: &[u8], width: u32, height: u32) -> anyhow::Result<Vec<u8>> {
     let mut bytes = Vec::new();
     let encoder = image::codecs::png::PngEncoder::new(&mut bytes);
     image::ImageEncoder::write_image(
@@ -187,7 +187,7 @@ fn padded(values: impl Iterator<Item = f64>) -> (f64, f64) {
 
 /// A tick label: plain decimals for moderate magnitudes, scientific otherwise,
 /// and 0 for values that are round-off next to the axis range.
-fn tick(v: f64, (lo, hi): (f64, f64)) -> String {
+pub(crate) fn tick(v: f64, (lo, hi): (f64, f64)) -> String {
     let span = (hi - lo).abs();
     if v.abs() <= 1e-9 * span {
         return "0".into();

@@ -172,3 +172,130 @@ fn the_shipped_cantilever_swings_with_its_documented_period() {
     );
     assert!((kept - start).abs() < 0.02 * start, "{kept} of {start}");
 }
+
+/// The rows of probes.csv, one list per probe in file order: the probe's
+/// (x, y) and its rows of numbers.
+fn probe_histories(csv: &str) -> Vec<([f64; 2], Vec<Vec<f64>>)> {
+    let mut probes: Vec<([f64; 2], Vec<Vec<f64>>)> = Vec::new();
+    for line in csv.lines().skip(1) {
+        let row: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
+        let at = [row[1], row[2]];
+        match probes.iter_mut().find(|p| p.0 == at) {
+            Some(p) => p.1.push(row),
+            None => probes.push((at, vec![row])),
+        }
+    }
+    probes
+}
+
+/// The time of the largest |value| over the rows with t in `window`.
+fn peak_time(rows: &[Vec<f64>], window: (f64, f64), value: impl Fn(&[f64]) -> f64) -> f64 {
+    rows.iter()
+        .filter(|r| (window.0..=window.1).contains(&r[0]))
+        .max_by(|a, b| value(a).abs().total_cmp(&value(b).abs()))
+        .map(|r| r[0])
+        .expect("rows in the window")
+}
+
+/// Lamb's problem as shipped (dx = 1 cm, a sin^4 pressure pulse of 2 ms on
+/// the free surface at (2, 2) m, peak at t0 = 1 ms). Each front's arrival
+/// is the time of the largest velocity of its kind at a probe: P the radial
+/// velocity before S could arrive, S the transverse velocity after, the
+/// Rayleigh wave vy on the surface. The distance it gives, (t - t0) times the
+/// exact speed, is within 4 dx of the probe's distance from the load
+/// (measured: P -3.5 to -3.0 dx, which a run at dx = 5 mm keeps, -3.1 to
+/// -3.6 cm, so the waveform's peak, not the resolution, sets it; S -0.3 and
+/// +0.2 dx; Rayleigh +2.4 and +3.5 dx, +0.7 and +1.4 cm at dx = 5 mm; the
+/// arrivals are step times, c_p dt = 0.9 dx apart). The
+/// speed between the probes 0.5 m and 1 m away is within 3 % of the exact one
+/// (measured: P -0.8 % below the load and +1.0 % along 45 degrees, S -1.0 %,
+/// Rayleigh -2.2 %).
+#[test]
+fn the_shipped_lamb_problem_sends_p_s_and_rayleigh_fronts_at_their_speeds() {
+    let (_dir, out) = run_shipped("lamb.toml");
+    let probes = probe_histories(&read(&out.join("probes.csv")));
+    assert_eq!(probes.len(), 6);
+    // rho = 2000, E = 8e7, nu = 0.25: lambda = mu = 3.2e7 Pa; for nu = 1/4,
+    // c_R^2 = (2 - 2/sqrt 3) c_s^2.
+    let (c_p, c_s) = ((9.6e7f64 / 2000.0).sqrt(), (3.2e7f64 / 2000.0).sqrt());
+    let c_r = c_s * (2.0 - 2.0 / 3f64.sqrt()).sqrt();
+    let (load, t0, dx) = ([2.0, 2.0], 1.0e-3, 0.01);
+    // Each front at each probe: (its distance r, the distance its arrival gives).
+    let front = |k: usize, kind: char| -> (f64, f64) {
+        let (at, rows) = &probes[k];
+        let (ex, ey) = (at[0] - load[0], at[1] - load[1]);
+        let r = ex.hypot(ey);
+        let (ux, uy) = (ex / r, ey / r);
+        let between = t0 + 0.5 * (r / c_p + r / c_s);
+        let (speed, window) = match kind {
+            'P' => (c_p, (0.0, between)),
+            'S' => (c_s, (between, 1.0)),
+            _ => (c_r, (0.0, 1.0)),
+        };
+        let value = |q: &[f64]| match kind {
+            'P' => q[3] * ux + q[4] * uy,
+            'S' => q[4] * ux - q[3] * uy,
+            _ => q[4],
+        };
+        (r, (peak_time(rows, window, value) - t0) * speed)
+    };
+    // Probes: 0, 1 on the surface, 2, 3 below the load, 4, 5 along 45 degrees.
+    for (near, far, kind) in [(2, 3, 'P'), (4, 5, 'P'), (4, 5, 'S'), (0, 1, 'R')] {
+        let (a, b) = (front(near, kind), front(far, kind));
+        for (r, arrival) in [a, b] {
+            assert!(
+                (arrival - r).abs() < 4.0 * dx,
+                "{kind}: {arrival} m for {r} m"
+            );
+        }
+        let ratio = (b.0 - a.0) / (b.1 - a.1);
+        assert!(
+            (ratio - 1.0).abs() < 0.03,
+            "{kind}: speed {ratio} of the exact"
+        );
+    }
+}
+
+/// `tsph plot` of a body draws the probes' histories and the chosen colour
+/// maps, and refuses a field the run does not have and a snapshot it did not
+/// take, with exit code 2.
+#[test]
+fn plot_draws_the_colour_maps_of_a_body() {
+    let (_dir, out) = run_shipped("plane_p_wave.toml");
+    tsph()
+        .arg("plot")
+        .arg(&out)
+        .args(["--field", "sxx", "--field", "mises", "--snapshot", "1"])
+        .assert()
+        .success();
+    for stem in ["probes", "map_sxx_1", "map_mises_1"] {
+        let png = std::fs::read(out.join(format!("{stem}.png"))).unwrap();
+        assert_eq!(&png[1..4], b"PNG", "{stem}");
+    }
+    assert!(!out.join("map_sxx_0.png").exists());
+    let svg = read(&out.join("map_sxx_1.svg"));
+    assert!(svg.contains("plane-p-wave: sxx at t = ") && svg.contains("sxx (Pa)"));
+    // One cell per real particle, besides the frame and the scale's steps.
+    assert!(
+        svg.matches("<rect").count() >= 1111,
+        "{}",
+        svg.matches("<rect").count()
+    );
+    let probes_svg = read(&out.join("probes.svg"));
+    assert!(probes_svg.contains("(0.5000, 0.0500) m") && probes_svg.contains("szz (Pa)"));
+    for (args, says) in [
+        (
+            ["--field", "sxz"],
+            "--field sxz: not a field of this run; accepted: vx, vy",
+        ),
+        (["--snapshot", "2"], "--snapshot 2:"),
+    ] {
+        tsph()
+            .arg("plot")
+            .arg(&out)
+            .args(args)
+            .assert()
+            .code(2)
+            .stderr(predicates::str::contains(says));
+    }
+}

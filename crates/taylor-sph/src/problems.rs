@@ -275,6 +275,7 @@ pub fn plane_p_wave() -> crate::scenario::PlaneScenario {
         body: BodySpec {
             size: [1.0, 0.1],
             particles: [101, 11],
+            remove: Vec::new(),
         },
         kernel: KernelSpec {
             h_over_dx: 0.6,
@@ -368,6 +369,7 @@ pub fn cantilever() -> crate::scenario::PlaneScenario {
         body: BodySpec {
             size: [0.2, 0.02],
             particles: [101, 11],
+            remove: Vec::new(),
         },
         kernel: KernelSpec {
             h_over_dx: 0.6,

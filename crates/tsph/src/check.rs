@@ -125,12 +125,17 @@ fn check_plane(args: CheckArgs) -> anyhow::Result<()> {
         plan.wave_speed,
         (stiffness.mu / elastic.density).sqrt()
     );
+    let removed = match s.body.remove.len() {
+        0 => String::new(),
+        1 => ", less 1 cut-out".to_string(),
+        n => format!(", less {n} cut-outs"),
+    };
     say!(
-        "body       {} m x {} m, {nx} x {ny} = {} real + {} virtual particles, dx = {dx:.6e} m, dy = {dy:.6e} m",
+        "body       {} m x {} m, {nx} x {ny} sites{removed}: {} real + {} virtual particles, dx = {dx:.6e} m, dy = {dy:.6e} m",
         s.body.size[0],
         s.body.size[1],
-        nx * ny,
-        (nx - 1) * (ny - 1)
+        sim.body().real.len(),
+        sim.body().virtual_.len()
     );
     let h = s.kernel.h_over_dx;
     say!(

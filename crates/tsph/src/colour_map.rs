@@ -2,7 +2,8 @@
 //! a filled cell of the lattice's spacing, centred on it, coloured on the
 //! scale drawn beside the body.
 //!
-//! A field that takes both signs is drawn on a diverging scale, blue through
+//! Where the body has no particle (a hole) the map is grey. A field that
+//! takes both signs is drawn on a diverging scale, blue through
 //! white to red, symmetric about zero, so that white is zero; any other field
 //! on viridis from its least to its largest value.
 
@@ -85,6 +86,8 @@ impl Scale {
     }
 }
 
+/// The colour of what is not the body.
+const VOID: RGBColor = RGBColor(190, 190, 190);
 const WIDTH: u32 = 900;
 /// The colour bar's width, with its tick labels (px).
 const BAR: u32 = 130;
@@ -171,6 +174,11 @@ impl ColourMap {
             .y_desc("y (m)")
             .label_style(("sans-serif", 14))
             .draw()?;
+        // Grey where the body has no particle: its holes and notches.
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(x0, y0), (x1, y1)],
+            VOID.filled(),
+        )))?;
         let [hx, hy] = self.cell.map(|c| c / 2.0);
         chart.draw_series(self.points.iter().map(|&([x, y], v)| {
             Rectangle::new(

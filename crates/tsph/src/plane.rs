@@ -9,7 +9,7 @@ use crate::scenario_file::ScenarioFile;
 use serde::Serialize;
 use taylor_sph::energy::EnergyAccount;
 use taylor_sph::scenario::PlaneScenario;
-use taylor_sph::{Plan, Records, Sample, Snapshot};
+use taylor_sph::{Records, Sample, Simulation, Snapshot};
 
 /// The columns of every sample file of a body.
 pub const COLUMNS: [&str; 9] = ["t", "x", "y", "vx", "vy", "sxx", "syy", "sxy", "szz"];
@@ -48,7 +48,8 @@ struct PlaneSummary<'a> {
     status: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
     error: Option<String>,
-    /// Real particles along x and y.
+    /// Sites of the lattice along x and y (the real particles of the whole
+    /// rectangle).
     particles: [usize; 2],
     real_particles: usize,
     virtual_particles: usize,
@@ -89,18 +90,18 @@ struct SnapshotSummary {
 impl<'a> PlaneSummary<'a> {
     fn new(
         s: &'a PlaneScenario,
-        plan: &Plan,
+        sim: &Simulation<2>,
         records: &Records<2>,
         files: &[(f64, String)],
     ) -> Self {
-        let [nx, ny] = s.body.particles;
+        let plan = sim.plan();
         PlaneSummary {
             name: s.name.as_deref(),
             status: "completed",
             error: None,
-            particles: [nx, ny],
-            real_particles: nx * ny,
-            virtual_particles: (nx - 1) * (ny - 1),
+            particles: s.body.particles,
+            real_particles: sim.body().real.len(),
+            virtual_particles: sim.body().virtual_.len(),
             h_over_dx: s.kernel.h_over_dx,
             spacing: s.spacing(),
             dt: plan.dt,
@@ -138,7 +139,7 @@ fn snapshot_file(k: usize, count: usize) -> String {
 fn write_vtk(
     out: &OutputDir,
     snapshots: &[Snapshot<2>],
-    particles: [usize; 2],
+    cells: &[[usize; 4]],
 ) -> anyhow::Result<Vec<(f64, String)>> {
     let dir = out.path().join("snapshots");
     let vtk = OutputDir::existing(&dir);
@@ -151,11 +152,10 @@ fn write_vtk(
         }
     }
     std::fs::create_dir_all(&dir)?;
-    let cells = crate::vtu::lattice_cells(particles);
     let mut files = Vec::new();
     for (k, snapshot) in snapshots.iter().enumerate() {
         let name = snapshot_file(k, snapshots.len());
-        vtk.write(&name, &crate::vtu::vtu(snapshot, &cells))?;
+        vtk.write(&name, &crate::vtu::vtu(snapshot, cells))?;
         files.push((snapshot.time, format!("snapshots/{name}")));
     }
     Ok(files)
@@ -171,8 +171,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     for name in RESULT_FILES {
         out.remove_stale(name)?;
     }
-    let files = write_vtk(&out, &records.snapshots, s.body.particles)?;
-    let mut summary = PlaneSummary::new(s, sim.plan(), records, &files);
+    // The lattice as the simulation built it, for the cells of the VTK files.
+    let (_, lattice) = s.lattice()?;
+    let files = write_vtk(&out, &records.snapshots, &lattice.cells)?;
+    let mut summary = PlaneSummary::new(s, sim, records, &files);
     summary.wall_seconds = outcome.wall_seconds;
     summary.probes = s
         .output

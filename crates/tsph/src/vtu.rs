@@ -9,19 +9,6 @@ use taylor_sph::Snapshot;
 /// VTK's cell type of a quadrilateral.
 const VTK_QUAD: u8 = 9;
 
-/// The quadrilateral cells of a lattice of `[nx, ny]` real particles numbered
-/// i + nx j, counter-clockwise.
-pub fn lattice_cells([nx, ny]: [usize; 2]) -> Vec<[usize; 4]> {
-    let mut cells = Vec::with_capacity((nx - 1) * (ny - 1));
-    for j in 0..ny - 1 {
-        for i in 0..nx - 1 {
-            let k = i + nx * j;
-            cells.push([k, k + 1, k + 1 + nx, k + nx]);
-        }
-    }
-    cells
-}
-
 /// One data array of `values`, `components` per point, in ASCII with every
 /// digit of each f64.
 fn data_array(out: &mut String, name: &str, components: usize, values: impl Iterator<Item = f64>) {
@@ -35,7 +22,8 @@ fn data_array(out: &mut String, name: &str, components: usize, values: impl Iter
     out.push_str("\n        </DataArray>\n");
 }
 
-/// The snapshot as a VTK unstructured grid on the cells `cells`: the point
+/// The snapshot as a VTK unstructured grid on the quadrilaterals `cells`
+/// (real particles, counter-clockwise: `taylor_sph::particles::Lattice`): the point
 /// data `velocity` (m/s, with a zero z component), `sxx`, `syy`, `sxy`, `szz`
 /// (Pa), `exx`, `eyy`, `exy` (tensor strain), `kappa` and `damage`.
 pub fn vtu(snapshot: &Snapshot<2>, cells: &[[usize; 4]]) -> Vec<u8> {
@@ -129,15 +117,4 @@ pub fn pvd(files: &[(f64, String)]) -> Vec<u8> {
     }
     out.push_str("  </Collection>\n</VTKFile>\n");
     out.into_bytes()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn lattice_cells_are_counter_clockwise_quadrilaterals() {
-        let cells = lattice_cells([3, 2]);
-        assert_eq!(cells, [[0, 1, 4, 3], [1, 2, 5, 4]]);
-    }
 }

@@ -10,6 +10,7 @@
 //! the same field the entry given later wins.
 
 use super::{Condition, History, Prescribed, Region};
+use crate::particles::HoleFaces;
 use serde::{Deserialize, Serialize};
 
 /// An edge of the rectangle [0, Lx] x [0, Ly].
@@ -166,22 +167,25 @@ pub struct EdgeParticles {
     pub length: f64,
     /// The particles, with their coordinate along the edge (m).
     pub particles: Vec<(usize, f64)>,
+    /// Whether the body goes on along the edge before and after each
+    /// particle: false at the edge's ends and where a notch interrupts it.
+    pub reaches: Vec<[bool; 2]>,
 }
 
 impl EdgeParticles {
     /// The particles of `[from, to]` with the length of the edge each
     /// represents there (m): the part of [s - ds/2, s + ds/2] inside the
-    /// segment and the edge, ds the spacing to the neighbours. A particle on a
-    /// segment's end has half its length there, so that segments meeting at a
-    /// particle share it.
+    /// segment and the edge, ds the spacing to the neighbours, where the body
+    /// goes on to them. A particle on a segment's end has half its length
+    /// there, so that segments meeting at a particle share it.
     fn on(&self, [from, to]: [f64; 2]) -> (Vec<usize>, Vec<f64>) {
-        let n = self.particles.len();
         let s = |k: usize| self.particles[k].1;
         let tol = ON_END_TOLERANCE * self.length;
         let mut chosen = (Vec::new(), Vec::new());
         for (k, &(i, x)) in self.particles.iter().enumerate() {
-            let lo = if k == 0 { x } else { 0.5 * (s(k - 1) + x) };
-            let hi = if k + 1 == n { x } else { 0.5 * (x + s(k + 1)) };
+            let [before, after] = self.reaches[k];
+            let lo = if before { 0.5 * (s(k - 1) + x) } else { x };
+            let hi = if after { 0.5 * (x + s(k + 1)) } else { x };
             let inside = hi.min(to) - lo.max(from);
             if x >= from - tol && x <= to + tol {
                 chosen.0.push(i);
@@ -197,7 +201,8 @@ impl EdgeParticles {
 #[derive(Debug, Clone, PartialEq)]
 pub struct EdgeRegions {
     /// The regions: first the free rest of each edge (the particles no entry
-    /// of that edge covers), then one per entry, in the entries' order.
+    /// of that edge covers), then the free faces of the holes, then one per
+    /// entry, in the entries' order.
     pub regions: Vec<Region<2>>,
     /// For each region and direction, the particles of the region where its
     /// condition in that direction holds.
@@ -209,9 +214,14 @@ pub struct EdgeRegions {
 pub struct Overlap(pub usize, pub usize);
 
 impl EdgeRegions {
-    /// The regions of `entries` on the edges `edges`, or the first pair of
-    /// entries whose segments of one edge overlap over more than a point.
-    pub fn new(entries: &[EdgeBoundary], edges: &[EdgeParticles]) -> Result<Self, Overlap> {
+    /// The regions of `entries` on the edges `edges`, with the holes' faces
+    /// `faces` free, or the first pair of entries whose segments of one edge
+    /// overlap over more than a point.
+    pub fn new(
+        entries: &[EdgeBoundary],
+        edges: &[EdgeParticles],
+        faces: &[HoleFaces],
+    ) -> Result<Self, Overlap> {
         let mut regions = Vec::new();
         for e in edges {
             let mine: Vec<(usize, [f64; 2])> = entries
@@ -251,6 +261,20 @@ impl EdgeRegions {
                 weights,
             ));
         }
+        for f in faces {
+            let key = format!(
+                "holes (normal {}{})",
+                sign(f.like.outward()),
+                ["x", "y"][f.like.axis()]
+            );
+            regions.push(region(
+                f.like,
+                &EdgeCondition::Free {},
+                &key,
+                f.particles.clone(),
+                f.lengths.clone(),
+            ));
+        }
         for (k, b) in entries.iter().enumerate() {
             let e = edges.iter().find(|e| e.edge == b.edge).expect("every edge");
             let (particles, weights) = e.on(b.segment.unwrap_or([0.0, e.length]));
@@ -288,6 +312,15 @@ impl EdgeRegions {
             }
         }
         all
+    }
+}
+
+/// "-" or "+": the sign of `v`.
+fn sign(v: f64) -> &'static str {
+    if v < 0.0 {
+        "-"
+    } else {
+        "+"
     }
 }
 
@@ -359,6 +392,7 @@ mod tests {
                 .enumerate()
                 .map(|(k, &i)| (i, k as f64))
                 .collect(),
+            reaches: vec![[false, true], [true, true], [true, false]],
         };
         vec![
             along(Edge::Left, [0, 3, 6]),
@@ -403,7 +437,7 @@ mod tests {
             entry(Edge::Left, None, pushed),
             entry(Edge::Bottom, None, EdgeCondition::Roller {}),
         ];
-        let r = EdgeRegions::new(&entries, &edges()).unwrap();
+        let r = EdgeRegions::new(&entries, &edges(), &[]).unwrap();
         // The corner (0, 0): vx from the left, vy from the roller; the shear
         // stress both claim loses to the velocities in both directions.
         assert_eq!(
@@ -427,7 +461,7 @@ mod tests {
     #[test]
     fn segments_share_the_particle_where_they_meet_and_may_not_overlap() {
         let load = |segment| entry(Edge::Top, Some(segment), EdgeCondition::Fixed {});
-        let r = EdgeRegions::new(&[load([0.0, 1.0])], &edges()).unwrap();
+        let r = EdgeRegions::new(&[load([0.0, 1.0])], &edges(), &[]).unwrap();
         let top_rest = &r.regions[3];
         assert_eq!(top_rest.particles, [7, 8]);
         assert_eq!(top_rest.weights, [0.5, 0.5]);
@@ -437,7 +471,7 @@ mod tests {
             (vec![6, 7], vec![0.5, 0.5])
         );
         assert_eq!(
-            EdgeRegions::new(&[load([0.0, 1.5]), load([1.0, 2.0])], &edges()),
+            EdgeRegions::new(&[load([0.0, 1.5]), load([1.0, 2.0])], &edges(), &[]),
             Err(Overlap(0, 1))
         );
     }

@@ -38,9 +38,16 @@ pub struct Stencils<const D: usize> {
 }
 
 /// The target whose stencil is the candidate for the uniform one: the middle
-/// index of a bar; in more dimensions, the target nearest the centroid of the
-/// targets (the middle index of a lattice may lie on its edge).
-fn middle_target<const D: usize>(targets: &ParticleSet<D>) -> usize {
+/// index of a bar; in more dimensions, of the targets nearest the centroid
+/// (the middle index of a lattice may lie on its edge), the nearest with the
+/// most neighbours, which `neighbours` counts: a hole at the centre puts the
+/// nearest on its face.
+fn middle_target<const D: usize>(
+    targets: &ParticleSet<D>,
+    neighbours: impl FnMut(usize) -> usize,
+) -> usize {
+    /// How many of the targets nearest the centroid are looked at.
+    const NEAREST: usize = 64;
     let n = targets.len();
     if D == 1 || n == 0 {
         return n / 2;
@@ -53,11 +60,21 @@ fn middle_target<const D: usize>(targets: &ParticleSet<D>) -> usize {
     }
     let distance =
         |p: &[f64; D]| -> f64 { p.iter().zip(&centre).map(|(x, c)| (x - c).powi(2)).sum() };
-    (0..n)
-        .min_by(|&a, &b| {
-            distance(&targets.positions[a]).total_cmp(&distance(&targets.positions[b]))
-        })
-        .unwrap_or(n / 2)
+    let mut order: Vec<usize> = (0..n).collect();
+    let by_distance = |a: &usize, b: &usize| {
+        distance(&targets.positions[*a])
+            .total_cmp(&distance(&targets.positions[*b]))
+            .then(a.cmp(b))
+    };
+    let nearest = NEAREST.min(n);
+    if nearest < n {
+        order.select_nth_unstable_by(nearest - 1, by_distance);
+    }
+    order.truncate(nearest);
+    order.sort_unstable_by(by_distance);
+    let counts: Vec<usize> = order.iter().copied().map(neighbours).collect();
+    let most = counts.iter().copied().max().unwrap_or(0);
+    order[counts.iter().position(|&c| c == most).unwrap_or(0)]
 }
 
 /// The parts of a range of targets, in or between the runs of the uniform
@@ -141,7 +158,16 @@ impl<const D: usize> Stencils<D> {
             Ok(())
         };
         // The candidate uniform stencil: that of the middle target.
-        let middle = middle_target(targets);
+        let middle = middle_target(targets, |target| {
+            let mut near = Vec::new();
+            grid.neighbours_within(
+                &sources.positions,
+                targets.positions[target],
+                radius,
+                &mut near,
+            );
+            near.len()
+        });
         let candidate = if targets.len() >= Uniform::<D>::MIN_TARGETS {
             let mut canonical = Self::empty();
             build_one(&mut canonical, middle)?;

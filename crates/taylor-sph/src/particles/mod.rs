@@ -2,9 +2,9 @@
 //! m_J / ρ_J of eq. 26), two interleaved sets per body.
 
 mod bar;
-mod rectangle;
+mod lattice;
 
-pub use rectangle::rectangle_edges;
+pub use lattice::{Cutout, HoleFaces, Lattice, Pinch};
 
 /// A set of particles in `D` dimensions: positions and the volumes
 /// Ω_J = m_J / ρ_J that weight each particle in the SPH sums (eq. 26).

@@ -9,6 +9,7 @@ use crate::boundary::{EdgeBoundary, EdgeCondition};
 use crate::dimension::{Dim, Dimension};
 use crate::initial::InitialRegion;
 use crate::material::{Material, Model};
+use crate::particles::{Body, Cutout, Lattice, Pinch};
 use serde::{Deserialize, Serialize};
 
 /// Everything that defines a run of a body in plane strain.
@@ -37,7 +38,8 @@ pub struct PlaneScenario {
     pub output: PlaneOutputSpec,
 }
 
-/// A rectangle [0, Lx] x [0, Ly] and its real particles.
+/// A rectangle [0, Lx] x [0, Ly], its real particles, and the shapes
+/// removed from it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct BodySpec {
@@ -46,6 +48,10 @@ pub struct BodySpec {
     /// Real particles along x and y, nx, ny >= 2: dx = Lx / (nx - 1),
     /// dy = Ly / (ny - 1).
     pub particles: [usize; 2],
+    /// Holes and notches: the cells whose centres they hold are removed
+    /// ([`Body::lattice`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub remove: Vec<Cutout>,
 }
 
 /// What a run of a body records.
@@ -71,6 +77,26 @@ impl PlaneScenario {
         let [lx, ly] = self.body.size;
         let [nx, ny] = self.body.particles;
         [lx / (nx - 1) as f64, ly / (ny - 1) as f64]
+    }
+
+    /// The body's particles and its lattice; refused where the cut-outs
+    /// leave a particle joined by two diagonal cells only, or no cell at all.
+    pub fn lattice(&self) -> Result<(Body<2>, Lattice), InputError> {
+        let (body, lattice) = Body::lattice(self.body.size, self.body.particles, &self.body.remove)
+            .map_err(|Pinch([x, y])| InputError::Invalid {
+                key: "body.remove".into(),
+                message: format!(
+                    "leaves the particle at ({x}, {y}) m joined to the body by two diagonal \
+                     cells only, where no gradient can be taken; move or resize the cut-outs"
+                ),
+            })?;
+        if body.virtual_.is_empty() {
+            return Err(InputError::Invalid {
+                key: "body.remove".into(),
+                message: "removes every cell of the body".into(),
+            });
+        }
+        Ok((body, lattice))
     }
 
     /// The P-wave speed c_p = sqrt((λ + 2μ) / ρ) (m/s).
@@ -122,6 +148,7 @@ impl PlaneScenario {
                 "nx ny must be below 2^32",
             ));
         }
+        self.check_cutouts()?;
         let h = self.kernel.h_over_dx;
         if !(h > MIN_H_OVER_DX && h <= MAX_H_OVER_DX) {
             return Err(out_of_range(
@@ -132,6 +159,41 @@ impl PlaneScenario {
                      past half the diagonal of a cell"
                 ),
             ));
+        }
+        Ok(())
+    }
+
+    fn check_cutouts(&self) -> Result<(), InputError> {
+        let [lx, ly] = self.body.size;
+        for (k, cut) in self.body.remove.iter().enumerate() {
+            let key = |f: &str| format!("body.remove[{k}].{f}");
+            let (lo, hi) = match cut {
+                Cutout::Rectangle { x, y } => {
+                    for (axis, range) in [("x", x), ("y", y)] {
+                        finite(&key(&format!("rectangle.{axis}[0]")), range[0])?;
+                        finite(&key(&format!("rectangle.{axis}[1]")), range[1])?;
+                        if range[0] >= range[1] {
+                            return Err(InputError::Invalid {
+                                key: key(&format!("rectangle.{axis}")),
+                                message: format!("[{}, {}] must be increasing", range[0], range[1]),
+                            });
+                        }
+                    }
+                    ([x[0], y[0]], [x[1], y[1]])
+                }
+                Cutout::Circle { centre, radius } => {
+                    finite(&key("circle.centre[0]"), centre[0])?;
+                    finite(&key("circle.centre[1]"), centre[1])?;
+                    positive(&key("circle.radius"), *radius)?;
+                    (centre.map(|c| c - radius), centre.map(|c| c + radius))
+                }
+            };
+            if hi[0] <= 0.0 || lo[0] >= lx || hi[1] <= 0.0 || lo[1] >= ly {
+                return Err(InputError::Invalid {
+                    key: format!("body.remove[{k}]"),
+                    message: format!("lies outside the body [0, {lx}] x [0, {ly}] m"),
+                });
+            }
         }
         Ok(())
     }

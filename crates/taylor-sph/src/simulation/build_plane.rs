@@ -9,7 +9,7 @@ use crate::boundary::{Condition, EdgeRegions, Overlap};
 use crate::dimension::{Dim, Dimension};
 use crate::initial::initial_fields;
 use crate::material::Model;
-use crate::particles::{rectangle_edges, Body};
+use crate::particles::Body;
 use crate::scenario::{InputError, PlaneScenario};
 use crate::scheme::{Problem, Scheme, TaylorScheme};
 use crate::state::State;
@@ -29,17 +29,19 @@ impl Simulation<2> {
     pub fn build_plane(scenario: &PlaneScenario, checks: &Checks) -> Result<Self, InputError> {
         let s = scenario;
         let plan = s.plan(checks.stability)?;
-        let body = Body::rectangle(s.body.size, s.body.particles);
-        let edges = rectangle_edges(s.body.size, s.body.particles, &body);
-        let regions =
-            EdgeRegions::new(&s.boundary, &edges).map_err(|Overlap(a, b)| InputError::Invalid {
+        let (body, lattice) = s.lattice()?;
+        let edges = lattice.edges(s.body.size, &body);
+        let faces = lattice.hole_faces();
+        let regions = EdgeRegions::new(&s.boundary, &edges, &faces).map_err(|Overlap(a, b)| {
+            InputError::Invalid {
                 key: format!("boundary[{b}].segment"),
                 message: format!(
                     "overlaps boundary[{a}] on the {} edge: segments of one edge may touch but not \
                      overlap",
                     s.boundary[b].edge.name()
                 ),
-            })?;
+            }
+        })?;
         let material = s.material.clone();
         let state = plane_state(s, &body, &regions);
         let bounds = runaway_bounds(s, &state, plan.t_end);
@@ -59,12 +61,7 @@ impl Simulation<2> {
             stencils(&body.real, &body.virtual_, h, &s.kernel)?,
         );
         let scheme = Scheme::Taylor(Box::new(TaylorScheme::new(problem, operators)));
-        let probes = s
-            .output
-            .probes
-            .iter()
-            .map(|&p| nearest(&body.real.positions, p))
-            .collect();
+        let probes = probe_particles(s, &body)?;
         Ok(Self {
             plan,
             body,
@@ -77,6 +74,34 @@ impl Simulation<2> {
             exact: None,
         })
     }
+}
+
+/// The real particle of each probe: the nearest to its point, which must lie
+/// within a cell's diagonal of it (not in a hole).
+fn probe_particles(s: &PlaneScenario, body: &Body<2>) -> Result<Vec<usize>, InputError> {
+    let [dx, dy] = s.spacing();
+    let reach = dx.hypot(dy);
+    let positions = &body.real.positions;
+    s.output
+        .probes
+        .iter()
+        .enumerate()
+        .map(|(k, &p)| {
+            let i = nearest(positions, p);
+            let [x, y] = positions[i];
+            if (x - p[0]).hypot(y - p[1]) > reach {
+                return Err(InputError::Invalid {
+                    key: format!("output.probes[{k}]"),
+                    message: format!(
+                        "({}, {}) m is not in the body: it lies in what `body.remove` takes \
+                         away, the nearest particle is at ({x}, {y}) m",
+                        p[0], p[1]
+                    ),
+                });
+            }
+            Ok(i)
+        })
+        .collect()
 }
 
 /// The index of the real particle nearest to `p` (the lowest on a tie).

@@ -297,11 +297,29 @@ fn in_two_dimensions_the_fused_step_equals_the_reference_step() {
 }
 
 /// A body of every edge condition (a velocity edge, a traction pulse on a
-/// segment, a roller, a free edge and its corners), built as a scenario is:
-/// the traction edges' normal gradients from the rates of their tractions,
-/// over blocks of the fused step, give the reference step's bits.
+/// segment, a roller, a free edge and its corners), built as a scenario is,
+/// whole and with a hole and a notch cut out: the traction edges' normal
+/// gradients from the rates of their tractions, over blocks of the fused
+/// step, give the reference step's bits.
 #[test]
 fn a_body_with_traction_edges_takes_the_reference_steps() {
+    use taylor_sph::particles::Cutout;
+    let cutouts = vec![
+        Cutout::Circle {
+            centre: [0.35, 0.22],
+            radius: 0.06,
+        },
+        Cutout::Rectangle {
+            x: [0.1, 0.14],
+            y: [0.0, 0.1],
+        },
+    ];
+    for remove in [Vec::new(), cutouts] {
+        body_with_traction_edges_takes_the_reference_steps(remove);
+    }
+}
+
+fn body_with_traction_edges_takes_the_reference_steps(remove: Vec<taylor_sph::particles::Cutout>) {
     use taylor_sph::boundary::{Edge, EdgeBoundary, EdgeCondition, History};
     use taylor_sph::formula::{Formula, Value};
     use taylor_sph::initial::InitialRegion;
@@ -310,7 +328,8 @@ fn a_body_with_traction_edges_takes_the_reference_steps() {
     let mut s = taylor_sph::problems::plane_p_wave();
     s.body.size = [0.6, 0.4];
     s.body.particles = [61, 41];
-    s.output.probes = vec![[0.3, 0.2]];
+    s.body.remove = remove;
+    s.output.probes = vec![[0.3, 0.1]];
     s.time.courant = Some(0.9);
     s.boundary = vec![
         EdgeBoundary {
@@ -356,7 +375,8 @@ fn a_body_with_traction_edges_takes_the_reference_steps() {
         assert_eq!(
             first_difference(sim.state(), &expected),
             None,
-            "step {step}"
+            "step {step}, {} cut-outs",
+            s.body.remove.len()
         );
     }
 }

@@ -96,6 +96,30 @@ fn bad_body_input_exits_2_names_the_key_and_writes_nothing() {
             "boundary[0].vx.value",
         ),
         ("courant = 1.0 ", "courant = 1.1 ", "time.courant"),
+        (
+            "particles = [101, 11]",
+            "particles = [101, 11]\n[[body.remove]]\ncircle = { centre = [0.5, 0.05], radius = -0.01 }",
+            "body.remove[0].circle.radius",
+        ),
+        (
+            "particles = [101, 11]",
+            "particles = [101, 11]\n[[body.remove]]\nrectangle = { x = [1.5, 2.0], y = [0.0, 0.1] }",
+            "body.remove[0]",
+        ),
+        // A probe in a hole.
+        (
+            "particles = [101, 11]",
+            "particles = [101, 11]\n[[body.remove]]\nrectangle = { x = [0.45, 0.55], y = [0.0, 0.1] }",
+            "output.probes[0]",
+        ),
+        // Two notches meeting at a corner leave a particle between two
+        // diagonal cells.
+        (
+            "particles = [101, 11]",
+            "particles = [101, 11]\n[[body.remove]]\nrectangle = { x = [0.2, 0.3], y = [0.0, 0.05] }\n\
+             [[body.remove]]\nrectangle = { x = [0.3, 0.4], y = [0.05, 0.1] }",
+            "body.remove",
+        ),
     ];
     let dir = tempfile::tempdir().unwrap();
     for (find, replace, key) in cases {
@@ -122,7 +146,7 @@ fn check_prints_the_plan_of_a_body() {
         .success();
     let stdout = String::from_utf8_lossy(&assert.get_output().stdout).to_string();
     assert!(
-        stdout.contains("101 x 11 = 1111 real + 1000 virtual particles"),
+        stdout.contains("101 x 11 sites: 1111 real + 1000 virtual particles"),
         "{stdout}"
     );
     assert!(
@@ -298,4 +322,67 @@ fn plot_draws_the_colour_maps_of_a_body() {
             .code(2)
             .stderr(predicates::str::contains(says));
     }
+}
+
+/// The plate with a hole as shipped (a = 5 cm = 10 dx, a sin^4 tension pulse
+/// of 1e5 Pa and 4 ms in uniaxial strain, rollers on the long sides). At the
+/// snapshot, the pulse's peak at the hole:
+/// - σxx above the hole, relative to its value at r = 3a, follows Kirsch's
+///   static solution for the load σxx, σyy = σxx/3 within 7 % from r = 1.5a
+///   to 3a (measured: +6.0 % at 1.5a, +2.3 % at 2a); nearer the staircase
+///   edge it falls short (1.94 at the edge against 2.667; docs/plane-strain.md);
+/// - the body is mirror-symmetric about y = 0.25 m to round-off (measured
+///   2.7e-14 of the largest |σxx| for σxx, σxy and ρ c_p vy);
+/// - the hole's faces are free: σyy = σxy = 0 at its top, σxx = σxy = 0 at its
+///   side, at every step.
+#[test]
+fn the_shipped_plate_with_hole_concentrates_stress_as_kirsch_away_from_the_edge() {
+    let (_dir, out) = run_shipped("plate_with_hole.toml");
+    let summary: serde_json::Value =
+        serde_json::from_str(&read(&out.join("summary.json"))).unwrap();
+    assert_eq!(summary["real_particles"], 20024);
+    let rows: Vec<Vec<f64>> = read(&out.join("snapshots.csv"))
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 20024);
+    let (dx, a, centre) = (0.005, 0.05, [0.5, 0.25]);
+    let site = |r: &[f64]| ((r[1] / dx).round() as i64, (r[2] / dx).round() as i64);
+    let by_site: std::collections::HashMap<(i64, i64), &Vec<f64>> =
+        rows.iter().map(|r| (site(r), r)).collect();
+    // Kirsch: σxx on the line above the hole under σxx = 1 and σyy = 1/3 far away.
+    let kirsch = |r: f64| {
+        let q = a * a / (r * r);
+        1.0 + 0.5 * q + 1.5 * q * q + (0.5 * q - 1.5 * q * q) / 3.0
+    };
+    let above = |r: f64| by_site[&(100, ((centre[1] + r) / dx).round() as i64)][5];
+    let reference = above(3.0 * a) / kirsch(3.0 * a);
+    for k in 0..=15 {
+        let r = 1.5 * a + k as f64 * dx;
+        let ratio = above(r) / reference / kirsch(r);
+        assert!((ratio - 1.0).abs() < 0.07, "r = {r}: {ratio}");
+    }
+    let largest = rows.iter().fold(0.0f64, |m, r| m.max(r[5].abs()));
+    let impedance = 2000.0 * (9.6e7f64 / 2000.0).sqrt();
+    for (&(i, j), r) in &by_site {
+        let mirror = by_site[&(i, 100 - j)];
+        for (value, sign) in [(5, 1.0), (7, -1.0)] {
+            assert!((r[value] - sign * mirror[value]).abs() < 1e-12 * largest);
+        }
+        assert!(impedance * (r[4] + mirror[4]).abs() < 1e-12 * largest);
+    }
+    let probes = probe_histories(&read(&out.join("probes.csv")));
+    let (top, side) = (&probes[0], &probes[1]);
+    assert_eq!((top.0, side.0), ([0.5, 0.3], [0.45, 0.25]));
+    assert!(top.1.iter().all(|q| q[6] == 0.0 && q[7] == 0.0));
+    assert!(side.1.iter().all(|q| q[5] == 0.0 && q[7] == 0.0));
+    // The VTK cells are the lattice's cells kept, on the particles kept.
+    let vtu_text = read(&out.join("snapshots/snapshot_0.vtu"));
+    let vtu = roxmltree::Document::parse(&vtu_text).unwrap();
+    let piece = vtu.descendants().find(|n| n.has_tag_name("Piece")).unwrap();
+    assert_eq!(piece.attribute("NumberOfPoints"), Some("20024"));
+    assert_eq!(piece.attribute("NumberOfCells"), Some("19684"));
+    let connectivity = array(&vtu, "connectivity");
+    assert!(connectivity.iter().all(|&k| k < 20024.0));
 }

@@ -202,6 +202,47 @@ pub fn collocated_amplification(h_over_dx: f64, courant: f64, order: u32) -> f64
     worst
 }
 
+/// The Courant numbers C = c_p dt / min(dx, dy) below which a body in plane
+/// strain with free corners stays stable, against Poisson's ratio ν, with
+/// nearest-neighbour stencils (h/dx = 0.6): a von Neumann analysis sees the
+/// interior only, whose limit is 1 (`../shared/design/2d.md`), and a corner
+/// where no velocity is prescribed lets a mode of the edges grow above a
+/// lower C.
+///
+/// Measured, not derived: squares of 11 by 11 and 21 by 21 particles with
+/// every edge free, started from a deterministic noise of velocity, run
+/// 14000 to 25000 steps; a run is unstable when its energy ends above a tenth
+/// of the initial one (a stable run damps the noise to 0.3-0.7 % of it), and
+/// the limit is bisected to 1/640. These are the lower ends of the brackets,
+/// the smaller of the two sizes (a 41 by 41 square at ν = 0.45 holds to
+/// 0.9906). A free edge between rollers, without free corners, is stable at
+/// C = 1 for ν up to 0.49. Below ν = 0 the limit is not measured: the value
+/// at 0 is taken. Test: `free_corners_lower_the_limit_below_one_as_measured`.
+const FREE_CORNER_LIMITS: [(f64, f64); 6] = [
+    (0.0, 0.998),
+    (0.25, 0.998),
+    (0.3, 0.998),
+    (0.3975, 0.9937),
+    (0.45, 0.981),
+    (0.49, 0.964),
+];
+
+/// The largest Courant number of a body with free corners at Poisson's ratio
+/// `nu` ([`FREE_CORNER_LIMITS`], linear between the measured ratios, held
+/// below the first and continued along the last two above the last).
+pub fn free_corner_limit(nu: f64) -> f64 {
+    let table = &FREE_CORNER_LIMITS;
+    if nu <= table[0].0 {
+        return table[0].1;
+    }
+    let k = table
+        .windows(2)
+        .position(|w| nu <= w[1].0)
+        .unwrap_or(table.len() - 2);
+    let ((n0, c0), (n1, c1)) = (table[k], table[k + 1]);
+    c0 + (c1 - c0) * (nu - n0) / (n1 - n0)
+}
+
 /// The largest Courant number for which `amplification(C) <= 1 + 1e-12`, by
 /// bisection on [0, `upper`]; `upper` itself if stable there.
 pub fn stability_limit(amplification: impl Fn(f64) -> f64, upper: f64) -> f64 {
@@ -224,6 +265,15 @@ pub fn stability_limit(amplification: impl Fn(f64) -> f64, upper: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_free_corner_limit_interpolates_the_measured_ratios() {
+        assert_eq!(free_corner_limit(-0.5), 0.998);
+        assert!((free_corner_limit(0.3975) - 0.9937).abs() < 1e-12);
+        assert!((free_corner_limit(0.47) - 0.9725).abs() < 1e-12);
+        // Beyond 0.49, along the last two: 0.964 - 0.425 * 0.01.
+        assert!((free_corner_limit(0.5) - 0.95975).abs() < 1e-12);
+    }
 
     #[test]
     fn nearest_neighbour_taylor_sph_is_lax_wendroff_stable_up_to_courant_one() {

@@ -178,14 +178,24 @@ fn check_plane(args: CheckArgs) -> anyhow::Result<()> {
         plan.t_end
     );
     say!("memory     about {} (solver)", bytes(sim.solver_bytes()));
-    let verdict = if plan.courant > 1.0 + 1e-12 {
-        "UNSTABLE: C > 1; accepted only because of --allow-unstable".to_string()
-    } else {
+    let limit = plan.courant_limit;
+    let which = if limit < 1.0 {
         format!(
-            "C = {:.4} <= 1, the interior's limit with nearest-neighbour stencils \
-             (docs/theory.md); free edges meeting at a corner can lower it",
+            "the limit of a body with free corners at nu = {} (docs/plane-strain.md)",
+            elastic.poisson()
+        )
+    } else {
+        "the interior's limit with nearest-neighbour stencils; no free corner lowers it \
+         (docs/plane-strain.md)"
+            .to_string()
+    };
+    let verdict = if plan.courant > limit + 1e-12 {
+        format!(
+            "UNSTABLE: C = {:.4} > {limit:.4}, {which}; accepted only because of --allow-unstable",
             plan.courant
         )
+    } else {
+        format!("C = {:.4} <= {limit:.4}, {which}", plan.courant)
     };
     say!("stability  {verdict}");
     Ok(())

@@ -1,13 +1,16 @@
 //! A lower bound on the memory of a run, so that a run that cannot fit is
 //! refused before it allocates anything.
 
-use super::{InputError, Plan, Scenario};
+use super::{InputError, Plan, PlaneScenario, Scenario};
+use crate::state::State;
 
-/// What a run holds at least, in bytes ([`Scenario::memory_needed`]).
+/// What a run holds at least, in bytes ([`Scenario::memory_needed`],
+/// [`PlaneScenario::memory_needed`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MemoryNeed {
-    /// The bar: [`BAR_BYTES_PER_PARTICLE`] per real particle.
-    pub bar: f64,
+    /// The particles: [`BAR_BYTES_PER_PARTICLE`] per real particle of a bar,
+    /// [`body_bytes_per_particle`] of a body.
+    pub particles: f64,
     /// The probe histories: one sample per probe and step, from step 0.
     pub probes: f64,
     /// The snapshots: one sample per real particle each.
@@ -17,7 +20,7 @@ pub struct MemoryNeed {
 impl MemoryNeed {
     /// All parts together.
     pub fn total(&self) -> f64 {
-        self.bar + self.probes + self.snapshots
+        self.particles + self.probes + self.snapshots
     }
 }
 
@@ -30,6 +33,75 @@ pub const BAR_BYTES_PER_PARTICLE: f64 = {
     (2 * (5 * size_of::<f64>() + size_of::<bool>()) + size_of::<f64>()) as f64
 };
 
+/// The bytes per real particle that any body in plane strain holds at least:
+/// two states (at t^n and the one being built for t^{n+1}) and the position.
+pub fn body_bytes_per_particle() -> f64 {
+    (2 * State::<2>::zeros(1).heap_bytes() + std::mem::size_of::<[f64; 2]>()) as f64
+}
+
+/// What the run needs of a scenario whose particles are `particles` (the
+/// key, its value and the noun of the message: "the bar"), `probes` and
+/// `snapshots` long.
+struct Parts<'a> {
+    particles: (&'a str, String, &'a str),
+    probes: usize,
+    snapshots: usize,
+}
+
+/// Refuses a run whose `runs` at once need more than `available` bytes,
+/// naming the key of the largest part of the need.
+fn refuse_beyond(
+    need: MemoryNeed,
+    parts: Parts,
+    plan: &Plan,
+    available: f64,
+    runs: usize,
+) -> Result<(), InputError> {
+    let total = runs as f64 * need.total();
+    if total <= available {
+        return Ok(());
+    }
+    let (key, value, noun) = parts.particles;
+    let parts = [
+        (need.particles, key, value),
+        (
+            need.probes,
+            "output.probes",
+            format!("{} probes", parts.probes),
+        ),
+        (
+            need.snapshots,
+            "output.snapshots",
+            format!("{} snapshots", parts.snapshots),
+        ),
+    ];
+    let (_, key, value) = parts
+        .into_iter()
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .expect("three parts");
+    let gb = |bytes: f64| format!("{:.1} GB", bytes / 1e9);
+    let at_once = if runs > 1 {
+        format!(", {runs} runs at once")
+    } else {
+        String::new()
+    };
+    Err(InputError::Invalid {
+        key: key.to_string(),
+        message: format!(
+            "{value}: the run needs at least {} of memory ({noun} {}, the probe histories {} over \
+             {} steps, the snapshots {}{at_once}), more than the {} available; use fewer particles, \
+             probes, steps or snapshots{}",
+            gb(total),
+            gb(need.particles),
+            gb(need.probes),
+            plan.steps,
+            gb(need.snapshots),
+            gb(available),
+            if runs > 1 { ", or fewer --jobs" } else { "" }
+        ),
+    })
+}
+
 impl Scenario {
     /// A lower bound on the memory a run of this scenario with `plan` holds at
     /// once, by part: a caller can refuse a run that cannot fit before it
@@ -38,7 +110,7 @@ impl Scenario {
         let sample = std::mem::size_of::<crate::records::Sample<1>>() as f64;
         let n = self.bar.particles as f64;
         MemoryNeed {
-            bar: n * BAR_BYTES_PER_PARTICLE,
+            particles: n * BAR_BYTES_PER_PARTICLE,
             probes: (plan.steps + 1) as f64 * self.output.probes.len() as f64 * sample,
             snapshots: self.output.snapshots.len() as f64 * n * sample,
         }
@@ -47,49 +119,40 @@ impl Scenario {
     /// Refuses the run if `runs` runs of it at once need more than
     /// `available` bytes, naming the key of the largest part of the need.
     pub fn check_memory(&self, plan: &Plan, available: f64, runs: usize) -> Result<(), InputError> {
-        let need = self.memory_needed(plan);
-        let total = runs as f64 * need.total();
-        if total <= available {
-            return Ok(());
-        }
-        let parts = [
-            (need.bar, "bar.particles", self.bar.particles.to_string()),
-            (
-                need.probes,
-                "output.probes",
-                format!("{} probes", self.output.probes.len()),
-            ),
-            (
-                need.snapshots,
-                "output.snapshots",
-                format!("{} snapshots", self.output.snapshots.len()),
-            ),
-        ];
-        let (_, key, value) = parts
-            .into_iter()
-            .max_by(|a, b| a.0.total_cmp(&b.0))
-            .expect("three parts");
-        let gb = |bytes: f64| format!("{:.1} GB", bytes / 1e9);
-        let at_once = if runs > 1 {
-            format!(", {runs} runs at once")
-        } else {
-            String::new()
+        let parts = Parts {
+            particles: ("bar.particles", self.bar.particles.to_string(), "the bar"),
+            probes: self.output.probes.len(),
+            snapshots: self.output.snapshots.len(),
         };
-        Err(InputError::Invalid {
-            key: key.to_string(),
-            message: format!(
-                "{value}: the run needs at least {} of memory (the bar {}, the probe histories {} over \
-                 {} steps, the snapshots {}{at_once}), more than the {} available; use fewer particles, \
-                 probes, steps or snapshots{}",
-                gb(total),
-                gb(need.bar),
-                gb(need.probes),
-                plan.steps,
-                gb(need.snapshots),
-                gb(available),
-                if runs > 1 { ", or fewer --jobs" } else { "" }
-            ),
-        })
+        refuse_beyond(self.memory_needed(plan), parts, plan, available, runs)
+    }
+}
+
+impl PlaneScenario {
+    /// A lower bound on the memory a run of this body with `plan` holds at
+    /// once, by part, counting every site of the lattice (cut-outs are not
+    /// subtracted: a bound that needs no lattice built).
+    pub fn memory_needed(&self, plan: &Plan) -> MemoryNeed {
+        let sample = std::mem::size_of::<crate::records::Sample<2>>() as f64;
+        let [nx, ny] = self.body.particles;
+        let n = nx as f64 * ny as f64;
+        MemoryNeed {
+            particles: n * body_bytes_per_particle(),
+            probes: (plan.steps + 1) as f64 * self.output.probes.len() as f64 * sample,
+            snapshots: self.output.snapshots.len() as f64 * n * sample,
+        }
+    }
+
+    /// Refuses the run if `runs` runs of it at once need more than
+    /// `available` bytes, naming the key of the largest part of the need.
+    pub fn check_memory(&self, plan: &Plan, available: f64, runs: usize) -> Result<(), InputError> {
+        let [nx, ny] = self.body.particles;
+        let parts = Parts {
+            particles: ("body.particles", format!("[{nx}, {ny}]"), "the body"),
+            probes: self.output.probes.len(),
+            snapshots: self.output.snapshots.len(),
+        };
+        refuse_beyond(self.memory_needed(plan), parts, plan, available, runs)
     }
 }
 
@@ -131,6 +194,27 @@ mod tests {
             text.contains("2 runs at once") && text.contains("--jobs"),
             "{text}"
         );
+    }
+
+    #[test]
+    fn a_body_beyond_the_available_memory_is_refused_naming_its_particles() {
+        let mut s = crate::problems::plane_p_wave();
+        s.body.particles = [60_000, 60_000];
+        s.time.end = 1e-9;
+        s.output = Default::default();
+        let plan = s.plan(Default::default()).unwrap();
+        // Two states of 2 + 4 + 3 + 2 f64 and a flag (an elastic state holds
+        // no material rates), and a position: 2 * 89 + 16 bytes, at 3.6e9 sites.
+        assert_eq!(body_bytes_per_particle(), 194.0);
+        let err = s.check_memory(&plan, 5e11, 1).unwrap_err();
+        assert_eq!(err.key(), "body.particles");
+        let text = err.to_string();
+        assert!(
+            text.contains("[60000, 60000]: the run needs at least 698.4 GB"),
+            "{text}"
+        );
+        assert!(text.contains("(the body 698.4 GB,"), "{text}");
+        assert!(s.check_memory(&plan, 8e11, 1).is_ok());
     }
 
     #[test]

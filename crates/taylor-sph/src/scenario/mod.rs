@@ -9,7 +9,7 @@ mod memory;
 mod plane;
 mod validate;
 
-pub use memory::{MemoryNeed, BAR_BYTES_PER_PARTICLE};
+pub use memory::{body_bytes_per_particle, MemoryNeed, BAR_BYTES_PER_PARTICLE};
 pub use plane::{BodySpec, PlaneOutputSpec, PlaneScenario};
 pub use validate::{Stability, MAX_H_OVER_DX, MIN_H_OVER_DX};
 
@@ -190,6 +190,11 @@ pub struct Plan {
     pub steps: u64,
     /// Time of the last step (s).
     pub t_end: f64,
+    /// The largest Courant number the scheme is stable at here: 1, the
+    /// interior's limit with nearest-neighbour stencils, or the lower limit of
+    /// a body with free corners ([`crate::stability::free_corner_limit`]).
+    #[serde(skip)]
+    pub courant_limit: f64,
 }
 
 /// Relative tolerance within which a requested time counts as a step time.

@@ -126,6 +126,7 @@ impl PlaneScenario {
             wave_speed: c,
             steps,
             t_end: steps as f64 * dt,
+            courant_limit: 1.0,
         })
     }
 

@@ -129,6 +129,7 @@ impl Scenario {
             wave_speed: self.material.wave_speed(),
             steps,
             t_end: steps as f64 * dt,
+            courant_limit: 1.0,
         })
     }
 

@@ -5,13 +5,14 @@
 
 use super::build::{after_start, stencils, Checks, RUNAWAY_FACTOR};
 use super::Simulation;
-use crate::boundary::{Condition, EdgeRegions, Overlap};
+use crate::boundary::{Condition, EdgeRegions, Field, Overlap};
 use crate::dimension::{Dim, Dimension};
 use crate::initial::initial_fields;
 use crate::material::Model;
-use crate::particles::Body;
-use crate::scenario::{InputError, PlaneScenario};
+use crate::particles::{Body, Lattice};
+use crate::scenario::{InputError, Plan, PlaneScenario, Stability};
 use crate::scheme::{Problem, Scheme, TaylorScheme};
+use crate::stability::free_corner_limit;
 use crate::state::State;
 
 impl TryFrom<&PlaneScenario> for Simulation<2> {
@@ -28,7 +29,10 @@ impl Simulation<2> {
     /// its particles, boundary regions, operators and initial state.
     pub fn build_plane(scenario: &PlaneScenario, checks: &Checks) -> Result<Self, InputError> {
         let s = scenario;
-        let plan = s.plan(checks.stability)?;
+        let mut plan = s.plan(checks.stability)?;
+        if let Some(memory) = checks.memory {
+            s.check_memory(&plan, memory.available, memory.runs)?;
+        }
         let (body, lattice) = s.lattice()?;
         let edges = lattice.edges(s.body.size, &body);
         let faces = lattice.hole_faces();
@@ -42,6 +46,10 @@ impl Simulation<2> {
                 ),
             }
         })?;
+        if let Some(corner) = free_corner(&lattice, &regions) {
+            plan.courant_limit = free_corner_limit(s.material.elastic().poisson());
+            check_free_corner(s, &plan, checks.stability, body.real.positions[corner])?;
+        }
         let material = s.material.clone();
         let state = plane_state(s, &body, &regions);
         let bounds = runaway_bounds(s, &state, plan.t_end);
@@ -74,6 +82,51 @@ impl Simulation<2> {
             exact: None,
         })
     }
+}
+
+/// The first free corner of a body: a real particle with one cell (at a
+/// convex corner of the rectangle or of a hole's staircase) where no velocity
+/// component is prescribed.
+fn free_corner(lattice: &Lattice, regions: &EdgeRegions) -> Option<usize> {
+    let moved: std::collections::BTreeSet<usize> = regions
+        .prescribed()
+        .iter()
+        .filter(|p| matches!(p.field, Field::Velocity(_)))
+        .flat_map(|p| p.particles.iter().copied())
+        .collect();
+    (0..lattice.around.len()).find(|&i| lattice.around[i].count_ones() == 1 && !moved.contains(&i))
+}
+
+/// Refuses a Courant number above the limit of a body with free corners
+/// ([`free_corner_limit`]), unless `stability` allows it; `corner` is where
+/// the first free corner is (m).
+fn check_free_corner(
+    s: &PlaneScenario,
+    plan: &Plan,
+    stability: Stability,
+    [x, y]: [f64; 2],
+) -> Result<(), InputError> {
+    let limit = plan.courant_limit;
+    if plan.courant <= limit + 1e-12 || stability == Stability::AllowUnstable {
+        return Ok(());
+    }
+    let key = if s.time.courant.is_some() {
+        "time.courant"
+    } else {
+        "time.dt"
+    };
+    Err(InputError::Invalid {
+        key: key.into(),
+        message: format!(
+            "gives C = {:.4}, above {limit:.4}, the limit of a body with free corners at nu = {} \
+             (corners where no velocity is prescribed, the first at ({x}, {y}) m): a mode of the \
+             edges grows there (docs/plane-strain.md, Stability); use `time.courant` <= {limit:.4} \
+             or `time.dt` <= {:.6e} s, or --allow-unstable",
+            plan.courant,
+            s.material.elastic().poisson(),
+            limit * plan.dt / plan.courant
+        ),
+    })
 }
 
 /// The real particle of each probe: the nearest to its point, which must lie

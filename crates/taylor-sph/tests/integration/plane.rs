@@ -355,3 +355,73 @@ fn the_cantilever_plate_period_converges_on_thin_plate_theory() {
     let ratio = (periods[0] - periods[1]) / (periods[1] - periods[2]);
     assert!(ratio > 2.5, "{periods:?}: ratio {ratio}");
 }
+
+/// A square of 21 by 21 particles with every edge free (four free corners),
+/// ν = 0.45, started from a deterministic noise of velocity, to t = 0.69 s.
+/// Whether it grows: a step diverges, or the sum of v² ends above its start.
+fn free_square_grows(courant: f64) -> bool {
+    use taylor_sph::formula::{Formula, Value};
+    use taylor_sph::initial::InitialRegion;
+    let mut s = plane_p_wave();
+    s.body.size = [0.2, 0.2];
+    s.body.particles = [21, 21];
+    s.boundary.clear();
+    s.output = Default::default();
+    let taylor_sph::material::Material::Elastic(elastic) = &mut s.material else {
+        panic!("elastic");
+    };
+    elastic.poisson_ratio = Some(0.45);
+    s.time.courant = Some(courant);
+    s.time.end = 0.69;
+    let formula = |f: &str| Value::Formula(Formula::parse(f).unwrap());
+    s.initial = vec![InitialRegion {
+        vx: formula("1e-3 * cos(1790 * x - 830 * y)"),
+        vy: formula("1e-3 * sin(1370 * x + 2510 * y) * cos(3110 * x * y)"),
+        ..InitialRegion::default()
+    }];
+    let checks = taylor_sph::Checks {
+        stability: taylor_sph::scenario::Stability::AllowUnstable,
+        memory: None,
+    };
+    let mut sim = Simulation::build_plane(&s, &checks).unwrap();
+    assert!((sim.plan().courant_limit - 0.981).abs() < 1e-12);
+    let squares = |sim: &Simulation<2>| -> f64 {
+        sim.state().velocity().iter().flatten().map(|v| v * v).sum()
+    };
+    let start = squares(&sim);
+    for _ in 0..sim.plan().steps {
+        if sim.step().is_err() {
+            return true;
+        }
+    }
+    squares(&sim) > start
+}
+
+/// The free-corner limit of `stability::free_corner_limit` at ν = 0.45
+/// (0.981, from the measured brackets [0.981, 0.983] at 11 by 11 and
+/// [0.9875, 0.989] at 21 by 21): the free square holds at that Courant number
+/// over its 27400 steps and grows at C = 1, where the interior alone would
+/// be stable (it diverges there within 400 steps). The guard refuses
+/// C = 0.99 for it unless the stability check is off.
+#[test]
+fn free_corners_lower_the_limit_below_one_as_measured() {
+    assert!(!free_square_grows(0.981));
+    assert!(free_square_grows(1.0));
+    let mut s = plane_p_wave();
+    s.boundary.clear();
+    let taylor_sph::material::Material::Elastic(elastic) = &mut s.material else {
+        panic!("elastic");
+    };
+    elastic.poisson_ratio = Some(0.45);
+    s.time.courant = Some(0.99);
+    let Err(err) = Simulation::try_from(&s) else {
+        panic!("refused");
+    };
+    assert_eq!(err.key(), "time.courant");
+    assert!(err
+        .to_string()
+        .contains("above 0.9810, the limit of a body with free corners"));
+    // The shipped plane P wave, whose free end meets rollers, keeps C = 1.
+    let p_wave = Simulation::try_from(&plane_p_wave()).unwrap();
+    assert_eq!(p_wave.plan().courant_limit, 1.0);
+}

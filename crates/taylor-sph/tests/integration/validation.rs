@@ -122,10 +122,10 @@ fn the_memory_a_run_needs_counts_the_bar_the_probes_at_every_step_and_the_snapsh
     let plan = s.plan(Default::default()).unwrap();
     assert_eq!(plan.steps, 775);
     let need = s.memory_needed(&plan);
-    assert_eq!(need.bar, 201.0 * 90.0);
+    assert_eq!(need.particles, 201.0 * 90.0);
     assert_eq!(need.probes, 776.0 * 3.0 * 56.0);
     assert_eq!(need.snapshots, 8.0 * 201.0 * 56.0);
-    assert_eq!(need.total(), need.bar + need.probes + need.snapshots);
+    assert_eq!(need.total(), need.particles + need.probes + need.snapshots);
     // A lower bound: the bar a simulation holds is at least its two states.
     let sim = Simulation::try_from(&s).unwrap();
     let state = sim.state();
@@ -137,7 +137,7 @@ fn the_memory_a_run_needs_counts_the_bar_the_probes_at_every_step_and_the_snapsh
         state.damage(),
     ];
     let one_state = fields.iter().map(|f| 8 * f.len()).sum::<usize>() + state.failed().len();
-    assert!(need.bar <= (2 * one_state + 8 * 201) as f64);
+    assert!(need.particles <= (2 * one_state + 8 * 201) as f64);
 }
 
 #[test]

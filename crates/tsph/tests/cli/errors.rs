@@ -445,6 +445,30 @@ fn a_bar_too_large_for_the_memory_is_refused_before_it_is_built() {
     }
 }
 
+/// A body of 3.6e9 sites needs at least 698 GB (194 bytes a site): refused
+/// with the key `body.particles` before anything is built or written.
+#[test]
+fn a_body_too_large_for_the_memory_is_refused_before_it_is_built() {
+    let meminfo = std::fs::read_to_string("/proc/meminfo").unwrap_or_default();
+    if meminfo.is_empty() || available_kb(&meminfo) > 6.0e8 {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    tsph()
+        .args(["run", crate::scenario("plane_p_wave.toml").to_str().unwrap()])
+        .args(["--set", "body.particles=[60000, 60000]"])
+        .args(["--set", "output.snapshots=[]", "--set", "time.end=1e-6"])
+        .args(["-q", "--out"])
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(contains(
+            "`body.particles`: [60000, 60000]: the run needs at least 698.4 GB of memory (the body 698.4 GB,",
+        ));
+    assert!(!out.exists());
+}
+
 fn available_kb(meminfo: &str) -> f64 {
     meminfo
         .lines()

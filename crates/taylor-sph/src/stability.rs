@@ -218,7 +218,7 @@ pub fn collocated_amplification(h_over_dx: f64, courant: f64, order: u32) -> f64
 /// 0.9906). A free edge between rollers, without free corners, is stable at
 /// C = 1 for ν up to 0.49. Below ν = 0 the limit is not measured: the value
 /// at 0 is taken. Test: `free_corners_lower_the_limit_below_one_as_measured`.
-const FREE_CORNER_LIMITS: [(f64, f64); 6] = [
+pub const FREE_CORNER_LIMITS: [(f64, f64); 6] = [
     (0.0, 0.998),
     (0.25, 0.998),
     (0.3, 0.998),

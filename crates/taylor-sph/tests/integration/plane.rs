@@ -425,3 +425,102 @@ fn free_corners_lower_the_limit_below_one_as_measured() {
     let p_wave = Simulation::try_from(&plane_p_wave()).unwrap();
     assert_eq!(p_wave.plan().courant_limit, 1.0);
 }
+
+/// A smooth plane P wave travelling along n = (cos θ, sin θ) through the unit
+/// square: g'(ξ) = A exp(-(ξ - ξ0)² / w²), ξ = n·x - c_p t, with
+/// v = -c_p n g' and σ = g' (λ I + 2μ n n), σzz = λ g' (plane strain). It
+/// starts 0.125 m before the centre along n and runs 0.25 m at C = 0.5; the
+/// edges are free, and what they scatter travels at most c_p t = 0.25 m, so
+/// the square [0.3, 0.7]² sees the plane wave alone. Returns the relative L2
+/// error of the velocity there and the pulse's position error along n
+/// (m; the centroid of |v|², positive ahead of the exact one).
+fn oblique_wave(theta: f64, nx: usize) -> (f64, f64) {
+    use taylor_sph::formula::{Formula, Value};
+    use taylor_sph::initial::InitialRegion;
+    let (rho, e, nu): (f64, f64, f64) = (2000.0, 8.0e7, 0.3);
+    let lambda = e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+    let mu = e / (2.0 * (1.0 + nu));
+    let c = ((lambda + 2.0 * mu) / rho).sqrt();
+    let (nx_, ny_) = (theta.cos(), theta.sin());
+    let (amplitude, width) = (1e-4, 0.08);
+    let xi0 = 0.5 * (nx_ + ny_) - 0.125;
+    let mut s = plane_p_wave();
+    s.body.size = [1.0, 1.0];
+    s.body.particles = [nx, nx];
+    s.boundary.clear();
+    s.output = Default::default();
+    s.time.courant = Some(0.5);
+    s.time.end = 0.25 / c;
+    let pulse = format!(
+        "{amplitude:?} * exp(-(({nx_:?} * x + {ny_:?} * y - {xi0:?})^2) / {:?})",
+        width * width
+    );
+    let f = |coefficient: f64| {
+        Value::Formula(Formula::parse(&format!("{coefficient:?} * {pulse}")).unwrap())
+    };
+    s.initial = vec![InitialRegion {
+        vx: f(-c * nx_),
+        vy: f(-c * ny_),
+        sxx: f(lambda + 2.0 * mu * nx_ * nx_),
+        syy: f(lambda + 2.0 * mu * ny_ * ny_),
+        sxy: f(2.0 * mu * nx_ * ny_),
+        szz: f(lambda),
+        ..Default::default()
+    }];
+    let mut sim = Simulation::try_from(&s).expect("valid body");
+    sim.run(|_, _| {}).expect("stable");
+    let t = sim.state().time;
+    let (mut error, mut norm, mut moment, mut mass, mut exact_moment) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for (i, p) in sim.body().real.positions.iter().enumerate() {
+        if !(0.3..=0.7).contains(&p[0]) || !(0.3..=0.7).contains(&p[1]) {
+            continue;
+        }
+        let w = sim.body().weights[i];
+        let xi = nx_ * p[0] + ny_ * p[1];
+        let g = amplitude * (-(xi - c * t - xi0).powi(2) / (width * width)).exp();
+        let exact = [-c * nx_ * g, -c * ny_ * g];
+        let v = [sim.state().velocity()[0][i], sim.state().velocity()[1][i]];
+        let speed2 = v[0] * v[0] + v[1] * v[1];
+        let exact2 = exact[0] * exact[0] + exact[1] * exact[1];
+        for d in 0..2 {
+            error += w * (v[d] - exact[d]).powi(2);
+        }
+        norm += w * exact2;
+        moment += w * speed2 * xi;
+        mass += w * speed2;
+        exact_moment += w * exact2 * xi;
+    }
+    ((error / norm).sqrt(), moment / mass - exact_moment / norm)
+}
+
+/// The oblique smooth plane wave at 0, 22.5 and 45 degrees converges at
+/// second order in the relative L2 error of the velocity over nx = 81, 161,
+/// 321 (C = 0.5, h/dx = 0.6, w = 6.4 to 25.6 dx; measured orders 1.98 to
+/// 2.01), and the pulse lags the exact one by a distance that falls at
+/// second order too, 1.3 times longer at 45 degrees than along an axis
+/// (printed; docs/plane-strain.md tabulates it against the angle).
+#[test]
+fn an_oblique_plane_wave_converges_at_second_order_at_every_angle() {
+    for degrees in [0.0f64, 22.5, 45.0] {
+        let runs: Vec<(f64, f64)> = [81, 161, 321]
+            .iter()
+            .map(|&n| oblique_wave(degrees.to_radians(), n))
+            .collect();
+        let errors: Vec<f64> = runs.iter().map(|r| r.0).collect();
+        let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
+        let lags: Vec<f64> = runs.iter().map(|r| r.1).collect();
+        println!(
+            "oblique {degrees} deg: errors {errors:?}, orders {orders:?}, position errors {lags:?}"
+        );
+        for order in &orders {
+            assert!(
+                *order >= 1.9,
+                "{degrees} deg: orders {orders:?}, errors {errors:?}"
+            );
+        }
+        for pair in lags.windows(2) {
+            assert!(pair[0] < 0.0 && pair[1] < 0.0, "{degrees} deg: {lags:?}");
+            assert!((pair[0] / pair[1]).log2() >= 1.9, "{degrees} deg: {lags:?}");
+        }
+    }
+}

@@ -7,7 +7,7 @@
 //! white to red, symmetric about zero, so that white is zero; any other field
 //! on viridis from its least to its largest value.
 
-use crate::plot::{image_png, register_font, tick};
+use crate::plot::{register_font, tick, write_picture, Picture};
 use anyhow::anyhow;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -88,7 +88,6 @@ impl Scale {
 
 /// The colour of what is not the body.
 const VOID: RGBColor = RGBColor(190, 190, 190);
-const WIDTH: u32 = 900;
 /// The colour bar's width, with its tick labels (px).
 const BAR: u32 = 130;
 /// What the caption and the axes take around the body (px).
@@ -97,24 +96,7 @@ const FRAME: (u32, u32) = (24 + 60, 24 + 40 + 45);
 impl ColourMap {
     /// Writes `dir/stem.svg` and `dir/stem.png`, each whole.
     pub fn write(&self, dir: &Path, stem: &str) -> anyhow::Result<()> {
-        let out = crate::output::OutputDir::existing(dir);
-        let (width, height) = self.size();
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, (width, height)).into_drawing_area();
-            self.draw(&root)?;
-            root.present()
-                .map_err(|e| anyhow!("cannot draw the SVG: {e}"))?;
-        }
-        out.write(&format!("{stem}.svg"), svg.as_bytes())?;
-        let mut pixels = vec![0u8; (width * height * 3) as usize];
-        {
-            let root = BitMapBackend::with_buffer(&mut pixels, (width, height)).into_drawing_area();
-            self.draw(&root)?;
-            root.present()
-                .map_err(|e| anyhow!("cannot draw the PNG: {e}"))?;
-        }
-        out.write(&format!("{stem}.png"), &image_png(&pixels, width, height)?)
+        write_picture(self, dir, stem)
     }
 
     /// The body's extent, cells included: (x0, x1), (y0, y1).
@@ -129,30 +111,6 @@ impl ColourMap {
         };
         let ((x0, x1), (y0, y1)) = (fold(0), fold(1));
         ((x0 - hx, x1 + hx), (y0 - hy, y1 + hy))
-    }
-
-    /// The picture's size: the body drawn to scale where its aspect allows,
-    /// between 160 px and its width high.
-    fn size(&self) -> (u32, u32) {
-        let ((x0, x1), (y0, y1)) = self.extent();
-        let body_width = WIDTH - BAR - FRAME.0;
-        let aspect = if x1 > x0 { (y1 - y0) / (x1 - x0) } else { 1.0 };
-        let body_height = (f64::from(body_width) * aspect).clamp(160.0, f64::from(body_width));
-        (WIDTH, body_height.round() as u32 + FRAME.1)
-    }
-
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
-    where
-        DB::ErrorType: 'static,
-    {
-        register_font();
-        root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
-        let scale = Scale::of(self.points.iter().map(|p| p.1));
-        let (body, bar) = root.split_horizontally(WIDTH - BAR);
-        self.draw_body(&body, scale)
-            .map_err(|e| anyhow!("cannot draw `{}`: {e}", self.title))?;
-        self.draw_bar(&bar, scale)
-            .map_err(|e| anyhow!("cannot draw the scale of `{}`: {e}", self.title))
     }
 
     fn draw_body<DB: DrawingBackend>(
@@ -222,6 +180,32 @@ impl ColourMap {
     }
 }
 
+impl Picture for ColourMap {
+    /// The body drawn to scale where its aspect allows, between 160 px and
+    /// its width high, beside the scale.
+    fn size(&self, width: u32) -> (u32, u32) {
+        let ((x0, x1), (y0, y1)) = self.extent();
+        let body_width = width - BAR - FRAME.0;
+        let aspect = if x1 > x0 { (y1 - y0) / (x1 - x0) } else { 1.0 };
+        let body_height = (f64::from(body_width) * aspect).clamp(160.0, f64::from(body_width));
+        (width, body_height.round() as u32 + FRAME.1)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        register_font();
+        root.fill(&WHITE).map_err(|e| anyhow!("{e}"))?;
+        let scale = Scale::of(self.points.iter().map(|p| p.1));
+        let (body, bar) = root.split_horizontally(root.dim_in_pixel().0 - BAR);
+        self.draw_body(&body, scale)
+            .map_err(|e| anyhow!("cannot draw `{}`: {e}", self.title))?;
+        self.draw_bar(&bar, scale)
+            .map_err(|e| anyhow!("cannot draw the scale of `{}`: {e}", self.title))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -264,7 +248,7 @@ mod tests {
             cell: [0.1, 0.1],
         };
         // Body 0.6 m by 0.3 m: drawn half as high as wide.
-        let (width, height) = map.size();
+        let (width, height) = map.size(crate::plot::WIDTH);
         assert_eq!(height - FRAME.1, (width - BAR - FRAME.0) / 2);
         map.write(dir.path(), "map").unwrap();
         let svg = std::fs::read_to_string(dir.path().join("map.svg")).unwrap();

@@ -31,14 +31,17 @@ fn read_rows(path: &Path) -> anyhow::Result<Vec<Row>> {
         .with_context(|| format!("{}: not a tsph results file", path.display()))
 }
 
-/// Rows grouped by a key, in the order the keys first appear.
-fn group_by(rows: &[Row], key: impl Fn(&Row) -> f64) -> Vec<(f64, Vec<Row>)> {
-    let mut groups: Vec<(f64, Vec<Row>)> = Vec::new();
-    for r in rows {
-        let k = key(r);
+/// Items grouped by a key, in the order the keys first appear.
+pub fn group_by<T, K: PartialEq>(
+    items: impl IntoIterator<Item = T>,
+    key: impl Fn(&T) -> K,
+) -> Vec<(K, Vec<T>)> {
+    let mut groups: Vec<(K, Vec<T>)> = Vec::new();
+    for item in items {
+        let k = key(&item);
         match groups.iter_mut().find(|g| g.0 == k) {
-            Some(g) => g.1.push(*r),
-            None => groups.push((k, vec![*r])),
+            Some(g) => g.1.push(item),
+            None => groups.push((k, vec![item])),
         }
     }
     groups
@@ -60,16 +63,9 @@ pub fn plot_dir(args: &PlotArgs) -> anyhow::Result<()> {
     if dir.join("sweep.csv").is_file() {
         plot_sweep(dir)
     } else if body {
-        let fields = if args.fields.is_empty() {
-            crate::plane_figures::DEFAULT_FIELDS
-                .map(String::from)
-                .to_vec()
-        } else {
-            args.fields.clone()
-        };
         let maps = crate::plane_figures::Maps {
-            fields: &fields,
-            snapshots: (!args.snapshots.is_empty()).then_some(args.snapshots.as_slice()),
+            fields: &args.fields,
+            snapshots: &args.snapshots,
         };
         crate::plane_figures::plot_body(dir, &run_name(dir), &maps)
     } else if dir.join("probes.csv").is_file() {
@@ -168,7 +164,7 @@ fn plot_probes(
     probes: &[Row],
     exact: Option<&dyn Exact<1>>,
 ) -> anyhow::Result<()> {
-    let by_probe = group_by(probes, |r| r.x);
+    let by_probe = group_by(probes.iter().copied(), |r| r.x);
     if by_probe.is_empty() {
         return Ok(());
     }
@@ -232,7 +228,7 @@ fn plot_snapshots(
     exact: Option<&dyn Exact<1>>,
     inelastic: bool,
 ) -> anyhow::Result<()> {
-    let by_time = group_by(snapshots, |r| r.t);
+    let by_time = group_by(snapshots.iter().copied(), |r| r.t);
     if by_time.is_empty() {
         return Ok(());
     }

@@ -211,13 +211,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     json.push(b'\n');
     out.write("summary.json", &json)?;
     if args.plot {
-        let fields = crate::plane_figures::DEFAULT_FIELDS.map(String::from);
-        let maps = crate::plane_figures::Maps {
-            fields: &fields,
-            snapshots: None,
-        };
         let name = s.name.as_deref().unwrap_or("run");
-        crate::plane_figures::plot_body(out.path(), name, &maps)?;
+        crate::plane_figures::plot_body(out.path(), name, &Default::default())?;
     }
     match failure {
         None => Ok(()),

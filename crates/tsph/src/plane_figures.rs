@@ -4,12 +4,13 @@
 
 use crate::cli::BadInput;
 use crate::colour_map::ColourMap;
+use crate::figures::group_by;
 use crate::plot::{Figure, Panel, Series, Stroke};
 use anyhow::Context;
 use std::path::Path;
 
 /// The fields mapped when none is chosen.
-pub const DEFAULT_FIELDS: [&str; 2] = ["speed", "mises"];
+const DEFAULT_FIELDS: [&str; 2] = ["speed", "mises"];
 
 /// Fields computed from the columns: |v|, the von Mises stress
 /// sqrt(3/2 s:s) with σzz, and the pressure -(σxx + σyy + σzz)/3.
@@ -61,8 +62,7 @@ impl Table {
         if let Some(c) = self.column(field) {
             return Some(self.rows.iter().map(|r| r[c]).collect());
         }
-        let at = |name: &str| self.column(name).expect("checked when read");
-        let [vx, vy, sxx, syy, sxy, szz] = HISTORIES.map(at);
+        let columns = HISTORIES.map(|name| self.column(name).expect("checked when read"));
         let f: fn(&[f64], [usize; 6]) -> f64 = match field {
             "speed" => |r, [vx, vy, ..]| r[vx].hypot(r[vy]),
             "mises" => |r, [_, _, sxx, syy, sxy, szz]| {
@@ -72,22 +72,13 @@ impl Table {
             "pressure" => |r, [_, _, sxx, syy, _, szz]| -(r[sxx] + r[syy] + r[szz]) / 3.0,
             _ => return None,
         };
-        let columns = [vx, vy, sxx, syy, sxy, szz];
         Some(self.rows.iter().map(|r| f(r, columns)).collect())
     }
 
     /// The indices of the rows, grouped by `key` in the order the keys first
     /// appear.
     fn groups<K: PartialEq>(&self, key: impl Fn(&[f64]) -> K) -> Vec<(K, Vec<usize>)> {
-        let mut groups: Vec<(K, Vec<usize>)> = Vec::new();
-        for (i, r) in self.rows.iter().enumerate() {
-            let k = key(r);
-            match groups.iter_mut().find(|g| g.0 == k) {
-                Some(g) => g.1.push(i),
-                None => groups.push((k, vec![i])),
-            }
-        }
-        groups
+        group_by(0..self.rows.len(), |&i| key(&self.rows[i]))
     }
 }
 
@@ -109,10 +100,12 @@ pub fn is_body(dir: &Path) -> bool {
         .unwrap_or(false)
 }
 
-/// The snapshots and fields a body's figures show: `None` is every snapshot.
+/// The fields and snapshots a body's colour maps show: none given is
+/// [`DEFAULT_FIELDS`] and every snapshot.
+#[derive(Debug, Clone, Copy, Default)]
 pub struct Maps<'a> {
     pub fields: &'a [String],
-    pub snapshots: Option<&'a [usize]>,
+    pub snapshots: &'a [usize],
 }
 
 /// `probes.svg/png` and `map_<field>_<k>.svg/png` for each chosen field and
@@ -123,9 +116,15 @@ pub fn plot_body(dir: &Path, name: &str, maps: &Maps) -> anyhow::Result<()> {
     let fields = snapshots.fields();
     let t = snapshots.column("t").expect("checked when read");
     let by_time = snapshots.groups(|r| r[t]);
-    let chosen: Vec<usize> = match maps.snapshots {
-        None => (0..by_time.len()).collect(),
-        Some(list) => list.to_vec(),
+    let chosen: Vec<usize> = if maps.snapshots.is_empty() {
+        (0..by_time.len()).collect()
+    } else {
+        maps.snapshots.to_vec()
+    };
+    let chosen_fields: Vec<&str> = if maps.fields.is_empty() {
+        DEFAULT_FIELDS.to_vec()
+    } else {
+        maps.fields.iter().map(String::as_str).collect()
     };
     for &k in &chosen {
         if k >= by_time.len() {
@@ -137,8 +136,8 @@ pub fn plot_body(dir: &Path, name: &str, maps: &Maps) -> anyhow::Result<()> {
             .into());
         }
     }
-    for field in maps.fields {
-        if !fields.contains(&field.as_str()) {
+    for &field in &chosen_fields {
+        if !fields.contains(&field) {
             return Err(BadInput(format!(
                 "--field {field}: not a field of this run; accepted: {}",
                 fields.join(", ")
@@ -152,7 +151,7 @@ pub fn plot_body(dir: &Path, name: &str, maps: &Maps) -> anyhow::Result<()> {
         snapshots.column("y").expect("checked when read"),
     );
     let width = by_time.len().saturating_sub(1).to_string().len();
-    for field in maps.fields {
+    for &field in &chosen_fields {
         let values = snapshots.values(field).expect("a checked field");
         for &k in &chosen {
             let (time, rows) = &by_time[k];

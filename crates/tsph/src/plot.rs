@@ -63,41 +63,63 @@ pub struct Figure {
     pub panels: Vec<Panel>,
 }
 
-const WIDTH: u32 = 900;
+/// The width figures are drawn at (px).
+pub(crate) const WIDTH: u32 = 900;
 const PANEL_HEIGHT: u32 = 380;
+
+/// A picture plotters draws on any backend: a figure of panels, a colour map.
+pub(crate) trait Picture {
+    /// Its size in pixels when drawn `width` wide.
+    fn size(&self, width: u32) -> (u32, u32);
+
+    /// Draws it on `root`.
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
+    where
+        DB::ErrorType: 'static;
+}
+
+/// Writes `dir/stem.svg` and `dir/stem.png` of `picture`, each whole
+/// (temporary file, then rename).
+pub(crate) fn write_picture(picture: &impl Picture, dir: &Path, stem: &str) -> anyhow::Result<()> {
+    let out = crate::output::OutputDir::existing(dir);
+    out.write(&format!("{stem}.svg"), svg(picture)?.as_bytes())?;
+    out.write(&format!("{stem}.png"), &png(picture, WIDTH)?)
+}
+
+/// `picture` as SVG text, [`WIDTH`] pixels wide.
+fn svg(picture: &impl Picture) -> anyhow::Result<String> {
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, picture.size(WIDTH)).into_drawing_area();
+        picture.draw(&root)?;
+        root.present()
+            .map_err(|e| anyhow!("cannot draw the SVG: {e}"))?;
+    }
+    Ok(svg)
+}
+
+/// `picture` as PNG bytes, `width` pixels wide.
+fn png(picture: &impl Picture, width: u32) -> anyhow::Result<Vec<u8>> {
+    let (width, height) = picture.size(width);
+    let mut pixels = vec![0u8; (width * height * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, (width, height)).into_drawing_area();
+        picture.draw(&root)?;
+        root.present()
+            .map_err(|e| anyhow!("cannot draw the PNG: {e}"))?;
+    }
+    image_png(&pixels, width, height)
+}
 
 impl Figure {
     /// Writes `dir/stem.svg` and `dir/stem.png`, each whole (temporary file, then rename).
     pub fn write(&self, dir: &Path, stem: &str) -> anyhow::Result<()> {
-        let out = crate::output::OutputDir::existing(dir);
-        out.write(&format!("{stem}.svg"), self.svg()?.as_bytes())?;
-        out.write(&format!("{stem}.png"), &self.png(WIDTH)?)
-    }
-
-    /// The figure as SVG text.
-    pub fn svg(&self) -> anyhow::Result<String> {
-        let mut svg = String::new();
-        {
-            let root =
-                SVGBackend::with_string(&mut svg, (WIDTH, self.height(WIDTH))).into_drawing_area();
-            self.draw(&root)?;
-            root.present()
-                .map_err(|e| anyhow!("cannot draw the SVG: {e}"))?;
-        }
-        Ok(svg)
+        write_picture(self, dir, stem)
     }
 
     /// The figure as PNG bytes, `width` pixels wide.
     pub fn png(&self, width: u32) -> anyhow::Result<Vec<u8>> {
-        let height = self.height(width);
-        let mut pixels = vec![0u8; (width * height * 3) as usize];
-        {
-            let root = BitMapBackend::with_buffer(&mut pixels, (width, height)).into_drawing_area();
-            self.draw(&root)?;
-            root.present()
-                .map_err(|e| anyhow!("cannot draw the PNG: {e}"))?;
-        }
-        image_png(&pixels, width, height)
+        png(self, width)
     }
 
     /// The data of every curve, as CSV with the columns `panel,series,x,y`.
@@ -120,9 +142,14 @@ impl Figure {
             .collect();
         table_csv(&header, &rows)
     }
+}
 
-    fn height(&self, width: u32) -> u32 {
-        PANEL_HEIGHT * width / WIDTH * self.panels.len().max(1) as u32
+impl Picture for Figure {
+    fn size(&self, width: u32) -> (u32, u32) {
+        (
+            width,
+            PANEL_HEIGHT * width / WIDTH * self.panels.len().max(1) as u32,
+        )
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> anyhow::Result<()>
@@ -142,7 +169,7 @@ impl Figure {
 }
 
 /// PNG bytes of an RGB buffer.
-pub(crate) fn image_png(pixels: &[u8], width: u32, height: u32) -> anyhow::Result<Vec<u8>> {
+fn image_png(pixels: &[u8], width: u32, height: u32) -> anyhow::Result<Vec<u8>> {
     let mut bytes = Vec::new();
     let encoder = image::codecs::png::PngEncoder::new(&mut bytes);
     image::ImageEncoder::write_image(

@@ -5,7 +5,7 @@
 
 use super::build::{after_start, stencils, Checks, RUNAWAY_FACTOR};
 use super::Simulation;
-use crate::boundary::{Condition, EdgeRegions, Field, Overlap};
+use crate::boundary::{Condition, EdgeRegions, Field, Overlap, Prescribed};
 use crate::dimension::{Dim, Dimension};
 use crate::initial::initial_fields;
 use crate::material::Model;
@@ -46,7 +46,9 @@ impl Simulation<2> {
                 ),
             }
         })?;
-        if let Some(corner) = free_corner(&lattice, &regions) {
+        let probes = probe_particles(s, &body)?;
+        let prescribed = regions.prescribed();
+        if let Some(corner) = free_corner(&lattice, &prescribed) {
             plan.courant_limit = free_corner_limit(s.material.elastic().poisson());
             check_free_corner(s, &plan, checks.stability, body.real.positions[corner])?;
         }
@@ -58,7 +60,7 @@ impl Simulation<2> {
             ..Problem::new(
                 plan.dt,
                 material.clone(),
-                regions.prescribed(),
+                prescribed,
                 body.real.positions.clone(),
                 bounds,
             )
@@ -69,7 +71,6 @@ impl Simulation<2> {
             stencils(&body.real, &body.virtual_, h, &s.kernel)?,
         );
         let scheme = Scheme::Taylor(Box::new(TaylorScheme::new(problem, operators)));
-        let probes = probe_particles(s, &body)?;
         Ok(Self {
             plan,
             body,
@@ -87,9 +88,8 @@ impl Simulation<2> {
 /// The first free corner of a body: a real particle with one cell (at a
 /// convex corner of the rectangle or of a hole's staircase) where no velocity
 /// component is prescribed.
-fn free_corner(lattice: &Lattice, regions: &EdgeRegions) -> Option<usize> {
-    let moved: std::collections::BTreeSet<usize> = regions
-        .prescribed()
+fn free_corner(lattice: &Lattice, prescribed: &[Prescribed]) -> Option<usize> {
+    let moved: std::collections::BTreeSet<usize> = prescribed
         .iter()
         .filter(|p| matches!(p.field, Field::Velocity(_)))
         .flat_map(|p| p.particles.iter().copied())

@@ -34,7 +34,7 @@ pub mod state;
 
 pub use records::{Errors, Event, Records, Sample, Snapshot};
 pub use scenario::{InputError, MemoryNeed, Plan, Scenario};
-pub use simulation::{Checks, MemoryLimit, RunError, RunFailure, Simulation};
+pub use simulation::{Checks, MemoryLimit, RunError, RunFailure, Setup, Simulation};
 
 /// The README's library example, compiled and run by `cargo test`.
 #[cfg(doctest)]

@@ -29,7 +29,9 @@ pub fn relative_l2<E: AsRef<[f64]>, A: AsRef<[f64]>>(
 /// ε = σ / E for the elastic bar.
 ///
 /// For a uniform modulus E cancels and this is the relative L2 error of the
-/// stress components. `None` where the exact stress vanishes.
+/// stress. On a body it is the relative L2 error of the stress components
+/// together, unweighted by the compliance. `None` where the exact stress
+/// vanishes.
 pub fn relative_energy<E: AsRef<[f64]>, A: AsRef<[f64]>>(
     exact: &[E],
     approx: &[A],

@@ -272,6 +272,7 @@ pub fn plane_p_wave() -> crate::scenario::PlaneScenario {
     };
     PlaneScenario {
         name: Some("plane-p-wave".into()),
+        scheme: SchemeKind::Taylor,
         body: BodySpec {
             size: [1.0, 0.1],
             particles: [101, 11],
@@ -366,6 +367,7 @@ pub fn cantilever() -> crate::scenario::PlaneScenario {
                 - 0.734096 * (sinh(9.37552 * x) - sin(9.37552 * x)))";
     PlaneScenario {
         name: Some("cantilever".into()),
+        scheme: SchemeKind::Taylor,
         body: BodySpec {
             size: [0.2, 0.02],
             particles: [101, 11],

@@ -1,20 +1,27 @@
 //! `tsph compare`: one scenario under every scheme, Taylor-SPH and the classical
 //! collocated SPH baselines, with the same particles, kernel and end conditions.
 
-use crate::bar::{exact_state, BarSample};
 use crate::cli::CompareArgs;
 use crate::export::{cell, table_csv};
 use crate::output::OutputDir;
 use crate::plot::{Figure, Panel, Series, Stroke};
 use crate::runner::End;
 use crate::scenario_file::ScenarioFile;
+use serde::de::DeserializeOwned;
+use serde::Serialize;
 use std::fmt::Write as _;
+use std::sync::Arc;
+use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::exact::Exact;
+use taylor_sph::scenario::PlaneScenario;
 use taylor_sph::scheme::SchemeKind;
-use taylor_sph::{Records, Sample, Scenario};
+use taylor_sph::{Records, Sample, Scenario, Setup};
 
 /// What one scheme gave.
-pub struct Outcome {
+pub struct Outcome<const D: usize = 1>
+where
+    Dim<D>: Dimension<D>,
+{
     pub scheme: SchemeKind,
     /// `completed`, `refused: ...` or `diverged at step N`.
     pub status: String,
@@ -22,47 +29,92 @@ pub struct Outcome {
     pub wall_seconds: f64,
     /// (actual time, L2, energy) at each snapshot reached, where the exact solution applies.
     pub errors: Vec<(f64, Option<f64>, Option<f64>)>,
-    /// The rise of |sigma| from 10 % to 90 % of its peak at the first probe, times c (m).
+    /// The rise of |σ_c| from 10 % to 90 % of its peak at the first probe,
+    /// times c (m); σ_c the compared component ([`compared_component`]).
     pub front_width: Option<f64>,
-    /// max |sigma| at the first probe over the exact max, minus 1.
+    /// max |σ_c| at the first probe over the exact max, minus 1.
     pub overshoot: Option<f64>,
     /// The records, for the figures.
-    pub records: Records<1>,
+    pub records: Records<D>,
+    /// The exact solution, where one applies.
+    pub exact: Option<Arc<dyn Exact<D>>>,
 }
 
-/// The first probe's samples.
-fn first_probe(records: &Records<1>, scenario: &Scenario) -> Vec<Sample<1>> {
-    let Some(&x0) = scenario.output.probes.first() else {
+/// The samples of the first probe's particle.
+fn first_probe<const D: usize>(records: &Records<D>, probes: &[[f64; D]]) -> Vec<Sample<D>>
+where
+    Dim<D>: Dimension<D>,
+{
+    let Some(p0) = probes.first() else {
         return Vec::new();
     };
-    let x = records
+    let distance = |s: &Sample<D>| -> f64 { (0..D).map(|a| (s.position[a] - p0[a]).powi(2)).sum() };
+    let nearest = records
         .probes
         .iter()
-        .map(|s| s.x())
-        .min_by(|a, b| (a - x0).abs().total_cmp(&(b - x0).abs()));
+        .min_by(|a, b| distance(a).total_cmp(&distance(b)))
+        .map(|s| s.position);
     records
         .probes
         .iter()
         .copied()
-        .filter(|s| Some(s.x()) == x)
+        .filter(|s| Some(s.position) == nearest)
         .collect()
 }
 
-/// c (t90 - t10) of the first rise of |sigma| at a probe.
-fn front_width(samples: &[Sample<1>], c: f64) -> Option<f64> {
-    let peak = samples.iter().map(|s| s.sigma().abs()).fold(0.0, f64::max);
+/// The stress component that the comparison measures at the first probe:
+/// σ on a bar; on a body, the component of the largest peak |σ_c| there in
+/// `records` (Taylor-SPH's).
+pub fn compared_component<const D: usize>(records: &Records<D>, probes: &[[f64; D]]) -> usize
+where
+    Dim<D>: Dimension<D>,
+{
+    let probe = first_probe(records, probes);
+    let peak = |c: usize| {
+        probe
+            .iter()
+            .map(|s| s.stress.as_ref()[c].abs())
+            .fold(0.0, f64::max)
+    };
+    (0..Dim::<D>::STRESS.len())
+        .max_by(|&a, &b| peak(a).total_cmp(&peak(b)).then(b.cmp(&a)))
+        .unwrap_or(0)
+}
+
+/// c (t90 - t10) of the first rise of |σ_c| at a probe.
+fn front_width<const D: usize>(samples: &[Sample<D>], c: f64, component: usize) -> Option<f64>
+where
+    Dim<D>: Dimension<D>,
+{
+    let stress = |s: &Sample<D>| s.stress.as_ref()[component].abs();
+    let peak = samples.iter().map(stress).fold(0.0, f64::max);
     if peak == 0.0 {
         return None;
     }
-    let t10 = samples.iter().find(|s| s.sigma().abs() >= 0.1 * peak)?.t;
-    let t90 = samples.iter().find(|s| s.sigma().abs() >= 0.9 * peak)?.t;
+    let t10 = samples.iter().find(|s| stress(s) >= 0.1 * peak)?.t;
+    let t90 = samples.iter().find(|s| stress(s) >= 0.9 * peak)?.t;
     Some(c * (t90 - t10))
 }
 
-/// Runs `base` under `scheme`.
-pub fn run_scheme(base: &Scenario, scheme: SchemeKind, allow_unstable: bool) -> Outcome {
-    let mut s = base.clone();
-    s.scheme = scheme;
+/// The exact σ_c at `x` and `t`.
+fn exact_stress<const D: usize>(exact: &dyn Exact<D>, x: &[f64; D], t: f64, c: usize) -> f64
+where
+    Dim<D>: Dimension<D>,
+{
+    exact.fields(x, t).1.as_ref()[c]
+}
+
+/// Runs `base` under `scheme`, measuring the stress component `component`.
+pub fn run_scheme<S: Setup<D>, const D: usize>(
+    base: &S,
+    scheme: SchemeKind,
+    allow_unstable: bool,
+    component: usize,
+) -> Outcome<D>
+where
+    Dim<D>: Dimension<D>,
+{
+    let s = base.with_scheme(scheme);
     let mut outcome = Outcome {
         scheme,
         status: "completed".into(),
@@ -72,15 +124,17 @@ pub fn run_scheme(base: &Scenario, scheme: SchemeKind, allow_unstable: bool) -> 
         front_width: None,
         overshoot: None,
         records: Records::default(),
+        exact: None,
     };
     let checks = crate::runner::checks(crate::runner::stability(allow_unstable), 1);
-    let run = match crate::runner::run_scenario(&s, &checks) {
-        Ok(run) => run,
+    let sim = match s.build(&checks) {
+        Ok(sim) => sim,
         Err(e) => {
             outcome.status = format!("refused: {e}");
             return outcome;
         }
     };
+    let run = crate::runner::run(sim, |_, _| std::ops::ControlFlow::Continue(()));
     let (sim, records) = (run.sim, run.records);
     if run.end != End::Completed {
         outcome.status = format!("diverged at step {}", sim.state().step + 1);
@@ -98,101 +152,161 @@ pub fn run_scheme(base: &Scenario, scheme: SchemeKind, allow_unstable: bool) -> 
             )
         })
         .collect();
-    let probe = first_probe(&records, &s);
-    let c = s.material.wave_speed();
-    outcome.front_width = front_width(&probe, c);
-    if let (Some(exact), false) = (sim.exact(), probe.is_empty()) {
-        let peak = probe.iter().map(|p| p.sigma().abs()).fold(0.0, f64::max);
+    outcome.records = records;
+    outcome.exact = sim.exact();
+    measure(&mut outcome, &s, component);
+    outcome
+}
+
+/// Sets the front width and the overshoot of `outcome`, a run of `s`, for
+/// the stress component `component` at the first probe.
+pub fn measure<S: Setup<D>, const D: usize>(outcome: &mut Outcome<D>, s: &S, component: usize)
+where
+    Dim<D>: Dimension<D>,
+{
+    let probe = first_probe(&outcome.records, &s.probes());
+    outcome.front_width = front_width(&probe, s.wave_speed(), component);
+    outcome.overshoot = None;
+    if let (Some(exact), false) = (&outcome.exact, probe.is_empty()) {
+        let stress = |p: &Sample<D>| p.stress.as_ref()[component].abs();
+        let peak = probe.iter().map(stress).fold(0.0, f64::max);
         let exact_peak = probe
             .iter()
-            .map(|p| exact_state(exact.as_ref(), p.x(), p.t).0.abs())
+            .map(|p| exact_stress(exact.as_ref(), &p.position, p.t, component).abs())
             .fold(0.0, f64::max);
         if exact_peak > 0.0 {
             outcome.overshoot = Some(peak / exact_peak - 1.0);
         }
     }
-    outcome.records = records;
-    outcome
 }
 
-/// Overlaid figures: stress at the first probe, and along the bar at the last snapshot.
-pub fn figures(
-    base: &Scenario,
-    outcomes: &[Outcome],
-    exact: Option<&dyn Exact<1>>,
-) -> (Figure, Figure) {
+/// The samples of `snapshot` on the line through the first probe's particle
+/// along x (all of them on a bar), in increasing x.
+fn along_x<const D: usize>(samples: &[Sample<D>], through: Option<[f64; D]>) -> Vec<Sample<D>>
+where
+    Dim<D>: Dimension<D>,
+{
+    samples
+        .iter()
+        .copied()
+        .filter(|s| through.is_none_or(|p| s.position[1..] == p[1..]))
+        .collect()
+}
+
+/// Overlaid figures: the compared stress component at the first probe, and
+/// along x (through the first probe on a body) at the last snapshot.
+pub fn figures<S: Setup<D>, const D: usize>(
+    base: &S,
+    outcomes: &[Outcome<D>],
+    exact: Option<&dyn Exact<D>>,
+    component: usize,
+) -> (Figure, Figure)
+where
+    Dim<D>: Dimension<D>,
+{
+    let probes = base.probes();
+    let stress = |p: &Sample<D>| p.stress.as_ref()[component];
     let mut probe_series = Vec::new();
     let mut snap_series = Vec::new();
     for (k, o) in outcomes.iter().enumerate() {
-        let probe = first_probe(&o.records, base);
+        let probe = first_probe(&o.records, &probes);
+        let through = probe.first().map(|p| p.position);
         probe_series.push(Series {
             label: o.scheme.name().into(),
-            points: probe.iter().map(|p| (p.t, p.sigma())).collect(),
+            points: probe.iter().map(|p| (p.t, stress(p))).collect(),
             stroke: Stroke::Solid,
             colour: Some(k),
         });
         if let Some(s) = o.records.snapshots.last() {
             snap_series.push(Series {
                 label: format!("{}, t = {:.4e} s", o.scheme.name(), s.time),
-                points: s.samples.iter().map(|p| (p.x(), p.sigma())).collect(),
+                points: along_x(&s.samples, through.filter(|_| D > 1))
+                    .iter()
+                    .map(|p| (p.position[0], stress(p)))
+                    .collect(),
                 stroke: Stroke::Solid,
                 colour: Some(k),
             });
         }
     }
-    if let Some(e) = exact {
-        if let Some(o) = outcomes.first() {
-            let probe = first_probe(&o.records, base);
-            probe_series.push(Series {
+    if let (Some(e), Some(o)) = (exact, outcomes.first()) {
+        let probe = first_probe(&o.records, &probes);
+        let through = probe.first().map(|p| p.position);
+        probe_series.push(Series {
+            label: "exact".into(),
+            points: probe
+                .iter()
+                .map(|p| (p.t, exact_stress(e, &p.position, p.t, component)))
+                .collect(),
+            stroke: Stroke::Dashed,
+            colour: Some(outcomes.len()),
+        });
+        if let Some(s) = o.records.snapshots.last() {
+            snap_series.push(Series {
                 label: "exact".into(),
-                points: probe
+                points: along_x(&s.samples, through.filter(|_| D > 1))
                     .iter()
-                    .map(|p| (p.t, exact_state(e, p.x(), p.t).0))
+                    .map(|p| {
+                        let exact = exact_stress(e, &p.position, s.time, component);
+                        (p.position[0], exact)
+                    })
                     .collect(),
                 stroke: Stroke::Dashed,
                 colour: Some(outcomes.len()),
             });
-            if let Some(s) = o.records.snapshots.last() {
-                snap_series.push(Series {
-                    label: "exact".into(),
-                    points: s
-                        .samples
-                        .iter()
-                        .map(|p| (p.x(), exact_state(e, p.x(), s.time).0))
-                        .collect(),
-                    stroke: Stroke::Dashed,
-                    colour: Some(outcomes.len()),
-                });
-            }
         }
     }
-    let name = base.name.clone().unwrap_or_else(|| "scenario".into());
-    let x = base.output.probes.first().copied().unwrap_or(0.0);
-    // A scheme that diverged would set the axis to its runaway values: the
-    // axis keeps to the range of the exact solution and of the schemes that
-    // completed.
+    let name = base.name().unwrap_or("scenario").to_string();
+    let (place, along, symbol) = if D == 1 {
+        let x = probes.first().map_or(0.0, |p| p[0]);
+        (
+            format!("x = {x} m"),
+            "along the bar".to_string(),
+            "stress".to_string(),
+        )
+    } else {
+        let p = probes.first().copied();
+        let place = p.map_or("no probe".into(), |p| format!("({}, {}) m", p[0], p[1]));
+        let y = p.map_or(String::new(), |p| format!(" through y = {} m", p[1]));
+        let symbol = Dim::<D>::STRESS[component].to_string();
+        (place, format!("along x{y}"), symbol)
+    };
+    // A scheme that diverged, or that ran away without diverging (values
+    // beyond a hundred times the exact solution's, or Taylor-SPH's where
+    // there is none), would set the axis to its runaway values: the axis
+    // then keeps to the range of the other series.
     let diverged: Vec<bool> = outcomes.iter().map(|o| o.status != "completed").collect();
+    let reference = if exact.is_some() { outcomes.len() } else { 0 };
     let limits = |series: &[Series]| {
+        let largest = |s: &Series| s.points.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
+        let scale = series
+            .iter()
+            .find(|s| s.colour == Some(reference))
+            .map_or(f64::INFINITY, largest);
         // A series' colour is its scheme's index; the exact solution's is past them.
+        let runaway = |s: &Series| {
+            let k = s.colour.unwrap_or(usize::MAX);
+            diverged.get(k).copied().unwrap_or(false) || (scale > 0.0 && largest(s) > 100.0 * scale)
+        };
         let finite = series
             .iter()
-            .filter(|s| {
-                !s.colour
-                    .and_then(|k| diverged.get(k))
-                    .copied()
-                    .unwrap_or(false)
-            })
+            .filter(|s| !runaway(s))
             .flat_map(|s| s.points.iter().map(|p| p.1));
         let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
             (a.min(y), b.max(y))
         });
         let pad = 0.1 * (hi - lo).max(hi.abs().max(lo.abs()) * 1e-6);
-        (diverged.contains(&true) && lo.is_finite()).then_some((lo - pad, hi + pad))
+        (series.iter().any(runaway) && lo.is_finite()).then_some((lo - pad, hi + pad))
+    };
+    let y_label = if D == 1 {
+        "stress (Pa)".to_string()
+    } else {
+        format!("{symbol} (Pa)")
     };
     let panel = |title: String, x_label: &str, series: Vec<Series>| Panel {
         title,
         x_label: x_label.into(),
-        y_label: "stress (Pa)".into(),
+        y_label: y_label.clone(),
         y_limits: limits(&series),
         series,
         log_y: false,
@@ -200,14 +314,14 @@ pub fn figures(
     (
         Figure {
             panels: vec![panel(
-                format!("{name}: stress at x = {x} m, every scheme"),
+                format!("{name}: {symbol} at {place}, every scheme"),
                 "t (s)",
                 probe_series,
             )],
         },
         Figure {
             panels: vec![panel(
-                format!("{name}: stress along the bar at the last snapshot"),
+                format!("{name}: {symbol} {along} at the last snapshot"),
                 "x (m)",
                 snap_series,
             )],
@@ -216,13 +330,22 @@ pub fn figures(
 }
 
 /// The comparison as a Markdown table; `wall` adds the wall times (left out
-/// where the table must be reproducible to the digit).
-pub fn table(outcomes: &[Outcome], wall: bool) -> String {
-    let mut t = if wall {
-        String::from("| scheme | status | steps | wall (s) | front width (m) | overshoot | errors (t: L2, energy) |\n|---|---|---|---|---|---|---|\n")
+/// where the table must be reproducible to the digit). On a body the front
+/// width and the overshoot name the stress component they measure.
+pub fn table<const D: usize>(outcomes: &[Outcome<D>], wall: bool, component: usize) -> String
+where
+    Dim<D>: Dimension<D>,
+{
+    let of = if D == 1 {
+        String::new()
     } else {
-        String::from("| scheme | status | steps | front width (m) | overshoot | errors (t: L2, energy) |\n|---|---|---|---|---|---|\n")
+        format!(" of {}", Dim::<D>::STRESS[component])
     };
+    let wall_column = if wall { " wall (s) |" } else { "" };
+    let mut t = format!(
+        "| scheme | status | steps |{wall_column} front width{of} (m) | overshoot{of} | errors (t: L2, energy) |\n|---|---|---|{}---|---|---|\n",
+        if wall { "---|" } else { "" }
+    );
     let opt = |v: Option<f64>, pct: bool| match v {
         Some(x) if pct && (100.0 * x).abs() < 1e-3 => format!("{:.3e} %", 100.0 * x),
         Some(x) if pct => format!("{:.3} %", 100.0 * x),
@@ -259,18 +382,40 @@ pub fn table(outcomes: &[Outcome], wall: bool) -> String {
 }
 
 pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
-    let file =
-        ScenarioFile::read(&args.scenario.scenario)?.with_overrides(&args.scenario.overrides)?;
+    if crate::scenario_file::is_plane(&args.scenario.scenario) {
+        compare_of::<PlaneScenario, 2>(args)
+    } else {
+        compare_of::<Scenario, 1>(args)
+    }
+}
+
+/// [`compare`] of a bar (`D` = 1) or a body (`D` = 2).
+fn compare_of<S, const D: usize>(args: CompareArgs) -> anyhow::Result<()>
+where
+    S: Setup<D> + DeserializeOwned + Serialize,
+    Dim<D>: Dimension<D>,
+{
+    let file = ScenarioFile::<S>::read(&args.scenario.scenario)?
+        .with_overrides(&args.scenario.overrides)?;
     // The scenario must be valid for Taylor-SPH; a baseline may still refuse.
     let stability = crate::runner::stability(args.scenario.allow_unstable);
-    let taylor = crate::runner::build(&file, &crate::runner::checks(stability, 1))?;
-    let exact = taylor.exact();
-    drop(taylor);
+    let taylor = file.scenario.with_scheme(SchemeKind::Taylor);
+    let sim = taylor
+        .build(&crate::runner::checks(stability, 1))
+        .map_err(|e| file.place(&e))?;
+    let exact = sim.exact();
+    drop(sim);
     let out = OutputDir::prepare(&args.output.out, args.output.force)?;
-    let outcomes: Vec<Outcome> = SchemeKind::ALL
+    let mut outcomes: Vec<Outcome<D>> = SchemeKind::ALL
         .iter()
-        .map(|&k| run_scheme(&file.scenario, k, args.scenario.allow_unstable))
+        .map(|&k| run_scheme(&file.scenario, k, args.scenario.allow_unstable, 0))
         .collect();
+    let component = compared_component(&outcomes[0].records, &file.scenario.probes());
+    if component != 0 {
+        for o in &mut outcomes {
+            measure(o, &file.scenario, component);
+        }
+    }
     let header = [
         "scheme",
         "status",
@@ -308,13 +453,13 @@ pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
     let md = format!(
         "# {} under every scheme\n\n{}",
         file.path,
-        table(&outcomes, true)
+        table(&outcomes, true, component)
     );
     out.write("compare.md", md.as_bytes())?;
     out.write("scenario.toml", file.text.as_bytes())?;
-    let (probe, snapshot) = figures(&file.scenario, &outcomes, exact.as_deref());
+    let (probe, snapshot) = figures(&file.scenario, &outcomes, exact.as_deref(), component);
     probe.write(out.path(), "compare_probe")?;
     snapshot.write(out.path(), "compare_snapshot")?;
-    say!("{}", table(&outcomes, true).trim_end());
+    say!("{}", table(&outcomes, true, component).trim_end());
     Ok(())
 }

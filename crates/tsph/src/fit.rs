@@ -7,23 +7,29 @@
 //! monotone or merely continuous response; where the response jumps (a point
 //! failing, say) it converges to the jump and says that the target lies in it.
 
-use crate::bar::BarSample;
 use crate::cli::{BadInput, FitArgs, RunFailed};
 use crate::output::OutputDir;
 use crate::runner::End;
 use crate::scenario_file::ScenarioFile;
 use rayon::prelude::*;
+use serde::de::DeserializeOwned;
 use serde::Serialize;
 use std::ops::ControlFlow;
-use taylor_sph::scenario::first_step_at_or_after;
+use taylor_sph::dimension::{Dim, Dimension};
+use taylor_sph::scenario::{first_step_at_or_after, PlaneScenario};
+use taylor_sph::{InputError, Sample, Scenario, Setup};
 
 /// What to hit: a probe field at a position and time.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Target {
-    /// `sigma`, `v`, `eps`, `kappa` or `damage`.
+    /// A field of the bar's probes ([`BAR_FIELDS`]) or of the body's
+    /// ([`BODY_FIELDS`]).
     pub field: String,
     /// Position (m), snapped to the nearest real particle.
     pub x: f64,
+    /// y of a body's position (m).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub y: Option<f64>,
     /// Time (s): the first step at or after it.
     pub t: f64,
     /// The value to reach.
@@ -38,15 +44,44 @@ pub struct Free {
     pub hi: f64,
 }
 
-const FIELDS: [&str; 5] = ["sigma", "v", "eps", "kappa", "damage"];
+/// The fields a target may name on a bar.
+pub const BAR_FIELDS: [&str; 5] = ["sigma", "v", "eps", "kappa", "damage"];
 
-/// Parses `FIELD@X:T=VALUE`, e.g. `damage@2.0:1.5e-3=0.94`.
+/// The fields a target may name on a body (the columns of its `probes.csv`).
+pub const BODY_FIELDS: [&str; 6] = ["vx", "vy", "sxx", "syy", "sxy", "szz"];
+
+/// The value of `field` (one of [`BAR_FIELDS`] for D = 1, [`BODY_FIELDS`]
+/// for D = 2) in `s`.
+fn field_value<const D: usize>(s: &Sample<D>, field: &str) -> Option<f64>
+where
+    Dim<D>: Dimension<D>,
+{
+    let (velocity, stress): (&[&str], &[&str]) = if D == 1 {
+        (&["v"], &["sigma"])
+    } else {
+        (&BODY_FIELDS[..2], &BODY_FIELDS[2..])
+    };
+    let at = |names: &[&str]| names.iter().position(|n| *n == field);
+    match field {
+        "kappa" if D == 1 => Some(s.kappa),
+        "damage" if D == 1 => Some(s.damage),
+        "eps" if D == 1 => Some(s.strain.as_ref()[0]),
+        _ => at(velocity)
+            .map(|a| s.velocity[a])
+            .or_else(|| at(stress).map(|c| s.stress.as_ref()[c])),
+    }
+}
+
+/// Parses `FIELD@X:T=VALUE` (a bar), e.g. `damage@2.0:1.5e-3=0.94`, or
+/// `FIELD@X,Y:T=VALUE` (a body), e.g. `sxx@0.5,0.05:2e-3=-1e5`.
 pub fn parse_target(text: &str) -> Result<Target, BadInput> {
     let bad = || {
         BadInput(format!(
-            "--target {text}: write FIELD@X:T=VALUE with FIELD one of {}, e.g. damage@2.0:1.5e-3=0.94 \
-             (the damage at the particle nearest x = 2 m, at the first step at or after 1.5 ms)",
-            FIELDS.join(", ")
+            "--target {text}: write FIELD@X:T=VALUE on a bar, with FIELD one of {}, e.g. \
+             damage@2.0:1.5e-3=0.94 (the damage at the particle nearest x = 2 m, at the first \
+             step at or after 1.5 ms), or FIELD@X,Y:T=VALUE on a body, with FIELD one of {}",
+            BAR_FIELDS.join(", "),
+            BODY_FIELDS.join(", ")
         ))
     };
     let (field, rest) = text.split_once('@').ok_or_else(bad)?;
@@ -60,12 +95,15 @@ pub fn parse_target(text: &str) -> Result<Target, BadInput> {
             .ok_or_else(bad)
     };
     let field = field.trim().to_string();
-    if !FIELDS.contains(&field.as_str()) {
-        return Err(bad());
-    }
+    let (x, y) = match x.split_once(',') {
+        Some((x, y)) if BODY_FIELDS.contains(&field.as_str()) => (num(x)?, Some(num(y)?)),
+        None if BAR_FIELDS.contains(&field.as_str()) => (num(x)?, None),
+        _ => return Err(bad()),
+    };
     Ok(Target {
         field,
-        x: num(x)?,
+        x,
+        y,
         t: num(t)?,
         value: num(value)?,
     })
@@ -113,40 +151,58 @@ pub struct FitResult {
     pub samples: Vec<(f64, f64)>,
 }
 
+impl Target {
+    /// Its position in `D` dimensions.
+    fn at<const D: usize>(&self) -> [f64; D] {
+        std::array::from_fn(|a| {
+            if a == 0 {
+                self.x
+            } else {
+                self.y.unwrap_or(0.0)
+            }
+        })
+    }
+}
+
 /// The quantity of `target` for the scenario with `key = value`.
-pub fn evaluate(
-    base: &ScenarioFile,
+pub fn evaluate<S, const D: usize>(
+    base: &ScenarioFile<S>,
     free: &Free,
     value: f64,
     target: &Target,
-) -> anyhow::Result<f64> {
-    let mut file = base.clone_with_overrides(&[format!("{}={value:?}", free.key)])?;
-    file.scenario.output.probes = vec![target.x];
-    file.scenario.output.snapshots.clear();
-    if file.scenario.time.end < target.t {
-        file.scenario.time.end = target.t;
-    }
-    let sim = crate::runner::build(&file, &Default::default())?;
+) -> anyhow::Result<f64>
+where
+    Dim<D>: Dimension<D>,
+    S: Setup<D> + DeserializeOwned + Serialize,
+{
+    let file = base.clone_with_overrides(&[format!("{}={value:?}", free.key)])?;
+    let scenario = file.scenario.probing(target.at(), target.t);
+    let sim = scenario
+        .build(&Default::default())
+        .map_err(|e| file.place(&e))?;
     let step = first_step_at_or_after(target.t, sim.plan().dt) as usize;
     let outcome = crate::runner::run(sim, |_, _| ControlFlow::Continue(()));
     if let End::Diverged(e) = outcome.end {
         return Err(RunFailed(format!("{} = {value}: {e}", free.key)).into());
     }
-    let s = outcome.records.probes[step];
-    Ok(match target.field.as_str() {
-        "sigma" => s.sigma(),
-        "v" => s.v(),
-        "eps" => s.eps(),
-        "kappa" => s.kappa,
-        _ => s.damage,
-    })
+    let s = &outcome.records.probes[step];
+    field_value(s, &target.field)
+        .ok_or_else(|| BadInput(format!("--target: no field `{}` here", target.field)).into())
 }
 
 /// The coarse samples of the bracket, run in parallel before the bisection.
 const SAMPLES: usize = 9;
 
 /// Fits `free` so that `target` is reached.
-pub fn fit(base: &ScenarioFile, target: &Target, free: &Free) -> anyhow::Result<FitResult> {
+pub fn fit<S, const D: usize>(
+    base: &ScenarioFile<S>,
+    target: &Target,
+    free: &Free,
+) -> anyhow::Result<FitResult>
+where
+    Dim<D>: Dimension<D>,
+    S: Setup<D> + DeserializeOwned + Serialize,
+{
     let n = SAMPLES;
     let grid: Vec<f64> = (0..n)
         .map(|k| free.lo + (free.hi - free.lo) * k as f64 / (n - 1) as f64)
@@ -211,34 +267,112 @@ pub fn fit(base: &ScenarioFile, target: &Target, free: &Free) -> anyhow::Result<
 pub fn fit_command(args: FitArgs) -> anyhow::Result<()> {
     let target = parse_target(&args.target)?;
     let free = parse_free(&args.free)?;
-    let base =
-        ScenarioFile::read(&args.scenario.scenario)?.with_overrides(&args.scenario.overrides)?;
-    // The base scenario must be valid before any run, and its coarse samples
-    // (run in parallel on the global pool) must fit in memory together.
-    let at_once = rayon::current_num_threads().min(SAMPLES);
-    crate::runner::build(&base, &crate::runner::checks(Default::default(), at_once))?;
-    // Checked here, where it can be blamed on --target, not on the file's probes.
-    let length = base.scenario.bar.length;
-    if !(0.0..=length).contains(&target.x) || target.t < 0.0 {
+    let plane = crate::scenario_file::is_plane(&args.scenario.scenario);
+    if plane != target.y.is_some() {
+        let (kind, form) = if plane {
+            ("a body", "FIELD@X,Y:T=VALUE")
+        } else {
+            ("a bar", "FIELD@X:T=VALUE")
+        };
         return Err(BadInput(format!(
-            "--target {}: the place must lie on the bar, in [0, {length}] m (got {} m), \
-             and the time must be >= 0 (got {} s)",
-            args.target, target.x, target.t
+            "--target {}: {} describes {kind}: write {form} (fields {})",
+            args.target,
+            args.scenario.scenario.display(),
+            if plane {
+                BODY_FIELDS.join(", ")
+            } else {
+                BAR_FIELDS.join(", ")
+            }
         ))
         .into());
     }
+    if plane {
+        let base = ScenarioFile::<PlaneScenario>::read(&args.scenario.scenario)?
+            .with_overrides(&args.scenario.overrides)?;
+        let [lx, ly] = base.scenario.body.size;
+        let inside =
+            (0.0..=lx).contains(&target.x) && target.y.is_some_and(|y| (0.0..=ly).contains(&y));
+        fit_of(
+            &args,
+            base,
+            &target,
+            &free,
+            inside,
+            &format!("[0, {lx}] x [0, {ly}] m"),
+        )
+    } else {
+        let base = ScenarioFile::<Scenario>::read(&args.scenario.scenario)?
+            .with_overrides(&args.scenario.overrides)?;
+        let length = base.scenario.bar.length;
+        let inside = (0.0..=length).contains(&target.x);
+        fit_of(
+            &args,
+            base,
+            &target,
+            &free,
+            inside,
+            &format!("[0, {length}] m"),
+        )
+    }
+}
+
+/// [`fit_command`] on the scenario `base`; `inside` says whether the
+/// target's place lies in the scenario's `domain`.
+fn fit_of<S, const D: usize>(
+    args: &FitArgs,
+    base: ScenarioFile<S>,
+    target: &Target,
+    free: &Free,
+    inside: bool,
+    domain: &str,
+) -> anyhow::Result<()>
+where
+    Dim<D>: Dimension<D>,
+    S: Setup<D> + DeserializeOwned + Serialize,
+{
+    // The base scenario must be valid before any run, and its coarse samples
+    // (run in parallel on the global pool) must fit in memory together.
+    let at_once = rayon::current_num_threads().min(SAMPLES);
+    let checks = crate::runner::checks(Default::default(), at_once);
+    base.scenario.build(&checks).map_err(|e| base.place(&e))?;
+    // Checked here, where it can be blamed on --target, not on the file's
+    // probes: the place must be in the scenario's domain, the time >= 0.
+    if !inside || target.t < 0.0 {
+        let place = target.y.map_or(format!("{} m", target.x), |y| {
+            format!("({}, {y}) m", target.x)
+        });
+        return Err(BadInput(format!(
+            "--target {}: the place must lie {}, in {domain} (got {place}), \
+             and the time must be >= 0 (got {} s)",
+            args.target,
+            if D == 1 { "on the bar" } else { "in the body" },
+            target.t,
+        ))
+        .into());
+    }
+    // And on a body, not in a hole.
+    if let Err(InputError::Invalid { key, message }) =
+        base.scenario.probing(target.at(), target.t).build(&checks)
+    {
+        if key == "output.probes[0]" {
+            return Err(BadInput(format!("--target {}: {message}", args.target)).into());
+        }
+    }
+    let (target, free) = (target.clone(), free.clone());
     let out = args
         .out
         .as_ref()
         .map(|d| OutputDir::prepare(d, args.force))
         .transpose()?;
     let result = fit(&base, &target, &free)?;
+    let place = target
+        .y
+        .map_or(format!("{}", target.x), |y| format!("{},{y}", target.x));
     say!(
-        "{} = {:.6e} gives {}@{}:{} = {:.6e} (target {:.6e}) after {} runs",
+        "{} = {:.6e} gives {}@{place}:{} = {:.6e} (target {:.6e}) after {} runs",
         free.key,
         result.value,
         target.field,
-        target.x,
         target.t,
         result.reached,
         target.value,

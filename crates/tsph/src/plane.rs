@@ -85,6 +85,13 @@ struct SnapshotSummary {
     t: f64,
     step: u64,
     file: String,
+    /// Relative L2 error of the velocity against the exact solution (eq.
+    /// 35), where the body is in uniaxial strain; else absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    l2_velocity_error: Option<f64>,
+    /// Relative energy-norm error of the stress (eq. 36), likewise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    energy_error: Option<f64>,
 }
 
 impl<'a> PlaneSummary<'a> {
@@ -120,6 +127,8 @@ impl<'a> PlaneSummary<'a> {
                     t: snapshot.time,
                     step: snapshot.step,
                     file: file.clone(),
+                    l2_velocity_error: snapshot.errors.and_then(|e| e.l2_velocity),
+                    energy_error: snapshot.errors.and_then(|e| e.energy),
                 })
                 .collect(),
             energy: records.energy,

@@ -7,9 +7,13 @@ use crate::progress::{catch_interrupts, interrupted, Progress};
 use crate::runner::{End, Outcome};
 use crate::scenario_file::ScenarioFile;
 use rayon::prelude::*;
+use serde::de::DeserializeOwned;
+use serde::Serialize;
 use std::ops::ControlFlow;
 use std::sync::Mutex;
-use taylor_sph::Simulation;
+use taylor_sph::dimension::{Dim, Dimension};
+use taylor_sph::scenario::PlaneScenario;
+use taylor_sph::{Scenario, Setup};
 
 /// One varied key and its values, as TOML text.
 #[derive(Debug, Clone, PartialEq)]
@@ -84,8 +88,9 @@ struct Row {
 /// The position of `steps` among the numeric columns.
 const STEPS_COLUMN: usize = 3;
 
-/// The numeric columns after the varied keys and `status`.
-fn numeric_columns(snapshots: &[f64]) -> Vec<String> {
+/// The numeric columns after the varied keys and `status`, for scenarios of
+/// `d` dimensions (a body's first failure has a `y` too).
+fn numeric_columns(snapshots: &[f64], d: usize) -> Vec<String> {
     let mut columns: Vec<String> = ["dx", "dt", "courant", "steps", "wall_seconds"]
         .iter()
         .map(|s| s.to_string())
@@ -94,29 +99,37 @@ fn numeric_columns(snapshots: &[f64]) -> Vec<String> {
         columns.push(format!("l2_velocity_error@{t}"));
         columns.push(format!("energy_error@{t}"));
     }
-    for c in [
-        "peak_damage",
-        "first_failure_t",
-        "first_failure_x",
-        "energy_imbalance",
-    ] {
-        columns.push(c.to_string());
-    }
+    columns.extend(["peak_damage", "first_failure_t"].map(String::from));
+    columns.extend(["x", "y"][..d].iter().map(|c| format!("first_failure_{c}")));
+    columns.push("energy_imbalance".into());
     columns
 }
 
 pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
+    if crate::scenario_file::is_plane(&args.scenario.scenario) {
+        sweep_of::<PlaneScenario, 2>(args)
+    } else {
+        sweep_of::<Scenario, 1>(args)
+    }
+}
+
+/// [`sweep`] of a bar (`D` = 1) or a body (`D` = 2).
+fn sweep_of<S, const D: usize>(args: SweepArgs) -> anyhow::Result<()>
+where
+    S: Setup<D> + DeserializeOwned + Serialize,
+    Dim<D>: Dimension<D>,
+{
     let varies: Vec<Vary> = args
         .vary
         .iter()
         .map(|v| parse_vary(v))
         .collect::<Result<_, _>>()?;
-    let base =
-        ScenarioFile::read(&args.scenario.scenario)?.with_overrides(&args.scenario.overrides)?;
+    let base = ScenarioFile::<S>::read(&args.scenario.scenario)?
+        .with_overrides(&args.scenario.overrides)?;
     // Every combination must parse: a misspelt key is bad input for the whole
     // sweep, while a value the physics refuses (C > 1) is one refused run.
     let combos = cartesian(&varies);
-    let files: Vec<ScenarioFile> = combos
+    let files: Vec<ScenarioFile<S>> = combos
         .iter()
         .map(|values| {
             let overrides: Vec<String> = varies
@@ -130,7 +143,7 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     let out = OutputDir::prepare(&args.output.out, args.output.force)?;
     catch_interrupts();
     let progress = Mutex::new(Progress::new(files.len() as u64, "runs", args.quiet));
-    let snapshots = base.scenario.output.snapshots.clone();
+    let snapshots = base.scenario.snapshot_times().to_vec();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()?;
@@ -159,7 +172,7 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     }
     let mut header: Vec<String> = varies.iter().map(|v| v.key.clone()).collect();
     header.push("status".into());
-    header.extend(numeric_columns(&snapshots));
+    header.extend(numeric_columns(&snapshots, D));
     let records: Vec<Vec<String>> = rows
         .into_iter()
         .flatten()
@@ -189,16 +202,19 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
     crate::figures::plot_sweep(out.path())
 }
 
-fn run_one(
-    file: &ScenarioFile,
+fn run_one<S: Setup<D>, const D: usize>(
+    file: &ScenarioFile<S>,
     values: Vec<String>,
     allow_unstable: bool,
     snapshots: &[f64],
-) -> Row {
-    let columns = numeric_columns(snapshots).len();
+) -> Row
+where
+    Dim<D>: Dimension<D>,
+{
+    let columns = numeric_columns(snapshots, D).len();
     // A run that cannot fit in memory alone is refused like one the physics refuses.
     let checks = crate::runner::checks(crate::runner::stability(allow_unstable), 1);
-    let sim = match Simulation::build(&file.scenario, &checks) {
+    let sim = match file.scenario.build(&checks) {
         Ok(sim) => sim,
         Err(e) => {
             return Row {
@@ -235,7 +251,9 @@ fn run_one(
     }
     numbers.push(records.peak_damage.map(|p| p.value));
     numbers.push(records.first_failure.map(|f| f.t));
-    numbers.push(records.first_failure.map(|f| f.position[0]));
+    for c in 0..D {
+        numbers.push(records.first_failure.map(|f| f.position[c]));
+    }
     numbers.push(Some(records.energy.relative_imbalance));
     Row {
         values,

@@ -10,6 +10,7 @@ use crate::dimension::{Dim, Dimension};
 use crate::initial::InitialRegion;
 use crate::material::{Material, Model};
 use crate::particles::{Body, Cutout, Lattice, Pinch};
+use crate::scheme::SchemeKind;
 use serde::{Deserialize, Serialize};
 
 /// Everything that defines a run of a body in plane strain.
@@ -19,6 +20,10 @@ pub struct PlaneScenario {
     /// Optional label.
     #[serde(default)]
     pub name: Option<String>,
+    /// The scheme: Taylor-SPH (default) or a classical collocated SPH
+    /// baseline on the real particles.
+    #[serde(default)]
+    pub scheme: SchemeKind,
     /// The rectangle and its particles.
     pub body: BodySpec,
     /// The smoothing kernel; h = `h_over_dx` min(dx, dy).

@@ -5,6 +5,7 @@
 
 use super::Simulation;
 use crate::boundary::{Boundary, Region};
+use crate::dimension::{Dim, Dimension};
 use crate::exact::{ElasticBarExact, Exact};
 use crate::initial::initial_state;
 use crate::kernel::CubicBSpline;
@@ -84,34 +85,7 @@ impl Simulation<1> {
             body.real.positions.clone(),
             bounds,
         );
-        let h = s.kernel.h_over_dx * body.spacing;
-        let stencils = |targets: &ParticleSet<1>, sources: &ParticleSet<1>| {
-            stencils(targets, sources, h, &s.kernel)
-        };
-        let scheme = match s.scheme {
-            SchemeKind::Taylor => Scheme::Taylor(Box::new(TaylorScheme::new(
-                problem,
-                (
-                    stencils(&body.virtual_, &body.real)?,
-                    stencils(&body.real, &body.virtual_)?,
-                ),
-            ))),
-            // The particle itself is in its own support; its gradient weight
-            // vanishes. With h/dx <= 0.5 it is alone there: no gradient.
-            SchemeKind::SphRk4 | SchemeKind::SphRk2 => {
-                let method = if s.scheme == SchemeKind::SphRk4 {
-                    RungeKutta::Classical4
-                } else {
-                    RungeKutta::Heun2
-                };
-                let real_to_real = stencils(&body.real, &body.real)?;
-                Scheme::Collocated(Box::new(CollocatedScheme::new(
-                    problem,
-                    method,
-                    real_to_real,
-                )))
-            }
-        };
+        let scheme = scheme(s.scheme, problem, &body, s.kernel.h_over_dx, &s.kernel)?;
         let positions: Vec<f64> = body.real.positions.iter().map(|p| p[0]).collect();
         let state = bar_state(s, &positions);
         let probes = s
@@ -225,6 +199,49 @@ pub(super) fn after_start(
     } else {
         (g, sign * (leaving - g) / z)
     }
+}
+
+/// The scheme `kind` for `problem` on `body`, with its corrected operators
+/// (h = `h_over_dx` times the body's spacing): Taylor-SPH's two between the
+/// real and the virtual particles, or a collocated baseline's one among the
+/// real particles.
+pub(super) fn scheme<const D: usize>(
+    kind: SchemeKind,
+    problem: Problem<D>,
+    body: &Body<D>,
+    h_over_dx: f64,
+    kernel: &KernelSpec,
+) -> Result<Scheme<D>, InputError>
+where
+    Dim<D>: Dimension<D>,
+{
+    let h = h_over_dx * body.spacing;
+    let stencils =
+        |targets: &ParticleSet<D>, sources: &ParticleSet<D>| stencils(targets, sources, h, kernel);
+    Ok(match kind {
+        SchemeKind::Taylor => Scheme::Taylor(Box::new(TaylorScheme::new(
+            problem,
+            (
+                stencils(&body.virtual_, &body.real)?,
+                stencils(&body.real, &body.virtual_)?,
+            ),
+        ))),
+        // The particle itself is in its own support; its gradient weight
+        // vanishes. With h/dx <= 0.5 it is alone there: no gradient.
+        SchemeKind::SphRk4 | SchemeKind::SphRk2 => {
+            let method = if kind == SchemeKind::SphRk4 {
+                RungeKutta::Classical4
+            } else {
+                RungeKutta::Heun2
+            };
+            let real_to_real = stencils(&body.real, &body.real)?;
+            Scheme::Collocated(Box::new(CollocatedScheme::new(
+                problem,
+                method,
+                real_to_real,
+            )))
+        }
+    })
 }
 
 /// The corrected stencils from `sources` to `targets` with smoothing length

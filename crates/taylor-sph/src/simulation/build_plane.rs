@@ -3,17 +3,19 @@
 //! what holds where they meet, the operators, the initial state and the
 //! scheme.
 
-use super::build::{after_start, stencils, Checks, RUNAWAY_FACTOR};
+use super::build::{after_start, scheme, Checks, RUNAWAY_FACTOR};
 use super::Simulation;
 use crate::boundary::{Condition, EdgeRegions, Field, Overlap, Prescribed};
 use crate::dimension::{Dim, Dimension};
+use crate::exact::{Exact, UniaxialStrainExact};
 use crate::initial::initial_fields;
 use crate::material::Model;
 use crate::particles::{Body, Lattice};
 use crate::scenario::{InputError, Plan, PlaneScenario, Stability};
-use crate::scheme::{Problem, Scheme, TaylorScheme};
+use crate::scheme::Problem;
 use crate::stability::free_corner_limit;
 use crate::state::State;
+use std::sync::Arc;
 
 impl TryFrom<&PlaneScenario> for Simulation<2> {
     type Error = InputError;
@@ -65,12 +67,7 @@ impl Simulation<2> {
                 bounds,
             )
         };
-        let h = s.kernel.h_over_dx * body.spacing;
-        let operators = (
-            stencils(&body.virtual_, &body.real, h, &s.kernel)?,
-            stencils(&body.real, &body.virtual_, h, &s.kernel)?,
-        );
-        let scheme = Scheme::Taylor(Box::new(TaylorScheme::new(problem, operators)));
+        let scheme = scheme(s.scheme, problem, &body, s.kernel.h_over_dx, &s.kernel)?;
         Ok(Self {
             plan,
             body,
@@ -80,7 +77,7 @@ impl Simulation<2> {
             state,
             probes,
             snapshots: s.output.snapshots.clone(),
-            exact: None,
+            exact: UniaxialStrainExact::of(s).map(|e| Arc::new(e) as Arc<dyn Exact<2>>),
         })
     }
 }

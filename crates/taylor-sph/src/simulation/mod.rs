@@ -3,8 +3,10 @@
 
 mod build;
 mod build_plane;
+mod setup;
 
 pub use build::{Checks, MemoryLimit};
+pub use setup::Setup;
 
 use crate::boundary::Region;
 use crate::dimension::{Dim, Dimension};

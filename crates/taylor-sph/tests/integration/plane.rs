@@ -524,3 +524,82 @@ fn an_oblique_plane_wave_converges_at_second_order_at_every_angle() {
         }
     }
 }
+
+/// A body in uniaxial strain (rollers along its long sides) carries the exact
+/// solution of the bar of the P-wave modulus ([`UniaxialStrainExact`]): at
+/// C = 1 and h/dx = 0.6 the run equals it to round-off, σyy and σzz
+/// included, for the shipped plane wave (a velocity pulse into a free end)
+/// and for a body started moving over part of its length against a fixed
+/// end and a traction step, under both schemes the exact solution serves.
+#[test]
+fn a_body_in_uniaxial_strain_equals_its_exact_solution_at_c_1() {
+    use taylor_sph::boundary::{Edge, EdgeBoundary, EdgeCondition, History};
+    use taylor_sph::exact::UniaxialStrainExact;
+    use taylor_sph::formula::Value;
+    use taylor_sph::initial::{InitialRegion, Rectangle};
+    let shipped = plane_p_wave();
+    let mut moving = plane_p_wave();
+    // The jump at x = 0.305 m lies between particles (dx = 0.01 m).
+    moving.initial = vec![InitialRegion {
+        region: Some(Rectangle {
+            x: [0.0, 0.305],
+            y: [0.0, 0.1],
+        }),
+        vx: Value::Number(0.5),
+        syy: Value::Number(-1e4),
+        ..Default::default()
+    }];
+    moving.boundary[0].condition = EdgeCondition::Fixed {};
+    moving.boundary.push(EdgeBoundary {
+        edge: Edge::Right,
+        segment: None,
+        condition: EdgeCondition::Traction {
+            normal: Some(History::Constant { value: -2e5 }),
+            shear: None,
+        },
+    });
+    for (name, s) in [("shipped", &shipped), ("moving", &moving)] {
+        assert!(UniaxialStrainExact::of(s).is_some(), "{name}");
+        let mut sim = Simulation::try_from(s).expect("valid body");
+        let records = sim.run(|_, _| ()).expect("stable");
+        assert!(!records.snapshots.is_empty());
+        for snap in &records.snapshots {
+            let e = snap.errors.expect("an exact solution");
+            let (l2, energy) = (e.l2_velocity.unwrap(), e.energy.unwrap());
+            println!(
+                "{name} at {:.3e} s: L2 {l2:.2e}, stress {energy:.2e}",
+                snap.time
+            );
+            // 140 steps of sums of a few terms each: well below 1e-12.
+            assert!(l2 < 1e-12 && energy < 1e-12, "{name}: {l2:e} {energy:e}");
+        }
+    }
+    // Off the uniaxial strain the exact solution does not apply.
+    let mut sheared = plane_p_wave();
+    sheared.boundary[2].condition = EdgeCondition::Fixed {};
+    assert!(UniaxialStrainExact::of(&sheared).is_none());
+    let mut lateral = plane_p_wave();
+    lateral.initial = vec![InitialRegion {
+        vy: Value::Number(1.0),
+        ..Default::default()
+    }];
+    assert!(UniaxialStrainExact::of(&lateral).is_none());
+}
+
+/// The collocated baselines run on a body as on a bar (`scheme = "sph-rk4"`),
+/// and at C = 1 miss the exact solution that Taylor-SPH meets to round-off.
+#[test]
+fn the_collocated_baselines_run_on_a_body_and_miss_its_exact_solution() {
+    use taylor_sph::scheme::SchemeKind;
+    let mut s = plane_p_wave();
+    s.scheme = SchemeKind::SphRk4;
+    let mut sim = Simulation::try_from(&s).expect("valid body");
+    let records = sim.run(|_, _| ()).expect("bounded");
+    let first = records.snapshots[0].errors.unwrap().l2_velocity.unwrap();
+    println!(
+        "sph-rk4 L2 at {:.3e} s: {first:.3}",
+        records.snapshots[0].time
+    );
+    // Its dispersion rounds the pulse's edges: tens of per cent, as in 1D.
+    assert!(first > 0.1, "{first}");
+}

@@ -20,10 +20,10 @@ pub(super) fn reproduce(report: &mut Report) -> anyhow::Result<()> {
     };
     let outcomes: Vec<_> = SchemeKind::ALL
         .iter()
-        .map(|&k| run_scheme(&s, k, false))
+        .map(|&k| run_scheme(&s, k, false, 0))
         .collect();
     let exact = Simulation::try_from(&s).ok().and_then(|sim| sim.exact());
-    let (probe_fig, _) = compare_figures(&s, &outcomes, exact.as_deref());
+    let (probe_fig, _) = compare_figures(&s, &outcomes, exact.as_deref(), 0);
     figures.push(Fig {
         stem: "fig12_schemes_dyka",
         caption: "Taylor-SPH against collocated corrected SPH with RK4 and RK2 on Dyka's bar, C = 1, h/dx = 0.6".into(),
@@ -64,7 +64,7 @@ checkerboard: a zero-energy mode that the collocated scheme cannot move, while
 Taylor-SPH, with its staggered sets, carries it as a wave (docs/schemes.md).
 
 ",
-        table(&outcomes, false)
+        table(&outcomes, false, 0)
     );
     claims.push(claim(
         "Taylor-SPH avoids the instability of traditional SPH on Dyka's bar",

@@ -150,6 +150,7 @@ fn fits(stated: &Scenario) -> anyhow::Result<Fits> {
         &Target {
             field: "damage".into(),
             x: l,
+            y: None,
             t: 1.5e-3,
             value: 0.94,
         },
@@ -160,6 +161,7 @@ fn fits(stated: &Scenario) -> anyhow::Result<Fits> {
         &Target {
             field: "damage".into(),
             x: l,
+            y: None,
             t: 1.016e-3,
             value: 0.94,
         },

@@ -4,6 +4,7 @@ mod commands;
 mod errors;
 mod golden;
 mod plane;
+mod plane_studies;
 mod run;
 mod scenarios;
 

@@ -1,4 +1,5 @@
-//! Exact solution of the linear elastic bar by characteristics.
+//! Exact solutions: the linear elastic bar by characteristics (here), and a
+//! body in uniaxial strain, row by row such a bar (`uniaxial.rs`).
 //!
 //! With Z = rho c, the Riemann invariants z = sigma - Z v and w = sigma + Z v
 //! travel to the right and to the left at speed c (eq. 7 with S = 0). Each is
@@ -12,6 +13,10 @@
 //! both sides (`NOTES.md`, point 6): interval ends, the jumps of a history, and
 //! the characteristics from the corners (x, t) = (0, 0) and (L, 0) where the
 //! initial data and the end condition meet.
+
+mod uniaxial;
+
+pub use uniaxial::UniaxialStrainExact;
 
 use crate::boundary::Boundary;
 use crate::dimension::{Dim, Dimension, Tensor};

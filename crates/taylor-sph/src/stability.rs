@@ -111,11 +111,24 @@ fn eigenvalues(m: &DMatrix<C64>) -> Vec<C64> {
         let root = (half_trace * half_trace - (a * d - b * c)).sqrt();
         return vec![half_trace + root, half_trace - root];
     }
-    nalgebra::linalg::Schur::new(m.clone())
-        .eigenvalues()
+    // Entries at round-off level (1e-19 beside 1) can stall Francis'
+    // iteration; they move no eigenvalue by more than 1e-14.
+    let largest = m.iter().fold(0.0f64, |a, z| a.max(z.norm()));
+    let cleaned = m.map(|z| {
+        if z.norm() < 1e-15 * largest {
+            C64::new(0.0, 0.0)
+        } else {
+            z
+        }
+    });
+    nalgebra::linalg::Schur::try_new(cleaned, f64::EPSILON, SCHUR_ITERATIONS)
+        .and_then(|s| s.eigenvalues())
         .map(|e| e.iter().copied().collect())
-        .unwrap_or_default()
+        .unwrap_or_else(|| panic!("the Schur form of {m} does not converge"))
 }
+
+/// The most QR sweeps of a Schur decomposition before it counts as stalled.
+const SCHUR_ITERATIONS: usize = 1000;
 
 /// The balance laws in the units of the analysis: ρ = E = 1 (ν = 0).
 fn unit_balance<const D: usize>() -> Balance<D>
@@ -173,6 +186,99 @@ pub fn taylor_amplification(h_over_dx: f64, courant: f64) -> f64 {
         };
         for e in eigenvalues(&matrix(unknowns::<1>(), step)) {
             worst = worst.max(e.norm());
+        }
+    }
+    worst
+}
+
+/// The Fourier symbols (value, gradient along x and y) of the stencil of
+/// target `i` of a lattice of unit spacing, for the mode exp(i θ·x): the
+/// phase of each neighbour is taken at its offset from the target.
+fn symbols_2d(
+    st: &Stencils<2>,
+    (targets, sources): (&[[f64; 2]], &[[f64; 2]]),
+    i: usize,
+    theta: [f64; 2],
+) -> (C64, [C64; 2]) {
+    let mut w = C64::new(0.0, 0.0);
+    let mut g = [C64::new(0.0, 0.0); 2];
+    let x = targets[i];
+    let (stencil, self_weight) = st.stencil(i);
+    for (j, wv, gv) in stencil {
+        let y = sources[j];
+        let phase = C64::from_polar(1.0, theta[0] * (y[0] - x[0]) + theta[1] * (y[1] - x[1]));
+        w += phase * wv;
+        for b in 0..2 {
+            g[b] += phase * gv[b];
+        }
+    }
+    // The self term of the gradient takes the interpolated value.
+    for b in 0..2 {
+        g[b] += w * self_weight[b];
+    }
+    (w, g)
+}
+
+/// The modes per half axis of the plane analysis: θ_x in [0, π] and θ_y in
+/// [-π, π] on a grid of spacing π / `PLANE_MODES` (G(-θ) is the conjugate of
+/// G(θ), with the same moduli).
+const PLANE_MODES: usize = 24;
+
+/// The index of the point of `positions` nearest to `p`.
+fn nearest_2d(positions: &[[f64; 2]], p: [f64; 2]) -> usize {
+    let d = |q: &[f64; 2]| (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
+    (0..positions.len())
+        .min_by(|&a, &b| d(&positions[a]).total_cmp(&d(&positions[b])))
+        .unwrap_or(0)
+}
+
+/// The largest amplification factor max_θ |eig G(θ)| of Taylor-SPH on the
+/// interior of a uniform square lattice in plane strain (dx = dy = 1, ρ = 1,
+/// λ + 2μ = 1, so c_p = 1 and dt = C), at Poisson's ratio `nu`, for
+/// `h_over_dx` and Courant number `courant`: the 1D analysis with the 6 x 6
+/// matrix of (vx, vy, σxx, σyy, σxy, σzz) and the 2D symbols of the stencils.
+pub fn plane_taylor_amplification(h_over_dx: f64, courant: f64, nu: f64) -> f64 {
+    // Wide enough that the stencils of the middle reach no edge up to
+    // h/dx = 3 (support 2h = 6).
+    let body = Body::rectangle([16.0, 16.0], [17, 17]);
+    let h = h_over_dx * body.spacing;
+    let build = |targets: &crate::particles::ParticleSet<2>, sources| {
+        Stencils::build(targets, sources, CubicBSpline, h, Interpolation::Shepard)
+            .expect("interior stencils")
+    };
+    let (real, virtual_) = (&body.real.positions, &body.virtual_.positions);
+    let rv = build(&body.virtual_, &body.real);
+    let vr = build(&body.real, &body.virtual_);
+    let (k, i) = (
+        nearest_2d(virtual_, [8.5, 8.5]),
+        nearest_2d(real, [8.0, 8.0]),
+    );
+    let young = (1.0 + nu) * (1.0 - 2.0 * nu) / (1.0 - nu);
+    let balance = Balance::new(1.0, Dim::<2>::stiffness(young, nu));
+    let mut worst: f64 = 0.0;
+    let pi = std::f64::consts::PI;
+    let n = PLANE_MODES as isize;
+    for mx in 0..=n {
+        for my in -n..=n {
+            let theta = [pi * mx as f64 / n as f64, pi * my as f64 / n as f64];
+            let (w, g) = symbols_2d(&rv, (virtual_, real), k, theta);
+            let (_, gp) = symbols_2d(&vr, (real, virtual_), i, theta);
+            let step = |u: &[C64]| {
+                let half_rates = rates_of_mode(&balance, &g, u);
+                let half: Vec<C64> = u
+                    .iter()
+                    .zip(&half_rates)
+                    .map(|(&u, &r)| w * u + r * (0.5 * courant))
+                    .collect();
+                let full_rates = rates_of_mode(&balance, &gp, &half);
+                u.iter()
+                    .zip(&full_rates)
+                    .map(|(&u, &r)| u + r * courant)
+                    .collect()
+            };
+            for e in eigenvalues(&matrix(unknowns::<2>(), step)) {
+                worst = worst.max(e.norm());
+            }
         }
     }
     worst
@@ -285,6 +391,22 @@ mod tests {
     }
 
     #[test]
+    fn the_plane_interior_limit_is_one_with_nearest_neighbours_and_grows_with_wider_stencils() {
+        let limit =
+            |h: f64, nu: f64| stability_limit(|c| plane_taylor_amplification(h, c, nu), 4.0);
+        // Nearest neighbours: two-step Lax-Wendroff on the staggered lattice,
+        // c_p dt <= dx (design page), whatever the Poisson ratio.
+        for nu in [0.0, 0.45] {
+            assert!((limit(0.6, nu) - 1.0).abs() < 1e-6, "{nu}");
+            assert!(plane_taylor_amplification(0.6, 1.02, nu) > 1.0 + 1e-6);
+        }
+        // Wider: above 1 and below the bar's limit at the same h/dx (1.727).
+        let wide = limit(1.5, 0.3);
+        assert!((wide - 1.6886).abs() < 1e-3, "{wide}");
+        assert!(wide < stability_limit(|c| taylor_amplification(1.5, c), 4.0));
+    }
+
+    #[test]
     fn central_differences_with_rk4_are_stable_to_two_root_two_and_heun_never() {
         let limit = stability_limit(|c| collocated_amplification(0.8, c, 4), 4.0);
         assert!((limit - 2.0 * 2f64.sqrt()).abs() < 1e-3, "{limit}");
@@ -321,6 +443,24 @@ mod tests {
 #[cfg(test)]
 mod limits {
     use super::*;
+
+    #[test]
+    #[ignore = "prints the plane table of docs/plane-strain.md"]
+    fn print_plane_limits() {
+        for h in [
+            0.36, 0.4, 0.5, 0.55, 0.6, 0.75, 0.8, 1.0, 1.25, 1.5, 2.0, 2.5,
+        ] {
+            let limits: Vec<String> = [0.0, 0.3, 0.49]
+                .iter()
+                .map(|&nu| {
+                    let t = std::time::Instant::now();
+                    let l = stability_limit(|c| plane_taylor_amplification(h, c, nu), 4.0);
+                    format!("nu {nu}: {l:.4} ({:.2} s)", t.elapsed().as_secs_f64())
+                })
+                .collect();
+            println!("h/dx {h}: {}", limits.join(", "));
+        }
+    }
 
     #[test]
     #[ignore = "prints the table of docs/schemes.md"]

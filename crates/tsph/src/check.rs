@@ -7,6 +7,7 @@ use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::material::{Material, Model};
 use taylor_sph::operators::Interpolation;
 use taylor_sph::scenario::load_scale;
+use taylor_sph::stability::{plane_taylor_amplification, stability_limit};
 
 pub fn check(args: CheckArgs) -> anyhow::Result<()> {
     if crate::scenario_file::is_plane(&args.scenario.scenario) {
@@ -185,9 +186,21 @@ fn check_plane(args: CheckArgs) -> anyhow::Result<()> {
             elastic.poisson()
         )
     } else {
-        "the interior's limit with nearest-neighbour stencils; no free corner lowers it \
-         (docs/plane-strain.md)"
-            .to_string()
+        // The von Neumann limit of the interior (about a second).
+        let h = s.kernel.h_over_dx;
+        let nu = elastic.poisson();
+        let interior = stability_limit(|c| plane_taylor_amplification(h, c, nu), 4.0);
+        if interior < 1.0 + 1e-6 {
+            "the interior's von Neumann limit at this h/dx; no free corner lowers it \
+             (docs/plane-strain.md)"
+                .to_string()
+        } else {
+            format!(
+                "the guard's limit, below the interior's von Neumann limit {interior:.4} at \
+                 h/dx = {h} (as in 1D, C > 1 is refused); no free corner lowers it \
+                 (docs/plane-strain.md)"
+            )
+        }
     };
     let verdict = if plan.courant > limit + 1e-12 {
         format!(

@@ -39,28 +39,40 @@ where
     fn name(&self) -> Option<&str>;
 }
 
+/// The methods whose keys a bar and a body share: `scheme`, `name`,
+/// `output.snapshots`.
+macro_rules! same_keys {
+    () => {
+        fn scheme(&self) -> SchemeKind {
+            self.scheme
+        }
+
+        fn with_scheme(&self, scheme: SchemeKind) -> Self {
+            Self {
+                scheme,
+                ..self.clone()
+            }
+        }
+
+        fn snapshot_times(&self) -> &[f64] {
+            &self.output.snapshots
+        }
+
+        fn name(&self) -> Option<&str> {
+            self.name.as_deref()
+        }
+    };
+}
+
 impl Setup<1> for Scenario {
     fn build(&self, checks: &Checks) -> Result<Simulation<1>, InputError> {
         Simulation::build(self, checks)
     }
 
-    fn scheme(&self) -> SchemeKind {
-        self.scheme
-    }
-
-    fn with_scheme(&self, scheme: SchemeKind) -> Self {
-        Self {
-            scheme,
-            ..self.clone()
-        }
-    }
+    same_keys!();
 
     fn probes(&self) -> Vec<[f64; 1]> {
         self.output.probes.iter().map(|&x| [x]).collect()
-    }
-
-    fn snapshot_times(&self) -> &[f64] {
-        &self.output.snapshots
     }
 
     fn probing(&self, [x]: [f64; 1], until: f64) -> Self {
@@ -74,10 +86,6 @@ impl Setup<1> for Scenario {
     fn wave_speed(&self) -> f64 {
         self.material.wave_speed()
     }
-
-    fn name(&self) -> Option<&str> {
-        self.name.as_deref()
-    }
 }
 
 impl Setup<2> for PlaneScenario {
@@ -85,23 +93,10 @@ impl Setup<2> for PlaneScenario {
         Simulation::build_plane(self, checks)
     }
 
-    fn scheme(&self) -> SchemeKind {
-        self.scheme
-    }
-
-    fn with_scheme(&self, scheme: SchemeKind) -> Self {
-        Self {
-            scheme,
-            ..self.clone()
-        }
-    }
+    same_keys!();
 
     fn probes(&self) -> Vec<[f64; 2]> {
         self.output.probes.clone()
-    }
-
-    fn snapshot_times(&self) -> &[f64] {
-        &self.output.snapshots
     }
 
     fn probing(&self, at: [f64; 2], until: f64) -> Self {
@@ -114,9 +109,5 @@ impl Setup<2> for PlaneScenario {
 
     fn wave_speed(&self) -> f64 {
         self.p_wave_speed()
-    }
-
-    fn name(&self) -> Option<&str> {
-        self.name.as_deref()
     }
 }

@@ -102,6 +102,33 @@ fn matrix(n: usize, map: impl Fn(&[C64]) -> Vec<C64>) -> DMatrix<C64> {
     m
 }
 
+/// The amplification matrix of one Taylor-SPH step for a mode whose symbols
+/// are `w` and `g` (real to virtual: interpolation, gradient) and `gp`
+/// (virtual to real: gradient): Û^{1/2} = w Û + (C/2) L(g Û), then
+/// Û + C L(g' Û^{1/2}).
+fn taylor_step<const D: usize>(
+    balance: &Balance<D>,
+    (w, g, gp): (C64, [C64; D], [C64; D]),
+    courant: f64,
+) -> DMatrix<C64>
+where
+    Dim<D>: Dimension<D>,
+{
+    matrix(unknowns::<D>(), |u: &[C64]| {
+        let half_rates = rates_of_mode(balance, &g, u);
+        let half: Vec<C64> = u
+            .iter()
+            .zip(&half_rates)
+            .map(|(&u, &r)| w * u + r * (0.5 * courant))
+            .collect();
+        let full_rates = rates_of_mode(balance, &gp, &half);
+        u.iter()
+            .zip(&full_rates)
+            .map(|(&u, &r)| u + r * courant)
+            .collect()
+    })
+}
+
 /// The eigenvalues of a complex matrix: in closed form for 2 x 2, else from
 /// its Schur form.
 fn eigenvalues(m: &DMatrix<C64>) -> Vec<C64> {
@@ -171,20 +198,7 @@ pub fn taylor_amplification(h_over_dx: f64, courant: f64) -> f64 {
         // mode's phase at k (both sets share exp(i k theta) up to a constant).
         let (w, g) = symbols(&rv, k, |j| j as f64 - k as f64, theta);
         let (_, gp) = symbols(&vr, i, |j| j as f64 - i as f64, theta);
-        let step = |u: &[C64]| {
-            let half_rates = rates_of_mode(&balance, &[g], u);
-            let half: Vec<C64> = u
-                .iter()
-                .zip(&half_rates)
-                .map(|(&u, &r)| w * u + r * (0.5 * courant))
-                .collect();
-            let full_rates = rates_of_mode(&balance, &[gp], &half);
-            u.iter()
-                .zip(&full_rates)
-                .map(|(&u, &r)| u + r * courant)
-                .collect()
-        };
-        for e in eigenvalues(&matrix(unknowns::<1>(), step)) {
+        for e in eigenvalues(&taylor_step(&balance, (w, [g], [gp]), courant)) {
             worst = worst.max(e.norm());
         }
     }
@@ -263,20 +277,7 @@ pub fn plane_taylor_amplification(h_over_dx: f64, courant: f64, nu: f64) -> f64 
             let theta = [pi * mx as f64 / n as f64, pi * my as f64 / n as f64];
             let (w, g) = symbols_2d(&rv, (virtual_, real), k, theta);
             let (_, gp) = symbols_2d(&vr, (real, virtual_), i, theta);
-            let step = |u: &[C64]| {
-                let half_rates = rates_of_mode(&balance, &g, u);
-                let half: Vec<C64> = u
-                    .iter()
-                    .zip(&half_rates)
-                    .map(|(&u, &r)| w * u + r * (0.5 * courant))
-                    .collect();
-                let full_rates = rates_of_mode(&balance, &gp, &half);
-                u.iter()
-                    .zip(&full_rates)
-                    .map(|(&u, &r)| u + r * courant)
-                    .collect()
-            };
-            for e in eigenvalues(&matrix(unknowns::<2>(), step)) {
+            for e in eigenvalues(&taylor_step(&balance, (w, g, gp), courant)) {
                 worst = worst.max(e.norm());
             }
         }

@@ -181,7 +181,8 @@ where
 }
 
 /// The samples of `snapshot` on the line through the first probe's particle
-/// along x (all of them on a bar), in increasing x.
+/// along x (all of them on a bar, whose positions have no other coordinate),
+/// in increasing x.
 fn along_x<const D: usize>(samples: &[Sample<D>], through: Option<[f64; D]>) -> Vec<Sample<D>>
 where
     Dim<D>: Dimension<D>,
@@ -220,7 +221,7 @@ where
         if let Some(s) = o.records.snapshots.last() {
             snap_series.push(Series {
                 label: format!("{}, t = {:.4e} s", o.scheme.name(), s.time),
-                points: along_x(&s.samples, through.filter(|_| D > 1))
+                points: along_x(&s.samples, through)
                     .iter()
                     .map(|p| (p.position[0], stress(p)))
                     .collect(),
@@ -244,7 +245,7 @@ where
         if let Some(s) = o.records.snapshots.last() {
             snap_series.push(Series {
                 label: "exact".into(),
-                points: along_x(&s.samples, through.filter(|_| D > 1))
+                points: along_x(&s.samples, through)
                     .iter()
                     .map(|p| {
                         let exact = exact_stress(e, &p.position, s.time, component);

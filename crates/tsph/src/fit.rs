@@ -358,13 +358,12 @@ where
             return Err(BadInput(format!("--target {}: {message}", args.target)).into());
         }
     }
-    let (target, free) = (target.clone(), free.clone());
     let out = args
         .out
         .as_ref()
         .map(|d| OutputDir::prepare(d, args.force))
         .transpose()?;
-    let result = fit(&base, &target, &free)?;
+    let result = fit(&base, target, free)?;
     let place = target
         .y
         .map_or(format!("{}", target.x), |y| format!("{},{y}", target.x));

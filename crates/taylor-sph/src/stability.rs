@@ -309,45 +309,133 @@ pub fn collocated_amplification(h_over_dx: f64, courant: f64, order: u32) -> f64
     worst
 }
 
-/// The Courant numbers C = c_p dt / min(dx, dy) below which a body in plane
-/// strain with free corners stays stable, against Poisson's ratio ν, with
-/// nearest-neighbour stencils (h/dx = 0.6): a von Neumann analysis sees the
-/// interior only, whose limit is 1 (`../shared/design/2d.md`), and a corner
-/// where no velocity is prescribed lets a mode of the edges grow above a
-/// lower C.
+/// The Poisson ratios at which [`FREE_CORNER_LIMITS`] is measured.
+pub const FREE_CORNER_NU: [f64; 9] = [0.0, 0.1, 0.2, 0.25, 0.3, 0.35, 0.3975, 0.45, 0.49];
+
+/// The Courant numbers C = c_p dt / min(dx, dy) up to which a body in plane
+/// strain with free corners is stable, with nearest-neighbour stencils
+/// (h/dx = 0.6): a von Neumann analysis sees the interior only, whose limit is
+/// 1 (`../shared/design/2d.md`), and a corner where no velocity is prescribed
+/// lets a mode of the edges grow above a lower C (the checkerboard mode, whose
+/// eigenvalue leaves the unit circle at -1).
 ///
-/// Measured, not derived: squares of 11 by 11 and 21 by 21 particles with
-/// every edge free, started from a deterministic noise of velocity, run
-/// 14000 to 25000 steps; a run is unstable when its energy ends above a tenth
-/// of the initial one (a stable run damps the noise to 0.3-0.7 % of it), and
-/// the limit is bisected to 1/640. These are the lower ends of the brackets,
-/// the smaller of the two sizes (a 41 by 41 square at ν = 0.45 holds to
-/// 0.9906). A free edge between rollers, without free corners, is stable at
-/// C = 1 for ν up to 0.49. Below ν = 0 the limit is not measured: the value
-/// at 0 is taken. Test: `free_corners_lower_the_limit_below_one_as_measured`.
-pub const FREE_CORNER_LIMITS: [(f64, f64); 6] = [
-    (0.0, 0.998),
-    (0.25, 0.998),
-    (0.3, 0.998),
-    (0.3975, 0.9937),
-    (0.45, 0.981),
-    (0.49, 0.964),
+/// One row per square of `side` by `side` particles with every edge free, at
+/// the Poisson ratios of [`FREE_CORNER_NU`]: the largest C, bisected to 1/1024
+/// on [0.5, 1], at which no eigenvalue of the matrix of one elastic step lies
+/// outside the unit disc (test `print_free_corner_limits` in
+/// `tests/integration/step_eigenvalues.rs`). The limit rises with the side, by
+/// about 0.057 / sqrt(side) below 1, and a rectangle holds at least the limit
+/// of the square of its shorter side (21 by 7 and 41 by 5 measured). h/dx =
+/// 0.4 gives the same limits on 11 by 11 at ν = 0.3, 0.45 and 0.49, and 0.8
+/// none below 1, so the rows serve every h/dx up to 0.8. Wider stencils carry
+/// a slower growth at every C ([`SlowGrowth`]).
+pub const FREE_CORNER_LIMITS: [(usize, [f64; 9]); 8] = [
+    (
+        2,
+        [
+            1.0, 0.9482, 0.8936, 0.8652, 0.8359, 0.8057, 0.7754, 0.7412, 0.7139,
+        ],
+    ),
+    (
+        3,
+        [
+            1.0, 0.9756, 0.9561, 0.9482, 0.9434, 0.9424, 0.9424, 0.9199, 0.8994,
+        ],
+    ),
+    (
+        4,
+        [
+            1.0, 0.9805, 0.9697, 0.9678, 0.9658, 0.9561, 0.9443, 0.9277, 0.9141,
+        ],
+    ),
+    (
+        5,
+        [
+            1.0, 0.9883, 0.9932, 0.9932, 0.9912, 0.9863, 0.9795, 0.9668, 0.9512,
+        ],
+    ),
+    (
+        7,
+        [
+            1.0, 0.9980, 0.9971, 0.9971, 0.9961, 0.9932, 0.9883, 0.9775, 0.9590,
+        ],
+    ),
+    (
+        11,
+        [
+            1.0, 0.9990, 0.9990, 0.9990, 0.9980, 0.9971, 0.9941, 0.9824, 0.9639,
+        ],
+    ),
+    (
+        15,
+        [
+            1.0, 0.9990, 0.9990, 0.9990, 0.9990, 0.9980, 0.9951, 0.9854, 0.9658,
+        ],
+    ),
+    (
+        21,
+        [
+            1.0, 1.0, 0.9990, 0.9990, 0.9990, 0.9990, 0.9971, 0.9873, 0.9678,
+        ],
+    ),
 ];
 
-/// The largest Courant number of a body with free corners at Poisson's ratio
-/// `nu` ([`FREE_CORNER_LIMITS`], linear between the measured ratios, held
-/// below the first and continued along the last two above the last).
-pub fn free_corner_limit(nu: f64) -> f64 {
-    let table = &FREE_CORNER_LIMITS;
-    if nu <= table[0].0 {
-        return table[0].1;
+/// The guard's Courant limit of a body with free corners at Poisson's ratio
+/// `nu` whose shorter side has `side` particles: from [`FREE_CORNER_LIMITS`],
+/// the row of the largest measured side not above `side` (the limit rises
+/// with the side), and in it the lowest limit measured at a ratio up to the
+/// first measured one at or above `nu` (the limit is not monotone in ν on
+/// the smallest squares, so the guard does not interpolate). Ratios above the
+/// last measured one, 0.49, take its limit less the drop between the last two
+/// ratios, scaled to the distance.
+pub fn free_corner_limit(nu: f64, side: usize) -> f64 {
+    let row = FREE_CORNER_LIMITS
+        .iter()
+        .rev()
+        .find(|(s, _)| *s <= side)
+        .unwrap_or(&FREE_CORNER_LIMITS[0])
+        .1;
+    let last = FREE_CORNER_NU.len() - 1;
+    if nu > FREE_CORNER_NU[last] {
+        let slope = (row[last - 1] - row[last]) / (FREE_CORNER_NU[last] - FREE_CORNER_NU[last - 1]);
+        return row[last] - slope * (nu - FREE_CORNER_NU[last]);
     }
-    let k = table
-        .windows(2)
-        .position(|w| nu <= w[1].0)
-        .unwrap_or(table.len() - 2);
-    let ((n0, c0), (n1, c1)) = (table[k], table[k + 1]);
-    c0 + (c1 - c0) * (nu - n0) / (n1 - n0)
+    let upto = FREE_CORNER_NU.iter().position(|&n| nu <= n).unwrap_or(last);
+    row[..=upto].iter().copied().fold(f64::INFINITY, f64::min)
+}
+
+/// A boundary whose step carries a mode that grows slowly at every Courant
+/// number, found from the eigenvalues of the step on small bodies
+/// (`print_boundary_growth` in `tests/integration/step_eigenvalues.rs`;
+/// `docs/plane-strain.md`, Stability). No time step removes it, so the guard
+/// does not refuse it; `tsph check` says so.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SlowGrowth {
+    /// A boundary particle with no velocity component prescribed (a free or
+    /// traction edge) read by stencils wider than the nearest neighbours
+    /// (h/dx above 0.8).
+    FreeEdgeWithWideStencils,
+    /// The staircase of the faces of a hole or notch.
+    Cutout,
+}
+
+impl SlowGrowth {
+    /// What grows and how fast, for a user.
+    pub fn describe(self) -> &'static str {
+        match self {
+            SlowGrowth::FreeEdgeWithWideStencils => {
+                "free edges read by stencils wider than the nearest neighbours carry a mode that \
+                 grows at every C: by 3.8e-4 per step at C = 0.9 on a free square of 11 by 11 at \
+                 h/dx = 1 (e-folding in 2600 steps), 1.4e-4 on 21 by 21, 5.5e-3 at h/dx = 1.5; \
+                 h/dx <= 0.8 has none"
+            }
+            SlowGrowth::Cutout => {
+                "the staircase of a hole's faces can carry a mode that grows at every C: by up to \
+                 1.6e-4 per step at C = 0.9 on the small bodies measured (e-folding in 6000 \
+                 steps)"
+            }
+        }
+    }
 }
 
 /// The largest Courant number for which `amplification(C) <= 1 + 1e-12`, by
@@ -374,12 +462,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_free_corner_limit_interpolates_the_measured_ratios() {
-        assert_eq!(free_corner_limit(-0.5), 0.998);
-        assert!((free_corner_limit(0.3975) - 0.9937).abs() < 1e-12);
-        assert!((free_corner_limit(0.47) - 0.9725).abs() < 1e-12);
-        // Beyond 0.49, along the last two: 0.964 - 0.425 * 0.01.
-        assert!((free_corner_limit(0.5) - 0.95975).abs() < 1e-12);
+    fn the_free_corner_limit_takes_the_lowest_measured_value_of_the_side_below() {
+        assert_eq!(free_corner_limit(-0.5, 11), 1.0);
+        assert_eq!(free_corner_limit(0.0, 11), 1.0);
+        assert_eq!(free_corner_limit(0.3975, 11), 0.9941);
+        // Between two measured ratios, the lower of the two (and of those below).
+        assert_eq!(free_corner_limit(0.46, 11), 0.9639);
+        assert_eq!(free_corner_limit(0.15, 5), 0.9883);
+        // A side between two measured ones takes the smaller one's row.
+        assert_eq!(free_corner_limit(0.45, 13), 0.9824);
+        assert_eq!(free_corner_limit(0.45, 1000), 0.9873);
+        // Beyond 0.49, along the last two: 0.9639 - (0.0185 / 0.04) * 0.005.
+        assert!((free_corner_limit(0.495, 11) - (0.9639 - 0.0185 / 0.04 * 0.005)).abs() < 1e-12);
     }
 
     #[test]

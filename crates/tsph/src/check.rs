@@ -101,6 +101,12 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
         )
     };
     say!("stability  {verdict}");
+    if let Some(growth) = plan.slow_growth {
+        say!(
+            "caution    {} (docs/plane-strain.md, Stability)",
+            growth.describe()
+        );
+    }
     Ok(())
 }
 
@@ -182,8 +188,10 @@ fn check_plane(args: CheckArgs) -> anyhow::Result<()> {
     let limit = plan.courant_limit;
     let which = if limit < 1.0 {
         format!(
-            "the limit of a body with free corners at nu = {} (docs/plane-strain.md)",
-            elastic.poisson()
+            "the limit of a body with free corners at nu = {} and {} particles across \
+             (docs/plane-strain.md)",
+            elastic.poisson(),
+            s.body.shorter_side()
         )
     } else {
         // The von Neumann limit of the interior (about a second).
@@ -211,6 +219,12 @@ fn check_plane(args: CheckArgs) -> anyhow::Result<()> {
         format!("C = {:.4} <= {limit:.4}, {which}", plan.courant)
     };
     say!("stability  {verdict}");
+    if let Some(growth) = plan.slow_growth {
+        say!(
+            "caution    {} (docs/plane-strain.md, Stability)",
+            growth.describe()
+        );
+    }
     Ok(())
 }
 

@@ -195,6 +195,10 @@ pub struct Plan {
     /// a body with free corners ([`crate::stability::free_corner_limit`]).
     #[serde(skip)]
     pub courant_limit: f64,
+    /// A boundary mode that grows at every Courant number, where the body has
+    /// one ([`crate::stability::SlowGrowth`]; never on a bar).
+    #[serde(skip)]
+    pub slow_growth: Option<crate::stability::SlowGrowth>,
 }
 
 /// Relative tolerance within which a requested time counts as a step time.

@@ -59,6 +59,15 @@ pub struct BodySpec {
     pub remove: Vec<Cutout>,
 }
 
+impl BodySpec {
+    /// The real particles along the body's shorter side, min(nx, ny), on which
+    /// the limit of a body with free corners depends
+    /// ([`crate::stability::free_corner_limit`]).
+    pub fn shorter_side(&self) -> usize {
+        self.particles[0].min(self.particles[1])
+    }
+}
+
 /// What a run of a body records.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -132,6 +141,7 @@ impl PlaneScenario {
             steps,
             t_end: steps as f64 * dt,
             courant_limit: 1.0,
+            slow_growth: None,
         })
     }
 

@@ -130,6 +130,7 @@ impl Scenario {
             steps,
             t_end: steps as f64 * dt,
             courant_limit: 1.0,
+            slow_growth: None,
         })
     }
 

@@ -13,7 +13,7 @@ use crate::material::Model;
 use crate::particles::{Body, Lattice};
 use crate::scenario::{InputError, Plan, PlaneScenario, Stability};
 use crate::scheme::Problem;
-use crate::stability::free_corner_limit;
+use crate::stability::{free_corner_limit, SlowGrowth};
 use crate::state::State;
 use std::sync::Arc;
 
@@ -50,8 +50,10 @@ impl Simulation<2> {
         })?;
         let probes = probe_particles(s, &body)?;
         let prescribed = regions.prescribed();
+        plan.slow_growth = slow_growth(s, &lattice, &prescribed);
         if let Some(corner) = free_corner(&lattice, &prescribed) {
-            plan.courant_limit = free_corner_limit(s.material.elastic().poisson());
+            plan.courant_limit =
+                free_corner_limit(s.material.elastic().poisson(), s.body.shorter_side());
             check_free_corner(s, &plan, checks.stability, body.real.positions[corner])?;
         }
         let material = s.material.clone();
@@ -82,17 +84,44 @@ impl Simulation<2> {
     }
 }
 
+/// The particles where a velocity component is prescribed.
+fn moved(prescribed: &[Prescribed]) -> std::collections::BTreeSet<usize> {
+    prescribed
+        .iter()
+        .filter(|p| matches!(p.field, Field::Velocity(_)))
+        .flat_map(|p| p.particles.iter().copied())
+        .collect()
+}
+
 /// The first free corner of a body: a real particle with one cell (at a
 /// convex corner of the rectangle or of a hole's staircase) where no velocity
 /// component is prescribed.
 fn free_corner(lattice: &Lattice, prescribed: &[Prescribed]) -> Option<usize> {
-    let moved: std::collections::BTreeSet<usize> = prescribed
-        .iter()
-        .filter(|p| matches!(p.field, Field::Velocity(_)))
-        .flat_map(|p| p.particles.iter().copied())
-        .collect();
+    let moved = moved(prescribed);
     (0..lattice.around.len()).find(|&i| lattice.around[i].count_ones() == 1 && !moved.contains(&i))
 }
+
+/// The boundary mode of the body that grows at every Courant number, if it
+/// has one: a cut-out, or a boundary particle (fewer than four cells) with no
+/// velocity prescribed read by stencils wider than the nearest neighbours.
+fn slow_growth(
+    s: &PlaneScenario,
+    lattice: &Lattice,
+    prescribed: &[Prescribed],
+) -> Option<SlowGrowth> {
+    if !s.body.remove.is_empty() {
+        return Some(SlowGrowth::Cutout);
+    }
+    let moved = moved(prescribed);
+    let free_edge = (0..lattice.around.len())
+        .any(|i| lattice.around[i].count_ones() < 4 && !moved.contains(&i));
+    (free_edge && s.kernel.h_over_dx > NEAREST_NEIGHBOURS)
+        .then_some(SlowGrowth::FreeEdgeWithWideStencils)
+}
+
+/// The largest h/dx whose stencils on a square lattice are the nearest
+/// neighbours (a virtual particle reads its 4 corners; docs/plane-strain.md).
+const NEAREST_NEIGHBOURS: f64 = 0.8;
 
 /// Refuses a Courant number above the limit of a body with free corners
 /// ([`free_corner_limit`]), unless `stability` allows it; `corner` is where
@@ -116,11 +145,12 @@ fn check_free_corner(
         key: key.into(),
         message: format!(
             "gives C = {:.4}, above {limit:.4}, the limit of a body with free corners at nu = {} \
-             (corners where no velocity is prescribed, the first at ({x}, {y}) m): a mode of the \
-             edges grows there (docs/plane-strain.md, Stability); use `time.courant` <= {limit:.4} \
-             or `time.dt` <= {:.6e} s, or --allow-unstable",
+             and {} particles across (corners where no velocity is prescribed, the first at ({x}, \
+             {y}) m): a mode of the edges grows there (docs/plane-strain.md, Stability); use \
+             `time.courant` <= {limit:.4} or `time.dt` <= {:.6e} s, or --allow-unstable",
             plan.courant,
             s.material.elastic().poisson(),
+            s.body.shorter_side(),
             limit * plan.dt / plan.courant
         ),
     })

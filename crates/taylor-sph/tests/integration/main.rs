@@ -10,6 +10,7 @@ mod operators;
 mod paper_bars;
 mod plane;
 mod schemes;
+mod step_eigenvalues;
 mod support;
 mod validation;
 mod viscoplastic_bar;

@@ -384,7 +384,10 @@ fn free_square_grows(courant: f64) -> bool {
         memory: None,
     };
     let mut sim = Simulation::build_plane(&s, &checks).unwrap();
-    assert!((sim.plan().courant_limit - 0.981).abs() < 1e-12);
+    assert_eq!(
+        sim.plan().courant_limit,
+        taylor_sph::stability::free_corner_limit(0.45, 21)
+    );
     let squares = |sim: &Simulation<2>| -> f64 {
         sim.state().velocity().iter().flatten().map(|v| v * v).sum()
     };
@@ -397,18 +400,19 @@ fn free_square_grows(courant: f64) -> bool {
     squares(&sim) > start
 }
 
-/// The free-corner limit of `stability::free_corner_limit` at ν = 0.45
-/// (0.981, from the measured brackets [0.981, 0.983] at 11 by 11 and
-/// [0.9875, 0.989] at 21 by 21): the free square holds at that Courant number
-/// over its 27400 steps and grows at C = 1, where the interior alone would
-/// be stable (it diverges there within 400 steps). The guard refuses
-/// C = 0.99 for it unless the stability check is off.
+/// The free-corner limit of `stability::free_corner_limit` for the free
+/// square of 21 by 21 at ν = 0.45 (0.9873, from the eigenvalues of its step),
+/// checked in the time domain: the square holds at that Courant number over
+/// its 27400 steps and grows at C = 1, where the interior alone would be
+/// stable (it diverges there within 400 steps). The guard refuses C = 0.99
+/// for it unless the stability check is off.
 #[test]
 fn free_corners_lower_the_limit_below_one_as_measured() {
-    assert!(!free_square_grows(0.981));
+    assert!(!free_square_grows(0.9873));
     assert!(free_square_grows(1.0));
     let mut s = plane_p_wave();
     s.boundary.clear();
+    s.body.particles = [21, 21];
     let taylor_sph::material::Material::Elastic(elastic) = &mut s.material else {
         panic!("elastic");
     };
@@ -420,7 +424,7 @@ fn free_corners_lower_the_limit_below_one_as_measured() {
     assert_eq!(err.key(), "time.courant");
     assert!(err
         .to_string()
-        .contains("above 0.9810, the limit of a body with free corners"));
+        .contains("above 0.9873, the limit of a body with free corners at nu = 0.45 and 21"));
     // The shipped plane P wave, whose free end meets rollers, keeps C = 1.
     let p_wave = Simulation::try_from(&plane_p_wave()).unwrap();
     assert_eq!(p_wave.plan().courant_limit, 1.0);

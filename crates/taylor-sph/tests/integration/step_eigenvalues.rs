@@ -1,0 +1,291 @@
+//! The stability limit of small elastic bodies from the eigenvalues of one
+//! step: the elastic Taylor-SPH step with homogeneous boundary conditions is
+//! a linear map U^n -> U^{n+1} of the unknowns (vx, vy, σxx, σyy, σxy) at the
+//! real particles, and the body is stable at a Courant number C when every
+//! eigenvalue of that matrix lies in the unit disc. σzz and the strain are
+//! carried but read by nothing, so they add eigenvalues 1 and are left out.
+//!
+//! The von Neumann analysis (`stability::plane_taylor_amplification`) covers
+//! the interior; these matrices include the edges and corners, where free
+//! corners lower the limit (`stability::free_corner_limit`, which this file
+//! checks).
+
+use faer::Mat;
+use taylor_sph::boundary::{Edge, EdgeBoundary, EdgeCondition};
+use taylor_sph::problems::plane_p_wave;
+use taylor_sph::scenario::{PlaneScenario, Stability};
+use taylor_sph::{Checks, Simulation};
+
+/// The unknowns a step reads: the two velocity components and the three
+/// in-plane stress components (σzz, index 3, is passive).
+const UNKNOWNS: usize = 5;
+
+/// A square of `side` by `side` particles, 0.01 m apart, of the shipped
+/// plane P wave's material with Poisson's ratio `nu`, at Courant number
+/// `courant` and h/dx = `h_over_dx`, with the edges not named in `rollers`
+/// free.
+fn square(side: usize, nu: f64, courant: f64, h_over_dx: f64, rollers: &[Edge]) -> PlaneScenario {
+    let mut s = plane_p_wave();
+    s.kernel.h_over_dx = h_over_dx;
+    let length = 0.01 * (side - 1) as f64;
+    s.body.size = [length, length];
+    s.body.particles = [side, side];
+    s.initial.clear();
+    s.output = Default::default();
+    s.boundary = rollers
+        .iter()
+        .map(|&edge| EdgeBoundary {
+            edge,
+            segment: None,
+            condition: EdgeCondition::Roller {},
+        })
+        .collect();
+    let taylor_sph::material::Material::Elastic(elastic) = &mut s.material else {
+        panic!("the plane P wave is elastic");
+    };
+    elastic.poisson_ratio = Some(nu);
+    s.time.courant = Some(courant);
+    s
+}
+
+/// The matrix of one step of `scenario` (which must be elastic with
+/// homogeneous boundary conditions), column by column: the step of the state
+/// with one unknown at one particle set to 2^-20, divided by it (exactly: the
+/// step is linear and powers of 2 scale without round-off), small so that the
+/// runaway check, whose bound the scenario's load sets, lets it pass. Rows and
+/// columns are ordered particle-major, `UNKNOWNS * particle + unknown`.
+fn step_matrix(scenario: &PlaneScenario) -> Mat<f64> {
+    let checks = Checks {
+        stability: Stability::AllowUnstable,
+        memory: None,
+    };
+    let sim = Simulation::build_plane(scenario, &checks).expect("a valid body");
+    let n = sim.state().len();
+    let mut scheme = sim.scheme().clone();
+    let stress_of = |unknown: usize| [0, 1, 2][unknown - 2];
+    let unit = (-20.0f64).exp2();
+    let mut a = Mat::<f64>::zeros(UNKNOWNS * n, UNKNOWNS * n);
+    for column in 0..UNKNOWNS * n {
+        let (particle, unknown) = (column / UNKNOWNS, column % UNKNOWNS);
+        let mut state = sim.state().clone();
+        {
+            let fields = state.fields_mut();
+            if unknown < 2 {
+                fields.velocity[unknown][particle] = unit;
+            } else {
+                fields.stress[stress_of(unknown)][particle] = unit;
+            }
+        }
+        scheme
+            .step(&mut state)
+            .expect("a linear step does not fail");
+        for i in 0..n {
+            for u in 0..UNKNOWNS {
+                let value = if u < 2 {
+                    state.velocity()[u][i]
+                } else {
+                    state.stress()[stress_of(u)][i]
+                };
+                a[(UNKNOWNS * i + u, column)] = value / unit;
+            }
+        }
+    }
+    a
+}
+
+/// The largest modulus of the eigenvalues of one step of `scenario`.
+fn spectral_radius(scenario: &PlaneScenario) -> f64 {
+    step_matrix(scenario)
+        .eigenvalues()
+        .expect("the eigenvalues converge")
+        .iter()
+        .map(|z| z.norm())
+        .fold(0.0, f64::max)
+}
+
+/// How far above 1 an eigenvalue's modulus may lie and still count as on the
+/// unit circle. The step has eigenvalues of high multiplicity there: the
+/// steady states at 1 (88 on the free square of 11 by 11, 114 with rollers on
+/// three edges), and at C = 1 the exact waves of the 1D scheme along the
+/// rollers. The computed eigenvalues of such a cluster of a non-normal matrix
+/// are spread by round-off to the power 1/k for a block of size k: measured,
+/// up to 6e-11 on the free square and 8e-6 with rollers, at every C in
+/// [0.9, 1], with the cluster's mean within 7e-8 of 1. A mode that grows
+/// leaves the circle faster: on the free square at ν = 0.45 the mode at -1
+/// crosses it between C = 0.982 and 0.984 and has |z| - 1 = 5.5e-3 at 0.984,
+/// so this tolerance moves the limit by under 1e-4, below the bisection's
+/// 1/1024.
+const ON_THE_CIRCLE: f64 = 1e-4;
+
+/// The largest Courant number, to 1/1024 from 0.5 up to 1, at which the
+/// square of `side` particles with Poisson's ratio `nu` and h/dx =
+/// `h_over_dx` (edges other than `rollers` free) has no eigenvalue outside
+/// the unit disc; bisected, so 1 when the body is stable at C = 1.
+fn eigenvalue_limit(side: usize, nu: f64, h_over_dx: f64, rollers: &[Edge]) -> f64 {
+    let stable =
+        |c: f64| spectral_radius(&square(side, nu, c, h_over_dx, rollers)) <= 1.0 + ON_THE_CIRCLE;
+    if stable(1.0) {
+        return 1.0;
+    }
+    let (mut lo, mut hi) = (0.5, 1.0);
+    while hi - lo > 1.0 / 1024.0 {
+        let mid = 0.5 * (lo + hi);
+        if stable(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// The guard of `stability::free_corner_limit` holds on a free square of
+/// 11 by 11 particles: at ν = 0.45 the step's eigenvalues stay in the unit
+/// disc at the guard's C and leave it 1 % above; at ν = 0.3 the guard's C
+/// is stable too. The interior alone would be stable up to C = 1, and so is
+/// the same square with rollers on three edges (a free edge without a free
+/// corner).
+#[test]
+fn the_eigenvalues_of_the_step_of_a_free_square_stay_in_the_unit_disc_at_the_guard() {
+    let free = |nu: f64, c: f64| spectral_radius(&square(11, nu, c, 0.6, &[]));
+    let guard = taylor_sph::stability::free_corner_limit(0.45, 11);
+    assert!(free(0.45, guard) <= 1.0 + ON_THE_CIRCLE);
+    let above = free(0.45, 1.01 * guard);
+    assert!(above > 1.0 + 1e-3, "spectral radius {above}");
+    assert!(free(0.3, taylor_sph::stability::free_corner_limit(0.3, 11)) <= 1.0 + ON_THE_CIRCLE);
+    let rollers = [Edge::Left, Edge::Right, Edge::Bottom];
+    assert!(spectral_radius(&square(11, 0.45, 1.0, 0.6, &rollers)) <= 1.0 + ON_THE_CIRCLE);
+}
+
+/// The boundary modes that no time step removes, as
+/// `stability::SlowGrowth` describes them (ν = 0.3): a free square read by
+/// stencils wider than the nearest neighbours grows at small and large C
+/// (by 3.8e-4 per step at C = 0.9 on 11 by 11 at h/dx = 1), and the staircase
+/// of a hole of radius 3.5 dx in a square of 15 by 15 with rollers outside
+/// grows by 1.6e-4 per step at C = 0.9. The body's plan names each, and
+/// neither is there with nearest-neighbour stencils and no cut-out.
+#[test]
+fn free_edges_with_wide_stencils_and_hole_faces_grow_slowly_at_every_courant_number() {
+    use taylor_sph::particles::Cutout;
+    use taylor_sph::stability::SlowGrowth;
+    let growth = |s: &PlaneScenario| spectral_radius(s) - 1.0;
+    let plan = |s: &PlaneScenario| {
+        let checks = Checks {
+            stability: Stability::AllowUnstable,
+            memory: None,
+        };
+        *Simulation::build_plane(s, &checks).unwrap().plan()
+    };
+    let wide = |c: f64| square(11, 0.3, c, 1.0, &[]);
+    let small = growth(&wide(0.1));
+    assert!(small > 3e-5 && small < 6e-5, "{small}");
+    let large = growth(&wide(0.9));
+    assert!(large > 3.3e-4 && large < 4.3e-4, "{large}");
+    assert_eq!(
+        plan(&wide(0.9)).slow_growth,
+        Some(SlowGrowth::FreeEdgeWithWideStencils)
+    );
+    assert_eq!(plan(&square(11, 0.3, 0.9, 0.6, &[])).slow_growth, None);
+
+    let rollers = [Edge::Left, Edge::Right, Edge::Bottom, Edge::Top];
+    let mut holed = square(15, 0.3, 0.9, 0.6, &rollers);
+    holed.body.remove = vec![Cutout::Circle {
+        centre: [0.07, 0.07],
+        radius: 0.035,
+    }];
+    let hole = growth(&holed);
+    assert!(hole > 1.3e-4 && hole < 1.9e-4, "{hole}");
+    assert_eq!(plan(&holed).slow_growth, Some(SlowGrowth::Cutout));
+    assert_eq!(plan(&square(15, 0.3, 0.9, 1.0, &rollers)).slow_growth, None);
+}
+
+/// The table of free-corner limits in `docs/plane-strain.md` and
+/// `stability::FREE_CORNER_LIMITS`:
+/// `cargo test --release -p taylor-sph --test integration print_free_corner_limits -- --ignored --nocapture`
+/// (about ten minutes; the 21 by 21 squares take most of it).
+#[test]
+#[ignore = "prints the free-corner limits of docs/plane-strain.md (minutes)"]
+fn print_free_corner_limits() {
+    let nus = [0.0, 0.1, 0.2, 0.25, 0.3, 0.35, 0.3975, 0.45, 0.49];
+    let row = |side: usize, rollers: &[Edge]| -> String {
+        let limits: Vec<String> = nus
+            .iter()
+            .map(|&nu| format!("{:.4}", eigenvalue_limit(side, nu, 0.6, rollers)))
+            .collect();
+        limits.join(" | ")
+    };
+    println!("nu: {nus:?}");
+    for side in [2, 3, 4, 5, 7, 11, 15, 21] {
+        println!("free square {side} by {side}: {}", row(side, &[]));
+    }
+    let rollers = [Edge::Left, Edge::Right, Edge::Bottom];
+    println!(
+        "11 by 11, top free, rollers elsewhere: {}",
+        row(11, &rollers)
+    );
+}
+
+/// The growth per step, max |z| - 1 over the eigenvalues z of the step, of
+/// the bodies in `docs/plane-strain.md` whose boundary carries a mode that
+/// grows at every Courant number (ν = 0.3): free edges with wider stencils,
+/// and the staircase of a hole's faces;
+/// `cargo test --release -p taylor-sph --test integration print_boundary_growth -- --ignored --nocapture`.
+#[test]
+#[ignore = "prints the boundary growth rates of docs/plane-strain.md (minutes)"]
+fn print_boundary_growth() {
+    use taylor_sph::particles::Cutout;
+    let rollers = [Edge::Left, Edge::Right, Edge::Bottom, Edge::Top];
+    let with_hole = |side: usize, radius: f64, c: f64, outer: &[Edge]| {
+        let mut s = square(side, 0.3, c, 0.6, outer);
+        let centre = 0.005 * (side - 1) as f64;
+        s.body.remove = vec![Cutout::Circle {
+            centre: [centre, centre],
+            radius,
+        }];
+        s
+    };
+    type Case<'a> = (&'a str, Box<dyn Fn(f64) -> PlaneScenario + 'a>);
+    let cases: Vec<Case> = vec![
+        (
+            "free 11 by 11, h/dx 0.6",
+            Box::new(|c| square(11, 0.3, c, 0.6, &[])),
+        ),
+        (
+            "free 11 by 11, h/dx 1.0",
+            Box::new(|c| square(11, 0.3, c, 1.0, &[])),
+        ),
+        (
+            "free 21 by 21, h/dx 1.0",
+            Box::new(|c| square(21, 0.3, c, 1.0, &[])),
+        ),
+        (
+            "free 11 by 11, h/dx 1.5",
+            Box::new(|c| square(11, 0.3, c, 1.5, &[])),
+        ),
+        (
+            "top free, rollers elsewhere, 11 by 11, h/dx 1.0",
+            Box::new(|c| square(11, 0.3, c, 1.0, &rollers[..3])),
+        ),
+        (
+            "15 by 15, hole r = 3.5 dx",
+            Box::new(|c| with_hole(15, 0.035, c, &rollers)),
+        ),
+        (
+            "15 by 15, hole r = 4.5 dx",
+            Box::new(|c| with_hole(15, 0.045, c, &rollers)),
+        ),
+        (
+            "21 by 21, hole r = 6.5 dx",
+            Box::new(|c| with_hole(21, 0.065, c, &rollers)),
+        ),
+    ];
+    let courants = [0.1, 0.3, 0.5, 0.7, 0.9, 1.0];
+    println!("C: {courants:?}");
+    for (name, scenario) in &cases {
+        let rates: Vec<String> = courants
+            .iter()
+            .map(|&c| format!("{:.1e}", spectral_radius(&scenario(c)) - 1.0))
+            .collect();
+        println!("{name}: {}", rates.join(" | "));
+    }
+}

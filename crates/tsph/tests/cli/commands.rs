@@ -34,6 +34,40 @@ fn check_prints_what_the_run_would_be() {
         );
 }
 
+/// On bodies, `tsph check` names the limit that applies (the free corners'
+/// of the cantilever, by its ν and shorter side) and cautions where the
+/// boundary grows at every C: the plate's hole, and free edges read by wider
+/// stencils; the plane P wave, with rollers and h/dx = 0.6, has neither.
+#[test]
+fn check_names_the_free_corner_limit_and_cautions_on_slowly_growing_boundaries() {
+    let check = |file: &str, set: &[&str]| {
+        let mut cmd = tsph();
+        cmd.arg("check").arg(scenario(file));
+        for s in set {
+            cmd.args(["--set", s]);
+        }
+        let out = cmd.output().unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let cantilever = check("cantilever.toml", &[]);
+    assert!(cantilever.contains(
+        "C = 0.9000 <= 0.9941, the limit of a body with free corners at nu = 0.3975 and 11 \
+         particles across"
+    ));
+    assert!(!cantilever.contains("caution"));
+    assert!(
+        check("plate_with_hole.toml", &[]).contains("caution    the staircase of a hole's faces")
+    );
+    assert!(check("cantilever.toml", &["kernel.h_over_dx=1.0"])
+        .contains("caution    free edges read by stencils wider than the nearest neighbours"));
+    assert!(!check("plane_p_wave.toml", &[]).contains("caution"));
+}
+
 #[test]
 fn check_states_the_exactness_of_nearest_neighbour_stencils_at_courant_one() {
     tsph()

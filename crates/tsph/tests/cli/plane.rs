@@ -386,3 +386,50 @@ fn the_shipped_plate_with_hole_concentrates_stress_as_kirsch_away_from_the_edge(
     let connectivity = array(&vtu, "connectivity");
     assert!(connectivity.iter().all(|&k| k < 20024.0));
 }
+
+/// The shipped standing P mode (design case 3), run as a user runs it: the
+/// velocity of `snapshots.csv` at the end against the exact mode's,
+/// -ω (A sin kx cos ly, B cos kx sin ly) sin ωt, in the relative L2 norm with
+/// the lattice's trapezoidal weights, boundaries included: 3.75e-4, the
+/// figure of nx = 41 in docs/plane-strain.md (the library's convergence test
+/// finds the same from the built scenario).
+#[test]
+fn the_shipped_standing_mode_meets_its_exact_velocity() {
+    let (_dir, out) = run_shipped("standing_mode.toml");
+    let (rho, e, nu) = (2000.0f64, 8.0e7f64, 0.3f64);
+    let lambda = e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+    let mu = e / (2.0 * (1.0 + nu));
+    let pi = std::f64::consts::PI;
+    let (k, l) = (pi, 2.0 * pi);
+    let q = (k * k + l * l).sqrt();
+    let (a, b) = (1e-4 * k / q, 1e-4 * l / q);
+    let omega = q * ((lambda + 2.0 * mu) / rho).sqrt();
+    let (dx, dy) = (0.025, 0.025);
+    let snapshots = read(&out.join("snapshots.csv"));
+    let (mut error, mut norm, mut rows) = (0.0, 0.0, 0);
+    for line in snapshots.lines().skip(1) {
+        let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
+        let (t, x, y) = (v[0], v[1], v[2]);
+        let edge = |s: f64, length: f64| {
+            if s < 1e-9 || s > length - 1e-9 {
+                0.5
+            } else {
+                1.0
+            }
+        };
+        let w = edge(x, 1.0) * edge(y, 0.5) * dx * dy;
+        let factor = -omega * (omega * t).sin();
+        let exact = [
+            factor * a * (k * x).sin() * (l * y).cos(),
+            factor * b * (k * x).cos() * (l * y).sin(),
+        ];
+        for d in 0..2 {
+            error += w * (v[3 + d] - exact[d]).powi(2);
+            norm += w * exact[d] * exact[d];
+        }
+        rows += 1;
+    }
+    assert_eq!(rows, 41 * 21);
+    let relative = (error / norm).sqrt();
+    assert!((3.7e-4..3.8e-4).contains(&relative), "{relative}");
+}

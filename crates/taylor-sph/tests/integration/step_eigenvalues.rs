@@ -267,6 +267,10 @@ fn print_boundary_growth() {
             Box::new(|c| square(11, 0.3, c, 1.0, &rollers[..3])),
         ),
         (
+            "rollers on every edge, 11 by 11, h/dx 1.0",
+            Box::new(|c| square(11, 0.3, c, 1.0, &rollers)),
+        ),
+        (
             "15 by 15, hole r = 3.5 dx",
             Box::new(|c| with_hole(15, 0.035, c, &rollers)),
         ),

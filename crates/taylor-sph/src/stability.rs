@@ -238,14 +238,6 @@ fn symbols_2d(
 /// G(θ), with the same moduli).
 const PLANE_MODES: usize = 24;
 
-/// The index of the point of `positions` nearest to `p`.
-fn nearest_2d(positions: &[[f64; 2]], p: [f64; 2]) -> usize {
-    let d = |q: &[f64; 2]| (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
-    (0..positions.len())
-        .min_by(|&a, &b| d(&positions[a]).total_cmp(&d(&positions[b])))
-        .unwrap_or(0)
-}
-
 /// The largest amplification factor max_θ |eig G(θ)| of Taylor-SPH on the
 /// interior of a uniform square lattice in plane strain (dx = dy = 1, ρ = 1,
 /// λ + 2μ = 1, so c_p = 1 and dt = C), at Poisson's ratio `nu`, for
@@ -264,8 +256,8 @@ pub fn plane_taylor_amplification(h_over_dx: f64, courant: f64, nu: f64) -> f64 
     let rv = build(&body.virtual_, &body.real);
     let vr = build(&body.real, &body.virtual_);
     let (k, i) = (
-        nearest_2d(virtual_, [8.5, 8.5]),
-        nearest_2d(real, [8.0, 8.0]),
+        body.virtual_.nearest([8.5, 8.5]),
+        body.real.nearest([8.0, 8.0]),
     );
     let young = (1.0 + nu) * (1.0 - 2.0 * nu) / (1.0 - nu);
     let balance = Balance::new(1.0, Dim::<2>::stiffness(young, nu));
@@ -441,12 +433,19 @@ impl SlowGrowth {
 /// The largest Courant number for which `amplification(C) <= 1 + 1e-12`, by
 /// bisection on [0, `upper`]; `upper` itself if stable there.
 pub fn stability_limit(amplification: impl Fn(f64) -> f64, upper: f64) -> f64 {
-    let stable = |c: f64| amplification(c) <= 1.0 + 1e-12;
+    bisect_limit(|c| amplification(c) <= 1.0 + 1e-12, [0.0, upper], 50)
+}
+
+/// The largest Courant number in `[lower, upper]` at which `stable` holds,
+/// by `halvings` bisections (to (upper - lower) / 2^halvings), assuming it
+/// holds below the limit and not above; `upper` itself if stable there, and
+/// `lower` if it is stable nowhere above it.
+pub fn bisect_limit(stable: impl Fn(f64) -> bool, [lower, upper]: [f64; 2], halvings: u32) -> f64 {
     if stable(upper) {
         return upper;
     }
-    let (mut lo, mut hi) = (0.0, upper);
-    for _ in 0..50 {
+    let (mut lo, mut hi) = (lower, upper);
+    for _ in 0..halvings {
         let mid = 0.5 * (lo + hi);
         if stable(mid) {
             lo = mid;

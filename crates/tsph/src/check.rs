@@ -101,12 +101,6 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
         )
     };
     say!("stability  {verdict}");
-    if let Some(growth) = plan.slow_growth {
-        say!(
-            "caution    {} (docs/plane-strain.md, Stability)",
-            growth.describe()
-        );
-    }
     Ok(())
 }
 

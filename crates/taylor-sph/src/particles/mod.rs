@@ -27,6 +27,19 @@ impl<const D: usize> ParticleSet<D> {
         self.positions.is_empty()
     }
 
+    /// The index of the particle nearest to `p` (the lowest on a tie; 0 for
+    /// an empty set).
+    pub fn nearest(&self, p: [f64; D]) -> usize {
+        let distance = |q: &[f64; D]| (0..D).map(|a| (q[a] - p[a]).powi(2)).sum::<f64>();
+        let mut best = 0;
+        for (i, q) in self.positions.iter().enumerate() {
+            if distance(q) < distance(&self.positions[best]) {
+                best = i;
+            }
+        }
+        best
+    }
+
     /// A regular lattice of `counts[a]` particles along each axis a, spaced by
     /// `spacing`, starting at `origin`; each particle has the volume spacing^D.
     pub fn lattice(origin: [f64; D], spacing: f64, counts: [usize; D]) -> Self {

@@ -15,6 +15,7 @@ use crate::scenario::{InputError, Plan, PlaneScenario, Stability};
 use crate::scheme::Problem;
 use crate::stability::{free_corner_limit, SlowGrowth};
 use crate::state::State;
+use std::collections::BTreeSet;
 use std::sync::Arc;
 
 impl TryFrom<&PlaneScenario> for Simulation<2> {
@@ -50,8 +51,9 @@ impl Simulation<2> {
         })?;
         let probes = probe_particles(s, &body)?;
         let prescribed = regions.prescribed();
-        plan.slow_growth = slow_growth(s, &lattice, &prescribed);
-        if let Some(corner) = free_corner(&lattice, &prescribed) {
+        let moved = moved(&prescribed);
+        plan.slow_growth = slow_growth(s, &lattice, &moved);
+        if let Some(corner) = free_corner(&lattice, &moved) {
             plan.courant_limit =
                 free_corner_limit(s.material.elastic().poisson(), s.body.shorter_side());
             check_free_corner(s, &plan, checks.stability, body.real.positions[corner])?;
@@ -85,7 +87,7 @@ impl Simulation<2> {
 }
 
 /// The particles where a velocity component is prescribed.
-fn moved(prescribed: &[Prescribed]) -> std::collections::BTreeSet<usize> {
+fn moved(prescribed: &[Prescribed]) -> BTreeSet<usize> {
     prescribed
         .iter()
         .filter(|p| matches!(p.field, Field::Velocity(_)))
@@ -96,23 +98,22 @@ fn moved(prescribed: &[Prescribed]) -> std::collections::BTreeSet<usize> {
 /// The first free corner of a body: a real particle with one cell (at a
 /// convex corner of the rectangle or of a hole's staircase) where no velocity
 /// component is prescribed.
-fn free_corner(lattice: &Lattice, prescribed: &[Prescribed]) -> Option<usize> {
-    let moved = moved(prescribed);
+fn free_corner(lattice: &Lattice, moved: &BTreeSet<usize>) -> Option<usize> {
     (0..lattice.around.len()).find(|&i| lattice.around[i].count_ones() == 1 && !moved.contains(&i))
 }
 
 /// The boundary mode of the body that grows at every Courant number, if it
 /// has one: a cut-out, or a boundary particle (fewer than four cells) with no
-/// velocity prescribed read by stencils wider than the nearest neighbours.
+/// velocity prescribed (not in `moved`) read by stencils wider than the
+/// nearest neighbours.
 fn slow_growth(
     s: &PlaneScenario,
     lattice: &Lattice,
-    prescribed: &[Prescribed],
+    moved: &BTreeSet<usize>,
 ) -> Option<SlowGrowth> {
     if !s.body.remove.is_empty() {
         return Some(SlowGrowth::Cutout);
     }
-    let moved = moved(prescribed);
     let free_edge = (0..lattice.around.len())
         .any(|i| lattice.around[i].count_ones() < 4 && !moved.contains(&i));
     (free_edge && s.kernel.h_over_dx > NEAREST_NEIGHBOURS)
@@ -167,7 +168,7 @@ fn probe_particles(s: &PlaneScenario, body: &Body<2>) -> Result<Vec<usize>, Inpu
         .iter()
         .enumerate()
         .map(|(k, &p)| {
-            let i = nearest(positions, p);
+            let i = body.real.nearest(p);
             let [x, y] = positions[i];
             if (x - p[0]).hypot(y - p[1]) > reach {
                 return Err(InputError::Invalid {
@@ -182,18 +183,6 @@ fn probe_particles(s: &PlaneScenario, body: &Body<2>) -> Result<Vec<usize>, Inpu
             Ok(i)
         })
         .collect()
-}
-
-/// The index of the real particle nearest to `p` (the lowest on a tie).
-fn nearest(positions: &[[f64; 2]], p: [f64; 2]) -> usize {
-    let distance = |q: &[f64; 2]| (q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2);
-    let mut best = 0;
-    for (i, q) in positions.iter().enumerate() {
-        if distance(q) < distance(&positions[best]) {
-            best = i;
-        }
-    }
-    best
 }
 
 /// The largest |σ| and |v| that count as finite: a million times the largest

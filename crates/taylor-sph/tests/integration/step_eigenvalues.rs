@@ -120,23 +120,12 @@ const ON_THE_CIRCLE: f64 = 1e-4;
 /// The largest Courant number, to 1/1024 from 0.5 up to 1, at which the
 /// square of `side` particles with Poisson's ratio `nu` and h/dx =
 /// `h_over_dx` (edges other than `rollers` free) has no eigenvalue outside
-/// the unit disc; bisected, so 1 when the body is stable at C = 1.
+/// the unit disc; bisected (9 halvings of 0.5), so 1 when the body is stable
+/// at C = 1.
 fn eigenvalue_limit(side: usize, nu: f64, h_over_dx: f64, rollers: &[Edge]) -> f64 {
     let stable =
         |c: f64| spectral_radius(&square(side, nu, c, h_over_dx, rollers)) <= 1.0 + ON_THE_CIRCLE;
-    if stable(1.0) {
-        return 1.0;
-    }
-    let (mut lo, mut hi) = (0.5, 1.0);
-    while hi - lo > 1.0 / 1024.0 {
-        let mid = 0.5 * (lo + hi);
-        if stable(mid) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    lo
+    taylor_sph::stability::bisect_limit(stable, [0.5, 1.0], 9)
 }
 
 /// The guard of `stability::free_corner_limit` holds on a free square of

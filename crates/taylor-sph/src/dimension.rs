@@ -70,6 +70,13 @@ pub trait Dimension<const D: usize>: 'static {
     /// The names of the strain components (`eps`; `exx`, `eyy`, `exy`).
     const STRAIN: &'static [&'static str];
 
+    /// The stress component of a shear that the stiffness checks of the
+    /// models probe: σ in uniaxial stress, σxy in plane strain.
+    const SHEAR: usize;
+    /// The von Mises stress of a unit [`Dimension::SHEAR`] component alone:
+    /// 1 in uniaxial stress, sqrt(3) for a pure shear σxy.
+    const SHEAR_TO_MISES: f64;
+
     /// The stress component that holds σ_ab (a, b < D).
     fn component(a: usize, b: usize) -> usize;
 
@@ -119,6 +126,10 @@ pub trait Dimension<const D: usize>: 'static {
     /// (paper eq. 5, J2 form); |σ| in uniaxial stress.
     fn von_mises(stress: &Self::Tensor) -> f64;
 
+    /// The pressure p = -tr(σ)/3 (Pa, positive in compression): -σ/3 in
+    /// uniaxial stress, -(σxx + σyy + σzz)/3 in plane strain.
+    fn pressure(stress: &Self::Tensor) -> f64;
+
     /// The direction of the Perzyna flow, ∂q/∂σ = (3/2) s / q, for a stress of
     /// von Mises stress q > 0 (paper eq. 3); sign(σ) in uniaxial stress.
     fn flow_direction(stress: &Self::Tensor, q: f64) -> Self::Tensor;
@@ -146,6 +157,8 @@ impl Dimension<1> for Dim<1> {
 
     const STRESS: &'static [&'static str] = &["sigma"];
     const STRAIN: &'static [&'static str] = &["eps"];
+    const SHEAR: usize = 0;
+    const SHEAR_TO_MISES: f64 = 1.0;
 
     #[inline(always)]
     fn component(_a: usize, _b: usize) -> usize {
@@ -205,6 +218,11 @@ impl Dimension<1> for Dim<1> {
         stress[0].abs()
     }
 
+    #[inline(always)]
+    fn pressure(stress: &[f64; 1]) -> f64 {
+        -stress[0] / 3.0
+    }
+
     /// (3/2) s_xx / q = σ / |σ|.
     #[inline(always)]
     fn flow_direction(stress: &[f64; 1], _q: f64) -> [f64; 1] {
@@ -252,6 +270,8 @@ impl Dimension<2> for Dim<2> {
 
     const STRESS: &'static [&'static str] = &["sxx", "syy", "sxy", "szz"];
     const STRAIN: &'static [&'static str] = &["exx", "eyy", "exy"];
+    const SHEAR: usize = XY;
+    const SHEAR_TO_MISES: f64 = 1.732_050_807_568_877_2;
 
     #[inline(always)]
     fn component(a: usize, b: usize) -> usize {
@@ -358,6 +378,11 @@ impl Dimension<2> for Dim<2> {
         (1.5 * (dx * dx + dy * dy + dz * dz + 2.0 * s[XY] * s[XY])).sqrt()
     }
 
+    fn pressure(s: &[f64; 4]) -> f64 {
+        -(s[XX] + s[YY] + s[ZZ]) / 3.0
+    }
+
+    #[inline(always)]
     fn flow_direction(s: &[f64; 4], q: f64) -> [f64; 4] {
         let mean = (s[XX] + s[YY] + s[ZZ]) / 3.0;
         let k = 1.5 / q;

@@ -410,3 +410,61 @@ pub fn cantilever_thin_plate_period() -> f64 {
     let k: f64 = 1.875_104_068_7 / l;
     2.0 * std::f64::consts::PI / (e * h * h * k.powi(4) / (12.0 * rho * (1.0 - nu * nu))).sqrt()
 }
+
+/// Section 4.3 taken to plane strain (`scenarios/damage_plate.toml`): a 2 m by
+/// 0.2 m plate of [`section_4_3_material`] with ν = 0.2, rollers on its long
+/// sides, hit at x = 0 by vx = 1 m/s for 0.5 ms and fixed at x = 2 m;
+/// 201 by 21 particles (dx = dy = 0.01 m), C = 1, h/dx = 0.6, to 2 ms. The
+/// rollers hold it in uniaxial strain, every row the same 1D problem; the
+/// reflection at the fixed end doubles σxx and the end yields, damages and
+/// fails.
+pub fn damage_plate() -> crate::scenario::PlaneScenario {
+    use crate::boundary::{Edge, EdgeBoundary, EdgeCondition};
+    use crate::scenario::{BodySpec, PlaneOutputSpec, PlaneScenario};
+    let mut material = section_4_3_material();
+    material.viscoplastic.elastic.poisson_ratio = Some(0.2);
+    let edge = |edge, condition| EdgeBoundary {
+        edge,
+        segment: None,
+        condition,
+    };
+    PlaneScenario {
+        name: Some("damage-plate".into()),
+        scheme: SchemeKind::Taylor,
+        body: BodySpec {
+            size: [2.0, 0.2],
+            particles: [201, 21],
+            remove: Vec::new(),
+        },
+        kernel: KernelSpec {
+            h_over_dx: 0.6,
+            interpolation: Interpolation::Shepard,
+        },
+        material: Material::ViscoplasticDamage(material),
+        time: TimeSpec {
+            courant: Some(1.0),
+            dt: None,
+            end: 2.0e-3,
+        },
+        initial: vec![],
+        boundary: vec![
+            edge(
+                Edge::Left,
+                EdgeCondition::Velocity {
+                    vx: Some(History::Pulse {
+                        amplitude: 1.0,
+                        duration: 5.0e-4,
+                    }),
+                    vy: None,
+                },
+            ),
+            edge(Edge::Right, EdgeCondition::Fixed {}),
+            edge(Edge::Bottom, EdgeCondition::Roller {}),
+            edge(Edge::Top, EdgeCondition::Roller {}),
+        ],
+        output: PlaneOutputSpec {
+            probes: vec![[2.0, 0.1], [1.9, 0.1], [1.0, 0.1]],
+            snapshots: vec![5.0e-4, 6.0e-4, 8.0e-4, 1.0e-3, 1.5e-3, 2.0e-3],
+        },
+    }
+}

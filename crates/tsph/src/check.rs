@@ -6,8 +6,26 @@ use taylor_sph::boundary::Field;
 use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::material::{Material, Model};
 use taylor_sph::operators::Interpolation;
-use taylor_sph::scenario::load_scale;
 use taylor_sph::stability::{plane_taylor_amplification, stability_limit};
+
+/// The model's name as `tsph check` prints it.
+fn model_name(m: &Material) -> &'static str {
+    match m {
+        Material::Elastic(_) => "elastic",
+        Material::Viscoplastic(_) => "viscoplastic (Perzyna)",
+        Material::ViscoplasticDamage(_) => "viscoplastic-damage",
+    }
+}
+
+/// The line on the shortest relaxation time of an inelastic source.
+fn say_relaxation(plan: &taylor_sph::Plan) -> anyhow::Result<()> {
+    let rate = plan.relaxation_rate;
+    if rate > 0.0 {
+        say!("source     shortest viscoplastic relaxation time {:.3e} s = {:.1} dt (refused below 1 dt)",
+            1.0 / rate, 1.0 / (rate * plan.dt));
+    }
+    Ok(())
+}
 
 pub fn check(args: CheckArgs) -> anyhow::Result<()> {
     if crate::scenario_file::is_plane(&args.scenario.scenario) {
@@ -17,11 +35,7 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
     let s = &file.scenario;
     let plan = sim.plan();
     let m = &s.material;
-    let (model, z) = match m {
-        Material::Elastic(_) => ("elastic", m.impedance()),
-        Material::Viscoplastic(_) => ("viscoplastic (Perzyna)", m.impedance()),
-        Material::ViscoplasticDamage(_) => ("viscoplastic-damage", m.impedance()),
-    };
+    let (model, z) = (model_name(m), m.impedance());
     let stencils = sim.scheme().stencils();
     let interpolation = match s.kernel.interpolation {
         Interpolation::Shepard => "Shepard (eq. 27)",
@@ -72,11 +86,7 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
         plan.steps,
         plan.t_end
     );
-    let rate = m.relaxation_rate(2.0 * load_scale(s, z));
-    if rate > 0.0 {
-        say!("source     shortest viscoplastic relaxation time {:.3e} s = {:.1} dt (refused below 1 dt)",
-            1.0 / rate, 1.0 / (rate * plan.dt));
-    }
+    say_relaxation(plan)?;
     say!(
         "memory     about {} (solver {}, records {})",
         bytes(sim.solver_bytes() + record_bytes),
@@ -119,7 +129,8 @@ fn check_plane(args: CheckArgs) -> anyhow::Result<()> {
     let ([nx, ny], [dx, dy]) = (s.body.particles, s.spacing());
     say!("scenario   {}{label}", file.path);
     say!(
-        "material   elastic, plane strain: rho = {} kg/m^3, E = {:e} Pa, nu = {}, c_p = {:.4} m/s, c_s = {:.4} m/s",
+        "material   {}, plane strain: rho = {} kg/m^3, E = {:e} Pa, nu = {}, c_p = {:.4} m/s, c_s = {:.4} m/s",
+        model_name(&s.material),
         elastic.density,
         elastic.young_modulus,
         elastic.poisson(),
@@ -178,6 +189,7 @@ fn check_plane(args: CheckArgs) -> anyhow::Result<()> {
         plan.steps,
         plan.t_end
     );
+    say_relaxation(plan)?;
     say!("memory     about {} (solver)", bytes(sim.solver_bytes()));
     let limit = plan.courant_limit;
     let which = if limit < 1.0 {

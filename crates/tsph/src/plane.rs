@@ -9,10 +9,12 @@ use crate::scenario_file::ScenarioFile;
 use serde::Serialize;
 use taylor_sph::energy::EnergyAccount;
 use taylor_sph::scenario::PlaneScenario;
-use taylor_sph::{Records, Sample, Simulation, Snapshot};
+use taylor_sph::{Event, Records, Sample, Simulation, Snapshot};
 
 /// The columns of every sample file of a body.
-pub const COLUMNS: [&str; 9] = ["t", "x", "y", "vx", "vy", "sxx", "syy", "sxy", "szz"];
+pub const COLUMNS: [&str; 14] = [
+    "t", "x", "y", "vx", "vy", "sxx", "syy", "sxy", "szz", "exx", "eyy", "exy", "kappa", "damage",
+];
 
 /// The files a run of a body writes besides `snapshots/`; a failed run
 /// writes `last_state.csv` too.
@@ -35,7 +37,10 @@ pub fn samples_csv<'a>(
         let [x, y] = s.position;
         let [vx, vy] = s.velocity;
         let [sxx, syy, sxy, szz] = s.stress;
-        w.serialize((s.t, x, y, vx, vy, sxx, syy, sxy, szz))?;
+        let [exx, eyy, exy] = s.strain;
+        w.serialize((
+            s.t, x, y, vx, vy, sxx, syy, sxy, szz, exx, eyy, exy, s.kappa, s.damage,
+        ))?;
     }
     Ok(w.into_inner()?)
 }
@@ -66,6 +71,12 @@ struct PlaneSummary<'a> {
     wall_seconds: f64,
     probes: Vec<ProbeSummary>,
     snapshots: Vec<SnapshotSummary>,
+    /// The largest damage reached, with where and when first reached.
+    peak_damage: Option<Event<2>>,
+    /// The first particle to fail: time and place.
+    first_failure: Option<Event<2>>,
+    /// The real particles failed at the last state.
+    failed_particles: usize,
     /// Kinetic, stored elastic and dissipated energy, and the work through the
     /// edges (J/m: per metre of depth).
     energy: EnergyAccount,
@@ -131,6 +142,9 @@ impl<'a> PlaneSummary<'a> {
                     energy_error: snapshot.errors.and_then(|e| e.energy),
                 })
                 .collect(),
+            peak_damage: records.peak_damage,
+            first_failure: records.first_failure,
+            failed_particles: sim.state().failed().iter().filter(|&&f| f).count(),
             energy: records.energy,
         }
     }

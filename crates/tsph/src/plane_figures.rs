@@ -89,6 +89,7 @@ fn unit(field: &str) -> &'static str {
         "mises" | "pressure" => "Pa",
         f if f.starts_with('v') => "m/s",
         f if f.starts_with('s') => "Pa",
+        // The strains, κ and D are dimensionless.
         _ => "-",
     }
 }

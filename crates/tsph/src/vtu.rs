@@ -4,6 +4,7 @@
 //! collection (`.pvd`) that opens them as a time series.
 
 use std::fmt::Write as _;
+use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::Snapshot;
 
 /// VTK's cell type of a quadrilateral.
@@ -25,7 +26,9 @@ fn data_array(out: &mut String, name: &str, components: usize, values: impl Iter
 /// The snapshot as a VTK unstructured grid on the quadrilaterals `cells`
 /// (real particles, counter-clockwise: `taylor_sph::particles::Lattice`): the point
 /// data `velocity` (m/s, with a zero z component), `sxx`, `syy`, `sxy`, `szz`
-/// (Pa), `exx`, `eyy`, `exy` (tensor strain), `kappa` and `damage`.
+/// (Pa), `exx`, `eyy`, `exy` (tensor strain), `kappa`, `damage`, `failed` (1
+/// for a failed particle, whose damage is set to 1, else 0), and the von Mises stress `mises` and the
+/// pressure `pressure` (Pa).
 pub fn vtu(snapshot: &Snapshot<2>, cells: &[[usize; 4]]) -> Vec<u8> {
     let samples = &snapshot.samples;
     let mut out = String::new();
@@ -61,6 +64,13 @@ pub fn vtu(snapshot: &Snapshot<2>, cells: &[[usize; 4]]) -> Vec<u8> {
     }
     data_array(&mut out, "kappa", 1, samples.iter().map(|s| s.kappa));
     data_array(&mut out, "damage", 1, samples.iter().map(|s| s.damage));
+    // A failed particle, and only it, has D = 1.
+    let failed = samples.iter().map(|s| f64::from(u8::from(s.damage == 1.0)));
+    data_array(&mut out, "failed", 1, failed);
+    let mises = samples.iter().map(|s| Dim::<2>::von_mises(&s.stress));
+    data_array(&mut out, "mises", 1, mises);
+    let pressure = samples.iter().map(|s| Dim::<2>::pressure(&s.stress));
+    data_array(&mut out, "pressure", 1, pressure);
     out.push_str("      </PointData>\n      <Points>\n");
     data_array(
         &mut out,

@@ -20,7 +20,7 @@ pub use damage::{ViscoplasticDamage, DEFAULT_CRITICAL_DAMAGE};
 pub use elastic::Elastic;
 pub use perzyna::Perzyna;
 
-use crate::dimension::{Dim, Dimension, Tensor};
+use crate::dimension::{Components, Dim, Dimension, Tensor};
 use serde::{Deserialize, Serialize};
 
 /// The state of one material point: what its rates depend on.
@@ -271,11 +271,17 @@ impl Material {
         !matches!(self, Material::Elastic(_))
     }
 
-    /// The fastest relaxation rate of the source under uniaxial stress,
-    /// max |dS/dσ| (1/s), over undamaged states with |σ| up to `sigma_max`
-    /// (the stiffness that limits an explicit source). Its inverse is the
-    /// shortest relaxation time.
-    pub fn relaxation_rate(&self, sigma_max: f64) -> f64 {
+    /// The fastest relaxation rate of the source, max |dS_c/dσ_c| (1/s), over
+    /// undamaged states of D dimensions with von Mises stress up to
+    /// `sigma_max`, sampled along a shear (the component
+    /// [`Dimension::SHEAR`] alone: the uniaxial stress of a bar, about
+    /// γ E/f0 there; a pure shear σxy in plane strain, about γ 3μ/f0): the
+    /// stiffness that limits an explicit source. Its inverse is the shortest
+    /// relaxation time.
+    pub fn relaxation_rate<const D: usize>(&self, sigma_max: f64) -> f64
+    where
+        Dim<D>: Dimension<D>,
+    {
         let f0 = match self {
             Material::Elastic(_) => return 0.0,
             Material::Viscoplastic(m) => m.yield_stress,
@@ -285,7 +291,10 @@ impl Material {
             Material::ViscoplasticDamage(m) => m.damage_threshold,
             _ => 0.0,
         };
-        let top = sigma_max.max(1.01 * f0);
+        // The shear component's values from the yield surface to sigma_max
+        // (in a bar the stress itself: the ratio is 1).
+        let ratio = Dim::<D>::SHEAR_TO_MISES;
+        let (f0, top) = (f0 / ratio, sigma_max.max(1.01 * f0) / ratio);
         let samples = 200;
         let mut rate: f64 = 0.0;
         for k in 0..=samples {
@@ -294,12 +303,12 @@ impl Material {
             let sigma = sigma.max(f0 * (1.0 + 1e-6));
             let delta = 1e-6 * sigma;
             let s = |x: f64| {
-                let point = Point::<1> {
-                    stress: [x],
+                let point = Point::<D> {
+                    stress: Tensor::<D>::from_fn(|c| if c == Dim::<D>::SHEAR { x } else { 0.0 }),
                     kappa,
                     damage: 0.0,
                 };
-                self.rates(&point).source[0]
+                self.rates(&point).source[Dim::<D>::SHEAR]
             };
             rate = rate.max(((s(sigma + delta) - s(sigma - delta)) / (2.0 * delta)).abs());
         }

@@ -11,6 +11,7 @@ mod validate;
 
 pub use memory::{body_bytes_per_particle, MemoryNeed, BAR_BYTES_PER_PARTICLE};
 pub use plane::{BodySpec, PlaneOutputSpec, PlaneScenario};
+pub(crate) use validate::check_relaxation;
 pub use validate::{Stability, MAX_H_OVER_DX, MIN_H_OVER_DX};
 
 use crate::boundary::Boundary;
@@ -199,6 +200,11 @@ pub struct Plan {
     /// one ([`crate::stability::SlowGrowth`]; never on a bar).
     #[serde(skip)]
     pub slow_growth: Option<crate::stability::SlowGrowth>,
+    /// The fastest relaxation rate of the viscoplastic source at the loads of
+    /// the run, 1/s ([`crate::material::Material::relaxation_rate`]; 0 where
+    /// elastic): dt times it may not exceed 1.
+    #[serde(skip)]
+    pub relaxation_rate: f64,
 }
 
 /// Relative tolerance within which a requested time counts as a step time.

@@ -142,6 +142,7 @@ impl PlaneScenario {
             t_end: steps as f64 * dt,
             courant_limit: 1.0,
             slow_growth: None,
+            relaxation_rate: 0.0,
         })
     }
 
@@ -230,14 +231,6 @@ impl PlaneScenario {
                 nu,
                 "must lie in (-1, 0.5): at 0.5 the material is incompressible and c_p infinite",
             ));
-        }
-        if !matches!(self.material, Material::Elastic(_)) {
-            return Err(InputError::Invalid {
-                key: "material.model".into(),
-                message: "a body in plane strain takes `model = \"elastic\"`: the viscoplastic \
-                          models are verified in 1D only"
-                    .into(),
-            });
         }
         Ok(())
     }

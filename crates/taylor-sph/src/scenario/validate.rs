@@ -61,7 +61,7 @@ impl TimeSpec {
     }
 
     /// The key that sets the time step.
-    pub(super) fn key(&self) -> &'static str {
+    pub(crate) fn key(&self) -> &'static str {
         if self.courant.is_some() {
             "time.courant"
         } else {
@@ -113,7 +113,7 @@ impl Scenario {
         self.check_bar_and_kernel()?;
         self.check_material()?;
         let dx = self.bar.length / (self.bar.particles - 1) as f64;
-        let (dt, courant) = self.time_step(dx, stability)?;
+        let (dt, courant, relaxation_rate) = self.time_step(dx, stability)?;
         let steps = self.time.steps(dt)?;
         self.check_initial()?;
         for (key, end) in [("left", &self.left), ("right", &self.right)] {
@@ -131,6 +131,7 @@ impl Scenario {
             t_end: steps as f64 * dt,
             courant_limit: 1.0,
             slow_growth: None,
+            relaxation_rate,
         })
     }
 
@@ -164,24 +165,17 @@ impl Scenario {
         Ok(())
     }
 
-    /// The time step and the Courant number at spacing `dx`: given as one or
-    /// the other, within the stability limit unless `stability` allows it,
-    /// and resolving the fastest viscoplastic relaxation.
-    fn time_step(&self, dx: f64, stability: Stability) -> Result<(f64, f64), InputError> {
+    /// The time step, the Courant number at spacing `dx` and the fastest
+    /// relaxation rate of the source: the step given as one or the other,
+    /// within the stability limit unless `stability` allows it, and resolving
+    /// the fastest viscoplastic relaxation.
+    fn time_step(&self, dx: f64, stability: Stability) -> Result<(f64, f64, f64), InputError> {
         let (dt, courant) = self.time.step(dx, self.material.wave_speed(), stability)?;
-        let key = self.time.key();
         let relaxation_rate = self
             .material
-            .relaxation_rate(2.0 * load_scale(self, self.material.impedance()));
-        if dt * relaxation_rate > 1.0 {
-            return Err(InputError::StiffSource {
-                key: key.into(),
-                dt,
-                relaxation: 1.0 / relaxation_rate,
-                dt_max: 1.0 / relaxation_rate,
-            });
-        }
-        Ok((dt, courant))
+            .relaxation_rate::<1>(2.0 * load_scale(self, self.material.impedance()));
+        check_relaxation(self.time.key(), dt, relaxation_rate)?;
+        Ok((dt, courant, relaxation_rate))
     }
 
     fn check_output(&self) -> Result<(), InputError> {
@@ -352,4 +346,18 @@ pub(crate) fn check_history(key: &str, history: &History) -> Result<(), InputErr
             Ok(())
         }
     }
+}
+
+/// Refuses a time step `dt` (set by `key`) longer than the shortest
+/// relaxation time 1 / `relaxation_rate` of the source.
+pub(crate) fn check_relaxation(key: &str, dt: f64, relaxation_rate: f64) -> Result<(), InputError> {
+    if dt * relaxation_rate > 1.0 {
+        return Err(InputError::StiffSource {
+            key: key.into(),
+            dt,
+            relaxation: 1.0 / relaxation_rate,
+            dt_max: 1.0 / relaxation_rate,
+        });
+    }
+    Ok(())
 }

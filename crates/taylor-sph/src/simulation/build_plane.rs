@@ -11,7 +11,7 @@ use crate::exact::{Exact, UniaxialStrainExact};
 use crate::initial::initial_fields;
 use crate::material::Model;
 use crate::particles::{Body, Lattice};
-use crate::scenario::{InputError, Plan, PlaneScenario, Stability};
+use crate::scenario::{check_relaxation, InputError, Plan, PlaneScenario, Stability};
 use crate::scheme::Problem;
 use crate::stability::{free_corner_limit, SlowGrowth};
 use crate::state::State;
@@ -60,7 +60,10 @@ impl Simulation<2> {
         }
         let material = s.material.clone();
         let state = plane_state(s, &body, &regions);
-        let bounds = runaway_bounds(s, &state, plan.t_end);
+        let load = load_scale(s, &state, plan.t_end);
+        plan.relaxation_rate = s.material.relaxation_rate::<2>(2.0 * load);
+        check_relaxation(s.time.key(), plan.dt, plan.relaxation_rate)?;
+        let bounds = (RUNAWAY_FACTOR * load, RUNAWAY_FACTOR * load / impedance(s));
         let problem = Problem {
             traction_rates: true,
             ..Problem::new(
@@ -185,10 +188,16 @@ fn probe_particles(s: &PlaneScenario, body: &Body<2>) -> Result<Vec<usize>, Inpu
         .collect()
 }
 
-/// The largest |σ| and |v| that count as finite: a million times the largest
-/// stress the initial state and the loads produce (ρ c_p |v| for a velocity).
-fn runaway_bounds(s: &PlaneScenario, state: &State<2>, t_end: f64) -> (f64, f64) {
-    let z = s.material.density() * s.p_wave_speed();
+/// The P-wave impedance ρ c_p (Pa s/m).
+fn impedance(s: &PlaneScenario) -> f64 {
+    s.material.density() * s.p_wave_speed()
+}
+
+/// The largest stress the initial state and the loads produce, ρ c_p |v| for
+/// a velocity, at least 1 Pa. A million times it counts as a runaway
+/// (and ρ c_p |v| of that for a velocity).
+fn load_scale(s: &PlaneScenario, state: &State<2>, t_end: f64) -> f64 {
+    let z = impedance(s);
     let largest = |fields: &[Vec<f64>]| {
         fields
             .iter()
@@ -206,8 +215,7 @@ fn runaway_bounds(s: &PlaneScenario, state: &State<2>, t_end: f64) -> (f64, f64)
             scale = scale.max(factor * h.max_abs(t_end));
         }
     }
-    let load = scale.max(1.0);
-    (RUNAWAY_FACTOR * load, RUNAWAY_FACTOR * load / z)
+    scale.max(1.0)
 }
 
 /// The initial state at the real particles of a body.

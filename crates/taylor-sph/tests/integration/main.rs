@@ -9,6 +9,7 @@ mod materials;
 mod operators;
 mod paper_bars;
 mod plane;
+mod plane_materials;
 mod schemes;
 mod step_eigenvalues;
 mod support;

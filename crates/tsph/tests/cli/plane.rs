@@ -38,7 +38,10 @@ fn a_body_run_writes_csv_vtu_files_with_a_pvd_and_a_summary() {
     let (_dir, out) = run_shipped("plane_p_wave.toml");
     let probes = read(&out.join("probes.csv"));
     let rows: Vec<&str> = probes.lines().collect();
-    assert_eq!(rows[0], "t,x,y,vx,vy,sxx,syy,sxy,szz");
+    assert_eq!(
+        rows[0],
+        "t,x,y,vx,vy,sxx,syy,sxy,szz,exx,eyy,exy,kappa,damage"
+    );
     // Two probes at t = 0 and at each of the 140 steps.
     assert_eq!(rows.len(), 1 + 2 * 141);
     assert!(rows[1].starts_with("0.0,0.5,0.05,"), "{}", rows[1]);

@@ -31,4 +31,7 @@ fn shipped_scenarios_are_the_papers_problems() {
     let plate: taylor_sph::scenario::PlaneScenario =
         toml::from_str(&std::fs::read_to_string(scenario("cantilever.toml")).unwrap()).unwrap();
     assert_eq!(plate, taylor_sph::problems::cantilever());
+    let impact: taylor_sph::scenario::PlaneScenario =
+        toml::from_str(&std::fs::read_to_string(scenario("damage_plate.toml")).unwrap()).unwrap();
+    assert_eq!(impact, taylor_sph::problems::damage_plate());
 }

@@ -372,12 +372,14 @@ impl Dimension<2> for Dim<2> {
         [g[XX][0] + g[XY][1], g[XY][0] + g[YY][1]]
     }
 
+    #[inline(always)]
     fn von_mises(s: &[f64; 4]) -> f64 {
         let mean = (s[XX] + s[YY] + s[ZZ]) / 3.0;
         let (dx, dy, dz) = (s[XX] - mean, s[YY] - mean, s[ZZ] - mean);
         (1.5 * (dx * dx + dy * dy + dz * dz + 2.0 * s[XY] * s[XY])).sqrt()
     }
 
+    #[inline(always)]
     fn pressure(s: &[f64; 4]) -> f64 {
         -(s[XX] + s[YY] + s[ZZ]) / 3.0
     }

@@ -12,7 +12,7 @@ use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::initial::Interval;
 use taylor_sph::material::Material;
 use taylor_sph::parallel::with_workers_awake_if;
-use taylor_sph::problems::{damage_bar, plane_p_wave, smooth_pulse_bar};
+use taylor_sph::problems::{damage_bar, damage_plate, plane_p_wave, smooth_pulse_bar};
 use taylor_sph::scenario::PlaneScenario;
 use taylor_sph::{Scenario, Simulation};
 
@@ -174,17 +174,41 @@ fn scenario(case: &str, particles: usize, h_over_dx: f64) -> Scenario {
     s
 }
 
-/// The elastic body of the plane row: a square of about `particles` real
-/// particles (side² for the side nearest sqrt(particles)) in plane strain,
-/// pushed on its left edge, rollers below and above, free on the right, at
-/// C = 0.9 and h/dx = 0.6.
-fn plane_scenario(particles: usize) -> PlaneScenario {
+/// The bodies of the plane rows, each a square of about `particles` real
+/// particles (side² for the side nearest sqrt(particles)) in plane strain at
+/// C = 0.9 and h/dx = 0.6: `plane`, the elastic body pushed on its left edge,
+/// rollers below and above, free on the right; `plane-damage`, the same body
+/// of the damaging plate's material (`problems::damage_plate`), whose wave
+/// (von Mises stress 7.35 MPa) leaves every point below the yield stress of
+/// 10 MPa, at rest; `plane-flowing`, that body with κ0 = 0, σxx = -15 MPa
+/// everywhere, past the yield stress, and a roller for its right edge, so
+/// that the model runs at every point.
+const PLANE_CASES: [&str; 3] = ["plane", "plane-damage", "plane-flowing"];
+
+fn plane_scenario(case: &str, particles: usize) -> PlaneScenario {
     let side = ((particles as f64).sqrt().round() as usize).max(2);
     let mut s = plane_p_wave();
     s.body.size = [1.0, 1.0];
     s.body.particles = [side, side];
     s.time.courant = Some(0.9);
     s.output = Default::default();
+    if case != "plane" {
+        s.material = damage_plate().material;
+    }
+    if case == "plane-flowing" {
+        if let Material::ViscoplasticDamage(m) = &mut s.material {
+            m.damage_threshold = 0.0;
+        }
+        s.initial = vec![taylor_sph::initial::InitialRegion {
+            sxx: taylor_sph::formula::Value::Number(-1.5e7),
+            ..Default::default()
+        }];
+        s.boundary.push(taylor_sph::boundary::EdgeBoundary {
+            edge: taylor_sph::boundary::Edge::Right,
+            segment: None,
+            condition: taylor_sph::boundary::EdgeCondition::Roller {},
+        });
+    }
     s
 }
 
@@ -248,11 +272,11 @@ where
 }
 
 /// Nanoseconds per real-particle step against log10 N, one panel per bar and
-/// one for the plane-strain body.
+/// per plane-strain body.
 fn scaling_figure(bars: &[Measurement]) -> Figure {
     let panels = CASES
         .iter()
-        .chain(&["plane"])
+        .chain(&PLANE_CASES)
         .map(|&case| {
             let mut series = Vec::new();
             for h_over_dx in [0.6, 1.0] {
@@ -284,6 +308,8 @@ fn scaling_figure(bars: &[Measurement]) -> Figure {
             Panel {
                 title: if case == "plane" {
                     "plane-strain body: time per real-particle step".into()
+                } else if let Some(kind) = case.strip_prefix("plane-") {
+                    format!("{kind} plane-strain body: time per real-particle step")
                 } else {
                     format!("{case} bar: time per real-particle step")
                 },
@@ -379,23 +405,22 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
             }
         }
     }
-    // The plane-strain body, from 1e4 real particles up.
-    let plane_sizes = sizes
-        .iter()
-        .rev()
-        .filter(|&&n| n > 10_000 && wanted("plane"));
+    // The plane-strain bodies, from 1e4 real particles up.
+    let plane_sizes = sizes.iter().rev().filter(|&&n| n > 10_000);
     for &particles in plane_sizes {
-        for threads in [1, 2] {
-            let body = plane_scenario(particles - 1);
-            let n = body.body.particles[0] * body.body.particles[1];
-            let steps = args
-                .steps
-                .unwrap_or(((3e7 / n as f64) as u64).clamp(5, 20_000));
-            let m = measure(("plane", n, 0.6, threads), (steps, repeat), || {
-                Simulation::try_from(&body)
-            })?;
-            report(&m, args.json)?;
-            bars.push(m);
+        for case in PLANE_CASES.into_iter().filter(|&c| wanted(c)) {
+            for threads in [1, 2] {
+                let body = plane_scenario(case, particles - 1);
+                let n = body.body.particles[0] * body.body.particles[1];
+                let steps = args
+                    .steps
+                    .unwrap_or(((3e7 / n as f64) as u64).clamp(5, 20_000));
+                let m = measure((case, n, 0.6, threads), (steps, repeat), || {
+                    Simulation::try_from(&body)
+                })?;
+                report(&m, args.json)?;
+                bars.push(m);
+            }
         }
     }
     if let Some(dir) = &args.plot {
@@ -429,6 +454,25 @@ mod tests {
         let mut sim = Simulation::try_from(&scenario("flowing", 1001, 1.0)).unwrap();
         sim.step().unwrap();
         let state = sim.state();
+        assert!(state.kappa().iter().all(|&k| k > 0.0));
+        assert!(state.damage().iter().all(|&d| d > 0.0));
+        assert!(state.failed().iter().all(|&f| !f));
+    }
+
+    /// The damaging body stays at rest, and the flowing one flows and damages
+    /// at every real particle, edges included.
+    #[test]
+    fn the_flowing_body_flows_and_damages_at_every_particle() {
+        let mut resting = Simulation::try_from(&plane_scenario("plane-damage", 10_000)).unwrap();
+        for _ in 0..40 {
+            resting.step().unwrap();
+        }
+        assert!(resting.state().kappa().iter().all(|&k| k == 0.0));
+        assert!(resting.state().velocity()[0].iter().any(|&v| v != 0.0));
+        let mut sim = Simulation::try_from(&plane_scenario("plane-flowing", 10_000)).unwrap();
+        sim.step().unwrap();
+        let state = sim.state();
+        assert_eq!(state.len(), 10_000);
         assert!(state.kappa().iter().all(|&k| k > 0.0));
         assert!(state.damage().iter().all(|&d| d > 0.0));
         assert!(state.failed().iter().all(|&f| !f));

@@ -256,8 +256,9 @@ pub struct BenchArgs {
     #[arg(long)]
     pub json: bool,
     /// Measure only these rows (repeatable; default all): the elastic, damage
-    /// and flowing bars, and the plane-strain body.
-    #[arg(long = "case", value_parser = ["elastic", "damage", "flowing", "plane"])]
+    /// and flowing bars, and the elastic, damaging (at rest) and flowing
+    /// plane-strain bodies.
+    #[arg(long = "case", value_parser = ["elastic", "damage", "flowing", "plane", "plane-damage", "plane-flowing"])]
     pub cases: Vec<String>,
 }
 

@@ -104,7 +104,7 @@ impl From<ViscoplasticDamage> for DamageKeys {
 
 impl ViscoplasticDamage {
     /// The damage D(κ) of eq. 9, in [0, 1).
-    #[inline]
+    #[inline(always)]
     pub fn damage(&self, kappa: f64) -> f64 {
         if kappa < self.damage_threshold {
             0.0
@@ -121,7 +121,7 @@ impl Flow for ViscoplasticDamage {
 
     /// The rates of a point of damage D < 1 (eq. 10-13 with `NOTES.md`,
     /// point 1); none (all +0) where it does not flow, where D >= 1 or f0 <= 0.
-    #[inline]
+    #[inline(always)]
     fn rates_with<const D: usize, const LINEAR: bool>(&self, point: &Point<D>) -> Rates<D>
     where
         Dim<D>: Dimension<D>,
@@ -167,7 +167,7 @@ impl Model for ViscoplasticDamage {
         &self.viscoplastic.elastic
     }
 
-    #[inline]
+    #[inline(always)]
     fn rates<const D: usize>(&self, point: &Point<D>) -> Rates<D>
     where
         Dim<D>: Dimension<D>,
@@ -175,24 +175,24 @@ impl Model for ViscoplasticDamage {
         self.rates_with::<D, false>(point)
     }
 
-    #[inline]
+    #[inline(always)]
     fn damage(&self, kappa: f64) -> f64 {
         ViscoplasticDamage::damage(self, kappa)
     }
 
-    #[inline]
+    #[inline(always)]
     fn has_failed(&self, kappa: f64, damage: f64) -> bool {
         (damage >= self.critical_damage) | (self.viscoplastic.current_yield(kappa) <= 0.0)
     }
 
-    #[inline]
+    #[inline(always)]
     fn damage_limits(&self) -> Option<(f64, f64)> {
         Some((self.damage_threshold, self.critical_damage))
     }
 
     /// Undamaged, below the damage threshold, with a positive yield stress not
     /// exceeded.
-    #[inline]
+    #[inline(always)]
     fn at_rest<const D: usize>(&self, point: &Point<D>) -> bool
     where
         Dim<D>: Dimension<D>,

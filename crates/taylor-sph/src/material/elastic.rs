@@ -39,7 +39,7 @@ impl Model for Elastic {
         self
     }
 
-    #[inline]
+    #[inline(always)]
     fn rates<const D: usize>(&self, _point: &Point<D>) -> Rates<D>
     where
         Dim<D>: Dimension<D>,
@@ -47,12 +47,12 @@ impl Model for Elastic {
         Rates::default()
     }
 
-    #[inline]
+    #[inline(always)]
     fn has_failed(&self, _kappa: f64, _damage: f64) -> bool {
         false
     }
 
-    #[inline]
+    #[inline(always)]
     fn at_rest<const D: usize>(&self, _point: &Point<D>) -> bool
     where
         Dim<D>: Dimension<D>,

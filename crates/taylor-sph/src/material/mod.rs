@@ -152,7 +152,7 @@ impl<M: Flow> Model for Linear<M> {
         self.0.elastic()
     }
 
-    #[inline]
+    #[inline(always)]
     fn rates<const D: usize>(&self, point: &Point<D>) -> Rates<D>
     where
         Dim<D>: Dimension<D>,
@@ -160,22 +160,22 @@ impl<M: Flow> Model for Linear<M> {
         self.0.rates_with::<D, true>(point)
     }
 
-    #[inline]
+    #[inline(always)]
     fn damage(&self, kappa: f64) -> f64 {
         self.0.damage(kappa)
     }
 
-    #[inline]
+    #[inline(always)]
     fn has_failed(&self, kappa: f64, damage: f64) -> bool {
         self.0.has_failed(kappa, damage)
     }
 
-    #[inline]
+    #[inline(always)]
     fn damage_limits(&self) -> Option<(f64, f64)> {
         self.0.damage_limits()
     }
 
-    #[inline]
+    #[inline(always)]
     fn at_rest<const D: usize>(&self, point: &Point<D>) -> bool
     where
         Dim<D>: Dimension<D>,
@@ -213,7 +213,7 @@ impl Model for Material {
         with_model!(self, m => m.elastic())
     }
 
-    #[inline]
+    #[inline(always)]
     fn rates<const D: usize>(&self, point: &Point<D>) -> Rates<D>
     where
         Dim<D>: Dimension<D>,
@@ -221,12 +221,12 @@ impl Model for Material {
         with_model!(self, m => m.rates(point))
     }
 
-    #[inline]
+    #[inline(always)]
     fn damage(&self, kappa: f64) -> f64 {
         with_model!(self, m => m.damage(kappa))
     }
 
-    #[inline]
+    #[inline(always)]
     fn has_failed(&self, kappa: f64, damage: f64) -> bool {
         with_model!(self, m => m.has_failed(kappa, damage))
     }
@@ -235,7 +235,7 @@ impl Model for Material {
         with_model!(self, m => m.damage_limits())
     }
 
-    #[inline]
+    #[inline(always)]
     fn at_rest<const D: usize>(&self, point: &Point<D>) -> bool
     where
         Dim<D>: Dimension<D>,

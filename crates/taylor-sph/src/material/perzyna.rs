@@ -86,7 +86,7 @@ impl From<Perzyna> for PerzynaKeys {
 impl Perzyna {
     /// The current yield stress f0 = yield_stress + H κ (eq. 6), which may be
     /// <= 0 once softening has consumed it.
-    #[inline]
+    #[inline(always)]
     pub fn current_yield(&self, kappa: f64) -> f64 {
         self.yield_stress + self.hardening_modulus * kappa
     }
@@ -99,7 +99,7 @@ impl Perzyna {
     /// Written without early returns, so that a loop over points can take the
     /// flow of several at once; the caller selects the rates where it flows.
     /// `LINEAR` says that N = 1, known where the caller is compiled.
-    #[inline]
+    #[inline(always)]
     pub fn flow<const D: usize, const LINEAR: bool>(
         &self,
         stress: &Tensor<D>,
@@ -138,7 +138,7 @@ impl Flow for Perzyna {
 
     /// S = -C : ε̇_vp, κ̇ = γ <Φ>; no rates at or inside the yield surface
     /// (all +0) or where f0 <= 0.
-    #[inline]
+    #[inline(always)]
     fn rates_with<const D: usize, const LINEAR: bool>(&self, point: &Point<D>) -> Rates<D>
     where
         Dim<D>: Dimension<D>,
@@ -165,7 +165,7 @@ impl Model for Perzyna {
         &self.elastic
     }
 
-    #[inline]
+    #[inline(always)]
     fn rates<const D: usize>(&self, point: &Point<D>) -> Rates<D>
     where
         Dim<D>: Dimension<D>,
@@ -173,13 +173,13 @@ impl Model for Perzyna {
         self.rates_with::<D, false>(point)
     }
 
-    #[inline]
+    #[inline(always)]
     fn has_failed(&self, kappa: f64, _damage: f64) -> bool {
         self.current_yield(kappa) <= 0.0
     }
 
     /// A positive yield stress not exceeded.
-    #[inline]
+    #[inline(always)]
     fn at_rest<const D: usize>(&self, point: &Point<D>) -> bool
     where
         Dim<D>: Dimension<D>,

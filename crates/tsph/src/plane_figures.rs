@@ -19,6 +19,10 @@ const DERIVED: [&str; 3] = ["speed", "mises", "pressure"];
 /// The components drawn against time at each probe.
 const HISTORIES: [&str; 6] = ["vx", "vy", "sxx", "syy", "sxy", "szz"];
 
+/// The internal variables drawn besides where a probe's column holds a value
+/// other than 0 (an inelastic body that has flowed).
+const INTERNAL: [&str; 2] = ["kappa", "damage"];
+
 /// The rows of a sample file of a body, by column name.
 struct Table {
     header: Vec<String>,
@@ -187,7 +191,8 @@ fn spacing(coordinates: impl Iterator<Item = f64>) -> f64 {
         .unwrap_or(1.0)
 }
 
-/// One panel per component of [`HISTORIES`], a curve per probe.
+/// One panel per component of [`HISTORIES`], and per variable of [`INTERNAL`]
+/// that some probe has seen other than 0, a curve per probe.
 fn plot_probes(dir: &Path, name: &str, probes: &Table) -> anyhow::Result<()> {
     let at = |c: &str| probes.column(c).expect("checked when read");
     let (t, x, y) = (at("t"), at("x"), at("y"));
@@ -195,9 +200,15 @@ fn plot_probes(dir: &Path, name: &str, probes: &Table) -> anyhow::Result<()> {
     if by_probe.is_empty() {
         return Ok(());
     }
+    let internal = INTERNAL.into_iter().filter(|&name| {
+        probes
+            .column(name)
+            .is_some_and(|c| probes.rows.iter().any(|r| r[c] != 0.0))
+    });
     let panels = HISTORIES
-        .iter()
-        .map(|&component| {
+        .into_iter()
+        .chain(internal)
+        .map(|component| {
             let c = at(component);
             let series = by_probe
                 .iter()

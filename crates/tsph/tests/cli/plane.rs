@@ -436,3 +436,40 @@ fn the_shipped_standing_mode_meets_its_exact_velocity() {
     let relative = (error / norm).sqrt();
     assert!((3.7e-4..3.8e-4).contains(&relative), "{relative}");
 }
+
+/// The shipped damage plate: `summary.json` names the first failure and
+/// counts the failed particles, the VTU files carry `failed`, `mises` and
+/// `pressure`, and `tsph plot` draws κ and D at the probes, which an elastic
+/// body's probes figure leaves out.
+#[test]
+fn the_damage_plate_reports_its_failures_and_plots_its_internal_variables() {
+    let (_dir, out) = run_shipped("damage_plate.toml");
+    let summary: serde_json::Value =
+        serde_json::from_str(&read(&out.join("summary.json"))).unwrap();
+    let first = &summary["first_failure"];
+    assert_eq!(first["x"], 2.0);
+    assert_eq!(summary["peak_damage"]["value"], 1.0);
+    let failed = summary["failed_particles"].as_u64().unwrap();
+    // 13 columns of 21 particles (the plate's library test names them).
+    assert_eq!(failed, 13 * 21);
+    let text = read(&out.join("snapshots").join("snapshot_5.vtu"));
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let (flags, damage) = (array(&doc, "failed"), array(&doc, "damage"));
+    assert_eq!(flags.iter().filter(|&&f| f == 1.0).count() as u64, failed);
+    assert!(flags
+        .iter()
+        .zip(&damage)
+        .all(|(&f, &d)| (f == 1.0) == (d == 1.0)));
+    let (mises, pressure) = (array(&doc, "mises"), array(&doc, "pressure"));
+    let (sxx, syy, szz) = (array(&doc, "sxx"), array(&doc, "syy"), array(&doc, "szz"));
+    for k in 0..sxx.len() {
+        assert!((pressure[k] + (sxx[k] + syy[k] + szz[k]) / 3.0).abs() <= 1e-9 * 1e7);
+        assert!(mises[k] >= 0.0 && mises[k].is_finite());
+    }
+    tsph().arg("plot").arg(&out).assert().success();
+    let probes_svg = read(&out.join("probes.svg"));
+    assert!(probes_svg.contains("kappa (-)") && probes_svg.contains("damage (-)"));
+    let (_elastic, wave) = run_shipped("plane_p_wave.toml");
+    tsph().arg("plot").arg(&wave).assert().success();
+    assert!(!read(&wave.join("probes.svg")).contains("damage (-)"));
+}

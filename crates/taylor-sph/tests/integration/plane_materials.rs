@@ -440,3 +440,64 @@ fn a_viscoplastic_plate_closes_its_energy_account() {
         "{coarse:e} {fine:e}"
     );
 }
+
+/// A traction edge that flows and damages: the body in uniaxial strain with
+/// its top edge under the normal traction σyy(t) of the material point (a
+/// table through the point's σyy at every step) instead of a roller. The
+/// traction rule then has to give ∂vy/∂y = 0 there, which it does only with
+/// the source and the damage in it. The particles then follow the point within
+/// 1.3e-3 of f0 at C = 1 (4.6e-3 at C = 0.5 with damage; without damage
+/// 6.5e-4 and 1.7e-4, second order: what remains is the edge's centred stress
+/// against the half-step one), and fail at its step. With the elastic rule
+/// (the source and 1 - D left out) they were 0.14 and 0.38 of f0 away, not
+/// converging with dt, and 22 particles failed at other steps.
+#[test]
+fn a_traction_edge_that_flows_keeps_the_body_homogeneous() {
+    let mut without_damage = Vec::new();
+    for (material, courant) in [
+        (damage_material(), 1.0),
+        (damage_material(), 0.5),
+        (softening_material(), 1.0),
+        (softening_material(), 0.5),
+    ] {
+        let mut scenario = Path::UniaxialStrain.scenario(material.clone(), courant, 2.5e-4);
+        let sim = Simulation::try_from(&scenario).expect("a valid body");
+        let (dt, steps) = (sim.plan().dt, sim.plan().steps);
+        let mut point = PointState::<2>::default();
+        let grad_v = Path::UniaxialStrain.grad_v();
+        let (mut times, mut values) = (vec![0.0], vec![0.0]);
+        for n in 1..=steps {
+            step(&material, &mut point, dt, |_| grad_v);
+            times.push(n as f64 * dt);
+            values.push(point.stress[1]);
+        }
+        scenario.boundary[2].condition = EdgeCondition::Traction {
+            normal: Some(History::Table { times, values }),
+            shear: None,
+        };
+        let mut sim = Simulation::try_from(&scenario).expect("a valid body");
+        let mut point = PointState::<2>::default();
+        let mut far = (0.0f64, 0.0f64, 0.0f64, 0);
+        for _ in 0..steps {
+            sim.step().expect("a stable step");
+            step(&material, &mut point, dt, |_| grad_v);
+            let w = worst(&sim, &point, (1.0e7, point.kappa.max(1e-6)));
+            far = (
+                far.0.max(w.0),
+                far.1.max(w.1),
+                far.2.max(w.2),
+                far.3.max(w.3),
+            );
+        }
+        println!("{} at C = {courant}: {far:?}", material_name(&material));
+        assert!(far.0 < 1e-2 && far.1 < 1e-3 && far.2 < 1e-3, "{far:?}");
+        assert_eq!(far.3, 0, "every particle fails at the point's step");
+        if let Material::Viscoplastic(_) = material {
+            without_damage.push(far.0);
+        }
+    }
+    assert!(
+        without_damage[1] < without_damage[0] / 3.0,
+        "{without_damage:?}"
+    );
+}

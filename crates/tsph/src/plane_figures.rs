@@ -8,6 +8,7 @@ use crate::figures::group_by;
 use crate::plot::{Figure, Panel, Series, Stroke};
 use anyhow::Context;
 use std::path::Path;
+use taylor_sph::dimension::{Dim, Dimension};
 
 /// The fields mapped when none is chosen.
 const DEFAULT_FIELDS: [&str; 2] = ["speed", "mises"];
@@ -70,10 +71,11 @@ impl Table {
         let f: fn(&[f64], [usize; 6]) -> f64 = match field {
             "speed" => |r, [vx, vy, ..]| r[vx].hypot(r[vy]),
             "mises" => |r, [_, _, sxx, syy, sxy, szz]| {
-                let (a, b, c) = (r[sxx] - r[syy], r[syy] - r[szz], r[szz] - r[sxx]);
-                (0.5 * (a * a + b * b + c * c) + 3.0 * r[sxy] * r[sxy]).sqrt()
+                Dim::<2>::von_mises(&[r[sxx], r[syy], r[sxy], r[szz]])
             },
-            "pressure" => |r, [_, _, sxx, syy, _, szz]| -(r[sxx] + r[syy] + r[szz]) / 3.0,
+            "pressure" => |r, [_, _, sxx, syy, sxy, szz]| {
+                Dim::<2>::pressure(&[r[sxx], r[syy], r[sxy], r[szz]])
+            },
             _ => return None,
         };
         Some(self.rows.iter().map(|r| f(r, columns)).collect())

@@ -143,6 +143,35 @@ fn worst(sim: &Simulation<2>, point: &PointState<2>, scales: (f64, f64)) -> (f64
     (stress, kappa, damage, failed)
 }
 
+/// Runs `scenario` to its end beside one material point driven by `grad_v`
+/// through the same steps: the largest differences of [`worst`] over the
+/// steps (stress relative to f0 = 10 MPa, κ to the point's, at least 1e-6),
+/// the point at its largest κ, and the point at the end.
+fn follow(
+    scenario: &PlaneScenario,
+    grad_v: [[f64; 2]; 2],
+) -> ((f64, f64, f64, usize), PointState<2>, PointState<2>) {
+    let mut sim = Simulation::try_from(scenario).expect("a valid body");
+    let dt = sim.plan().dt;
+    let mut point = PointState::<2>::default();
+    let (mut far, mut peak) = ((0.0f64, 0.0f64, 0.0f64, 0), point);
+    for _ in 0..sim.plan().steps {
+        sim.step().expect("a stable step");
+        step(&scenario.material, &mut point, dt, |_| grad_v);
+        let w = worst(&sim, &point, (1.0e7, point.kappa.max(1e-6)));
+        far = (
+            far.0.max(w.0),
+            far.1.max(w.1),
+            far.2.max(w.2),
+            far.3.max(w.3),
+        );
+        if point.kappa > peak.kappa {
+            peak = point;
+        }
+    }
+    (far, peak, point)
+}
+
 /// Every particle of a body in homogeneous uniaxial strain or simple shear,
 /// viscoplastic or damaging, through yield and softening and, with damage, to
 /// failure, equals one material point integrated by the same two steps.
@@ -156,27 +185,7 @@ fn a_body_in_homogeneous_deformation_equals_one_material_point_to_round_off() {
     ] {
         for courant in [1.0, 0.5] {
             let scenario = path.scenario(material.clone(), courant, end);
-            let mut sim = Simulation::try_from(&scenario).expect("a valid body");
-            let dt = sim.plan().dt;
-            let mut point = PointState::<2>::default();
-            let grad_v = path.grad_v();
-            let f0 = 1.0e7;
-            let (mut far, mut peak) = ((0.0f64, 0.0f64, 0.0f64, 0), point);
-            for _ in 0..sim.plan().steps {
-                sim.step().expect("a stable step");
-                step(&material, &mut point, dt, |_| grad_v);
-                let scale_kappa = point.kappa.max(1e-6);
-                let w = worst(&sim, &point, (f0, scale_kappa));
-                far = (
-                    far.0.max(w.0),
-                    far.1.max(w.1),
-                    far.2.max(w.2),
-                    far.3.max(w.3),
-                );
-                if point.kappa > peak.kappa {
-                    peak = point;
-                }
-            }
+            let (far, peak, point) = follow(&scenario, path.grad_v());
             println!(
                 "{path:?} {} C = {courant}: stress {:.1e} f0, kappa {:.1e}, damage {:.1e}, \
                  {} particles failed otherwise; the point reached kappa {:.3e}, D {:.3}, failed {}",
@@ -475,20 +484,7 @@ fn a_traction_edge_that_flows_keeps_the_body_homogeneous() {
             normal: Some(History::Table { times, values }),
             shear: None,
         };
-        let mut sim = Simulation::try_from(&scenario).expect("a valid body");
-        let mut point = PointState::<2>::default();
-        let mut far = (0.0f64, 0.0f64, 0.0f64, 0);
-        for _ in 0..steps {
-            sim.step().expect("a stable step");
-            step(&material, &mut point, dt, |_| grad_v);
-            let w = worst(&sim, &point, (1.0e7, point.kappa.max(1e-6)));
-            far = (
-                far.0.max(w.0),
-                far.1.max(w.1),
-                far.2.max(w.2),
-                far.3.max(w.3),
-            );
-        }
+        let (far, _, _) = follow(&scenario, grad_v);
         println!("{} at C = {courant}: {far:?}", material_name(&material));
         assert!(far.0 < 1e-2 && far.1 < 1e-3 && far.2 < 1e-3, "{far:?}");
         assert_eq!(far.3, 0, "every particle fails at the point's step");

@@ -32,7 +32,7 @@ pub mod simulation;
 pub mod stability;
 pub mod state;
 
-pub use records::{Errors, Event, Records, Sample, Snapshot};
+pub use records::{EdgeLoads, Errors, Event, Records, Sample, Snapshot};
 pub use scenario::{InputError, MemoryNeed, Plan, Scenario};
 pub use simulation::{Checks, MemoryLimit, RunError, RunFailure, Setup, Simulation};
 

@@ -150,6 +150,7 @@ pub fn section_4_3_material() -> ViscoplasticDamage {
             hardening_modulus: -3.6e9,
             fluidity: 5.0,
             exponent: 1.0,
+            residual_yield_stress: 0.0,
         },
         damage_alpha: 5000.0,
         damage_threshold: 1.0e-4,
@@ -287,6 +288,7 @@ pub fn plane_p_wave() -> crate::scenario::PlaneScenario {
             young_modulus: 8.0e7,
             poisson_ratio: Some(0.3),
         }),
+        zone: Vec::new(),
         time: TimeSpec {
             courant: Some(1.0),
             dt: None,
@@ -382,6 +384,7 @@ pub fn cantilever() -> crate::scenario::PlaneScenario {
             young_modulus: 2.0e6,
             poisson_ratio: Some(0.3975),
         }),
+        zone: Vec::new(),
         time: TimeSpec {
             courant: Some(0.9),
             dt: None,
@@ -441,6 +444,7 @@ pub fn damage_plate() -> crate::scenario::PlaneScenario {
             interpolation: Interpolation::Shepard,
         },
         material: Material::ViscoplasticDamage(material),
+        zone: Vec::new(),
         time: TimeSpec {
             courant: Some(1.0),
             dt: None,
@@ -465,6 +469,81 @@ pub fn damage_plate() -> crate::scenario::PlaneScenario {
         output: PlaneOutputSpec {
             probes: vec![[2.0, 0.1], [1.9, 0.1], [1.0, 0.1]],
             snapshots: vec![5.0e-4, 6.0e-4, 8.0e-4, 1.0e-3, 1.5e-3, 2.0e-3],
+        },
+    }
+}
+
+/// The plane-strain compression specimen of `scenarios/compression_band.toml`:
+/// 0.1 m by 0.2 m of a softening Perzyna material (ρ = 2400 kg/m³, E = 36 GPa,
+/// ν = 0.2, f0 = 10 MPa, H = -E/100 down to a residual 2 MPa, γ = 50 1/s,
+/// N = 1) on rollers, its top pushed down at 0.5 m/s after a 0.1 ms ramp,
+/// free sides, a 10 mm by 10 mm weak zone with f0 = 9 MPa at mid-height of
+/// the left side; `nx` by 2 nx - 1 particles (41 ships: dx = 2.5 mm),
+/// h/dx = 0.6, C = 0.9, to 3 ms.
+pub fn compression_band(nx: usize) -> crate::scenario::PlaneScenario {
+    use crate::boundary::{Edge, EdgeBoundary, EdgeCondition};
+    use crate::initial::Rectangle;
+    use crate::material::{Perzyna, ZoneSpec};
+    use crate::scenario::{BodySpec, PlaneOutputSpec, PlaneScenario};
+    let edge = |edge, condition| EdgeBoundary {
+        edge,
+        segment: None,
+        condition,
+    };
+    PlaneScenario {
+        name: Some("compression-band".into()),
+        scheme: SchemeKind::Taylor,
+        body: BodySpec {
+            size: [0.1, 0.2],
+            particles: [nx, 2 * nx - 1],
+            remove: Vec::new(),
+        },
+        kernel: KernelSpec {
+            h_over_dx: 0.6,
+            interpolation: Interpolation::Shepard,
+        },
+        material: Material::Viscoplastic(Perzyna {
+            elastic: Elastic {
+                density: 2400.0,
+                young_modulus: 3.6e10,
+                poisson_ratio: Some(0.2),
+            },
+            yield_stress: 1.0e7,
+            hardening_modulus: -3.6e8,
+            fluidity: 50.0,
+            exponent: 1.0,
+            residual_yield_stress: 2.0e6,
+        }),
+        zone: vec![ZoneSpec {
+            rectangle: Some(Rectangle {
+                x: [0.0, 0.01],
+                y: [0.095, 0.105],
+            }),
+            yield_stress: Some(9.0e6),
+            ..Default::default()
+        }],
+        time: TimeSpec {
+            courant: Some(0.9),
+            dt: None,
+            end: 3.0e-3,
+        },
+        initial: vec![],
+        boundary: vec![
+            edge(Edge::Bottom, EdgeCondition::Roller {}),
+            edge(
+                Edge::Top,
+                EdgeCondition::Velocity {
+                    vx: None,
+                    vy: Some(History::Table {
+                        times: vec![0.0, 1.0e-4, 1.0],
+                        values: vec![0.0, -0.5, -0.5],
+                    }),
+                },
+            ),
+        ],
+        output: PlaneOutputSpec {
+            probes: vec![[0.05, 0.2], [0.005, 0.1], [0.05, 0.1]],
+            snapshots: vec![1.0e-3, 2.0e-3, 3.0e-3],
         },
     }
 }

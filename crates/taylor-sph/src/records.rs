@@ -2,6 +2,7 @@
 //! peak damage, the first failure and the energy account, taken by a
 //! [`Recorder`] that the run loop calls after every step.
 
+use crate::boundary::Region;
 use crate::dimension::{Components, Dim, Dimension, Strain, Tensor};
 use crate::energy::{EnergyAccount, EnergyMeter, Measure, Totals};
 use crate::material::Material;
@@ -103,6 +104,66 @@ impl<const D: usize> Serialize for Event<D> {
     }
 }
 
+/// The loads of a body's `[[boundary]]` entries at one step.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EdgeLoads<const D: usize> {
+    /// Time (s).
+    pub t: f64,
+    /// For each entry, the force the body receives through it, ∫ σ·n ds
+    /// with n the outward normal (N per metre of thickness in plane strain).
+    pub force: Vec<[f64; D]>,
+    /// For each entry, its displacement: the mean over its length of
+    /// ∫ v dt from t = 0 (m), the time integral by the trapezoidal rule.
+    pub displacement: Vec<[f64; D]>,
+}
+
+/// The loads of the entries `regions` at `state`, with the displacement
+/// `before` (at t `t_before`, velocities `v_before`) carried forward.
+fn edge_loads<const D: usize>(
+    state: &State<D>,
+    regions: &[Region<D>],
+    before: Option<(&EdgeLoads<D>, &[[f64; D]])>,
+) -> (EdgeLoads<D>, Vec<[f64; D]>)
+where
+    Dim<D>: Dimension<D>,
+{
+    let mut force = Vec::with_capacity(regions.len());
+    let mut velocity = Vec::with_capacity(regions.len());
+    for r in regions {
+        let mut f = [0.0; D];
+        let mut v = [0.0; D];
+        let length: f64 = r.weights.iter().sum();
+        for (&i, &w) in r.particles.iter().zip(&r.weights) {
+            for d in 0..D {
+                let c = Dim::<D>::component(r.axis, d);
+                f[d] += w * (r.outward * state.stress[c][i]);
+                v[d] += w * state.velocity[d][i] / length;
+            }
+        }
+        force.push(f);
+        velocity.push(v);
+    }
+    let displacement = match before {
+        None => vec![[0.0; D]; regions.len()],
+        Some((last, v_before)) => {
+            let dt = state.time - last.t;
+            (0..regions.len())
+                .map(|k| {
+                    std::array::from_fn(|d| {
+                        last.displacement[k][d] + 0.5 * dt * (v_before[k][d] + velocity[k][d])
+                    })
+                })
+                .collect()
+        }
+    };
+    let loads = EdgeLoads {
+        t: state.time,
+        force,
+        displacement,
+    };
+    (loads, velocity)
+}
+
 /// What a run recorded.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Records<const D: usize>
@@ -120,6 +181,11 @@ where
     pub first_failure: Option<Event<D>>,
     /// The energy account at the last state.
     pub energy: EnergyAccount,
+    /// The loads of the `[[boundary]]` entries of a body at every step (none
+    /// for a bar).
+    pub edges: Vec<EdgeLoads<D>>,
+    /// The keys of those entries (`boundary[k]`).
+    pub edge_keys: Vec<String>,
 }
 
 impl<const D: usize> Default for Records<D>
@@ -133,6 +199,8 @@ where
             peak_damage: None,
             first_failure: None,
             energy: EnergyAccount::default(),
+            edges: Vec::new(),
+            edge_keys: Vec::new(),
         }
     }
 }
@@ -153,6 +221,9 @@ where
     next_snapshot: usize,
     /// Where the real particles are.
     positions: Vec<[f64; D]>,
+    /// The regions whose loads are recorded, and their mean velocities at the
+    /// last state recorded.
+    edges: (Vec<Region<D>>, Vec<[f64; D]>),
 }
 
 impl<const D: usize> Recorder<D>
@@ -177,6 +248,7 @@ where
             pending,
             next_snapshot: 0,
             positions,
+            edges: (Vec::new(), Vec::new()),
         }
     }
 
@@ -211,6 +283,12 @@ where
             self.next_snapshot += 1;
         }
         self.records.energy = self.meter.account();
+        if !self.edges.0.is_empty() {
+            let before = self.records.edges.last().map(|l| (l, &self.edges.1[..]));
+            let (loads, velocity) = edge_loads(state, &self.edges.0, before);
+            self.records.edges.push(loads);
+            self.edges.1 = velocity;
+        }
     }
 
     /// What the step hands each block of its new state to, for the energy
@@ -242,6 +320,13 @@ where
     /// The records so far.
     pub fn records(&self) -> &Records<D> {
         &self.records
+    }
+
+    /// Records also the loads of `regions` at every step ([`EdgeLoads`]).
+    pub fn with_edges(mut self, regions: Vec<Region<D>>) -> Self {
+        self.records.edge_keys = regions.iter().map(|r| r.key.clone()).collect();
+        self.edges = (regions, Vec::new());
+        self
     }
 
     /// The records, to keep.

@@ -18,8 +18,9 @@ pub const COLUMNS: [&str; 14] = [
 
 /// The files a run of a body writes besides `snapshots/`; a failed run
 /// writes `last_state.csv` too.
-const RESULT_FILES: [&str; 6] = [
+const RESULT_FILES: [&str; 7] = [
     "probes.csv",
+    "edges.csv",
     "snapshots.csv",
     "snapshots.pvd",
     "summary.json",
@@ -41,6 +42,25 @@ pub fn samples_csv<'a>(
         w.serialize((
             s.t, x, y, vx, vy, sxx, syy, sxy, szz, exx, eyy, exy, s.kappa, s.damage,
         ))?;
+    }
+    Ok(w.into_inner()?)
+}
+
+/// CSV of the loads of the `[[boundary]]` entries, one row per step: t, then
+/// for each entry `boundary[k].fx`, `.fy` (N/m) and `.ux`, `.uy` (m).
+pub fn edges_csv(records: &Records<2>) -> anyhow::Result<Vec<u8>> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["t".to_string()];
+    for key in &records.edge_keys {
+        header.extend(["fx", "fy", "ux", "uy"].map(|f| format!("{key}.{f}")));
+    }
+    w.write_record(&header)?;
+    for loads in &records.edges {
+        let mut row = vec![loads.t];
+        for (f, u) in loads.force.iter().zip(&loads.displacement) {
+            row.extend([f[0], f[1], u[0], u[1]]);
+        }
+        w.serialize(row)?;
     }
     Ok(w.into_inner()?)
 }
@@ -216,6 +236,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         .collect();
     out.write("scenario.toml", file.text.as_bytes())?;
     out.write("probes.csv", &samples_csv(&records.probes)?)?;
+    if !records.edge_keys.is_empty() {
+        out.write("edges.csv", &edges_csv(records)?)?;
+    }
     let all = records.snapshots.iter().flat_map(|s| &s.samples);
     out.write("snapshots.csv", &samples_csv(all)?)?;
     out.write("snapshots.pvd", &crate::vtu::pvd(&files))?;

@@ -20,11 +20,12 @@
 
 use crate::boundary::Region;
 use crate::dimension::{Components, Dim, Dimension};
-use crate::material::{Material, Model};
+use crate::material::{Material, Model, Zones};
 use crate::scheme::{BlockView, Failed, Observer, BLOCK, PARALLEL_MIN};
 use crate::state::State;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::sync::Arc;
 
 /// The energies (J per unit of the dimensions left out: J/m² in a bar) at the
 /// end of a run.
@@ -61,6 +62,8 @@ where
     power: f64,
     /// The totals of the last state measured.
     last: Totals,
+    /// The zones of the material, whose points dissipate by their own model.
+    zones: Option<Arc<Zones>>,
 }
 
 impl<const D: usize> EnergyMeter<D>
@@ -83,11 +86,21 @@ where
             power: power(state, &regions),
             regions,
             last: Totals::default(),
+            zones: None,
         };
-        meter.last = totals(material, state, meter.weights());
+        meter.last = totals(material, None, state, meter.weights());
         meter.account.initial = meter.last.kinetic + meter.last.elastic;
         meter.update_totals();
         meter
+    }
+
+    /// The meter of a body with `zones` of material, started from `state`:
+    /// the dissipation of a point in a zone is its zone's.
+    pub fn with_zones(mut self, material: &Material, state: &State<D>, zones: Arc<Zones>) -> Self {
+        self.last = totals(material, Some(&zones), state, self.weights());
+        self.zones = Some(zones);
+        self.update_totals();
+        self
     }
 
     /// Adds the step to `state` (time step dt); `failed` are the particles that
@@ -102,7 +115,8 @@ where
         failed: &[Failed<D>],
         now: Option<Totals>,
     ) {
-        let now = now.unwrap_or_else(|| totals(material, state, self.weights()));
+        let zones = self.zones.as_deref();
+        let now = now.unwrap_or_else(|| totals(material, zones, state, self.weights()));
         let power = power(state, &self.regions);
         self.account.boundary_work += 0.5 * dt * (self.power + power);
         self.account.dissipated += 0.5 * dt * (self.last.dissipation + now.dissipation);
@@ -260,7 +274,12 @@ const CHUNK: usize = BLOCK;
 /// body combined in order (deterministic), the chunks in parallel for large
 /// bodies; the dissipation from the material's rates, called where a point is
 /// neither at rest nor failed.
-fn totals<const D: usize>(material: &Material, state: &State<D>, weights: Weights<'_>) -> Totals
+fn totals<const D: usize>(
+    material: &Material,
+    zones: Option<&Zones>,
+    state: &State<D>,
+    weights: Weights<'_>,
+) -> Totals
 where
     Dim<D>: Dimension<D>,
 {
@@ -279,10 +298,11 @@ where
             .clone()
             .map(|i| {
                 let point = state.point(i);
-                if state.failed[i] || material.at_rest(&point) {
+                let model = Zones::real_of(zones, material, i);
+                if state.failed[i] || model.at_rest(&point) {
                     0.0
                 } else {
-                    material
+                    model
                         .rates(&point)
                         .dissipation(&point.stress, point.damage, moduli)
                 }

@@ -46,6 +46,8 @@ struct DamageKeys {
     fluidity: f64,
     #[serde(default = "one")]
     exponent: f64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    residual_yield_stress: f64,
     damage_alpha: f64,
     damage_threshold: f64,
     #[serde(default = "default_critical_damage")]
@@ -54,6 +56,10 @@ struct DamageKeys {
 
 fn one() -> f64 {
     1.0
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 /// The default `critical_damage`: a point keeping 1 % of its stiffness has failed.
@@ -76,6 +82,7 @@ impl From<DamageKeys> for ViscoplasticDamage {
                 hardening_modulus: k.hardening_modulus,
                 fluidity: k.fluidity,
                 exponent: k.exponent,
+                residual_yield_stress: k.residual_yield_stress,
             },
             damage_alpha: k.damage_alpha,
             damage_threshold: k.damage_threshold,
@@ -95,6 +102,7 @@ impl From<ViscoplasticDamage> for DamageKeys {
             hardening_modulus: v.hardening_modulus,
             fluidity: v.fluidity,
             exponent: v.exponent,
+            residual_yield_stress: v.residual_yield_stress,
             damage_alpha: m.damage_alpha,
             damage_threshold: m.damage_threshold,
             critical_damage: m.critical_damage,
@@ -220,6 +228,7 @@ mod tests {
                 hardening_modulus: -3.6e9,
                 fluidity: 5.0,
                 exponent: 1.0,
+                residual_yield_stress: 0.0,
             },
             damage_alpha: 5000.0,
             damage_threshold: 1e-4,

@@ -15,10 +15,12 @@ mod damage;
 mod elastic;
 mod perzyna;
 pub mod point;
+mod zones;
 
 pub use damage::{ViscoplasticDamage, DEFAULT_CRITICAL_DAMAGE};
 pub use elastic::Elastic;
 pub use perzyna::Perzyna;
+pub use zones::{Circle, Models, ZoneSpec, Zones};
 
 use crate::dimension::{Components, Dim, Dimension, Tensor};
 use serde::{Deserialize, Serialize};

@@ -13,7 +13,8 @@ use serde::{Deserialize, Serialize};
 /// * viscoplastic strain rate ε̇_vp = γ <Φ> (3/2) s / q (eq. 3);
 /// * accumulated viscoplastic strain κ̇ = sqrt(2/3 ε̇_vp : ε̇_vp) = γ <Φ>;
 /// * linear hardening (H > 0) or softening (H < 0) of the yield stress,
-///   f0 = yield_stress + H κ (eq. 6, integrated: ḟ0 = H κ̇);
+///   f0 = yield_stress + H κ (eq. 6, integrated: ḟ0 = H κ̇), softening no
+///   lower than the residual yield stress f_res (0 unless given);
 /// * stress rate σ̇ = C : (ε̇ - ε̇_vp) (eq. 2), so S = -C : ε̇_vp (eq. 7).
 ///
 /// Softening cannot drive f0 below zero: where yield_stress + H κ <= 0 the
@@ -31,6 +32,9 @@ pub struct Perzyna {
     pub fluidity: f64,
     /// Exponent N of the flow function (>= 1).
     pub exponent: f64,
+    /// The residual yield stress f_res (Pa) below which softening does not
+    /// take f0: 0, the paper's model, unless given.
+    pub residual_yield_stress: f64,
 }
 
 /// The keys of a `viscoplastic` material, as the scenario file has them.
@@ -47,6 +51,12 @@ struct PerzynaKeys {
     fluidity: f64,
     #[serde(default = "one")]
     exponent: f64,
+    #[serde(default, skip_serializing_if = "is_zero")]
+    residual_yield_stress: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 fn one() -> f64 {
@@ -65,6 +75,7 @@ impl From<PerzynaKeys> for Perzyna {
             hardening_modulus: k.hardening_modulus,
             fluidity: k.fluidity,
             exponent: k.exponent,
+            residual_yield_stress: k.residual_yield_stress,
         }
     }
 }
@@ -79,16 +90,19 @@ impl From<Perzyna> for PerzynaKeys {
             hardening_modulus: m.hardening_modulus,
             fluidity: m.fluidity,
             exponent: m.exponent,
+            residual_yield_stress: m.residual_yield_stress,
         }
     }
 }
 
 impl Perzyna {
-    /// The current yield stress f0 = yield_stress + H κ (eq. 6), which may be
-    /// <= 0 once softening has consumed it.
+    /// The current yield stress f0 = max(yield_stress + H κ, f_res) (eq. 6
+    /// with the residual yield stress), which is 0 once softening has consumed
+    /// it where f_res = 0. Where yield_stress + H κ > 0 and f_res = 0 it is
+    /// that sum, to the bit.
     #[inline(always)]
     pub fn current_yield(&self, kappa: f64) -> f64 {
-        self.yield_stress + self.hardening_modulus * kappa
+        (self.yield_stress + self.hardening_modulus * kappa).max(self.residual_yield_stress)
     }
 
     /// The flow of a stress `stress` (the effective stress of a damaged point)
@@ -205,6 +219,7 @@ mod tests {
             hardening_modulus: -3.6e9,
             fluidity: 5.0,
             exponent: 1.0,
+            residual_yield_stress: 0.0,
         }
     }
 

@@ -2,13 +2,15 @@
 //! `[body]` table where a bar has `[bar]`), and the checks of its values,
 //! each error naming its dotted key.
 
-use super::validate::{check_history, check_snapshots, finite, out_of_range, positive};
+use super::validate::{
+    check_history, check_inelastic, check_snapshots, finite, out_of_range, positive,
+};
 use super::{InputError, KernelSpec, Plan, Stability, TimeSpec};
 use super::{MAX_H_OVER_DX, MIN_H_OVER_DX};
 use crate::boundary::{EdgeBoundary, EdgeCondition};
 use crate::dimension::{Dim, Dimension};
 use crate::initial::InitialRegion;
-use crate::material::{Material, Model};
+use crate::material::{Material, Model, ZoneSpec};
 use crate::particles::{Body, Cutout, Lattice, Pinch};
 use crate::scheme::SchemeKind;
 use serde::{Deserialize, Serialize};
@@ -30,6 +32,10 @@ pub struct PlaneScenario {
     pub kernel: KernelSpec,
     /// The material, with `poisson_ratio`.
     pub material: Material,
+    /// Zones of the body with other inelastic keys of the material (a weak
+    /// zone); a later zone overrides an earlier one where they overlap.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub zone: Vec<ZoneSpec>,
     /// The time step (C = c_p dt / min(dx, dy)) and the end time.
     pub time: TimeSpec,
     /// Initial fields; zero where no entry holds.
@@ -125,6 +131,7 @@ impl PlaneScenario {
     pub fn plan(&self, stability: Stability) -> Result<Plan, InputError> {
         self.check_body_and_kernel()?;
         self.check_material()?;
+        self.check_zones()?;
         let [dx, dy] = self.spacing();
         let spacing = dx.min(dy);
         let c = self.p_wave_speed();
@@ -181,36 +188,99 @@ impl PlaneScenario {
     }
 
     fn check_cutouts(&self) -> Result<(), InputError> {
-        let [lx, ly] = self.body.size;
         for (k, cut) in self.body.remove.iter().enumerate() {
-            let key = |f: &str| format!("body.remove[{k}].{f}");
-            let (lo, hi) = match cut {
-                Cutout::Rectangle { x, y } => {
-                    for (axis, range) in [("x", x), ("y", y)] {
-                        finite(&key(&format!("rectangle.{axis}[0]")), range[0])?;
-                        finite(&key(&format!("rectangle.{axis}[1]")), range[1])?;
-                        if range[0] >= range[1] {
-                            return Err(InputError::Invalid {
-                                key: key(&format!("rectangle.{axis}")),
-                                message: format!("[{}, {}] must be increasing", range[0], range[1]),
-                            });
-                        }
+            self.check_shape(&format!("body.remove[{k}]"), cut)?;
+        }
+        Ok(())
+    }
+
+    /// A rectangle or circle `prefix` of the body: finite, increasing and
+    /// meeting the body.
+    fn check_shape(&self, prefix: &str, shape: &Cutout) -> Result<(), InputError> {
+        let [lx, ly] = self.body.size;
+        let key = |f: &str| format!("{prefix}.{f}");
+        let (lo, hi) = match shape {
+            Cutout::Rectangle { x, y } => {
+                for (axis, range) in [("x", x), ("y", y)] {
+                    finite(&key(&format!("rectangle.{axis}[0]")), range[0])?;
+                    finite(&key(&format!("rectangle.{axis}[1]")), range[1])?;
+                    if range[0] >= range[1] {
+                        return Err(InputError::Invalid {
+                            key: key(&format!("rectangle.{axis}")),
+                            message: format!("[{}, {}] must be increasing", range[0], range[1]),
+                        });
                     }
-                    ([x[0], y[0]], [x[1], y[1]])
                 }
-                Cutout::Circle { centre, radius } => {
-                    finite(&key("circle.centre[0]"), centre[0])?;
-                    finite(&key("circle.centre[1]"), centre[1])?;
-                    positive(&key("circle.radius"), *radius)?;
-                    (centre.map(|c| c - radius), centre.map(|c| c + radius))
-                }
-            };
-            if hi[0] <= 0.0 || lo[0] >= lx || hi[1] <= 0.0 || lo[1] >= ly {
+                ([x[0], y[0]], [x[1], y[1]])
+            }
+            Cutout::Circle { centre, radius } => {
+                finite(&key("circle.centre[0]"), centre[0])?;
+                finite(&key("circle.centre[1]"), centre[1])?;
+                positive(&key("circle.radius"), *radius)?;
+                (centre.map(|c| c - radius), centre.map(|c| c + radius))
+            }
+        };
+        if hi[0] <= 0.0 || lo[0] >= lx || hi[1] <= 0.0 || lo[1] >= ly {
+            return Err(InputError::Invalid {
+                key: prefix.into(),
+                message: format!("lies outside the body [0, {lx}] x [0, {ly}] m"),
+            });
+        }
+        Ok(())
+    }
+
+    /// Each zone: one shape in the body, keys of the body's inelastic model,
+    /// valid values; only the Taylor scheme reads zones.
+    fn check_zones(&self) -> Result<(), InputError> {
+        if self.zone.is_empty() {
+            return Ok(());
+        }
+        if self.scheme != SchemeKind::Taylor {
+            return Err(InputError::Invalid {
+                key: "scheme".into(),
+                message: "zones of material need the `taylor` scheme; the collocated baselines \
+                          read one material"
+                    .into(),
+            });
+        }
+        if self.zone.len() > usize::from(u8::MAX) {
+            return Err(out_of_range(
+                "zone",
+                self.zone.len() as f64,
+                "at most 255 zones",
+            ));
+        }
+        for (k, zone) in self.zone.iter().enumerate() {
+            let prefix = format!("zone[{k}]");
+            let Some(shape) = zone.shape() else {
                 return Err(InputError::Invalid {
-                    key: format!("body.remove[{k}]"),
-                    message: format!("lies outside the body [0, {lx}] x [0, {ly}] m"),
+                    key: prefix,
+                    message: "needs exactly one of `rectangle = { x = [x0, x1], y = [y0, y1] }` \
+                              and `circle = { centre = [x, y], radius = r }`"
+                        .into(),
+                });
+            };
+            self.check_shape(&prefix, &shape)?;
+            let material =
+                zone.material(&self.material)
+                    .map_err(|(name, model)| InputError::Invalid {
+                        key: format!("{prefix}.{name}"),
+                        message: format!(
+                        "is not a key of the body's `{model}` material: a zone gives other values \
+                         to the inelastic keys of the body's model (yield_stress, \
+                         hardening_modulus, fluidity, exponent, residual_yield_stress and, with damage, damage_alpha, \
+                         damage_threshold, critical_damage)"
+                    ),
+                    })?;
+            if material == self.material {
+                return Err(InputError::Invalid {
+                    key: prefix,
+                    message: "gives the body's own material: set at least one inelastic key to \
+                              another value"
+                        .into(),
                 });
             }
+            check_inelastic(&prefix, &material)?;
         }
         Ok(())
     }
@@ -232,7 +302,7 @@ impl PlaneScenario {
                 "must lie in (-1, 0.5): at 0.5 the material is incompressible and c_p infinite",
             ));
         }
-        Ok(())
+        check_inelastic("material", &self.material)
     }
 
     fn check_initial(&self) -> Result<(), InputError> {

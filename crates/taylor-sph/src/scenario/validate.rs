@@ -204,46 +204,7 @@ impl Scenario {
                  (it is read for bodies in two dimensions)",
             ));
         }
-        let viscoplastic = match &self.material {
-            Material::Elastic(_) => return Ok(()),
-            Material::Viscoplastic(m) => m,
-            Material::ViscoplasticDamage(m) => {
-                positive(&key("damage_alpha"), m.damage_alpha)?;
-                if !(m.damage_threshold >= 0.0 && m.damage_threshold.is_finite()) {
-                    return Err(out_of_range(
-                        &key("damage_threshold"),
-                        m.damage_threshold,
-                        "must be a finite number >= 0 (kappa0 of eq. 9)",
-                    ));
-                }
-                if !(m.critical_damage > 0.0 && m.critical_damage <= 1.0) {
-                    return Err(out_of_range(
-                        &key("critical_damage"),
-                        m.critical_damage,
-                        "must lie in (0, 1]",
-                    ));
-                }
-                &m.viscoplastic
-            }
-        };
-        let (yield_stress, hardening, fluidity, exponent) = (
-            viscoplastic.yield_stress,
-            viscoplastic.hardening_modulus,
-            viscoplastic.fluidity,
-            viscoplastic.exponent,
-        );
-        positive(&key("yield_stress"), yield_stress)?;
-        finite(&key("hardening_modulus"), hardening)?;
-        positive(&key("fluidity"), fluidity)?;
-        if !(1.0..=20.0).contains(&exponent) {
-            return Err(out_of_range(
-                &key("exponent"),
-                exponent,
-                "must lie in [1, 20]: below 1 the flow function of eq. 4 has an infinite slope at \
-                 the yield stress, which no explicit scheme integrates",
-            ));
-        }
-        Ok(())
+        check_inelastic("material", &self.material)
     }
 
     fn check_initial(&self) -> Result<(), InputError> {
@@ -358,6 +319,59 @@ pub(crate) fn check_relaxation(key: &str, dt: f64, relaxation_rate: f64) -> Resu
             relaxation: 1.0 / relaxation_rate,
             dt_max: 1.0 / relaxation_rate,
         });
+    }
+    Ok(())
+}
+
+/// The inelastic keys of `material`, each error naming `prefix.key`.
+pub(super) fn check_inelastic(prefix: &str, material: &Material) -> Result<(), InputError> {
+    let key = |k: &str| format!("{prefix}.{k}");
+    let viscoplastic = match material {
+        Material::Elastic(_) => return Ok(()),
+        Material::Viscoplastic(m) => m,
+        Material::ViscoplasticDamage(m) => {
+            positive(&key("damage_alpha"), m.damage_alpha)?;
+            if !(m.damage_threshold >= 0.0 && m.damage_threshold.is_finite()) {
+                return Err(out_of_range(
+                    &key("damage_threshold"),
+                    m.damage_threshold,
+                    "must be a finite number >= 0 (kappa0 of eq. 9)",
+                ));
+            }
+            if !(m.critical_damage > 0.0 && m.critical_damage <= 1.0) {
+                return Err(out_of_range(
+                    &key("critical_damage"),
+                    m.critical_damage,
+                    "must lie in (0, 1]",
+                ));
+            }
+            &m.viscoplastic
+        }
+    };
+    let (yield_stress, hardening, fluidity, exponent) = (
+        viscoplastic.yield_stress,
+        viscoplastic.hardening_modulus,
+        viscoplastic.fluidity,
+        viscoplastic.exponent,
+    );
+    positive(&key("yield_stress"), yield_stress)?;
+    finite(&key("hardening_modulus"), hardening)?;
+    positive(&key("fluidity"), fluidity)?;
+    let residual = viscoplastic.residual_yield_stress;
+    if !(residual >= 0.0 && residual < yield_stress) {
+        return Err(out_of_range(
+            &key("residual_yield_stress"),
+            residual,
+            &format!("must lie in [0, yield_stress = {yield_stress}) Pa"),
+        ));
+    }
+    if !(1.0..=20.0).contains(&exponent) {
+        return Err(out_of_range(
+            &key("exponent"),
+            exponent,
+            "must lie in [1, 20]: below 1 the flow function of eq. 4 has an infinite slope at \
+             the yield stress, which no explicit scheme integrates",
+        ));
     }
     Ok(())
 }

@@ -95,6 +95,11 @@ impl<const D: usize> CollocatedScheme<D>
 where
     Dim<D>: Dimension<D>,
 {
+    /// What the scheme solves.
+    pub fn problem(&self) -> &Problem<D> {
+        &self.problem
+    }
+
     /// A scheme of `problem` with `method`, and the corrected stencils of the
     /// real particles onto themselves.
     pub fn new(problem: Problem<D>, method: RungeKutta, real_to_real: Stencils<D>) -> Self {

@@ -87,6 +87,14 @@ where
         }
     }
 
+    /// What the scheme solves.
+    pub fn problem(&self) -> &Problem<D> {
+        match self {
+            Scheme::Taylor(s) => s.problem(),
+            Scheme::Collocated(s) => s.problem(),
+        }
+    }
+
     /// Bytes of the scheme's work arrays (the state it is given not included).
     pub fn work_bytes(&self) -> usize {
         match self {

@@ -5,9 +5,10 @@
 use crate::balance::Balance;
 use crate::boundary::{Field, Prescribed};
 use crate::dimension::{Components, Dim, Dimension, Tensor};
-use crate::material::{Material, Model, Point, Rates};
+use crate::material::{Material, Model, Point, Rates, Zones};
 use crate::state::State;
 use rayon::prelude::*;
+use std::sync::Arc;
 use thiserror::Error;
 
 /// Below this many real particles a step runs on the calling thread: its work
@@ -30,6 +31,9 @@ where
     pub dt: f64,
     /// The material.
     pub material: Material,
+    /// Zones of the body with other inelastic keys of the material, if any
+    /// (the Taylor scheme reads them; the elastic part is the material's).
+    pub zones: Option<Arc<Zones>>,
     /// Its balance laws.
     pub balance: Balance<D>,
     /// The prescribed fields of the boundaries.
@@ -63,6 +67,7 @@ where
         Self {
             dt,
             material,
+            zones: None,
             balance,
             prescribed,
             positions,

@@ -9,8 +9,8 @@ use crate::boundary::{Condition, EdgeRegions, Field, Overlap, Prescribed};
 use crate::dimension::{Dim, Dimension};
 use crate::exact::{Exact, UniaxialStrainExact};
 use crate::initial::initial_fields;
-use crate::material::Model;
-use crate::particles::{Body, Lattice};
+use crate::material::{Model, ZoneSpec, Zones};
+use crate::particles::{Body, Cutout, Lattice};
 use crate::scenario::{check_relaxation, InputError, Plan, PlaneScenario, Stability};
 use crate::scheme::Problem;
 use crate::stability::{free_corner_limit, SlowGrowth};
@@ -59,13 +59,21 @@ impl Simulation<2> {
             check_free_corner(s, &plan, checks.stability, body.real.positions[corner])?;
         }
         let material = s.material.clone();
+        let zones = zones(s, &body)?;
         let state = plane_state(s, &body, &regions);
         let load = load_scale(s, &state, plan.t_end);
-        plan.relaxation_rate = s.material.relaxation_rate::<2>(2.0 * load);
+        let materials = zones
+            .as_ref()
+            .map_or(std::slice::from_ref(&material), |z| &z.materials);
+        plan.relaxation_rate = materials
+            .iter()
+            .map(|m| m.relaxation_rate::<2>(2.0 * load))
+            .fold(0.0, f64::max);
         check_relaxation(s.time.key(), plan.dt, plan.relaxation_rate)?;
         let bounds = (RUNAWAY_FACTOR * load, RUNAWAY_FACTOR * load / impedance(s));
         let problem = Problem {
             traction_rates: true,
+            zones,
             ..Problem::new(
                 plan.dt,
                 material.clone(),
@@ -87,6 +95,47 @@ impl Simulation<2> {
             exact: UniaxialStrainExact::of(s).map(|e| Arc::new(e) as Arc<dyn Exact<2>>),
         })
     }
+}
+
+/// The zones of material of the body, if it has any: the material of each
+/// real and virtual particle is that of the last zone holding it. Refused
+/// where a zone holds no real particle.
+fn zones(s: &PlaneScenario, body: &Body<2>) -> Result<Option<Arc<Zones>>, InputError> {
+    if s.zone.is_empty() {
+        return Ok(None);
+    }
+    let mut materials = vec![s.material.clone()];
+    let shapes: Vec<Cutout> = s.zone.iter().filter_map(ZoneSpec::shape).collect();
+    for zone in &s.zone {
+        // Checked by the plan.
+        materials.push(
+            zone.material(&s.material)
+                .unwrap_or_else(|_| s.material.clone()),
+        );
+    }
+    let zone_of = |p: &[f64; 2]| {
+        shapes
+            .iter()
+            .rposition(|shape| shape.contains(*p))
+            .map_or(0, |k| k as u8 + 1)
+    };
+    let real: Vec<u8> = body.real.positions.iter().map(zone_of).collect();
+    for k in 0..s.zone.len() {
+        if !real.contains(&(k as u8 + 1)) {
+            return Err(InputError::Invalid {
+                key: format!("zone[{k}]"),
+                message: "holds no real particle of its own (it is too small for the spacing, \
+                          or later zones cover it)"
+                    .into(),
+            });
+        }
+    }
+    let virtuals = body.virtual_.positions.iter().map(zone_of).collect();
+    Ok(Some(Arc::new(Zones {
+        materials,
+        real,
+        virtuals,
+    })))
 }
 
 /// The particles where a velocity component is prescribed.

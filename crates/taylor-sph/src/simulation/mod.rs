@@ -200,18 +200,29 @@ where
             .iter()
             .map(|&t| (t, first_step_at_or_after(t, dt)))
             .collect();
-        let meter = EnergyMeter::new(
+        let mut meter = EnergyMeter::new(
             &self.material,
             &self.state,
             self.body.weights.clone(),
             self.regions.clone(),
         );
+        if let Some(zones) = self.scheme.problem().zones.clone() {
+            meter = meter.with_zones(&self.material, &self.state, zones);
+        }
+        // The loads of a body's `[[boundary]]` entries (a bar's ends are `left`, `right`).
+        let entries = self
+            .regions
+            .iter()
+            .filter(|r| r.key.starts_with("boundary["))
+            .cloned()
+            .collect();
         let mut recorder = Recorder::new(
             self.material.clone(),
             meter,
             (self.probes.clone(), pending),
             self.body.real.positions.clone(),
-        );
+        )
+        .with_edges(entries);
         loop {
             let (body, exact) = (&self.body, self.exact.as_deref());
             recorder.record(&self.state, |state| exact.map(|e| errors(body, e, state)));

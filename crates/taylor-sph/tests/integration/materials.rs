@@ -18,6 +18,7 @@ fn perzyna(hardening_modulus: f64, exponent: f64) -> Material {
         hardening_modulus,
         fluidity: 5.0,
         exponent,
+        residual_yield_stress: 0.0,
     })
 }
 

@@ -15,14 +15,14 @@ use taylor_sph::Simulation;
 
 /// Section 4.3's material (E = 36 GPa, f0 = 10 MPa, H = -E/10, γ = 5 1/s,
 /// exponential damage) with ν = 0.2, as the design page's prototype.
-fn damage_material() -> Material {
+pub(crate) fn damage_material() -> Material {
     let mut m = section_4_3_material();
     m.viscoplastic.elastic.poisson_ratio = Some(0.2);
     Material::ViscoplasticDamage(m)
 }
 
 /// The same without damage and with the milder softening H = -E/100.
-fn softening_material() -> Material {
+pub(crate) fn softening_material() -> Material {
     let Material::ViscoplasticDamage(m) = damage_material() else {
         unreachable!()
     };
@@ -37,7 +37,7 @@ const RATE: f64 = 10.0;
 
 /// A homogeneous deformation of a 0.1 m by 0.05 m body (11 by 6 particles).
 #[derive(Debug, Clone, Copy)]
-enum Path {
+pub(crate) enum Path {
     /// vx = -r x: rollers on the left, bottom and top, vx = -r Lx on the right.
     UniaxialStrain,
     /// vx = r y: the bottom fixed, the top moved at vx = r Ly, vy = 0 on the
@@ -53,7 +53,7 @@ impl Path {
         }
     }
 
-    fn scenario(self, material: Material, courant: f64, end: f64) -> PlaneScenario {
+    pub(crate) fn scenario(self, material: Material, courant: f64, end: f64) -> PlaneScenario {
         let (lx, ly) = (0.1, 0.05);
         let edge = |edge, condition| EdgeBoundary {
             edge,
@@ -123,6 +123,7 @@ impl Path {
             }],
             boundary,
             output: PlaneOutputSpec::default(),
+            zone: Vec::new(),
         }
     }
 }

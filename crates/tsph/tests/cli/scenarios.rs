@@ -34,4 +34,8 @@ fn shipped_scenarios_are_the_papers_problems() {
     let impact: taylor_sph::scenario::PlaneScenario =
         toml::from_str(&std::fs::read_to_string(scenario("damage_plate.toml")).unwrap()).unwrap();
     assert_eq!(impact, taylor_sph::problems::damage_plate());
+    let specimen: taylor_sph::scenario::PlaneScenario =
+        toml::from_str(&std::fs::read_to_string(scenario("compression_band.toml")).unwrap())
+            .unwrap();
+    assert_eq!(specimen, taylor_sph::problems::compression_band(41));
 }

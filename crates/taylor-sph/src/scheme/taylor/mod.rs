@@ -33,7 +33,7 @@ pub(crate) use blocks::BLOCK;
 use super::observe::{Observer, Unobserved};
 use super::step::{end_step, field_value, Failed, Problem, SchemeError, StepInfo, PARALLEL_MIN};
 use crate::dimension::{Dim, Dimension};
-use crate::material::{Linear, Material, Model};
+use crate::material::{Linear, Material, Model, Models};
 use crate::operators::Stencils;
 use crate::parallel::run_tasks;
 use crate::state::{MaterialRates, State};
@@ -178,7 +178,11 @@ where
         state: &mut State<D>,
         observer: Option<&O>,
     ) -> Result<(StepInfo<D>, Option<O::Summary>), SchemeError> {
-        // Compiled for the model, and for a linear flow where N = 1.
+        // Zones dispatch each point's model by a match; one model is
+        // compiled for, and for a linear flow where N = 1.
+        if let Some(zones) = self.problem.zones.clone() {
+            return self.step_with::<true, _, O>(&*zones, state, observer);
+        }
         match self.problem.material.clone() {
             Material::Elastic(m) => self.step_with::<false, _, O>(&m, state, observer),
             Material::Viscoplastic(m) => match Linear::of(m) {
@@ -221,9 +225,9 @@ where
     /// One step with the model `material` (that of the body), block by block:
     /// on the calling thread for short bodies or a pool of one thread, else in
     /// tasks of a few blocks on the caller's rayon pool.
-    fn step_with<const INELASTIC: bool, M: Model, O: Observer<D>>(
+    fn step_with<const INELASTIC: bool, Z: Models, O: Observer<D>>(
         &mut self,
-        material: &M,
+        material: &Z,
         state: &mut State<D>,
         observer: Option<&O>,
     ) -> Result<(StepInfo<D>, Option<O::Summary>), SchemeError> {
@@ -277,7 +281,7 @@ where
                                 slots[worker].lock().unwrap_or_else(PoisonError::into_inner);
                             for ((out, block), outcome) in outs.iter_mut().zip(blocks).zip(outcomes)
                             {
-                                *outcome = advance::<D, INELASTIC, M, O>(
+                                *outcome = advance::<D, INELASTIC, Z, O>(
                                     context,
                                     block,
                                     &mut scratch,
@@ -291,7 +295,7 @@ where
             for ((out, block), outcome) in
                 outs.iter_mut().zip(blocks.iter()).zip(outcomes.iter_mut())
             {
-                *outcome = advance::<D, INELASTIC, M, O>(&context, block, &mut scratch[0], out);
+                *outcome = advance::<D, INELASTIC, Z, O>(&context, block, &mut scratch[0], out);
             }
         }
         drop(outs);
@@ -324,7 +328,7 @@ where
 /// Finds the material rates of `state` where no step has: the particles that
 /// are not at rest, block by block, and the rates of those that have not
 /// failed.
-fn find_rates<const D: usize, M: Model>(material: &M, state: &mut State<D>, blocks: &[Block])
+fn find_rates<const D: usize, Z: Models>(models: &Z, state: &mut State<D>, blocks: &[Block])
 where
     Dim<D>: Dimension<D>,
 {
@@ -336,13 +340,13 @@ where
         rest.extend(
             reals
                 .clone()
-                .map(|i| u8::from(!state.failed[i] & material.at_rest(&state.point(i)))),
+                .map(|i| u8::from(!state.failed[i] & models.real(i).at_rest(&state.point(i)))),
         );
         let moving = moving_range(&rest);
         for m in moving.clone() {
             let i = reals.start + m;
             if rest[m] == 0 && !state.failed[i] {
-                let r = material.rates(&state.point(i));
+                let r = models.real(i).rates(&state.point(i));
                 rates.kappa[i] = r.kappa;
                 for (c, source) in rates.source.iter_mut().enumerate() {
                     source[i] = r.source[c];

@@ -4,7 +4,7 @@
 use super::{Out, Outcome, PerStress, StepContext};
 use crate::boundary::Field;
 use crate::dimension::{Components, Dim, Dimension, Tensor};
-use crate::material::{Model, Point};
+use crate::material::{Model, Models, Point};
 use crate::scheme::observe::{BlockView, Observer};
 use crate::scheme::taylor::blocks::{hull, Block};
 use crate::scheme::taylor::scratch::Scratch;
@@ -36,8 +36,8 @@ where
 /// state as it will be. Returns the range of the particles constrained
 /// (local indices; empty if none).
 #[inline(always)]
-pub(super) fn constrain<const D: usize, const INELASTIC: bool, M: Model, O: Observer<D>>(
-    cx: &StepContext<'_, D, M, O>,
+pub(super) fn constrain<const D: usize, const INELASTIC: bool, Z: Models, O: Observer<D>>(
+    cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     out: &mut Out<'_, D>,
 ) -> Range<usize>
@@ -60,8 +60,8 @@ where
 /// The rates kept at the constrained particles of the block (`constrained`,
 /// local indices), from their state as constrained: the rest of the block's
 /// were found by [`super::second::second_step`].
-pub(super) fn keep_rates<const D: usize, M: Model, O: Observer<D>>(
-    cx: &StepContext<'_, D, M, O>,
+pub(super) fn keep_rates<const D: usize, Z: Models, O: Observer<D>>(
+    cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
     out: &mut Out<'_, D>,
@@ -73,17 +73,18 @@ pub(super) fn keep_rates<const D: usize, M: Model, O: Observer<D>>(
         return;
     }
     let dissipation = &mut scratch.at_real.dissipation;
-    let elastic = cx.material.elastic();
+    let elastic = cx.material.body().elastic();
     let moduli = (elastic.young_modulus, elastic.poisson());
     let a = block.reals.start;
     for constraint in cx.constraints_in(&block.reals) {
         let m = constraint.particle - a;
+        let material = cx.material.real(constraint.particle);
         let point = Point {
             stress: Tensor::<D>::from_fn(|c| out.stress[c][m]),
             kappa: out.kappa[m],
             damage: out.damage[m],
         };
-        let quiet = out.failed[m] || cx.material.at_rest(&point);
+        let quiet = out.failed[m] || material.at_rest(&point);
         if quiet && !out.active.contains(&m) {
             // At rest, with no rates kept, as the range outside the active one.
             continue;
@@ -91,7 +92,7 @@ pub(super) fn keep_rates<const D: usize, M: Model, O: Observer<D>>(
         let rates = if quiet {
             Default::default()
         } else {
-            cx.material.rates(&point)
+            material.rates(&point)
         };
         // The particles the active range gains keep no rates and dissipate
         // nothing, but this one.
@@ -120,7 +121,7 @@ pub(super) fn keep_rates<const D: usize, M: Model, O: Observer<D>>(
 /// them, while they are in cache.
 #[inline(always)]
 pub(super) fn check<const D: usize, const INELASTIC: bool, O: Observer<D>>(
-    cx: &StepContext<'_, D, impl Model, O>,
+    cx: &StepContext<'_, D, impl Models, O>,
     block: &Block,
     scratch: &Scratch,
     out: &Out<'_, D>,

@@ -3,10 +3,10 @@
 
 use super::model::{dense, half_step_model_dense, HalfPoints};
 use super::slices::{gather_stress_and_velocity, near_first, parts, parts_mut, Gathered};
-use super::{PerStress, StepContext};
+use super::{Local, PerStress, StepContext};
 use crate::balance::Balance;
 use crate::dimension::{Components, Dim, Dimension, Tensor};
-use crate::material::{Model, Point};
+use crate::material::{Model, Models, Point};
 use crate::scheme::gather::values;
 use crate::scheme::observe::Observer;
 use crate::scheme::taylor::blocks::{hull, reading, Block};
@@ -19,8 +19,8 @@ use std::ops::Range;
 /// Returns the block's sources that are not at rest at t^n (global indices)
 /// and its virtual particles not at rest at the half step (local indices).
 #[inline(always)]
-pub(super) fn first_step<const D: usize, const INELASTIC: bool, M: Model, O: Observer<D>>(
-    cx: &StepContext<'_, D, M, O>,
+pub(super) fn first_step<const D: usize, const INELASTIC: bool, Z: Models, O: Observer<D>>(
+    cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
 ) -> (Range<usize>, Range<usize>)
@@ -44,17 +44,18 @@ where
     let near = gather_internal(cx, block, scratch, active.clone());
     // Over `near`, then, where the damage and the rates are zeros, outside it.
     for (range, near) in near_first(&near, nv) {
-        half_step_pass(cx, scratch, nv, (range, near));
+        half_step_pass(cx, block, scratch, nv, (range, near));
     }
-    let moving_half = half_step_model(cx.material, scratch, nv);
+    let models = Local::virtuals(cx.material, block.virtuals.start);
+    let moving_half = half_step_model(models, scratch, nv);
     (active, moving_half)
 }
 
 /// The stress and the velocity at t^n, with their gradients, at the block's
 /// virtual particles (eq. 33).
 #[inline(always)]
-fn gather_fields<const D: usize, M, O>(
-    cx: &StepContext<'_, D, M, O>,
+fn gather_fields<const D: usize, Z, O>(
+    cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
 ) where
@@ -77,8 +78,8 @@ fn gather_fields<const D: usize, M, O>(
 /// returned (local indices); elsewhere the damage is zero and the rates are
 /// not read.
 #[inline(always)]
-fn gather_internal<const D: usize, M, O>(
-    cx: &StepContext<'_, D, M, O>,
+fn gather_internal<const D: usize, Z, O>(
+    cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
     active: Range<usize>,
@@ -131,8 +132,9 @@ where
 /// The first step of an inelastic body at the virtual points `range` of the
 /// block's `nv`, every point as if at rest, the kept rates read where `near`.
 #[inline(always)]
-fn half_step_pass<const D: usize, M: Model, O>(
-    cx: &StepContext<'_, D, M, O>,
+fn half_step_pass<const D: usize, Z: Models, O>(
+    cx: &StepContext<'_, D, Z, O>,
+    block: &Block,
     scratch: &mut Scratch,
     nv: usize,
     (range, near): (Range<usize>, bool),
@@ -154,20 +156,21 @@ fn half_step_pass<const D: usize, M: Model, O>(
         source: parts_mut(&mut s.source_half, 0..nv),
         kappa_rate: &mut s.kappa_rate_half[..nv],
     };
-    let setting = (cx.material, cx.balance, 0.5 * cx.dt, range);
+    let models = Local::virtuals(cx.material, block.virtuals.start);
+    let setting = (models, cx.balance, 0.5 * cx.dt, range);
     let kappa = &mut s.kappa[..nv];
     if near {
-        half_step_inelastic::<D, M, true>(setting, gathered, now, kappa, out);
+        half_step_inelastic::<D, Z, true>(setting, gathered, now, kappa, out);
     } else {
-        half_step_inelastic::<D, M, false>(setting, gathered, now, kappa, out);
+        half_step_inelastic::<D, Z, false>(setting, gathered, now, kappa, out);
     }
 }
 
 /// The model at the block's virtual points that are not at rest at the half
 /// step: D^{n+1/2} and the rates there. Returns the range they span.
 #[inline(always)]
-fn half_step_model<const D: usize, M: Model>(
-    material: &M,
+fn half_step_model<const D: usize, Z: Models>(
+    models: Local<'_, Z>,
     scratch: &mut Scratch,
     nv: usize,
 ) -> Range<usize>
@@ -185,11 +188,11 @@ where
         source_half: parts_mut(&mut scratch.source_half, 0..nv),
     };
     if dense(rest, &moving_half) {
-        half_step_model_dense(material, moving_half.clone(), points);
+        half_step_model_dense(models, moving_half.clone(), points);
     } else {
         for k in moving_points(rest, moving_half.clone()) {
-            points.damage_at(material, k);
-            points.rates_at(material, k);
+            points.damage_at(models.at(k), k);
+            points.rates_at(models.at(k), k);
         }
     }
     moving_half
@@ -237,8 +240,8 @@ fn half_step_elastic<const D: usize>(
 /// κ̇)`, read where `NEAR`, else all zero: κ becomes κ^{n+1/2} (κ + 0 is κ, a
 /// gather is never -0), and `out.rest` says which points are at rest.
 #[inline(always)]
-fn half_step_inelastic<const D: usize, M: Model, const NEAR: bool>(
-    (material, balance, half_dt, range): (&M, &Balance<D>, f64, Range<usize>),
+fn half_step_inelastic<const D: usize, Z: Models, const NEAR: bool>(
+    (models, balance, half_dt, range): (Local<'_, Z>, &Balance<D>, f64, Range<usize>),
     f: Gathered<'_, D>,
     (source, damage, kappa_rate): (PerStress<D, &[f64]>, &[f64], &[f64]),
     kappa: &mut [f64],
@@ -266,7 +269,7 @@ fn half_step_inelastic<const D: usize, M: Model, const NEAR: bool>(
             damage: d,
         };
         // At rest D(κ) = 0 and the rates vanish.
-        out.rest[k] = u8::from(material.at_rest(&point));
+        out.rest[k] = u8::from(models.at(k).at_rest(&point));
         out.damage[k] = 0.0f64.max(d).min(1.0);
         out.kappa_rate[k] = 0.0;
         for (c, s) in s.as_ref().iter().enumerate() {

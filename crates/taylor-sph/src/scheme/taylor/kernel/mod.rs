@@ -26,7 +26,7 @@ use super::scratch::Scratch;
 use crate::balance::Balance;
 use crate::boundary::Field;
 use crate::dimension::{Dim, Dimension};
-use crate::material::Model;
+use crate::material::Models;
 use crate::operators::Stencils;
 use crate::scheme::observe::Observer;
 use crate::state::State;
@@ -55,13 +55,71 @@ pub(super) struct Constraint {
     pub(super) axes: u8,
 }
 
+/// The models of a block's points by their index in the block: the real
+/// particles' or the virtual particles' from `first` on.
+pub(super) struct Local<'a, Z> {
+    models: &'a Z,
+    first: usize,
+    virtuals: bool,
+}
+
+// Copy and Clone by hand: `Z` need not be either.
+impl<Z> Clone for Local<'_, Z> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<Z> Copy for Local<'_, Z> {}
+
+impl<'a, Z: Models> Local<'a, Z> {
+    /// The models of the real particles from `first` on.
+    #[inline(always)]
+    pub(super) fn reals(models: &'a Z, first: usize) -> Self {
+        Self {
+            models,
+            first,
+            virtuals: false,
+        }
+    }
+
+    /// The models of the virtual particles from `first` on.
+    #[inline(always)]
+    pub(super) fn virtuals(models: &'a Z, first: usize) -> Self {
+        Self {
+            models,
+            first,
+            virtuals: true,
+        }
+    }
+
+    /// The same models numbered from `offset` on.
+    #[inline(always)]
+    pub(super) fn from(self, offset: usize) -> Self {
+        Self {
+            first: self.first + offset,
+            ..self
+        }
+    }
+
+    /// The model of point `k`.
+    #[inline(always)]
+    pub(super) fn at(&self, k: usize) -> &'a Z::Model {
+        if self.virtuals {
+            self.models.virtual_(self.first + k)
+        } else {
+            self.models.real(self.first + k)
+        }
+    }
+}
+
 /// What every block of one step reads.
-pub(super) struct StepContext<'a, const D: usize, M, O>
+pub(super) struct StepContext<'a, const D: usize, Z, O>
 where
     Dim<D>: Dimension<D>,
 {
     pub(super) dt: f64,
-    pub(super) material: &'a M,
+    /// The models of the points: one, or one per zone.
+    pub(super) material: &'a Z,
     pub(super) balance: &'a Balance<D>,
     pub(super) real_to_virtual: &'a Stencils<D>,
     pub(super) virtual_to_real: &'a Stencils<D>,
@@ -95,7 +153,7 @@ where
     pub(super) active: &'a mut Range<usize>,
 }
 
-impl<const D: usize, M, O> StepContext<'_, D, M, O>
+impl<const D: usize, Z, O> StepContext<'_, D, Z, O>
 where
     Dim<D>: Dimension<D>,
 {
@@ -129,8 +187,8 @@ pub(super) struct Outcome<S> {
 /// processor has it: the plain loops then run four lanes wide. Rust never fuses
 /// a multiply and an add, so both versions give the same bits.
 #[multiversion::multiversion(targets("x86_64+avx2"))]
-pub(super) fn advance<const D: usize, const INELASTIC: bool, M: Model, O: Observer<D>>(
-    cx: &StepContext<'_, D, M, O>,
+pub(super) fn advance<const D: usize, const INELASTIC: bool, Z: Models, O: Observer<D>>(
+    cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
     out: &mut Out<'_, D>,
@@ -138,11 +196,11 @@ pub(super) fn advance<const D: usize, const INELASTIC: bool, M: Model, O: Observ
 where
     Dim<D>: Dimension<D>,
 {
-    let (active, moving_half) = first_step::<D, INELASTIC, M, O>(cx, block, scratch);
-    second_step::<D, INELASTIC, M, O>(cx, block, scratch, out, (active, moving_half));
-    let constrained = constrain::<D, INELASTIC, M, O>(cx, block, out);
+    let (active, moving_half) = first_step::<D, INELASTIC, Z, O>(cx, block, scratch);
+    second_step::<D, INELASTIC, Z, O>(cx, block, scratch, out, (active, moving_half));
+    let constrained = constrain::<D, INELASTIC, Z, O>(cx, block, out);
     if INELASTIC {
-        keep_rates::<D, M, O>(cx, block, scratch, out, constrained);
+        keep_rates::<D, Z, O>(cx, block, scratch, out, constrained);
     }
     check::<D, INELASTIC, O>(cx, block, scratch, out)
 }

@@ -2,9 +2,9 @@
 //! are not at rest, in loops of their own over a dense range.
 
 use super::slices::{cut, cut_mut};
-use super::{PerStrain, PerStress};
+use super::{Local, PerStrain, PerStress};
 use crate::dimension::{Components, Dim, Dimension, Tensor};
-use crate::material::{Model, Point};
+use crate::material::{Model, Models, Point};
 use crate::scheme::step::fails_within;
 use std::ops::Range;
 
@@ -82,20 +82,21 @@ where
 /// The model at every virtual point of `range` at the half step: the damage
 /// (a library call), then the rates, in a loop of their own.
 #[inline(always)]
-pub(super) fn half_step_model_dense<const D: usize, M: Model>(
-    material: &M,
+pub(super) fn half_step_model_dense<const D: usize, Z: Models>(
+    models: Local<'_, Z>,
     range: Range<usize>,
     points: HalfPoints<'_, D>,
 ) where
     Dim<D>: Dimension<D>,
 {
     let n = range.len();
+    let models = models.from(range.start);
     let mut points = points.cut(range);
     for k in 0..n {
-        points.damage_at(material, k);
+        points.damage_at(models.at(k), k);
     }
     for k in 0..n {
-        points.rates_at(material, k);
+        points.rates_at(models.at(k), k);
     }
 }
 
@@ -192,19 +193,20 @@ where
 /// The model at every real point of `range` after the second step: the
 /// damage (a library call), then the rest, in a loop of its own.
 #[inline(always)]
-pub(super) fn new_state_model_dense<const D: usize, M: Model>(
-    material: &M,
+pub(super) fn new_state_model_dense<const D: usize, Z: Models>(
+    models: Local<'_, Z>,
     range: Range<usize>,
     points: NewPoints<'_, D>,
 ) where
     Dim<D>: Dimension<D>,
 {
     let n = range.len();
+    let models = models.from(range.start);
     let mut points = points.cut(range);
     for m in 0..n {
-        points.damage_at(material, m);
+        points.damage_at(models.at(m), m);
     }
     for m in 0..n {
-        points.finish_at(material, m);
+        points.finish_at(models.at(m), m);
     }
 }

@@ -6,11 +6,11 @@ use super::model::{dense, new_state_model_dense, NewPoints};
 use super::slices::{
     at, gather_stress_and_velocity, grid, near_first, parts, reborrow, Gathered, Grid,
 };
-use super::{Out, PerStrain, PerStress, StepContext};
+use super::{Local, Out, PerStrain, PerStress, StepContext};
 use crate::balance::{Balance, HalfStepTerms};
 use crate::boundary::Field;
 use crate::dimension::{Components, Dim, Dimension, Strain, Tensor};
-use crate::material::{Model, Point};
+use crate::material::{Model, Models, Point};
 use crate::scheme::gather::values;
 use crate::scheme::observe::Observer;
 use crate::scheme::taylor::blocks::{hull, reading, Block};
@@ -22,8 +22,8 @@ use std::ops::Range;
 /// into `out`; the failure of each particle that flows. `active` and
 /// `moving_half` are what [`super::first::first_step`] returned.
 #[inline(always)]
-pub(super) fn second_step<const D: usize, const INELASTIC: bool, M: Model, O: Observer<D>>(
-    cx: &StepContext<'_, D, M, O>,
+pub(super) fn second_step<const D: usize, const INELASTIC: bool, Z: Models, O: Observer<D>>(
+    cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
     out: &mut Out<'_, D>,
@@ -81,8 +81,8 @@ pub(super) fn second_step<const D: usize, const INELASTIC: bool, M: Model, O: Ob
 /// block's real particles (eq. 34); at a prescribed field, its self-value in
 /// its gradient is its value centred over the step.
 #[inline(always)]
-fn gather_fields<const D: usize, M, O>(
-    cx: &StepContext<'_, D, M, O>,
+fn gather_fields<const D: usize, Z, O>(
+    cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
 ) where
@@ -135,8 +135,8 @@ fn gather_fields<const D: usize, M, O>(
 /// the elastic part C : sym(∇v) of stress component c at the block's particle
 /// m whose prescribed stress rate is `rate`.
 #[inline(always)]
-fn traction_gradients<const D: usize, M, O>(
-    cx: &StepContext<'_, D, M, O>,
+fn traction_gradients<const D: usize, Z, O>(
+    cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     grad_v: &mut [Vec<f64>],
     elastic: impl Fn(usize, usize, f64) -> f64,
@@ -173,8 +173,8 @@ fn traction_gradients<const D: usize, M, O>(
 /// (1 - D^n). Outside `near` the source and the change of stiffness are zero,
 /// as the step takes them; a failed particle keeps the elastic rule.
 #[inline(always)]
-fn inelastic_traction_gradients<const D: usize, M, O>(
-    cx: &StepContext<'_, D, M, O>,
+fn inelastic_traction_gradients<const D: usize, Z, O>(
+    cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
     near: &Range<usize>,
@@ -209,8 +209,8 @@ fn inelastic_traction_gradients<const D: usize, M, O>(
 /// the sources are the real particles): the range returned (local indices).
 /// Elsewhere they are zeros, and not read.
 #[inline(always)]
-fn gather_internal<const D: usize, M, O>(
-    cx: &StepContext<'_, D, M, O>,
+fn gather_internal<const D: usize, Z, O>(
+    cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
     (active, moving_half): (Range<usize>, Range<usize>),
@@ -258,8 +258,8 @@ where
 /// The second step of an inelastic body at the real points `range` of the
 /// block, every point as if at rest, the half-step rates read where `near`.
 #[inline(always)]
-fn full_step_pass<const D: usize, M: Model, O>(
-    cx: &StepContext<'_, D, M, O>,
+fn full_step_pass<const D: usize, Z: Models, O>(
+    cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
     out: &mut Out<'_, D>,
@@ -286,16 +286,21 @@ fn full_step_pass<const D: usize, M: Model, O>(
         failed: &mut *out.failed,
         rest: &mut scratch.rest[..nr],
     };
-    let setting = (cx.material, cx.balance, cx.dt, range);
+    let setting = (
+        Local::reals(cx.material, reals.start),
+        cx.balance,
+        cx.dt,
+        range,
+    );
     let now = (
         &state.failed[reals.clone()],
         &state.kappa[reals.clone()],
         &state.damage[reals],
     );
     if near {
-        full_step_inelastic::<D, M, true>(setting, grads, stress_now, halves, now, out);
+        full_step_inelastic::<D, Z, true>(setting, grads, stress_now, halves, now, out);
     } else {
-        full_step_inelastic::<D, M, false>(setting, grads, stress_now, halves, now, out);
+        full_step_inelastic::<D, Z, false>(setting, grads, stress_now, halves, now, out);
     }
 }
 
@@ -303,8 +308,8 @@ fn full_step_pass<const D: usize, M: Model, O>(
 /// step: failed ones frozen, the rest through the model, whose rates at the
 /// new state are kept for the next step; `out.active` becomes their range.
 #[inline(always)]
-fn new_state_model<const D: usize, M: Model, O>(
-    cx: &StepContext<'_, D, M, O>,
+fn new_state_model<const D: usize, Z: Models, O>(
+    cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
     out: &mut Out<'_, D>,
@@ -326,7 +331,8 @@ fn new_state_model<const D: usize, M: Model, O>(
         clear_rates::<D>(out, moving.clone());
         dissipation[moving.clone()].fill(0.0);
     }
-    let elastic = cx.material.elastic();
+    let elastic = cx.material.body().elastic();
+    let models = Local::reals(cx.material, reals.start);
     let mut points = NewPoints {
         moduli: (elastic.young_modulus, elastic.poisson()),
         dt: cx.dt,
@@ -344,11 +350,11 @@ fn new_state_model<const D: usize, M: Model, O>(
         dissipation,
     };
     if dense {
-        new_state_model_dense(cx.material, moving, points);
+        new_state_model_dense(models, moving, points);
     } else {
         for m in moving_points(rest, moving) {
-            points.damage_at(cx.material, m);
-            points.finish_at(cx.material, m);
+            points.damage_at(models.at(m), m);
+            points.finish_at(models.at(m), m);
         }
     }
 }
@@ -416,8 +422,8 @@ where
 /// read where `NEAR`, else all zero, and the state at t^n `(failed, κ, D)`;
 /// `out.rest` says which points are at rest.
 #[inline(always)]
-fn full_step_inelastic<const D: usize, M: Model, const NEAR: bool>(
-    (material, balance, dt, range): (&M, &Balance<D>, f64, Range<usize>),
+fn full_step_inelastic<const D: usize, Z: Models, const NEAR: bool>(
+    (models, balance, dt, range): (Local<'_, Z>, &Balance<D>, f64, Range<usize>),
     (grad_v_half, grad_v_now): (&Grid<'_, D>, &Grid<'_, D>),
     stress_now: PerStress<D, &[f64]>,
     (source_half, damage_half, kappa_rate_half): (PerStress<D, &[f64]>, &[f64], &[f64]),
@@ -452,7 +458,7 @@ fn full_step_inelastic<const D: usize, M: Model, const NEAR: bool>(
             kappa,
             damage: damage_now[m],
         };
-        out.rest[m] = u8::from(!failed_now[m] & material.at_rest(&point));
+        out.rest[m] = u8::from(!failed_now[m] & models.at(m).at_rest(&point));
         for (c, s) in s.as_ref().iter().enumerate() {
             out.stress[c][m] = *s;
         }

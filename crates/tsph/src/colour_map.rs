@@ -182,12 +182,14 @@ impl ColourMap {
 
 impl Picture for ColourMap {
     /// The body drawn to scale where its aspect allows, between 160 px and
-    /// its width high, beside the scale.
+    /// twice its width high (a specimen twice as tall as wide is to scale),
+    /// beside the scale.
     fn size(&self, width: u32) -> (u32, u32) {
         let ((x0, x1), (y0, y1)) = self.extent();
         let body_width = width - BAR - FRAME.0;
         let aspect = if x1 > x0 { (y1 - y0) / (x1 - x0) } else { 1.0 };
-        let body_height = (f64::from(body_width) * aspect).clamp(160.0, f64::from(body_width));
+        let body_height =
+            (f64::from(body_width) * aspect).clamp(160.0, 2.0 * f64::from(body_width));
         (width, body_height.round() as u32 + FRAME.1)
     }
 

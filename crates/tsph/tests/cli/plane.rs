@@ -124,8 +124,14 @@ fn bad_body_input_exits_2_names_the_key_and_writes_nothing() {
             "body.remove",
         ),
     ];
+    refused_edits(&text, &cases);
+}
+
+/// `tsph run` of `text` with each edit (find, replace, key) exits with code
+/// 2, names the key and writes nothing.
+fn refused_edits(text: &str, cases: &[(&str, &str, &str)]) {
     let dir = tempfile::tempdir().unwrap();
-    for (find, replace, key) in cases {
+    for &(find, replace, key) in cases {
         assert!(text.contains(find), "{find}");
         let path = dir.path().join("bad.toml");
         std::fs::write(&path, text.replacen(find, replace, 1)).unwrap();
@@ -139,6 +145,96 @@ fn bad_body_input_exits_2_names_the_key_and_writes_nothing() {
         assert!(stderr.contains(&format!("`{key}`")), "{key}: {stderr}");
         assert!(!out.exists(), "{key}: nothing is written");
     }
+}
+
+#[test]
+fn bad_zones_exit_2_and_name_their_key() {
+    let text = read(&scenario("compression_band.toml"));
+    let zone = "rectangle = { x = [0.0, 0.01], y = [0.095, 0.105] }";
+    refused_edits(
+        &text,
+        &[
+            // No shape, and two shapes.
+            (zone, "", "zone[0]"),
+            (
+                zone,
+                "rectangle = { x = [0.0, 0.01], y = [0.095, 0.105] }\ncircle = { centre = [0.0, 0.1], radius = 0.01 }",
+                "zone[0]",
+            ),
+            // Outside the body, and between the particles.
+            ("x = [0.0, 0.01], y = [0.095", "x = [0.2, 0.3], y = [0.095", "zone[0]"),
+            (
+                zone,
+                "circle = { centre = [0.00125, 0.10125], radius = 0.0005 }",
+                "zone[0]",
+            ),
+            // A value out of range, a key the model has not, the body's own value.
+            ("yield_stress = 9.0e6", "yield_stress = -9.0e6", "zone[0].yield_stress"),
+            ("yield_stress = 9.0e6", "damage_alpha = 5000.0", "zone[0].damage_alpha"),
+            ("yield_stress = 9.0e6", "yield_stress = 1.0e7", "zone[0]"),
+            // The baselines read one material.
+            ("name = \"compression-band\"", "scheme = \"sph-rk4\"", "scheme"),
+            // The body's inelastic keys are checked as a bar's.
+            (
+                "residual_yield_stress = 2.0e6",
+                "residual_yield_stress = 2.0e7",
+                "material.residual_yield_stress",
+            ),
+            ("fluidity = 50.0", "fluidity = -50.0", "material.fluidity"),
+        ],
+    );
+}
+
+/// The shipped compression specimen at dx = 5 mm: `edges.csv` holds the
+/// force on the top edge against its displacement, one row per step, the
+/// displacement that of the prescribed velocity; the bottom carries the same
+/// force back.
+#[test]
+fn the_compression_specimen_writes_the_force_on_its_edges() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    tsph()
+        .args([
+            "run",
+            scenario("compression_band.toml").to_str().unwrap(),
+            "-q",
+        ])
+        .args(["--set", "body.particles=[21, 41]", "--out"])
+        .arg(&out)
+        .assert()
+        .success();
+    let text = read(&out.join("edges.csv"));
+    let mut lines = text.lines();
+    assert_eq!(
+        lines.next(),
+        Some(
+            "t,boundary[0].fx,boundary[0].fy,boundary[0].ux,boundary[0].uy,\
+             boundary[1].fx,boundary[1].fy,boundary[1].ux,boundary[1].uy"
+        )
+    );
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    let summary: serde_json::Value =
+        serde_json::from_str(&read(&out.join("summary.json"))).unwrap();
+    assert_eq!(rows.len() as u64, summary["steps"].as_u64().unwrap() + 1);
+    let last = rows.last().unwrap();
+    // The top moved down with vy(t): 0.5 m/s after a 0.1 ms ramp, exactly
+    // integrated by the trapezoidal rule (the ramp's corner is a step time
+    // only by chance: within 0.5 m/s times one dt).
+    let (t, dt) = (last[0], summary["dt"].as_f64().unwrap());
+    let expected = -0.5 * (t - 0.5e-4);
+    assert!(
+        (last[8] - expected).abs() < 0.5 * dt,
+        "{} against {expected}",
+        last[8]
+    );
+    // The bottom's rollers hold uy = 0; the forces of the two edges balance
+    // within the inertia of the specimen, and the top is compressed.
+    assert_eq!(last[4], 0.0);
+    let peak = rows.iter().map(|r| -r[6]).fold(0.0, f64::max);
+    assert!(peak > 1.0e6, "the peak force {peak} N/m");
+    assert!((last[2] + last[6]).abs() < 0.05 * peak);
 }
 
 #[test]

@@ -167,6 +167,20 @@ fn check_plane(args: CheckArgs) -> anyhow::Result<()> {
         })
         .collect();
     say!("stencils   {}", counts.join("; "));
+    if let Some(zones) = &sim.scheme().problem().zones {
+        for (k, zone) in s.zone.iter().enumerate() {
+            let of = |held: &[u8]| held.iter().filter(|&&z| usize::from(z) == k + 1).count();
+            say!(
+                "zone       zone[{k}]: {} real + {} virtual particles, {}",
+                of(&zones.real),
+                of(&zones.virtuals),
+                zone.keys()
+                    .map(|(key, v)| format!("{key} = {v:e}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+    }
     for region in sim.regions().iter().filter(|r| !r.particles.is_empty()) {
         let fields: Vec<String> = region
             .prescribed()

@@ -151,7 +151,7 @@ impl ZoneSpec {
         let mut zoned = material.clone();
         let (viscoplastic, damage) = match &mut zoned {
             Material::Elastic(_) => {
-                let key = self.keys().next().unwrap_or("yield_stress");
+                let key = self.keys().next().map_or("yield_stress", |(k, _)| k);
                 return Err((key, "elastic"));
             }
             Material::Viscoplastic(m) => (m, None),
@@ -197,8 +197,8 @@ impl ZoneSpec {
         Ok(zoned)
     }
 
-    /// The material keys the zone gives.
-    fn keys(&self) -> impl Iterator<Item = &'static str> + '_ {
+    /// The material keys the zone gives, with their values.
+    pub fn keys(&self) -> impl Iterator<Item = (&'static str, f64)> + '_ {
         [
             ("yield_stress", self.yield_stress),
             ("hardening_modulus", self.hardening_modulus),
@@ -210,6 +210,6 @@ impl ZoneSpec {
             ("critical_damage", self.critical_damage),
         ]
         .into_iter()
-        .filter_map(|(k, v)| v.map(|_| k))
+        .filter_map(|(k, v)| v.map(|v| (k, v)))
     }
 }

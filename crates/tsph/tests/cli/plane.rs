@@ -253,6 +253,16 @@ fn check_prints_the_plan_of_a_body() {
         "{stdout}"
     );
     assert!(stdout.contains("140 steps"), "{stdout}");
+    // A zone of 10 mm by 10 mm at dx = 2.5 mm: 5 by 5 sites, 4 by 4 cells.
+    let assert = tsph()
+        .args(["check", scenario("compression_band.toml").to_str().unwrap()])
+        .assert()
+        .success();
+    let stdout = String::from_utf8_lossy(&assert.get_output().stdout).to_string();
+    assert!(
+        stdout.contains("zone[0]: 25 real + 16 virtual particles, yield_stress = 9e6"),
+        "{stdout}"
+    );
 }
 
 /// The shipped cantilever runs as shipped: its tip probe's deflection (the

@@ -24,6 +24,11 @@ fn say_relaxation(plan: &taylor_sph::Plan) -> anyhow::Result<()> {
         say!("source     shortest viscoplastic relaxation time {:.3e} s = {:.1} dt (refused below 1 dt)",
             1.0 / rate, 1.0 / (rate * plan.dt));
     }
+    let softened = plan.residual_relaxation_rate;
+    if softened > 0.0 {
+        say!("source     at the residual yield stress {:.3e} s = {:.1} dt (not checked: a band reaches it only once softened)",
+            1.0 / softened, 1.0 / (softened * plan.dt));
+    }
     Ok(())
 }
 

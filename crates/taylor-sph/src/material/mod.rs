@@ -273,6 +273,25 @@ impl Material {
         !matches!(self, Material::Elastic(_))
     }
 
+    /// The material of a softening model at its residual yield stress
+    /// (yield stress f_res, no further softening), where it has one: the
+    /// softest state a point of it reaches, whose source relaxes fastest.
+    pub fn at_residual(&self) -> Option<Material> {
+        let mut softened = self.clone();
+        let viscoplastic = match &mut softened {
+            Material::Elastic(_) => return None,
+            Material::Viscoplastic(m) => m,
+            Material::ViscoplasticDamage(m) => &mut m.viscoplastic,
+        };
+        let residual = viscoplastic.residual_yield_stress;
+        if !(residual > 0.0 && viscoplastic.hardening_modulus < 0.0) {
+            return None;
+        }
+        viscoplastic.yield_stress = residual;
+        viscoplastic.hardening_modulus = 0.0;
+        Some(softened)
+    }
+
     /// The fastest relaxation rate of the source, max |dS_c/dσ_c| (1/s), over
     /// undamaged states of D dimensions with von Mises stress up to
     /// `sigma_max`, sampled along a shear (the component

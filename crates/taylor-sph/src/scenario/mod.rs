@@ -205,6 +205,11 @@ pub struct Plan {
     /// elastic): dt times it may not exceed 1.
     #[serde(skip)]
     pub relaxation_rate: f64,
+    /// The same at the residual yield stress, where a softening material
+    /// has one ([`crate::material::Material::at_residual`]; 0 elsewhere): what
+    /// a band that softens to it reaches. Reported, not checked.
+    #[serde(skip)]
+    pub residual_relaxation_rate: f64,
 }
 
 /// Relative tolerance within which a requested time counts as a step time.

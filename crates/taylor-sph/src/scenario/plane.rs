@@ -150,6 +150,7 @@ impl PlaneScenario {
             courant_limit: 1.0,
             slow_growth: None,
             relaxation_rate: 0.0,
+            residual_relaxation_rate: 0.0,
         })
     }
 

@@ -132,6 +132,9 @@ impl Scenario {
             courant_limit: 1.0,
             slow_growth: None,
             relaxation_rate,
+            residual_relaxation_rate: self.material.at_residual().map_or(0.0, |m| {
+                m.relaxation_rate::<1>(2.0 * load_scale(self, self.material.impedance()))
+            }),
         })
     }
 

@@ -9,7 +9,7 @@ use crate::boundary::{Condition, EdgeRegions, Field, Overlap, Prescribed};
 use crate::dimension::{Dim, Dimension};
 use crate::exact::{Exact, UniaxialStrainExact};
 use crate::initial::initial_fields;
-use crate::material::{Model, ZoneSpec, Zones};
+use crate::material::{Material, Model, ZoneSpec, Zones};
 use crate::particles::{Body, Cutout, Lattice};
 use crate::scenario::{check_relaxation, InputError, Plan, PlaneScenario, Stability};
 use crate::scheme::Problem;
@@ -67,6 +67,11 @@ impl Simulation<2> {
             .map_or(std::slice::from_ref(&material), |z| &z.materials);
         plan.relaxation_rate = materials
             .iter()
+            .map(|m| m.relaxation_rate::<2>(2.0 * load))
+            .fold(0.0, f64::max);
+        plan.residual_relaxation_rate = materials
+            .iter()
+            .filter_map(Material::at_residual)
             .map(|m| m.relaxation_rate::<2>(2.0 * load))
             .fold(0.0, f64::max);
         check_relaxation(s.time.key(), plan.dt, plan.relaxation_rate)?;

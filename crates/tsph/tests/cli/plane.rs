@@ -263,6 +263,15 @@ fn check_prints_the_plan_of_a_body() {
         stdout.contains("zone[0]: 25 real + 16 virtual particles, yield_stress = 9e6"),
         "{stdout}"
     );
+    // f0/(3 mu gamma) at the weak zone's 9 MPa, and at the residual 2 MPa.
+    assert!(
+        stdout.contains("relaxation time 4.000e-6 s = 7.3 dt"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("at the residual yield stress 8.889e-7 s = 1.6 dt"),
+        "{stdout}"
+    );
 }
 
 /// The shipped cantilever runs as shipped: its tip probe's deflection (the

@@ -134,9 +134,9 @@ where
         let mut v = [0.0; D];
         let length: f64 = r.weights.iter().sum();
         for (&i, &w) in r.particles.iter().zip(&r.weights) {
+            let traction = r.traction(state, i);
             for d in 0..D {
-                let c = Dim::<D>::component(r.axis, d);
-                f[d] += w * (r.outward * state.stress[c][i]);
+                f[d] += w * traction[d];
                 v[d] += w * state.velocity[d][i] / length;
             }
         }

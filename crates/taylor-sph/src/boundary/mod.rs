@@ -15,6 +15,7 @@ pub use edges::{Edge, EdgeBoundary, EdgeCondition, EdgeParticles, EdgeRegions, O
 pub use history::History;
 
 use crate::dimension::{Dim, Dimension};
+use crate::state::State;
 use serde::{Deserialize, Serialize};
 
 /// What a boundary prescribes in one direction.
@@ -86,6 +87,13 @@ impl<const D: usize> Region<D>
 where
     Dim<D>: Dimension<D>,
 {
+    /// The traction σ·n at its particle `i` of `state`, n the outward normal:
+    /// the force per unit of boundary the body receives there.
+    #[inline]
+    pub fn traction(&self, state: &State<D>, i: usize) -> [f64; D] {
+        std::array::from_fn(|d| self.outward * state.stress[Dim::<D>::component(self.axis, d)][i])
+    }
+
     /// The field its condition in direction d prescribes: v_d, or σ_ad with a
     /// the axis of its normal.
     pub fn field(&self, d: usize) -> Field {

@@ -522,10 +522,9 @@ where
                 .iter()
                 .zip(&r.weights)
                 .flat_map(move |(&i, &w)| {
-                    (0..D).map(move |d| {
-                        let c = Dim::<D>::component(r.axis, d);
-                        w * (r.outward * (state.stress[c][i] * state.velocity[d][i]))
-                    })
+                    // outward = ±1: (outward σ) v is outward (σ v) to the bit.
+                    let traction = r.traction(state, i);
+                    (0..D).map(move |d| w * (traction[d] * state.velocity[d][i]))
                 })
         })
         .reduce(|a, b| a + b)

@@ -184,12 +184,8 @@ impl ZoneSpec {
                 set(critical, self.critical_damage);
             }
             None => {
-                let damage_keys = [
-                    ("damage_alpha", self.damage_alpha),
-                    ("damage_threshold", self.damage_threshold),
-                    ("critical_damage", self.critical_damage),
-                ];
-                if let Some((key, _)) = damage_keys.iter().find(|(_, v)| v.is_some()) {
+                let damage_keys = ["damage_alpha", "damage_threshold", "critical_damage"];
+                if let Some((key, _)) = self.keys().find(|(k, _)| damage_keys.contains(k)) {
                     return Err((key, "viscoplastic"));
                 }
             }

@@ -94,6 +94,11 @@ pub trait Dimension<const D: usize>: 'static {
     /// λ + 2μ in plane strain.
     fn p_wave_modulus(stiffness: &Self::Stiffness) -> f64;
 
+    /// The modulus of a radial return, n : C : n with n = ∂q/∂σ the flow
+    /// direction: a flow dκ along n lowers the von Mises stress by this times
+    /// dκ. E in uniaxial stress, 3μ in plane strain.
+    fn flow_modulus(stiffness: &Self::Stiffness) -> f64;
+
     /// C : sym(∇v), the elastic stress rate of a velocity gradient.
     fn stress_rate(stiffness: &Self::Stiffness, grad_v: &[[f64; D]; D]) -> Self::Tensor;
 
@@ -182,6 +187,11 @@ impl Dimension<1> for Dim<1> {
 
     #[inline(always)]
     fn p_wave_modulus(stiffness: &f64) -> f64 {
+        *stiffness
+    }
+
+    #[inline(always)]
+    fn flow_modulus(stiffness: &f64) -> f64 {
         *stiffness
     }
 
@@ -309,6 +319,11 @@ impl Dimension<2> for Dim<2> {
     #[inline(always)]
     fn p_wave_modulus(stiffness: &Lame) -> f64 {
         stiffness.lambda + 2.0 * stiffness.mu
+    }
+
+    #[inline(always)]
+    fn flow_modulus(stiffness: &Lame) -> f64 {
+        3.0 * stiffness.mu
     }
 
     #[inline(always)]
@@ -472,6 +487,23 @@ mod tests {
         assert!((n[0] + n[1] + n[3]).abs() < 1e-15);
         assert!(((2.0 / 3.0 * Dim::<2>::contract(&n, &n)).sqrt() - 1.0).abs() < 1e-15);
         assert_eq!(Dim::<1>::flow_direction(&[-2.0], 2.0), [-1.0]);
+    }
+
+    #[test]
+    fn a_radial_return_lowers_the_von_mises_stress_by_the_flow_modulus() {
+        // sigma - l C : n has von Mises stress q - l n : C : n, for l up to q / (n:C:n).
+        let (e, nu) = (8.0e7, 0.3);
+        let s = [1.3e7, -4.0e6, 2.2e6, 3.1e6];
+        let k = Dim::<2>::stiffness(e, nu);
+        let (q, g) = (Dim::<2>::von_mises(&s), Dim::<2>::flow_modulus(&k));
+        let n = Dim::<2>::flow_direction(&s, q);
+        let cn = Dim::<2>::apply(&k, &n);
+        assert!((Dim::<2>::contract(&cn, &n) - g).abs() < 1e-12 * g);
+        let l = 0.4 * q / g;
+        let returned: [f64; 4] = std::array::from_fn(|c| s[c] - l * cn[c]);
+        assert!((Dim::<2>::von_mises(&returned) - (q - l * g)).abs() < 1e-12 * q);
+        assert!((Dim::<2>::pressure(&returned) - Dim::<2>::pressure(&s)).abs() < 1e-9);
+        assert_eq!(Dim::<1>::flow_modulus(&e), e);
     }
 
     #[test]

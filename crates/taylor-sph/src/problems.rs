@@ -34,6 +34,7 @@ pub fn stability_bar() -> Scenario {
             courant: Some(1.0),
             dt: None,
             end: 7.5e-3,
+            source: Default::default(),
         },
         initial: vec![],
         left: Boundary::Velocity {
@@ -78,6 +79,7 @@ pub fn dyka_bar() -> Scenario {
             courant: Some(1.0),
             dt: None,
             end: 1.0e-4,
+            source: Default::default(),
         },
         initial: vec![Interval {
             from: 0.0,
@@ -120,6 +122,7 @@ pub fn smooth_pulse_bar(particles: usize, h_over_dx: f64, courant: f64) -> Scena
             courant: Some(courant),
             dt: None,
             end: 14.5e-3,
+            source: Default::default(),
         },
         initial: vec![],
         left: Boundary::Velocity {
@@ -178,6 +181,7 @@ pub fn damage_bar() -> Scenario {
             courant: Some(1.0),
             dt: None,
             end: 2.0e-3,
+            source: Default::default(),
         },
         initial: vec![],
         left: Boundary::Velocity {
@@ -242,6 +246,7 @@ pub fn ramped_viscoplastic_bar(particles: usize) -> Scenario {
             courant: None,
             dt: Some(2.5e-4 / (particles - 1) as f64),
             end: 1.2e-3,
+            source: Default::default(),
         },
         initial: vec![],
         left: Boundary::Velocity {
@@ -293,6 +298,7 @@ pub fn plane_p_wave() -> crate::scenario::PlaneScenario {
             courant: Some(1.0),
             dt: None,
             end: 6.0e-3,
+            source: Default::default(),
         },
         initial: vec![],
         boundary: vec![
@@ -389,6 +395,7 @@ pub fn cantilever() -> crate::scenario::PlaneScenario {
             courant: Some(0.9),
             dt: None,
             end: 0.3,
+            source: Default::default(),
         },
         initial: vec![InitialRegion {
             vy: Value::Formula(Formula::parse(mode).expect("the mode shape parses")),
@@ -449,6 +456,7 @@ pub fn damage_plate() -> crate::scenario::PlaneScenario {
             courant: Some(1.0),
             dt: None,
             end: 2.0e-3,
+            source: Default::default(),
         },
         initial: vec![],
         boundary: vec![
@@ -526,6 +534,7 @@ pub fn compression_band(nx: usize) -> crate::scenario::PlaneScenario {
             courant: Some(0.9),
             dt: None,
             end: 3.0e-3,
+            source: Default::default(),
         },
         initial: vec![],
         boundary: vec![
@@ -546,4 +555,19 @@ pub fn compression_band(nx: usize) -> crate::scenario::PlaneScenario {
             snapshots: vec![1.0e-3, 2.0e-3, 3.0e-3],
         },
     }
+}
+
+/// [`compression_band`] in the rate-independent limit, as
+/// `scenarios/compression_band_rate_independent.toml`: the fluidity 1000
+/// times larger, γ = 5e4 1/s, so that a point's relaxation time f0/(3μγ) is
+/// at most 1/100 of dt and `auto` integrates every flowing point by backward
+/// Euler (the overstress (q - f0)/f0 of steady flow at the specimen's rates is
+/// then below 1e-3).
+pub fn compression_band_rate_independent(nx: usize) -> crate::scenario::PlaneScenario {
+    let mut scenario = compression_band(nx);
+    scenario.name = Some("compression-band-rate-independent".into());
+    if let Material::Viscoplastic(m) = &mut scenario.material {
+        m.fluidity = 5.0e4;
+    }
+    scenario
 }

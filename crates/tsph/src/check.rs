@@ -6,6 +6,8 @@ use taylor_sph::boundary::Field;
 use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::material::{Material, Model};
 use taylor_sph::operators::Interpolation;
+use taylor_sph::scenario::TimeSpec;
+use taylor_sph::scheme::{SchemeKind, SourceIntegration};
 use taylor_sph::stability::{plane_taylor_amplification, stability_limit};
 
 /// The model's name as `tsph check` prints it.
@@ -17,17 +19,55 @@ fn model_name(m: &Material) -> &'static str {
     }
 }
 
-/// The line on the shortest relaxation time of an inelastic source.
-fn say_relaxation(plan: &taylor_sph::Plan) -> anyhow::Result<()> {
+/// A time as a number of steps: one decimal, or three digits below 0.1.
+fn dt_count(steps: f64) -> String {
+    if steps < 0.1 {
+        format!("{steps:.2e}")
+    } else {
+        format!("{steps:.1}")
+    }
+}
+
+/// The lines on how the source is integrated and on its shortest relaxation
+/// times, at yield and at the residual yield stress.
+fn say_relaxation(
+    plan: &taylor_sph::Plan,
+    time: &TimeSpec,
+    scheme: SchemeKind,
+) -> anyhow::Result<()> {
     let rate = plan.relaxation_rate;
-    if rate > 0.0 {
-        say!("source     shortest viscoplastic relaxation time {:.3e} s = {:.1} dt (refused below 1 dt)",
-            1.0 / rate, 1.0 / (rate * plan.dt));
+    if rate <= 0.0 {
+        return Ok(());
+    }
+    let explicit = time.explicit_source(scheme)?;
+    let relaxation = 1.0 / rate;
+    let steps = dt_count(relaxation / plan.dt);
+    match time.source {
+        _ if explicit => say!(
+            "source     explicit; shortest viscoplastic relaxation time {relaxation:.3e} s = {steps} dt (refused below 1 dt)"
+        ),
+        SourceIntegration::Implicit => say!(
+            "source     implicit: backward Euler wherever the material flows; shortest relaxation time {relaxation:.3e} s = {steps} dt"
+        ),
+        _ => say!(
+            "source     auto: backward Euler where a point's relaxation time is below dt, explicit elsewhere; shortest relaxation time {relaxation:.3e} s = {steps} dt{}",
+            if relaxation < plan.dt { " (backward Euler from yield on)" } else { "" }
+        ),
     }
     let softened = plan.residual_relaxation_rate;
     if softened > 0.0 {
-        say!("source     at the residual yield stress {:.3e} s = {:.1} dt (not checked: a band reaches it only once softened)",
-            1.0 / softened, 1.0 / (softened * plan.dt));
+        let ratio = 1.0 / (softened * plan.dt);
+        let steps = dt_count(ratio);
+        let there = match time.source {
+            _ if explicit => "not checked: a band reaches it only once softened",
+            SourceIntegration::Auto if ratio < 1.0 => "backward Euler there",
+            SourceIntegration::Auto => "explicit there",
+            _ => "backward Euler there",
+        };
+        say!(
+            "source     at the residual yield stress {:.3e} s = {steps} dt ({there})",
+            1.0 / softened
+        );
     }
     Ok(())
 }
@@ -91,7 +131,7 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
         plan.steps,
         plan.t_end
     );
-    say_relaxation(plan)?;
+    say_relaxation(plan, &s.time, s.scheme)?;
     say!(
         "memory     about {} (solver {}, records {})",
         bytes(sim.solver_bytes() + record_bytes),
@@ -208,7 +248,7 @@ fn check_plane(args: CheckArgs) -> anyhow::Result<()> {
         plan.steps,
         plan.t_end
     );
-    say_relaxation(plan)?;
+    say_relaxation(plan, &s.time, s.scheme)?;
     say!("memory     about {} (solver)", bytes(sim.solver_bytes()));
     let limit = plan.courant_limit;
     let which = if limit < 1.0 {

@@ -198,6 +198,22 @@ impl Model for ViscoplasticDamage {
         Some((self.damage_threshold, self.critical_damage))
     }
 
+    #[inline(always)]
+    fn stiff<const D: usize>(&self, kappa: f64, horizon: f64) -> bool
+    where
+        Dim<D>: Dimension<D>,
+    {
+        self.stiff_at::<D>(kappa, horizon)
+    }
+
+    #[inline(always)]
+    fn relax<const D: usize>(&self, predictor: &Point<D>, h: f64) -> Point<D>
+    where
+        Dim<D>: Dimension<D>,
+    {
+        self.backward_euler(predictor, h)
+    }
+
     /// Undamaged, below the damage threshold, with a positive yield stress not
     /// exceeded.
     #[inline(always)]

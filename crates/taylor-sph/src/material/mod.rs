@@ -13,6 +13,7 @@
 
 mod damage;
 mod elastic;
+mod implicit;
 mod perzyna;
 pub mod point;
 mod zones;
@@ -111,6 +112,26 @@ pub trait Model: Sync {
         None
     }
 
+    /// Whether the point's source relaxes faster than `1 / horizon` at
+    /// accumulated strain κ (eq. I2 of `docs/theory.md`): where the scheme
+    /// integrates it point-implicitly. Never for the elastic model.
+    fn stiff<const D: usize>(&self, _kappa: f64, _horizon: f64) -> bool
+    where
+        Dim<D>: Dimension<D>,
+    {
+        false
+    }
+
+    /// Backward Euler of the point's equations over a time h from its elastic
+    /// predictor (stress σ^n + h (1 - D^n) C : sym(∇v), with κ^n and D^n): the
+    /// point after h (eq. I1). The elastic model keeps the predictor.
+    fn relax<const D: usize>(&self, predictor: &Point<D>, _h: f64) -> Point<D>
+    where
+        Dim<D>: Dimension<D>,
+    {
+        *predictor
+    }
+
     /// Whether the point is certainly at rest: inside its yield surface with a
     /// positive yield stress, undamaged and below the damage threshold, so that
     /// [`Model::rates`] returns `Rates::default()` to the bit, D(κ) = 0 and the
@@ -178,6 +199,22 @@ impl<M: Flow> Model for Linear<M> {
     }
 
     #[inline(always)]
+    fn stiff<const D: usize>(&self, kappa: f64, horizon: f64) -> bool
+    where
+        Dim<D>: Dimension<D>,
+    {
+        self.0.stiff::<D>(kappa, horizon)
+    }
+
+    #[inline(always)]
+    fn relax<const D: usize>(&self, predictor: &Point<D>, h: f64) -> Point<D>
+    where
+        Dim<D>: Dimension<D>,
+    {
+        self.0.relax(predictor, h)
+    }
+
+    #[inline(always)]
     fn at_rest<const D: usize>(&self, point: &Point<D>) -> bool
     where
         Dim<D>: Dimension<D>,
@@ -235,6 +272,22 @@ impl Model for Material {
 
     fn damage_limits(&self) -> Option<(f64, f64)> {
         with_model!(self, m => m.damage_limits())
+    }
+
+    #[inline(always)]
+    fn stiff<const D: usize>(&self, kappa: f64, horizon: f64) -> bool
+    where
+        Dim<D>: Dimension<D>,
+    {
+        with_model!(self, m => m.stiff::<D>(kappa, horizon))
+    }
+
+    #[inline(always)]
+    fn relax<const D: usize>(&self, predictor: &Point<D>, h: f64) -> Point<D>
+    where
+        Dim<D>: Dimension<D>,
+    {
+        with_model!(self, m => m.relax(predictor, h))
     }
 
     #[inline(always)]

@@ -192,6 +192,27 @@ impl Model for Perzyna {
         self.current_yield(kappa) <= 0.0
     }
 
+    #[inline(always)]
+    fn stiff<const D: usize>(&self, kappa: f64, horizon: f64) -> bool
+    where
+        Dim<D>: Dimension<D>,
+    {
+        self.stiff_at::<D>(kappa, horizon)
+    }
+
+    #[inline(always)]
+    fn relax<const D: usize>(&self, predictor: &Point<D>, h: f64) -> Point<D>
+    where
+        Dim<D>: Dimension<D>,
+    {
+        let (stress, kappa) = self.backward_euler(&predictor.stress, predictor.kappa, h);
+        Point {
+            stress,
+            kappa,
+            damage: predictor.damage,
+        }
+    }
+
     /// A positive yield stress not exceeded.
     #[inline(always)]
     fn at_rest<const D: usize>(&self, point: &Point<D>) -> bool

@@ -6,6 +6,7 @@
 use super::{Material, Model, Point};
 use crate::balance::{Balance, HalfStepTerms};
 use crate::dimension::{Dim, Dimension, Strain, Tensor};
+use crate::scheme::SourceIntegration;
 
 /// The state of one material point in D dimensions.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,14 +46,31 @@ where
 }
 
 /// Advances `state` by one step dt under the velocity gradient
-/// `grad_v(t)` with the two-step Taylor scheme: a half step with the rates at
-/// t^n, then a full step with the rates at t^{n+1/2} (eq. 19, 23; for a point,
-/// U_x is the prescribed gradient).
+/// `grad_v(t)` with the two-step Taylor scheme and the scenarios' default
+/// source integration, `auto` ([`step_with`]).
 pub fn step<const D: usize>(
     material: &Material,
     state: &mut PointState<D>,
     dt: f64,
     grad_v: impl Fn(f64) -> [[f64; D]; D],
+) where
+    Dim<D>: Dimension<D>,
+{
+    step_with(material, state, dt, grad_v, SourceIntegration::default());
+}
+
+/// Advances `state` by one step dt under the velocity gradient `grad_v(t)`
+/// with the two-step Taylor scheme: a half step with the rates at t^n, then a
+/// full step with the rates at t^{n+1/2} (eq. 19, 23; for a point, U_x is the
+/// prescribed gradient); or, where `source` finds the point stiff at t^n,
+/// backward Euler from the predictor σ^n + dt (1 - D^n) C : sym(∇v^{n+1/2})
+/// (eq. I1), as the scheme's real particles take it.
+pub fn step_with<const D: usize>(
+    material: &Material,
+    state: &mut PointState<D>,
+    dt: f64,
+    grad_v: impl Fn(f64) -> [[f64; D]; D],
+    source: SourceIntegration,
 ) where
     Dim<D>: Dimension<D>,
 {
@@ -66,10 +84,29 @@ pub fn step<const D: usize>(
         kappa: state.kappa,
         damage: state.damage,
     };
-    let now = material.rates(&point);
-    let grad_now = grad_v(state.t);
     let stiffness_now = balance.damaged(state.damage);
     let half_dt = 0.5 * dt;
+    if material.stiff::<D>(state.kappa, source.horizon(dt)) {
+        let grad_half = grad_v(state.t + half_dt);
+        let predictor = Point {
+            stress: Balance::<D>::full_step_stress(
+                dt,
+                &state.stress,
+                None,
+                &stiffness_now,
+                &grad_half,
+            ),
+            ..point
+        };
+        let relaxed = material.relax(&predictor, dt);
+        state.stress = relaxed.stress;
+        state.strain = Balance::<D>::strain(dt, &state.strain, &grad_half);
+        state.kappa = relaxed.kappa;
+        finish(material, state, dt);
+        return;
+    }
+    let now = material.rates(&point);
+    let grad_now = grad_v(state.t);
     let kappa_half = state.kappa + half_dt * now.kappa;
     let damage_half = material.damage(kappa_half);
     let stress_half = Balance::<D>::half_step_stress(
@@ -94,6 +131,15 @@ pub fn step<const D: usize>(
         Balance::<D>::full_step_stress(dt, &state.stress, Some(terms), &stiffness_now, &grad_half);
     state.strain = Balance::<D>::strain(dt, &state.strain, &grad_half);
     state.kappa += dt * half.kappa;
+    finish(material, state, dt);
+}
+
+/// The end of a step at a point of new stress and κ: D^{n+1} = max(D(κ), D^n),
+/// the time, and failure, as the scheme's real particles take them.
+fn finish<const D: usize>(material: &Material, state: &mut PointState<D>, dt: f64)
+where
+    Dim<D>: Dimension<D>,
+{
     state.damage = material.damage(state.kappa).max(state.damage);
     state.t += dt;
     let after = Point {

@@ -18,7 +18,7 @@ use crate::boundary::Boundary;
 use crate::initial::Interval;
 use crate::material::Material;
 use crate::operators::Interpolation;
-use crate::scheme::SchemeKind;
+use crate::scheme::{SchemeKind, SourceIntegration};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -85,6 +85,10 @@ pub struct TimeSpec {
     pub dt: Option<f64>,
     /// End time (s): the run stops at the first step at or after it.
     pub end: f64,
+    /// How the Taylor scheme integrates the viscoplastic source: `auto`
+    /// (the default), `explicit` or `implicit`.
+    #[serde(default, skip_serializing_if = "SourceIntegration::is_auto")]
+    pub source: SourceIntegration,
 }
 
 /// What the run records.
@@ -141,7 +145,8 @@ pub enum InputError {
         "`{key}` gives dt = {dt:.6e} s, longer than the shortest viscoplastic relaxation time \
          {relaxation:.6e} s (fluidity, yield stress and damage of the material): the explicit source \
          would go unstable; use dt <= {dt_max:.6e} s (more particles, a smaller `time.courant`), \
-         or a smaller `material.fluidity`"
+         a smaller `material.fluidity`, or, with the Taylor scheme, `time.source` = \"auto\" \
+         (backward Euler where the source is stiff)"
     )]
     StiffSource {
         /// The key that sets the time step.

@@ -3,6 +3,7 @@
 use super::{first_step_at_or_after, load_scale, InputError, Plan, Scenario, TimeSpec};
 use crate::boundary::History;
 use crate::material::{Material, Model};
+use crate::scheme::{SchemeKind, SourceIntegration};
 
 /// Whether a Courant number beyond the stability limit is refused.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -45,6 +46,25 @@ pub const MIN_H_OVER_DX: f64 = 0.25;
 pub const MAX_H_OVER_DX: f64 = 10.0;
 
 impl TimeSpec {
+    /// Whether `scheme` integrates the source explicitly at every point: the
+    /// Taylor scheme with `time.source` = "explicit", or a collocated baseline,
+    /// which integrates its sources with its Runge-Kutta stages (`auto` means
+    /// explicit there, and `implicit` is refused).
+    pub fn explicit_source(&self, scheme: SchemeKind) -> Result<bool, InputError> {
+        match (scheme, self.source) {
+            (SchemeKind::Taylor, source) => Ok(source == SourceIntegration::Explicit),
+            (_, SourceIntegration::Implicit) => Err(InputError::Invalid {
+                key: "time.source".into(),
+                message: format!(
+                    "`implicit`: the {} scheme integrates its sources explicitly; \
+                     backward Euler needs `scheme` = \"taylor\"",
+                    scheme.name()
+                ),
+            }),
+            _ => Ok(true),
+        }
+    }
+
     /// The steps of `dt` to the end time: the first step at or after it, at
     /// most 2^32.
     pub(super) fn steps(&self, dt: f64) -> Result<u64, InputError> {
@@ -177,7 +197,9 @@ impl Scenario {
         let relaxation_rate = self
             .material
             .relaxation_rate::<1>(2.0 * load_scale(self, self.material.impedance()));
-        check_relaxation(self.time.key(), dt, relaxation_rate)?;
+        if self.time.explicit_source(self.scheme)? {
+            check_relaxation(self.time.key(), dt, relaxation_rate)?;
+        }
         Ok((dt, courant, relaxation_rate))
     }
 

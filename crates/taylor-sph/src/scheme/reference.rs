@@ -1,5 +1,6 @@
 //! The Taylor step written like the equations: every particle, one after the
-//! other, through eq. 19, 23, 33 and 34, with the model called at every point.
+//! other, through eq. 19, 23, 33 and 34, with the model called at every point
+//! (backward Euler, eq. I1, at the points whose source is stiff).
 //! It is slow and plain on purpose: the fused block step of
 //! [`super::TaylorScheme`] must give its bits (`tests/integration/fused_step.rs`).
 
@@ -85,7 +86,7 @@ where
     Dim<D>: Dimension<D>,
 {
     let (material, balance, dt) = (&problem.material, &problem.balance, problem.dt);
-    let half_dt = 0.5 * dt;
+    let (half_dt, horizon) = (0.5 * dt, problem.source.horizon(dt));
     let rates = rates_now(problem, now);
     let source: Vec<Vec<f64>> = (0..Dim::<D>::STRESS.len())
         .map(|c| rates.iter().map(|r| r.source[c]).collect())
@@ -112,16 +113,35 @@ where
             std::array::from_fn(|a| gather(rv, k, &now.velocity[a], None));
         let grad_v: [[f64; D]; D] = velocity.map(|v| v.1);
         let damage = gather(rv, k, &now.damage, None).0;
-        let kappa =
-            gather(rv, k, &now.kappa, None).0 + half_dt * gather(rv, k, &kappa_rate, None).0;
-        let s_n = Tensor::<D>::from_fn(|c| gather(rv, k, &source[c], None).0);
-        let stress = Balance::<D>::half_step_stress(
-            half_dt,
-            &sigma,
-            Some(&s_n),
-            &balance.damaged(damage),
-            &grad_v,
-        );
+        let kappa_now = gather(rv, k, &now.kappa, None).0;
+        let (stress, kappa) = if material.stiff::<D>(kappa_now, horizon) {
+            let predictor = Point {
+                stress: Balance::<D>::half_step_stress(
+                    half_dt,
+                    &sigma,
+                    None,
+                    &balance.damaged(damage),
+                    &grad_v,
+                ),
+                kappa: kappa_now,
+                damage,
+            };
+            let relaxed = material.relax(&predictor, half_dt);
+            (relaxed.stress, relaxed.kappa)
+        } else {
+            let s_n = Tensor::<D>::from_fn(|c| gather(rv, k, &source[c], None).0);
+            let stress = Balance::<D>::half_step_stress(
+                half_dt,
+                &sigma,
+                Some(&s_n),
+                &balance.damaged(damage),
+                &grad_v,
+            );
+            (
+                stress,
+                kappa_now + half_dt * gather(rv, k, &kappa_rate, None).0,
+            )
+        };
         let v = balance.velocity(
             half_dt,
             &velocity.map(|v| v.0),
@@ -163,6 +183,7 @@ where
     Dim<D>: Dimension<D>,
 {
     let (material, balance, dt) = (&problem.material, &problem.balance, problem.dt);
+    let horizon = problem.source.horizon(dt);
     let t_next = (now.step + 1) as f64 * dt;
     // Each prescribed field at its particles: its value at t^n and t^{n+1}, and
     // its axes.
@@ -215,21 +236,40 @@ where
         let grad_v_now: [[f64; D]; D] = std::array::from_fn(|a| {
             std::array::from_fn(|b| gather(vr, i, &h.grad_v_now[a * D + b], None).0)
         });
-        let source = Tensor::<D>::from_fn(|c| gather(vr, i, &h.source[c], None).0);
-        let damage_half = gather(vr, i, &h.damage, None).0;
         let sigma = Tensor::<D>::from_fn(|c| now.stress[c][i]);
-        let stress = Balance::<D>::full_step_stress(
-            dt,
-            &sigma,
-            Some(HalfStepTerms {
-                source: &source,
-                stiffness: &balance.damaged(damage_half),
-                grad_v: &grad_v_now,
-            }),
-            &balance.damaged(now.damage[i]),
-            &grad_v,
-        );
-        let kappa = now.kappa[i] + dt * gather(vr, i, &h.kappa_rate, None).0;
+        let (stress, kappa) = if material.stiff::<D>(now.kappa[i], horizon) {
+            let predictor = Point {
+                stress: Balance::<D>::full_step_stress(
+                    dt,
+                    &sigma,
+                    None,
+                    &balance.damaged(now.damage[i]),
+                    &grad_v,
+                ),
+                kappa: now.kappa[i],
+                damage: now.damage[i],
+            };
+            let relaxed = material.relax(&predictor, dt);
+            (relaxed.stress, relaxed.kappa)
+        } else {
+            let source = Tensor::<D>::from_fn(|c| gather(vr, i, &h.source[c], None).0);
+            let damage_half = gather(vr, i, &h.damage, None).0;
+            let stress = Balance::<D>::full_step_stress(
+                dt,
+                &sigma,
+                Some(HalfStepTerms {
+                    source: &source,
+                    stiffness: &balance.damaged(damage_half),
+                    grad_v: &grad_v_now,
+                }),
+                &balance.damaged(now.damage[i]),
+                &grad_v,
+            );
+            (
+                stress,
+                now.kappa[i] + dt * gather(vr, i, &h.kappa_rate, None).0,
+            )
+        };
         let point = Point {
             stress,
             kappa,

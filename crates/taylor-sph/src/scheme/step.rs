@@ -2,6 +2,7 @@
 //! returns, why it fails, and how it ends (the prescribed fields at t^{n+1},
 //! the divergence check).
 
+use super::SourceIntegration;
 use crate::balance::Balance;
 use crate::boundary::{Field, Prescribed};
 use crate::dimension::{Components, Dim, Dimension, Tensor};
@@ -48,6 +49,9 @@ where
     /// edges do; a bar's ends keep the one-sided gradient of the paper, whose
     /// only reader there is the end particle's strain (`NOTES.md`).
     pub traction_rates: bool,
+    /// How the Taylor scheme integrates the source (the collocated baselines
+    /// integrate theirs explicitly).
+    pub source: SourceIntegration,
 }
 
 impl<const D: usize> Problem<D>
@@ -74,6 +78,7 @@ where
             // Finite, so that |x| <= bound also rejects the infinities.
             bounds: (bounds.0.min(f64::MAX), bounds.1.min(f64::MAX)),
             traction_rates: false,
+            source: SourceIntegration::default(),
         }
     }
 }

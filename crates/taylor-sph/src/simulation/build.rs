@@ -78,13 +78,16 @@ impl Simulation<1> {
         let load = load_scale(s, z);
         let bounds = (RUNAWAY_FACTOR * load, RUNAWAY_FACTOR * load / z);
         let prescribed = regions.iter().flat_map(|r| r.prescribed()).collect();
-        let problem = Problem::new(
-            plan.dt,
-            material.clone(),
-            prescribed,
-            body.real.positions.clone(),
-            bounds,
-        );
+        let problem = Problem {
+            source: s.time.source,
+            ..Problem::new(
+                plan.dt,
+                material.clone(),
+                prescribed,
+                body.real.positions.clone(),
+                bounds,
+            )
+        };
         let scheme = scheme(s.scheme, problem, &body, s.kernel.h_over_dx, &s.kernel)?;
         let positions: Vec<f64> = body.real.positions.iter().map(|p| p[0]).collect();
         let state = bar_state(s, &positions);

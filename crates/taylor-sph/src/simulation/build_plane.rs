@@ -74,11 +74,14 @@ impl Simulation<2> {
             .filter_map(Material::at_residual)
             .map(|m| m.relaxation_rate::<2>(2.0 * load))
             .fold(0.0, f64::max);
-        check_relaxation(s.time.key(), plan.dt, plan.relaxation_rate)?;
+        if s.time.explicit_source(s.scheme)? {
+            check_relaxation(s.time.key(), plan.dt, plan.relaxation_rate)?;
+        }
         let bounds = (RUNAWAY_FACTOR * load, RUNAWAY_FACTOR * load / impedance(s));
         let problem = Problem {
             traction_rates: true,
             zones,
+            source: s.time.source,
             ..Problem::new(
                 plan.dt,
                 material.clone(),

@@ -10,7 +10,7 @@ use taylor_sph::material::{Material, Model, Point, ViscoplasticDamage};
 use taylor_sph::operators::{Interpolation, Stencils};
 use taylor_sph::particles::{Body, ParticleSet};
 use taylor_sph::problems::section_4_3_material;
-use taylor_sph::scheme::{reference_step, Problem, TaylorScheme};
+use taylor_sph::scheme::{reference_step, Problem, SourceIntegration, TaylorScheme};
 use taylor_sph::state::State;
 
 /// The first field and particle where `a` and `b` differ, with both values.
@@ -192,6 +192,52 @@ fn the_fused_step_equals_the_reference_step_over_blocks_and_on_irregular_bars() 
     }
 }
 
+/// Stiff sources (backward Euler, eq. I1): with `auto` a band whose points
+/// turn stiff as they soften (dt/relaxation time from 0.72 at the initial
+/// yield stress) and one stiff from the start, and with `implicit` every
+/// point that flows, in a bar over blocks and in a body: the fused step takes
+/// the reference step's backward Euler at the same points, to the bit.
+#[test]
+fn stiff_sources_take_the_reference_steps() {
+    let n = 2601;
+    let body = bar(n, false);
+    let regions = ends(n, (Boundary::Fixed, Boundary::Free));
+    for (fluidity, source) in [
+        (2e3, SourceIntegration::Auto),
+        (1e6, SourceIntegration::Auto),
+        (500.0, SourceIntegration::Implicit),
+    ] {
+        let mut m = section_4_3_material();
+        m.viscoplastic.fluidity = fluidity;
+        let material = Material::ViscoplasticDamage(m);
+        let mut setup = setup(material.clone(), &body, &regions, (0.6, 0.5));
+        setup.problem.source = source;
+        setup.scheme =
+            TaylorScheme::new(setup.problem.clone(), (setup.rv.clone(), setup.vr.clone()));
+        let mut state = State::<1>::zeros(n);
+        let f = state.fields_mut();
+        for (i, p) in body.real.positions.iter().enumerate() {
+            let band = (1000..1100).contains(&i);
+            f.stress[0][i] = if band {
+                2.5e7
+            } else {
+                8.0e6 * (3.0 * p[0]).sin()
+            };
+        }
+        let what = format!("fluidity {fluidity}, {source:?}");
+        compare(&mut setup, &mut state, 40, &what);
+        let dt = setup.problem.dt;
+        let stiff = (0..n)
+            .filter(|&i| material.stiff::<1>(state.kappa()[i], source.horizon(dt)))
+            .count();
+        assert!(stiff > 0, "{what}: {stiff} stiff points");
+        assert!(
+            state.kappa()[1000] > 0.0 && state.kappa()[2000] == 0.0,
+            "{what}"
+        );
+    }
+}
+
 /// A block's scratch holds the previous block's fields. A virtual particle
 /// whose sources are all at rest at t^n, but which starts to flow at the half
 /// step, must read the damage of its sources, zero, and not what the block
@@ -268,10 +314,33 @@ fn in_two_dimensions_the_fused_step_equals_the_reference_step() {
         outward: -1.0,
         conditions: [Boundary::Fixed.condition(), Boundary::Fixed.condition()],
     };
+    for (fluidity, source) in [
+        (500.0, SourceIntegration::Explicit),
+        (100.0, SourceIntegration::Auto),
+        (500.0, SourceIntegration::Implicit),
+    ] {
+        plane_body_takes_the_reference_steps(&body, &fixed, (nx, ny), fluidity, source);
+    }
+}
+
+fn plane_body_takes_the_reference_steps(
+    body: &Body<2>,
+    fixed: &Region<2>,
+    (nx, ny): (usize, usize),
+    fluidity: f64,
+    source: SourceIntegration,
+) {
     let mut m: ViscoplasticDamage = section_4_3_material();
-    m.viscoplastic.fluidity = 500.0;
+    m.viscoplastic.fluidity = fluidity;
     m.viscoplastic.elastic.poisson_ratio = Some(0.25);
-    let mut setup = setup(Material::ViscoplasticDamage(m), &body, &[fixed], (1.1, 0.5));
+    let mut setup = setup(
+        Material::ViscoplasticDamage(m),
+        body,
+        std::slice::from_ref(fixed),
+        (1.1, 0.5),
+    );
+    setup.problem.source = source;
+    setup.scheme = TaylorScheme::new(setup.problem.clone(), (setup.rv.clone(), setup.vr.clone()));
     let mut state = State::<2>::zeros(nx * ny);
     let f = state.fields_mut();
     for (i, p) in body.real.positions.iter().enumerate() {
@@ -285,7 +354,12 @@ fn in_two_dimensions_the_fused_step_equals_the_reference_step() {
         f.stress[2][i] = 2.0e6 * (15.0 * p[0]).cos();
         f.velocity[1][i] = if p[0] > 0.3 { 0.4 } else { 0.0 };
     }
-    compare(&mut setup, &mut state, 20, "plane strain");
+    compare(
+        &mut setup,
+        &mut state,
+        20,
+        &format!("plane strain, {source:?}"),
+    );
     let flowing = state.kappa().iter().filter(|&&k| k > 0.0).count();
     assert!(
         flowing > 50 && flowing < nx * ny - 50,

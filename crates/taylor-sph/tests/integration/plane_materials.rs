@@ -7,10 +7,11 @@ use taylor_sph::boundary::{Edge, EdgeBoundary, EdgeCondition, History};
 use taylor_sph::dimension::{Dim, Dimension, Tensor};
 use taylor_sph::formula::{Formula, Value};
 use taylor_sph::initial::InitialRegion;
-use taylor_sph::material::point::{step, PointState};
+use taylor_sph::material::point::{step, step_with, PointState};
 use taylor_sph::material::{Material, Model, Perzyna, Point};
 use taylor_sph::problems::section_4_3_material;
 use taylor_sph::scenario::{BodySpec, KernelSpec, PlaneOutputSpec, PlaneScenario, TimeSpec};
+use taylor_sph::scheme::SourceIntegration;
 use taylor_sph::Simulation;
 
 /// Section 4.3's material (E = 36 GPa, f0 = 10 MPa, H = -E/10, γ = 5 1/s,
@@ -29,6 +30,39 @@ pub(crate) fn softening_material() -> Material {
     Material::Viscoplastic(Perzyna {
         hardening_modulus: -3.6e8,
         ..m.viscoplastic
+    })
+}
+
+/// The time step of `scenario`.
+fn scenario_dt(scenario: &PlaneScenario) -> f64 {
+    Simulation::try_from(scenario)
+        .expect("a valid body")
+        .plan()
+        .dt
+}
+
+/// `material` with fluidity `fluidity`: 1e4 1/s makes its relaxation time
+/// (γ 3μ / f0 = 4.5e7 1/s) a hundredth of the bodies' time steps.
+fn with_fluidity(material: Material, fluidity: f64) -> Material {
+    let mut material = material;
+    match &mut material {
+        Material::Viscoplastic(m) => m.fluidity = fluidity,
+        Material::ViscoplasticDamage(m) => m.viscoplastic.fluidity = fluidity,
+        Material::Elastic(_) => {}
+    }
+    material
+}
+
+/// The softening material with the hardening H = +E/10 instead, and
+/// fluidity `fluidity`.
+fn hardening_material(fluidity: f64) -> Material {
+    let Material::Viscoplastic(m) = softening_material() else {
+        unreachable!()
+    };
+    Material::Viscoplastic(Perzyna {
+        hardening_modulus: 3.6e9,
+        fluidity,
+        ..m
     })
 }
 
@@ -116,6 +150,7 @@ impl Path {
                 courant: Some(courant),
                 dt: None,
                 end,
+                source: Default::default(),
             },
             initial: vec![InitialRegion {
                 vx: Value::Formula(Formula::parse(&vx).expect("a formula")),
@@ -175,7 +210,12 @@ fn follow(
 
 /// Every particle of a body in homogeneous uniaxial strain or simple shear,
 /// viscoplastic or damaging, through yield and softening and, with damage, to
-/// failure, equals one material point integrated by the same two steps.
+/// failure, equals one material point integrated by the same two steps; the
+/// same, hardening, with a fluidity that makes the source stiff (backward
+/// Euler, eq. I1) throughout (1e4 1/s) or until hardening has raised f0 by a
+/// third (120 1/s: dt is 1.3 relaxation times at C = 1 at yield, 0.66 at
+/// C = 0.5). A softening material that stiff is unstable in homogeneous
+/// deformation, as it should be: it localises, round-off its seed.
 #[test]
 fn a_body_in_homogeneous_deformation_equals_one_material_point_to_round_off() {
     for (path, material, end) in [
@@ -183,6 +223,9 @@ fn a_body_in_homogeneous_deformation_equals_one_material_point_to_round_off() {
         (Path::SimpleShear, damage_material(), 5.0e-4),
         (Path::UniaxialStrain, softening_material(), 2.5e-4),
         (Path::SimpleShear, softening_material(), 5.0e-4),
+        (Path::UniaxialStrain, hardening_material(1e4), 2.5e-4),
+        (Path::SimpleShear, hardening_material(1e4), 5.0e-4),
+        (Path::SimpleShear, hardening_material(120.0), 5.0e-4),
     ] {
         for courant in [1.0, 0.5] {
             let scenario = path.scenario(material.clone(), courant, end);
@@ -210,6 +253,17 @@ fn a_body_in_homogeneous_deformation_equals_one_material_point_to_round_off() {
             );
             if let Material::ViscoplasticDamage(_) = material {
                 assert!(point.failed, "the damage path runs to failure");
+            }
+            let stiff = |kappa| material.stiff::<2>(kappa, scenario_dt(&scenario));
+            if let Material::Viscoplastic(Perzyna {
+                fluidity: 120.0, ..
+            }) = material
+            {
+                assert_eq!(
+                    (stiff(0.0), stiff(peak.kappa)),
+                    (courant == 1.0, false),
+                    "stiff at yield at C = 1, not once hardened"
+                );
             }
         }
     }
@@ -271,6 +325,25 @@ fn point_errors(
     end: f64,
     steps: &[usize],
 ) -> Vec<(f64, f64)> {
+    point_errors_with(
+        path,
+        material,
+        start,
+        end,
+        steps,
+        SourceIntegration::default(),
+    )
+}
+
+/// [`point_errors`] with the source integrated as `source` says.
+fn point_errors_with(
+    path: Path,
+    material: &Material,
+    start: PointState<2>,
+    end: f64,
+    steps: &[usize],
+    source: SourceIntegration,
+) -> Vec<(f64, f64)> {
     let grad_v = path.grad_v();
     let (s_ref, k_ref) = rk4(material, grad_v, &start, end, 200_000);
     let errors = steps
@@ -279,7 +352,7 @@ fn point_errors(
             let mut p = start;
             let dt = end / steps as f64;
             for _ in 0..steps {
-                step(material, &mut p, dt, |_| grad_v);
+                step_with(material, &mut p, dt, |_| grad_v, source);
             }
             let stress = (0..4).fold(0.0f64, |m, c| m.max((p.stress[c] - s_ref[c]).abs()));
             (
@@ -332,6 +405,57 @@ fn the_point_of_the_homogeneous_bodies_converges_at_second_order() {
                 let order = (coarse / fine).log2();
                 assert!(order > 1.8 && order < 2.3, "order {order}: {errors:?}");
             }
+        }
+    }
+}
+
+/// Backward Euler (eq. I1) is first order in dt: forced on the point of a
+/// source that is not stiff, its error halves as dt does (9.1e-4 to 1.1e-4 in
+/// σ from 50 to 400 steps), where `auto` keeps the explicit source and its
+/// second order (3.2e-5 to 4.7e-7). On a stiff source (γ = 1e4 1/s, dt 28 to
+/// 225 relaxation times) `auto` takes backward Euler at every step, which is
+/// stable and follows the RK4 solution to 1.1e-11.
+#[test]
+fn the_implicit_source_is_first_order_and_stable_where_stiff() {
+    let steps = [50, 100, 200, 400];
+    for (material, end) in [
+        (softening_material(), 2.5e-4),
+        (with_fluidity(softening_material(), 1e4), 2.5e-4),
+    ] {
+        let implicit = point_errors_with(
+            Path::UniaxialStrain,
+            &material,
+            PointState::default(),
+            end,
+            &steps,
+            SourceIntegration::Implicit,
+        );
+        let auto = point_errors(
+            Path::UniaxialStrain,
+            &material,
+            PointState::default(),
+            end,
+            &steps,
+        );
+        if implicit == auto {
+            // Stiff at every step: backward Euler follows the slow solution
+            // that RK4 resolves, to the reference's own accuracy.
+            assert!(
+                implicit.iter().all(|e| e.0 < 1e-10 && e.1 < 1e-10),
+                "{implicit:?}"
+            );
+        } else {
+            for pair in implicit.windows(2) {
+                for (coarse, fine) in [(pair[0].0, pair[1].0), (pair[0].1, pair[1].1)] {
+                    let order = (coarse / fine).log2();
+                    assert!(order > 0.9 && order < 1.1, "order {order}: {implicit:?}");
+                }
+            }
+            // Where not stiff, `auto` keeps the second-order explicit source.
+            assert!(
+                auto.iter().zip(&implicit).all(|(a, i)| a.0 < 0.05 * i.0),
+                "{auto:?}"
+            );
         }
     }
 }

@@ -3,7 +3,8 @@
 //! converge as the particles are refined (Perzyna's viscosity gives it a
 //! width of its own), with an energy account that closes as dx shrinks.
 
-use taylor_sph::problems::compression_band;
+use taylor_sph::problems::{compression_band, compression_band_rate_independent};
+use taylor_sph::scenario::PlaneScenario;
 use taylor_sph::{Records, Simulation};
 
 /// The lower band across the rows y in [30, 80] mm, at a state.
@@ -97,15 +98,15 @@ fn top_force(records: &Records<2>, t: f64) -> (f64, f64) {
     (-at.force[top][1], peak)
 }
 
-/// At dx = 5, 2.5 and 1.25 mm: two bands leave the weak zone at 45 degrees;
-/// at 3 ms the lower band's width and peak κ change less at each halving of
-/// dx, the force before localisation is the same, and the energy account's
-/// imbalance shrinks.
-#[test]
-fn the_compression_specimen_forms_a_band_at_45_degrees_that_converges_with_dx() {
+/// A row of the table: the band, the top force at 1 ms, its peak, at 3 ms,
+/// and the energy imbalance.
+type Row = (Band, f64, f64, f64, f64);
+
+/// The specimen `scenario(nx)` at dx = 5, 2.5 and 1.25 mm, each row printed.
+fn three_resolutions(scenario: fn(usize) -> PlaneScenario) -> Vec<Row> {
     let mut rows = Vec::new();
     for nx in [21, 41, 81] {
-        let scenario = compression_band(nx);
+        let scenario = scenario(nx);
         let dx = scenario.spacing()[0];
         let mut sim = Simulation::try_from(&scenario).expect("a valid specimen");
         let records = sim.run(|_, _| {}).expect("the run completes");
@@ -117,9 +118,10 @@ fn the_compression_specimen_forms_a_band_at_45_degrees_that_converges_with_dx() 
         let (late, _) = top_force(&records, 3.0e-3);
         let imbalance = records.energy.relative_imbalance;
         println!(
-            "dx = {:.2} mm: angle {:.1} deg, crossing y = 0.1 m at x = {:.1} mm, width {:.2} mm \
+            "{}, dx = {:.2} mm: angle {:.1} deg, crossing y = 0.1 m at x = {:.1} mm, width {:.2} mm \
              ({:.1} dx), peak kappa {:.4}; top force {:.1} kN/m at 1 ms, peak {:.1}, {:.1} at \
              3 ms; energy imbalance {:.2e}",
+            scenario.name.as_deref().unwrap_or_default(),
             dx * 1e3,
             band.angle,
             band.at_zone * 1e3,
@@ -136,29 +138,72 @@ fn the_compression_specimen_forms_a_band_at_45_degrees_that_converges_with_dx() 
             band.at_zone.abs() < 0.01,
             "the band leaves the weak zone: {band:?}"
         );
-        rows.push((band, early, peak_force, imbalance));
+        rows.push((band, early, peak_force, late, imbalance));
     }
-    let change =
-        |f: fn(&(Band, f64, f64, f64)) -> f64, k: usize| (f(&rows[k + 1]) - f(&rows[k])).abs();
-    let width = |r: &(Band, f64, f64, f64)| r.0.width;
-    let peak = |r: &(Band, f64, f64, f64)| r.0.peak;
+    rows
+}
+
+/// The change of `f` from row k to row k + 1, at the k-th halving of dx.
+fn change(rows: &[Row], f: fn(&Row) -> f64, k: usize) -> f64 {
+    (f(&rows[k + 1]) - f(&rows[k])).abs()
+}
+
+fn width(r: &Row) -> f64 {
+    r.0.width
+}
+
+fn peak(r: &Row) -> f64 {
+    r.0.peak
+}
+
+/// At dx = 5, 2.5 and 1.25 mm: two bands leave the weak zone at 45 degrees;
+/// at 3 ms the lower band's width and peak κ change less at each halving of
+/// dx, the force before localisation is the same, and the energy account's
+/// imbalance shrinks.
+#[test]
+fn the_compression_specimen_forms_a_band_at_45_degrees_that_converges_with_dx() {
+    let rows = three_resolutions(compression_band);
     println!(
         "changes at each halving: width {:.2} then {:.2} mm, peak kappa {:.4} then {:.4}",
-        change(width, 0) * 1e3,
-        change(width, 1) * 1e3,
-        change(peak, 0),
-        change(peak, 1)
+        change(&rows, width, 0) * 1e3,
+        change(&rows, width, 1) * 1e3,
+        change(&rows, peak, 0),
+        change(&rows, peak, 1)
     );
-    // Measured: 4.3 then 1.3 mm; 0.016 then 0.008.
-    assert!(change(width, 1) < 0.5 * change(width, 0));
-    assert!(change(peak, 1) < 0.7 * change(peak, 0));
+    // Measured: 4.1 then 1.3 mm; 0.016 then 0.008.
+    assert!(change(&rows, width, 1) < 0.5 * change(&rows, width, 0));
+    assert!(change(&rows, peak, 1) < 0.7 * change(&rows, peak, 0));
     for k in 0..2 {
         // Before the band forms the specimen is nearly homogeneous: the same
         // force at every resolution.
         assert!((rows[k + 1].1 / rows[k].1 - 1.0).abs() < 1e-3);
         assert!((rows[k + 1].2 / rows[k].2 - 1.0).abs() < 1e-3);
-        // Measured: 11.4 %, 3.0 %, 1.1 %.
-        assert!(rows[k + 1].3 < 0.5 * rows[k].3);
+        // Measured: 7.7 %, 3.0 %, 1.1 %.
+        assert!(rows[k + 1].4 < 0.5 * rows[k].4);
     }
-    assert!(rows[2].3 < 0.015);
+    assert!(rows[2].4 < 0.015);
+}
+
+/// The same specimen in the rate-independent limit (γ = 5e4 1/s, backward
+/// Euler at every flowing point): the band still leaves the weak zone at 45
+/// degrees, but it is as narrow as the particles let it be, its peak κ grows
+/// as dx shrinks, and the energy account does not close: the softening
+/// problem without viscosity has no length scale, and no limit as dx -> 0.
+#[test]
+fn without_viscosity_the_band_follows_the_particles() {
+    let rows = three_resolutions(compression_band_rate_independent);
+    for (k, r) in rows.iter().enumerate() {
+        // Measured: 1.48, 1.48, 1.43 dx.
+        let dx = 5e-3 / f64::from(1 << k);
+        assert!((1.2..1.8).contains(&(r.0.width / dx)), "{r:?}");
+    }
+    for k in 0..2 {
+        // The width halves with dx (0.50, 0.48), the peak grows (0.0110,
+        // 0.0130, 0.0206), and the force after localisation, at 1 ms, changes
+        // by 9 % then 57 % (the viscous band's: 0.02 %).
+        let ratio = rows[k + 1].0.width / rows[k].0.width;
+        assert!((0.4..0.6).contains(&ratio), "{ratio}");
+        assert!(rows[k + 1].0.peak > rows[k].0.peak);
+        assert!((rows[k + 1].1 / rows[k].1 - 1.0).abs() > 0.05);
+    }
 }

@@ -58,15 +58,35 @@ fn out_of_range_values_name_their_keys() {
     );
 }
 
+/// With `time.source = "explicit"`; by default (`auto`) the same scenario is
+/// accepted, and so are a collocated scheme's, which integrates explicitly
+/// and keeps the guard.
 #[test]
 fn a_source_that_relaxes_faster_than_the_step_is_refused_with_the_largest_stable_step() {
     use taylor_sph::material::Material;
     use taylor_sph::problems::{damage_bar, section_4_3_material};
+    use taylor_sph::scheme::{SchemeKind, SourceIntegration};
     let mut s = damage_bar();
     assert!(Simulation::try_from(&s).is_ok());
     let mut m = section_4_3_material();
     m.viscoplastic.fluidity = 50.0;
     s.material = Material::ViscoplasticDamage(m);
+    assert!(
+        Simulation::try_from(&s).is_ok(),
+        "auto takes backward Euler"
+    );
+    let mut collocated = s.clone();
+    collocated.scheme = SchemeKind::SphRk4;
+    assert!(matches!(
+        Simulation::try_from(&collocated),
+        Err(InputError::StiffSource { .. })
+    ));
+    collocated.time.source = SourceIntegration::Implicit;
+    assert_eq!(
+        Simulation::try_from(&collocated).unwrap_err().key(),
+        "time.source"
+    );
+    s.time.source = SourceIntegration::Explicit;
     let err = Simulation::try_from(&s).unwrap_err();
     let InputError::StiffSource { dt, dt_max, .. } = err else {
         panic!("{err}")

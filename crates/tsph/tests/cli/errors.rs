@@ -188,16 +188,62 @@ fn a_key_that_the_chosen_model_does_not_use_is_refused() {
     );
 }
 
+/// The damage bar with a fluidity 100 times its own, whose relaxation time
+/// (1.1e-7 s) is a 24th of dt, and `extra` in its `[time]` table.
+fn stiff_damage_bar(dir: &std::path::Path, extra: &str) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(scenario("damage_bar.toml")).unwrap();
+    let text = text
+        .replacen("fluidity = 5.0 ", "fluidity = 500.0 ", 1)
+        .replacen("[time]\n", &format!("[time]\n{extra}\n"), 1);
+    let path = dir.join("damage_bar.toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
 #[test]
-fn a_stiff_viscoplastic_source_is_refused_with_the_largest_stable_step() {
+fn a_stiff_explicit_source_is_refused_with_the_largest_stable_step() {
     let dir = tempfile::tempdir().unwrap();
-    let file = edited(
-        dir.path(),
-        "damage_bar.toml",
-        "fluidity = 5.0 ",
-        "fluidity = 500.0 ",
+    let file = stiff_damage_bar(dir.path(), "source = \"explicit\"");
+    refused(
+        &file,
+        &[
+            "damage_bar.toml:",
+            "relaxation time",
+            "use dt <=",
+            "`time.source` = \"auto\"",
+        ],
     );
-    refused(&file, &["damage_bar.toml:", "relaxation time", "use dt <="]);
+}
+
+/// By default (`auto`) the stiff bar runs, its stiff points by backward Euler,
+/// and `tsph check` says so; a collocated scheme refuses `implicit`.
+#[test]
+fn a_stiff_source_runs_by_backward_euler_and_check_says_where() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = stiff_damage_bar(dir.path(), "");
+    tsph().arg("check").arg(&file).assert().success().stdout(
+        contains("source     auto: backward Euler where").and(contains(
+            "shortest relaxation time 1.110e-7 s = 4.30e-2 dt (backward Euler from yield on)",
+        )),
+    );
+    let out = dir.path().join("out");
+    tsph()
+        .arg("run")
+        .arg(&file)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success();
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "completed");
+    let collocated = stiff_damage_bar(dir.path(), "source = \"implicit\"");
+    let text = std::fs::read_to_string(&collocated).unwrap();
+    std::fs::write(&collocated, format!("scheme = \"sph-rk4\"\n{text}")).unwrap();
+    refused(
+        &collocated,
+        &["time.source", "integrates its sources explicitly"],
+    );
 }
 
 /// One scenario line replaced: exit code 2, the line of the key, and the message.

@@ -38,4 +38,12 @@ fn shipped_scenarios_are_the_papers_problems() {
         toml::from_str(&std::fs::read_to_string(scenario("compression_band.toml")).unwrap())
             .unwrap();
     assert_eq!(specimen, taylor_sph::problems::compression_band(41));
+    let limit: taylor_sph::scenario::PlaneScenario = toml::from_str(
+        &std::fs::read_to_string(scenario("compression_band_rate_independent.toml")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(
+        limit,
+        taylor_sph::problems::compression_band_rate_independent(41)
+    );
 }

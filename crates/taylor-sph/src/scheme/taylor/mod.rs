@@ -248,6 +248,7 @@ where
         } = &mut self.work;
         let context = StepContext {
             dt: self.problem.dt,
+            horizon: self.problem.source.horizon(self.problem.dt),
             material,
             balance: &self.problem.balance,
             real_to_virtual: &self.real_to_virtual,

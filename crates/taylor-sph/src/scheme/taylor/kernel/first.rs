@@ -1,7 +1,7 @@
 //! The first step, eq. 19 and 33: the gathers at a block's virtual particles
 //! and the half step there.
 
-use super::model::{dense, half_step_model_dense, HalfPoints};
+use super::model::{any_stiff, dense, half_step_model_dense, HalfPoints};
 use super::slices::{gather_stress_and_velocity, near_first, parts, parts_mut, Gathered};
 use super::{Local, PerStress, StepContext};
 use crate::balance::Balance;
@@ -157,12 +157,20 @@ fn half_step_pass<const D: usize, Z: Models, O>(
         kappa_rate: &mut s.kappa_rate_half[..nv],
     };
     let models = Local::virtuals(cx.material, block.virtuals.start);
-    let setting = (models, cx.balance, 0.5 * cx.dt, range);
     let kappa = &mut s.kappa[..nv];
-    if near {
-        half_step_inelastic::<D, Z, true>(setting, gathered, now, kappa, out);
-    } else {
-        half_step_inelastic::<D, Z, false>(setting, gathered, now, kappa, out);
+    let stiff = any_stiff::<D, Z>(models, kappa, range.clone(), cx.horizon);
+    let setting = (models, cx.balance, (0.5 * cx.dt, cx.horizon), range);
+    match (near, stiff) {
+        (true, false) => {
+            half_step_inelastic::<D, Z, true, false>(setting, gathered, now, kappa, out)
+        }
+        (false, false) => {
+            half_step_inelastic::<D, Z, false, false>(setting, gathered, now, kappa, out)
+        }
+        (true, true) => half_step_inelastic::<D, Z, true, true>(setting, gathered, now, kappa, out),
+        (false, true) => {
+            half_step_inelastic::<D, Z, false, true>(setting, gathered, now, kappa, out)
+        }
     }
 }
 
@@ -238,10 +246,17 @@ fn half_step_elastic<const D: usize>(
 /// The first step (eq. 19) of an inelastic body at the points `range`, every
 /// point as if at rest, with the interpolated rates at t^n `(source, damage,
 /// κ̇)`, read where `NEAR`, else all zero: κ becomes κ^{n+1/2} (κ + 0 is κ, a
-/// gather is never -0), and `out.rest` says which points are at rest.
+/// gather is never -0), and `out.rest` says which points are at rest. Where
+/// `STIFF`, a point stiff over `horizon` takes backward Euler from its elastic
+/// predictor instead (eq. I1), and the rates at t^n are not read there.
 #[inline(always)]
-fn half_step_inelastic<const D: usize, Z: Models, const NEAR: bool>(
-    (models, balance, half_dt, range): (Local<'_, Z>, &Balance<D>, f64, Range<usize>),
+fn half_step_inelastic<const D: usize, Z: Models, const NEAR: bool, const STIFF: bool>(
+    (models, balance, (half_dt, horizon), range): (
+        Local<'_, Z>,
+        &Balance<D>,
+        (f64, f64),
+        Range<usize>,
+    ),
     f: Gathered<'_, D>,
     (source, damage, kappa_rate): (PerStress<D, &[f64]>, &[f64], &[f64]),
     kappa: &mut [f64],
@@ -250,26 +265,43 @@ fn half_step_inelastic<const D: usize, Z: Models, const NEAR: bool>(
     Dim<D>: Dimension<D>,
 {
     for k in range {
-        let s_n = Tensor::<D>::from_fn(|c| if NEAR { source[c][k] } else { 0.0 });
         let d = if NEAR { damage[k] } else { 0.0 };
-        let s = Balance::<D>::half_step_stress(
-            half_dt,
-            &f.stress(k),
-            Some(&s_n),
-            &balance.damaged(d),
-            &f.grad_v(k),
-        );
+        let model = models.at(k);
+        let (s, kappa_half) = if STIFF && model.stiff::<D>(kappa[k], horizon) {
+            let predictor = Point {
+                stress: Balance::<D>::half_step_stress(
+                    half_dt,
+                    &f.stress(k),
+                    None,
+                    &balance.damaged(d),
+                    &f.grad_v(k),
+                ),
+                kappa: kappa[k],
+                damage: d,
+            };
+            let relaxed = model.relax(&predictor, half_dt);
+            (relaxed.stress, relaxed.kappa)
+        } else {
+            let s_n = Tensor::<D>::from_fn(|c| if NEAR { source[c][k] } else { 0.0 });
+            let s = Balance::<D>::half_step_stress(
+                half_dt,
+                &f.stress(k),
+                Some(&s_n),
+                &balance.damaged(d),
+                &f.grad_v(k),
+            );
+            let rate = if NEAR { half_dt * kappa_rate[k] } else { 0.0 };
+            (s, if NEAR { kappa[k] + rate } else { kappa[k] })
+        };
         let v = balance.velocity(half_dt, &f.velocity(k), &f.div_stress(k));
-        if NEAR {
-            kappa[k] += half_dt * kappa_rate[k];
-        }
+        kappa[k] = kappa_half;
         let point = Point {
             stress: s,
             kappa: kappa[k],
             damage: d,
         };
         // At rest D(κ) = 0 and the rates vanish.
-        out.rest[k] = u8::from(models.at(k).at_rest(&point));
+        out.rest[k] = u8::from(model.at_rest(&point));
         out.damage[k] = 0.0f64.max(d).min(1.0);
         out.kappa_rate[k] = 0.0;
         for (c, s) in s.as_ref().iter().enumerate() {

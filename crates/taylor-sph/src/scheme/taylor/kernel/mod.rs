@@ -118,6 +118,10 @@ where
     Dim<D>: Dimension<D>,
 {
     pub(super) dt: f64,
+    /// The horizon of [`crate::material::Model::stiff`]: where a point's
+    /// relaxation time is shorter, its source is integrated by backward Euler
+    /// ([`crate::scheme::SourceIntegration::horizon`]).
+    pub(super) horizon: f64,
     /// The models of the points: one, or one per zone.
     pub(super) material: &'a Z,
     pub(super) balance: &'a Balance<D>,

@@ -18,6 +18,25 @@ pub(super) fn dense(rest: &[u8], range: &Range<usize>) -> bool {
     2 * at_rest < range.len()
 }
 
+/// Whether a point of `range` with accumulated strain `kappa` is stiff over
+/// `horizon` (eq. I2): then a step's pass takes the branch to backward Euler
+/// at such points. Never where the horizon is 0, the explicit source.
+#[inline(always)]
+pub(super) fn any_stiff<const D: usize, Z: Models>(
+    models: Local<'_, Z>,
+    kappa: &[f64],
+    range: Range<usize>,
+    horizon: f64,
+) -> bool
+where
+    Dim<D>: Dimension<D>,
+{
+    (horizon > 0.0)
+        && range
+            .into_iter()
+            .any(|k| models.at(k).stiff::<D>(kappa[k], horizon))
+}
+
 /// The virtual points of a block at the half step, for the model pass.
 pub(super) struct HalfPoints<'a, const D: usize>
 where

@@ -2,7 +2,7 @@
 //! and the new state there.
 
 use super::finish::{clear_rates, outside};
-use super::model::{dense, new_state_model_dense, NewPoints};
+use super::model::{any_stiff, dense, new_state_model_dense, NewPoints};
 use super::slices::{
     at, gather_stress_and_velocity, grid, near_first, parts, reborrow, Gathered, Grid,
 };
@@ -286,21 +286,28 @@ fn full_step_pass<const D: usize, Z: Models, O>(
         failed: &mut *out.failed,
         rest: &mut scratch.rest[..nr],
     };
-    let setting = (
-        Local::reals(cx.material, reals.start),
-        cx.balance,
-        cx.dt,
-        range,
-    );
+    let models = Local::reals(cx.material, reals.start);
     let now = (
         &state.failed[reals.clone()],
         &state.kappa[reals.clone()],
         &state.damage[reals],
     );
-    if near {
-        full_step_inelastic::<D, Z, true>(setting, grads, stress_now, halves, now, out);
-    } else {
-        full_step_inelastic::<D, Z, false>(setting, grads, stress_now, halves, now, out);
+    let stiff = any_stiff::<D, Z>(models, now.1, range.clone(), cx.horizon);
+    let setting = (models, cx.balance, (cx.dt, cx.horizon), range);
+    let (g, h) = (grads, halves);
+    match (near, stiff) {
+        (true, false) => {
+            full_step_inelastic::<D, Z, true, false>(setting, g, stress_now, h, now, out)
+        }
+        (false, false) => {
+            full_step_inelastic::<D, Z, false, false>(setting, g, stress_now, h, now, out)
+        }
+        (true, true) => {
+            full_step_inelastic::<D, Z, true, true>(setting, g, stress_now, h, now, out)
+        }
+        (false, true) => {
+            full_step_inelastic::<D, Z, false, true>(setting, g, stress_now, h, now, out)
+        }
     }
 }
 
@@ -420,10 +427,13 @@ where
 /// every point as if at rest (D(κ) = 0, no failure), with the gradients
 /// `(∇v^{n+1/2}, ∇v^n)`, the interpolated half-step `(S, D, κ̇)` (and ∇v^n)
 /// read where `NEAR`, else all zero, and the state at t^n `(failed, κ, D)`;
-/// `out.rest` says which points are at rest.
+/// `out.rest` says which points are at rest. Where `STIFF`, a point stiff
+/// over `horizon` takes backward Euler from its elastic predictor
+/// σ^n + dt (1 - D^n) C : sym(∇v^{n+1/2}) instead (eq. I1), and the
+/// half-step rates are not read there.
 #[inline(always)]
-fn full_step_inelastic<const D: usize, Z: Models, const NEAR: bool>(
-    (models, balance, dt, range): (Local<'_, Z>, &Balance<D>, f64, Range<usize>),
+fn full_step_inelastic<const D: usize, Z: Models, const NEAR: bool, const STIFF: bool>(
+    (models, balance, (dt, horizon), range): (Local<'_, Z>, &Balance<D>, (f64, f64), Range<usize>),
     (grad_v_half, grad_v_now): (&Grid<'_, D>, &Grid<'_, D>),
     stress_now: PerStress<D, &[f64]>,
     (source_half, damage_half, kappa_rate_half): (PerStress<D, &[f64]>, &[f64], &[f64]),
@@ -434,31 +444,51 @@ fn full_step_inelastic<const D: usize, Z: Models, const NEAR: bool>(
 {
     for m in range {
         let sigma = Tensor::<D>::from_fn(|c| stress_now[c][m]);
-        let s_half = Tensor::<D>::from_fn(|c| if NEAR { source_half[c][m] } else { 0.0 });
-        let grad_now = if NEAR {
-            at(grad_v_now, m)
+        let model = models.at(m);
+        let (s, kappa) = if STIFF && model.stiff::<D>(kappa_now[m], horizon) {
+            let predictor = Point {
+                stress: Balance::<D>::full_step_stress(
+                    dt,
+                    &sigma,
+                    None,
+                    &balance.damaged(damage_now[m]),
+                    &at(grad_v_half, m),
+                ),
+                kappa: kappa_now[m],
+                damage: damage_now[m],
+            };
+            let relaxed = model.relax(&predictor, dt);
+            (relaxed.stress, relaxed.kappa)
         } else {
-            [[0.0; D]; D]
+            let s_half = Tensor::<D>::from_fn(|c| if NEAR { source_half[c][m] } else { 0.0 });
+            let grad_now = if NEAR {
+                at(grad_v_now, m)
+            } else {
+                [[0.0; D]; D]
+            };
+            let half = HalfStepTerms {
+                source: &s_half,
+                stiffness: &balance.damaged(if NEAR { damage_half[m] } else { 0.0 }),
+                grad_v: &grad_now,
+            };
+            let s = Balance::<D>::full_step_stress(
+                dt,
+                &sigma,
+                Some(half),
+                &balance.damaged(damage_now[m]),
+                &at(grad_v_half, m),
+            );
+            (
+                s,
+                kappa_now[m] + dt * if NEAR { kappa_rate_half[m] } else { 0.0 },
+            )
         };
-        let half = HalfStepTerms {
-            source: &s_half,
-            stiffness: &balance.damaged(if NEAR { damage_half[m] } else { 0.0 }),
-            grad_v: &grad_now,
-        };
-        let s = Balance::<D>::full_step_stress(
-            dt,
-            &sigma,
-            Some(half),
-            &balance.damaged(damage_now[m]),
-            &at(grad_v_half, m),
-        );
-        let kappa = kappa_now[m] + dt * if NEAR { kappa_rate_half[m] } else { 0.0 };
         let point = Point {
             stress: s,
             kappa,
             damage: damage_now[m],
         };
-        out.rest[m] = u8::from(!failed_now[m] & models.at(m).at_rest(&point));
+        out.rest[m] = u8::from(!failed_now[m] & model.at_rest(&point));
         for (c, s) in s.as_ref().iter().enumerate() {
             out.stress[c][m] = *s;
         }

@@ -31,10 +31,15 @@ pub(super) fn any_stiff<const D: usize, Z: Models>(
 where
     Dim<D>: Dimension<D>,
 {
-    (horizon > 0.0)
-        && range
-            .into_iter()
-            .any(|k| models.at(k).stiff::<D>(kappa[k], horizon))
+    if horizon == 0.0 {
+        return false;
+    }
+    let kappa = &kappa[range.clone()];
+    let models = models.from(range.start);
+    // A fold with `|`, not `any`: no early exit, so that the loop vectorises.
+    (0..kappa.len()).fold(false, |stiff, k| {
+        stiff | models.at(k).stiff::<D>(kappa[k], horizon)
+    })
 }
 
 /// The virtual points of a block at the half step, for the model pass.

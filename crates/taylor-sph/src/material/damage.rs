@@ -122,6 +122,21 @@ impl ViscoplasticDamage {
     }
 }
 
+/// The effective stress σ~ = σ / (1 - D) of a point of damage D < 1 (eq. 11);
+/// σ itself where D = 0 (σ / 1 is σ: an undamaged point needs no division).
+#[inline(always)]
+pub(super) fn effective_stress<const D: usize>(stress: &Tensor<D>, damage: f64) -> Tensor<D>
+where
+    Dim<D>: Dimension<D>,
+{
+    if damage == 0.0 {
+        *stress
+    } else {
+        let intact = 1.0 - damage;
+        Tensor::<D>::from_fn(|c| stress[c] / intact)
+    }
+}
+
 impl Flow for ViscoplasticDamage {
     fn exponent(&self) -> f64 {
         self.viscoplastic.exponent
@@ -141,12 +156,7 @@ impl Flow for ViscoplasticDamage {
         } = *point;
         let f0 = self.viscoplastic.current_yield(kappa);
         let intact = 1.0 - damage;
-        // σ / 1 is σ: an undamaged point needs no division.
-        let effective = if damage == 0.0 {
-            stress
-        } else {
-            Tensor::<D>::from_fn(|c| stress[c] / intact)
-        };
+        let effective = effective_stress(&stress, damage);
         let (flows, kappa_rate, plastic) = self.viscoplastic.flow::<D, LINEAR>(&effective, f0);
         let slope = if kappa >= self.damage_threshold {
             self.damage_alpha

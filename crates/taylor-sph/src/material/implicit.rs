@@ -16,6 +16,7 @@
 //! equation in Δκ remains (eq. I1 of `docs/theory.md`). It holds for any
 //! h γ: the rate-independent return of J2 plasticity is its limit γ → ∞.
 
+use super::damage::effective_stress;
 use super::{Perzyna, Point, ViscoplasticDamage};
 use crate::dimension::{Components, Dim, Dimension, Tensor};
 
@@ -193,11 +194,7 @@ impl ViscoplasticDamage {
         if intact <= 0.0 {
             return *predictor;
         }
-        let effective = if damage == 0.0 {
-            stress
-        } else {
-            Tensor::<D>::from_fn(|c| stress[c] / intact)
-        };
+        let effective = effective_stress(&stress, damage);
         let (effective, kappa) = self.viscoplastic.backward_euler(&effective, kappa, h);
         let damage = self.damage(kappa).max(damage).min(1.0);
         let intact = 1.0 - damage;

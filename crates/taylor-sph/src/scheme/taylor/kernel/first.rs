@@ -290,8 +290,14 @@ fn half_step_inelastic<const D: usize, Z: Models, const NEAR: bool, const STIFF:
                 &balance.damaged(d),
                 &f.grad_v(k),
             );
-            let rate = if NEAR { half_dt * kappa_rate[k] } else { 0.0 };
-            (s, if NEAR { kappa[k] + rate } else { kappa[k] })
+            (
+                s,
+                if NEAR {
+                    kappa[k] + half_dt * kappa_rate[k]
+                } else {
+                    kappa[k]
+                },
+            )
         };
         let v = balance.velocity(half_dt, &f.velocity(k), &f.div_stress(k));
         kappa[k] = kappa_half;

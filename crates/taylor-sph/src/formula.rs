@@ -19,11 +19,18 @@ literal_matcher_from_pattern!(Decimal, r"^(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?");
 type Expression = FlatEx<f64, FloatOpsFactory<f64>, Decimal>;
 
 /// A parsed formula and its text.
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct Formula {
     text: String,
     /// Boxed: a parsed expression is large, and most values are numbers.
     expression: Box<Expression>,
+}
+
+impl std::fmt::Debug for Formula {
+    /// `Formula("text")`: the text determines the expression.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_tuple("Formula").field(&self.text).finish()
+    }
 }
 
 impl PartialEq for Formula {

@@ -34,7 +34,9 @@ pub mod state;
 
 pub use records::{EdgeLoads, Errors, Event, Records, Sample, Snapshot};
 pub use scenario::{InputError, MemoryNeed, Plan, Scenario};
-pub use simulation::{Checks, MemoryLimit, RunError, RunFailure, Setup, Simulation};
+pub use simulation::{
+    Checkpoint, CheckpointError, Checks, MemoryLimit, RunError, RunFailure, Setup, Simulation,
+};
 
 /// The README's library example, compiled and run by `cargo test`.
 #[cfg(doctest)]

@@ -211,19 +211,19 @@ pub struct Recorder<const D: usize>
 where
     Dim<D>: Dimension<D>,
 {
-    records: Records<D>,
-    meter: EnergyMeter<D>,
+    pub(crate) records: Records<D>,
+    pub(crate) meter: EnergyMeter<D>,
     material: Material,
     /// The real particles of the probes.
-    probes: Vec<usize>,
+    pub(crate) probes: Vec<usize>,
     /// The snapshots asked for: (time, first step at or after it), by step.
-    pending: Vec<(f64, u64)>,
-    next_snapshot: usize,
+    pub(crate) pending: Vec<(f64, u64)>,
+    pub(crate) next_snapshot: usize,
     /// Where the real particles are.
     positions: Vec<[f64; D]>,
     /// The regions whose loads are recorded, and their mean velocities at the
     /// last state recorded.
-    edges: (Vec<Region<D>>, Vec<[f64; D]>),
+    pub(crate) edges: (Vec<Region<D>>, Vec<[f64; D]>),
 }
 
 impl<const D: usize> Recorder<D>

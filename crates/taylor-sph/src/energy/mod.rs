@@ -24,12 +24,12 @@ use crate::material::{Material, Model, Zones};
 use crate::scheme::{BlockView, Failed, Observer, BLOCK, PARALLEL_MIN};
 use crate::state::State;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
 /// The energies (J per unit of the dimensions left out: J/m² in a bar) at the
 /// end of a run.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct EnergyAccount {
     /// Kinetic energy, ∫ ρ |v|² / 2.
     pub kinetic: f64,
@@ -58,10 +58,11 @@ where
     trapezoid: Option<f64>,
     /// The boundaries, whose power is counted.
     regions: Vec<Region<D>>,
-    account: EnergyAccount,
-    power: f64,
+    pub(crate) account: EnergyAccount,
+    /// The power through the boundaries at the last state measured.
+    pub(crate) power: f64,
     /// The totals of the last state measured.
-    last: Totals,
+    pub(crate) last: Totals,
     /// The zones of the material, whose points dissipate by their own model.
     zones: Option<Arc<Zones>>,
 }

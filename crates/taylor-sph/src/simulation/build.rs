@@ -118,6 +118,8 @@ impl Simulation<1> {
             probes,
             snapshots: s.output.snapshots.clone(),
             exact,
+            fingerprint: format!("{s:?}").into(),
+            recorder: None,
         })
     }
 }

@@ -101,6 +101,8 @@ impl Simulation<2> {
             probes,
             snapshots: s.output.snapshots.clone(),
             exact: UniaxialStrainExact::of(s).map(|e| Arc::new(e) as Arc<dyn Exact<2>>),
+            fingerprint: format!("{s:?}").into(),
+            recorder: None,
         })
     }
 }

@@ -3,9 +3,11 @@
 
 mod build;
 mod build_plane;
+mod checkpoint;
 mod setup;
 
 pub use build::{Checks, MemoryLimit};
+pub use checkpoint::{Checkpoint, CheckpointError, FORMAT, VERSION};
 pub use setup::Setup;
 
 use crate::boundary::Region;
@@ -69,6 +71,13 @@ where
     probes: Vec<usize>,
     snapshots: Vec<f64>,
     exact: Option<Arc<dyn Exact<D>>>,
+    /// The scenario it was built from, as `{:?}` writes it: exact (shortest
+    /// round-trip floats) and complete, so that a checkpoint can tell whether
+    /// it was written by a run of the same scenario.
+    fingerprint: Arc<str>,
+    /// The records of the run so far: started by the first run from the state
+    /// then current, kept across runs that stop early.
+    recorder: Option<Box<Recorder<D>>>,
 }
 
 impl<const D: usize> Simulation<D>
@@ -189,12 +198,70 @@ where
     }
 
     /// The loop of [`Simulation::run_until`]: after every step the recorder
-    /// takes the records of the new state.
+    /// takes the records of the new state. A run that stopped early keeps its
+    /// recorder, and the next run goes on with it: a run stopped and run again
+    /// records what one run would have.
     fn run_steps(
         &mut self,
         mut progress: impl FnMut(u64, u64) -> ControlFlow<()>,
     ) -> Result<Records<D>, RunFailure<D>> {
         let (dt, steps) = (self.plan.dt, self.plan.steps);
+        let mut recorder = match self.recorder.take() {
+            Some(recorder) => recorder,
+            None => {
+                let mut recorder = Box::new(self.new_recorder_at(&self.state));
+                self.record(&mut recorder);
+                recorder
+            }
+        };
+        loop {
+            if self.state.step >= steps {
+                return Ok(recorder.into_records());
+            }
+            let observer = recorder.observer();
+            let (info, totals) = match self.scheme.step_observed(&mut self.state, &observer) {
+                Ok(step) => step,
+                Err(error) => {
+                    let records = Box::new(recorder.records().clone());
+                    self.recorder = Some(recorder);
+                    return Err(RunFailure {
+                        error: error.into(),
+                        records,
+                    });
+                }
+            };
+            recorder.step(&self.state, dt, &info.failed, totals);
+            self.record(&mut recorder);
+            if progress(self.state.step, steps).is_break() {
+                let records = Box::new(recorder.records().clone());
+                self.recorder = Some(recorder);
+                return Err(RunFailure {
+                    error: RunError::Interrupted {
+                        step: self.state.step,
+                        steps,
+                        time: self.state.time,
+                    },
+                    records,
+                });
+            }
+        }
+    }
+
+    /// The records of the run so far, if one has started and not completed.
+    pub fn records(&self) -> Option<&Records<D>> {
+        self.recorder.as_deref().map(Recorder::records)
+    }
+
+    /// Records the current state.
+    fn record(&self, recorder: &mut Recorder<D>) {
+        let (body, exact) = (&self.body, self.exact.as_deref());
+        recorder.record(&self.state, |state| exact.map(|e| errors(body, e, state)));
+    }
+
+    /// A recorder of this simulation's probes, snapshots, energy account and
+    /// edge loads, its account started from `state`.
+    fn new_recorder_at(&self, state: &State<D>) -> Recorder<D> {
+        let dt = self.plan.dt;
         let pending = self
             .snapshots
             .iter()
@@ -202,12 +269,12 @@ where
             .collect();
         let mut meter = EnergyMeter::new(
             &self.material,
-            &self.state,
+            state,
             self.body.weights.clone(),
             self.regions.clone(),
         );
         if let Some(zones) = self.scheme.problem().zones.clone() {
-            meter = meter.with_zones(&self.material, &self.state, zones);
+            meter = meter.with_zones(&self.material, state, zones);
         }
         // The loads of a body's `[[boundary]]` entries (a bar's ends are `left`, `right`).
         let entries = self
@@ -216,41 +283,13 @@ where
             .filter(|r| r.key.starts_with("boundary["))
             .cloned()
             .collect();
-        let mut recorder = Recorder::new(
+        Recorder::new(
             self.material.clone(),
             meter,
             (self.probes.clone(), pending),
             self.body.real.positions.clone(),
         )
-        .with_edges(entries);
-        loop {
-            let (body, exact) = (&self.body, self.exact.as_deref());
-            recorder.record(&self.state, |state| exact.map(|e| errors(body, e, state)));
-            if self.state.step >= steps {
-                return Ok(recorder.into_records());
-            }
-            let observer = recorder.observer();
-            let (info, totals) = match self.scheme.step_observed(&mut self.state, &observer) {
-                Ok(step) => step,
-                Err(error) => {
-                    return Err(RunFailure {
-                        error: error.into(),
-                        records: Box::new(recorder.into_records()),
-                    })
-                }
-            };
-            recorder.step(&self.state, dt, &info.failed, totals);
-            if progress(self.state.step, steps).is_break() {
-                return Err(RunFailure {
-                    error: RunError::Interrupted {
-                        step: self.state.step,
-                        steps,
-                        time: self.state.time,
-                    },
-                    records: Box::new(recorder.into_records()),
-                });
-            }
-        }
+        .with_edges(entries)
     }
 }
 

@@ -1,5 +1,6 @@
 //! Verification of the Taylor-SPH bar against exact solutions.
 
+mod checkpoint;
 mod convergence;
 mod determinism;
 mod energy;

@@ -449,8 +449,8 @@ where
         let entries = recorder.edges.0.len();
         let edge_row = 1 + 2 * entries * D;
         let event = |e: &Option<Vec<f64>>| e.as_ref().is_none_or(|v| v.len() == D + 2);
-        let fits = (probes == 0 && saved.probes.is_empty()
-            || probes > 0 && saved.probes.len() % probes == 0)
+        // (A multiple of 0 is 0: no probes, no probe records.)
+        let fits = saved.probes.len().is_multiple_of(probes)
             && saved.snapshots.len() as u64 == saved.next_snapshot
             && saved.snapshots.len() <= recorder.pending.len()
             && saved.snapshots.iter().all(|s| s.samples.len() == n * width)

@@ -70,6 +70,16 @@ pub enum Command {
     ///
     /// Example: tsph run scenarios/stability_bar.toml --out results/stability --plot
     Run(RunArgs),
+    /// Continue a stopped run from the last good checkpoint in its directory.
+    ///
+    /// A run writes checkpoints with --checkpoint-every, and one when Ctrl-C
+    /// stops it. The resumed run reads the directory's scenario.toml (refused
+    /// if it was edited since), goes on from the checkpoint's step and writes
+    /// the run's results, equal to the bit to those of a run never stopped
+    /// (summary.json's wall time aside); the checkpoints are then removed.
+    ///
+    /// Example: tsph resume results/stability
+    Resume(ResumeArgs),
     /// Run the cartesian product of varied keys in parallel and tabulate the errors.
     ///
     /// Writes sweep.csv (one row per run: the varied values, status, dx, dt, C,
@@ -170,6 +180,26 @@ pub struct RunArgs {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Write a checkpoint every N steps (500) or every so long (30s, 10m,
+    /// 2h) into the output directory, the last two kept; `tsph resume`
+    /// continues from the last. Ctrl-C writes one whatever this says.
+    #[arg(long, value_name = "N|DURATION", value_parser = crate::checkpoints::parse_cadence)]
+    pub checkpoint_every: Option<crate::checkpoints::Cadence>,
+}
+
+#[derive(Debug, Args)]
+pub struct ResumeArgs {
+    /// The output directory of a `tsph run` that was stopped.
+    pub dir: PathBuf,
+    /// Also draw the figures of `tsph plot` into the directory.
+    #[arg(long)]
+    pub plot: bool,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Write checkpoints this often from now on (default: as the run did).
+    #[arg(long, value_name = "N|DURATION", value_parser = crate::checkpoints::parse_cadence)]
+    pub checkpoint_every: Option<crate::checkpoints::Cadence>,
 }
 
 #[derive(Debug, Args)]
@@ -288,6 +318,7 @@ pub fn run() -> anyhow::Result<()> {
     match cli.command {
         Command::Check(args) => crate::check::check(args),
         Command::Run(args) => crate::run::run(args),
+        Command::Resume(args) => crate::resume::resume(args),
         Command::Sweep(args) => crate::sweep::sweep(args),
         Command::Compare(args) => crate::compare::compare(args),
         Command::Paper(args) => crate::paper::paper(args),

@@ -14,6 +14,7 @@ macro_rules! say {
 mod bar;
 mod bench;
 mod check;
+mod checkpoints;
 mod cli;
 mod colour_map;
 mod compare;
@@ -27,6 +28,7 @@ mod plane;
 mod plane_figures;
 mod plot;
 mod progress;
+mod resume;
 mod run;
 mod runner;
 mod scenario_file;

@@ -55,6 +55,35 @@ impl OutputDir {
     /// Writes `name` whole: into a temporary file beside it, then renamed.
     pub fn write(&self, name: &str, bytes: &[u8]) -> anyhow::Result<()> {
         let target = self.path.join(name);
+        self.written(name, bytes)?
+            .persist(&target)
+            .with_context(|| format!("cannot write {}", target.display()))?;
+        Ok(())
+    }
+
+    /// Writes `name` whole as [`OutputDir::write`] does, the file it replaces
+    /// kept as `previous` (renamed there just before): at every moment the
+    /// directory holds the last whole file under one of the two names.
+    pub fn write_keeping(&self, name: &str, previous: &str, bytes: &[u8]) -> anyhow::Result<()> {
+        let (target, kept) = (self.path.join(name), self.path.join(previous));
+        let tmp = self.written(name, bytes)?;
+        if target.exists() {
+            std::fs::rename(&target, &kept)
+                .with_context(|| format!("cannot rename {} to {previous}", target.display()))?;
+        }
+        tmp.persist(&target)
+            .with_context(|| format!("cannot write {}", target.display()))?;
+        // The renames themselves reach the disk (a crash of the machine, not only of the run).
+        #[cfg(unix)]
+        std::fs::File::open(&self.path)
+            .and_then(|dir| dir.sync_all())
+            .with_context(|| format!("cannot sync {}", self.path.display()))?;
+        Ok(())
+    }
+
+    /// `bytes` in a temporary file beside `name`, on the disk.
+    fn written(&self, name: &str, bytes: &[u8]) -> anyhow::Result<tempfile::NamedTempFile> {
+        let target = self.path.join(name);
         let prefix = format!(".{name}.");
         let mut builder = tempfile::Builder::new();
         builder.prefix(&prefix);
@@ -70,8 +99,28 @@ impl OutputDir {
         tmp.write_all(bytes)
             .and_then(|_| tmp.as_file().sync_all())
             .with_context(|| format!("cannot write {}", target.display()))?;
-        tmp.persist(&target)
-            .with_context(|| format!("cannot write {}", target.display()))?;
+        Ok(tmp)
+    }
+
+    /// Removes the temporary files of `names` that a process killed while it
+    /// wrote them left behind (`.{name}.*`).
+    pub fn remove_temporaries(&self, names: &[&str]) -> anyhow::Result<()> {
+        let entries = std::fs::read_dir(&self.path)
+            .with_context(|| format!("cannot read {}", self.path.display()))?;
+        for entry in entries {
+            let path = entry?.path();
+            let stray = path.file_name().and_then(|n| n.to_str()).is_some_and(|n| {
+                names.iter().any(|name| {
+                    n.strip_prefix('.')
+                        .and_then(|n| n.strip_prefix(name))
+                        .is_some_and(|n| n.starts_with('.'))
+                })
+            });
+            if stray && path.is_file() {
+                std::fs::remove_file(&path)
+                    .with_context(|| format!("cannot remove {}", path.display()))?;
+            }
+        }
         Ok(())
     }
 

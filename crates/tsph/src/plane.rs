@@ -2,9 +2,10 @@
 //! snapshots as VTK files (`snapshots/*.vtu` and `snapshots.pvd`), and
 //! `summary.json`, each written whole.
 
+use crate::checkpoints::{Checkpointer, Note};
 use crate::cli::{RunArgs, RunFailed};
 use crate::output::OutputDir;
-use crate::run::{failure, run_with_progress};
+use crate::run::{failure, run_with_progress, start};
 use crate::scenario_file::ScenarioFile;
 use serde::Serialize;
 use taylor_sph::energy::EnergyAccount;
@@ -18,7 +19,7 @@ pub const COLUMNS: [&str; 14] = [
 
 /// The files a run of a body writes besides `snapshots/`; a failed run
 /// writes `last_state.csv` too.
-const RESULT_FILES: [&str; 7] = [
+pub const RESULT_FILES: [&str; 7] = [
     "probes.csv",
     "edges.csv",
     "snapshots.csv",
@@ -207,16 +208,29 @@ fn write_vtk(
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let (file, sim) = ScenarioFile::load_plane(&args.scenario)?;
     let out = OutputDir::prepare(&args.output.out, args.output.force)?;
-    let outcome = run_with_progress(sim, args.quiet);
+    let note = start(&out, &file, &args, &RESULT_FILES)?;
+    complete(file, sim, &out, note, (args.quiet, args.plot))
+}
+
+/// Runs the body `sim` of `file` to its end, with the checkpoints of
+/// `note`, and writes its results into `out` (with the figures if `plot`,
+/// no progress bar if `quiet`); the checkpoints are removed once the
+/// results are whole.
+pub fn complete(
+    file: ScenarioFile<PlaneScenario>,
+    sim: Simulation<2>,
+    out: &OutputDir,
+    note: Note,
+    (quiet, plot): (bool, bool),
+) -> anyhow::Result<()> {
+    let mut checkpoints = Checkpointer::new(out, note, sim.state().step);
+    let outcome = run_with_progress(sim, quiet, &mut checkpoints, &file.path)?;
     let (sim, records) = (&outcome.sim, &outcome.records);
-    let failure = failure(&file.path, &outcome)?;
+    let failure = failure(&outcome);
     let s = &file.scenario;
-    for name in RESULT_FILES {
-        out.remove_stale(name)?;
-    }
     // The lattice as the simulation built it, for the cells of the VTK files.
     let (_, lattice) = s.lattice()?;
-    let files = write_vtk(&out, &records.snapshots, &lattice.cells)?;
+    let files = write_vtk(out, &records.snapshots, &lattice.cells)?;
     let mut summary = PlaneSummary::new(s, sim, records, &files);
     summary.wall_seconds = outcome.wall_seconds;
     summary.probes = s
@@ -234,7 +248,6 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
             }
         })
         .collect();
-    out.write("scenario.toml", file.text.as_bytes())?;
     out.write("probes.csv", &samples_csv(&records.probes)?)?;
     if !records.edge_keys.is_empty() {
         out.write("edges.csv", &edges_csv(records)?)?;
@@ -256,7 +269,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let mut json = serde_json::to_vec_pretty(&summary)?;
     json.push(b'\n');
     out.write("summary.json", &json)?;
-    if args.plot {
+    checkpoints.remove()?;
+    if plot {
         let name = s.name.as_deref().unwrap_or("run");
         crate::plane_figures::plot_body(out.path(), name, &Default::default())?;
     }
@@ -265,7 +279,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         Some(error) => Err(RunFailed(format!(
             "{}: {error}; the last finite state is in {}",
             file.path,
-            args.output.out.join("last_state.csv").display()
+            out.path().join("last_state.csv").display()
         ))
         .into()),
     }

@@ -1,5 +1,7 @@
-//! `tsph run`: one scenario, its results written whole into a directory.
+//! `tsph run`: one scenario, its results written whole into a directory,
+//! with checkpoints on the way.
 
+use crate::checkpoints::{self, Checkpointer, Note};
 use crate::cli::{Interrupted, RunArgs, RunFailed};
 use crate::export::{samples_csv, snapshots_csv, ProbeSummary, Summary};
 use crate::output::OutputDir;
@@ -7,9 +9,10 @@ use crate::progress::{catch_interrupts, interrupted, Progress};
 use crate::runner::{End, Outcome};
 use crate::scenario_file::ScenarioFile;
 use std::ops::ControlFlow;
+use std::time::Instant;
 use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::scheme::SchemeError;
-use taylor_sph::Simulation;
+use taylor_sph::{RunError, Simulation};
 
 /// The files a run writes; a failed run writes `last_state.csv` too.
 pub const RESULT_FILES: [&str; 5] = [
@@ -26,9 +29,49 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     }
     let (file, sim) = ScenarioFile::load(&args.scenario)?;
     let out = OutputDir::prepare(&args.output.out, args.output.force)?;
-    let outcome = run_with_progress(sim, args.quiet);
+    let note = start(&out, &file, &args, &RESULT_FILES)?;
+    complete(file, sim, &out, note, (args.quiet, args.plot))
+}
+
+/// Starts a run of `file` in `out`: removes the `results` and checkpoints
+/// of an earlier run (and their temporary files), writes `scenario.toml`; returns the note of the run's
+/// checkpoints.
+pub fn start<S>(
+    out: &OutputDir,
+    file: &ScenarioFile<S>,
+    args: &RunArgs,
+    results: &[&str],
+) -> anyhow::Result<Note> {
+    let checkpoints = [checkpoints::LATEST, checkpoints::PREVIOUS];
+    for name in results.iter().chain(&checkpoints) {
+        out.remove_stale(name)?;
+    }
+    out.remove_temporaries(&[results, &checkpoints].concat())?;
+    out.write("scenario.toml", file.text.as_bytes())?;
+    Ok(Note {
+        scenario_path: file.path.clone(),
+        scenario: file.text.clone(),
+        allow_unstable: args.scenario.allow_unstable,
+        every: args.checkpoint_every,
+        wall_seconds: 0.0,
+    })
+}
+
+/// Runs the bar `sim` of `file` to its end, with the checkpoints of `note`,
+/// and writes its results into `out` (with the figures if `plot`, no
+/// progress bar if `quiet`); the checkpoints are removed once the results
+/// are whole.
+pub fn complete(
+    file: ScenarioFile,
+    sim: Simulation<1>,
+    out: &OutputDir,
+    note: Note,
+    (quiet, plot): (bool, bool),
+) -> anyhow::Result<()> {
+    let mut checkpoints = Checkpointer::new(out, note, sim.state().step);
+    let outcome = run_with_progress(sim, quiet, &mut checkpoints, &file.path)?;
     let (sim, records) = (&outcome.sim, &outcome.records);
-    let failure = failure(&file.path, &outcome)?;
+    let failure = failure(&outcome);
     let mut summary = Summary::new(&file.scenario, sim.plan(), records);
     summary.wall_seconds = outcome.wall_seconds;
     summary.probes = file
@@ -43,10 +86,6 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
             particle: i,
         })
         .collect();
-    for name in RESULT_FILES {
-        out.remove_stale(name)?;
-    }
-    out.write("scenario.toml", file.text.as_bytes())?;
     out.write("probes.csv", &samples_csv(&records.probes)?)?;
     out.write("snapshots.csv", &snapshots_csv(&records.snapshots)?)?;
     if let Some(error) = &failure {
@@ -61,7 +100,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         )?;
     }
     out.write("summary.json", &summary.to_json()?)?;
-    if args.plot {
+    checkpoints.remove()?;
+    if plot {
         crate::figures::plot_run(out.path())?;
     }
     match failure {
@@ -69,54 +109,80 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         Some(error) => Err(RunFailed(format!(
             "{}: {error}; the last finite state is in {}",
             file.path,
-            args.output.out.join("last_state.csv").display()
+            out.path().join("last_state.csv").display()
         ))
         .into()),
     }
 }
 
-/// Runs `sim` to its end with a progress bar (none if `quiet`); Ctrl-C stops
-/// it after a whole step.
-pub fn run_with_progress<const D: usize>(sim: Simulation<D>, quiet: bool) -> Outcome<D>
+/// Runs `sim` to its end with a progress bar (none if `quiet`), writing the
+/// checkpoints that `checkpoints` says are due. Ctrl-C stops it after a
+/// whole step: a checkpoint is written, and the error says how to resume
+/// (exit code 130).
+pub fn run_with_progress<const D: usize>(
+    mut sim: Simulation<D>,
+    quiet: bool,
+    checkpoints: &mut Checkpointer,
+    path: &str,
+) -> anyhow::Result<Outcome<D>>
 where
     Dim<D>: Dimension<D>,
 {
     catch_interrupts();
-    let mut progress = Progress::new(sim.plan().steps, "steps", quiet);
-    let outcome = crate::runner::run(sim, |step, _| {
-        progress.set(step);
-        if interrupted() {
-            ControlFlow::Break(())
-        } else {
-            ControlFlow::Continue(())
-        }
-    });
-    progress.finish();
-    outcome
+    let steps = sim.plan().steps;
+    let mut progress = Progress::new(steps, "steps", quiet);
+    progress.set(sim.state().step);
+    let start = Instant::now();
+    loop {
+        let result = sim.run_until(|step, steps| {
+            progress.set(step);
+            if interrupted() || checkpoints.due(step, steps) {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        });
+        let wall_seconds = checkpoints.wall_before() + start.elapsed().as_secs_f64();
+        let (records, end) = match result {
+            Ok(records) => (records, End::Completed),
+            Err(f) => match f.error {
+                RunError::Diverged(e) => (*f.records, End::Diverged(e)),
+                RunError::Interrupted { .. } => {
+                    let written = checkpoints.write(&sim, wall_seconds)?;
+                    if interrupted() {
+                        progress.finish();
+                        let state = sim.state();
+                        let dir = written.parent().unwrap_or(&written);
+                        return Err(Interrupted(format!(
+                            "{path}: interrupted at step {} of {steps} (t = {:.6e} s); the run so far is in {}: continue it with `tsph resume {}`",
+                            state.step,
+                            state.time,
+                            written.display(),
+                            dir.display()
+                        ))
+                        .into());
+                    }
+                    continue;
+                }
+            },
+        };
+        progress.finish();
+        return Ok(Outcome {
+            sim,
+            records,
+            end,
+            wall_seconds,
+        });
+    }
 }
 
-/// How the run of the scenario at `path` ended: `None` if it completed, the
-/// divergence if it diverged; an interrupted run is an error, and nothing is
-/// written.
-pub fn failure<'a, const D: usize>(
-    path: &str,
-    outcome: &'a Outcome<D>,
-) -> anyhow::Result<Option<&'a SchemeError>>
+/// How a run ended: `None` if it completed, the divergence if it diverged.
+pub fn failure<const D: usize>(outcome: &Outcome<D>) -> Option<&SchemeError>
 where
     Dim<D>: Dimension<D>,
 {
     match &outcome.end {
-        End::Completed => Ok(None),
-        End::Interrupted => {
-            let state = outcome.sim.state();
-            Err(Interrupted(format!(
-                "{path}: interrupted at step {} of {} (t = {:.6e} s); nothing was written",
-                state.step,
-                outcome.sim.plan().steps,
-                state.time
-            ))
-            .into())
-        }
-        End::Diverged(error) => Ok(Some(error)),
+        End::Diverged(error) => Some(error),
+        End::Completed | End::Interrupted => None,
     }
 }

@@ -353,3 +353,152 @@ mod tests {
         assert!(line("bar.missing").starts_with("1:") || line("bar.missing").starts_with("2:"));
     }
 }
+
+#[cfg(test)]
+mod fuzz {
+    //! The scenario reader in process under mutated and random input: every
+    //! shipped scenario with bytes changed, cut, lines repeated or random text
+    //! inserted, and random bytes, read as the commands read a file (parse, place
+    //! the error at its line and key, validate, check the memory; nothing is
+    //! built). Nothing may panic. `TSPH_FUZZ_CASES` sets the cases (default
+    //! 256) for a longer run by hand (docs/reliability.md).
+    use super::*;
+    use proptest::prelude::*;
+    use taylor_sph::scenario::Stability;
+
+    fn cases() -> u32 {
+        std::env::var("TSPH_FUZZ_CASES")
+            .ok()
+            .and_then(|c| c.parse().ok())
+            .unwrap_or(256)
+    }
+
+    fn shipped() -> Vec<String> {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+        let mut names: Vec<_> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        names.sort();
+        names
+            .iter()
+            .map(|p| std::fs::read_to_string(p).unwrap())
+            .collect()
+    }
+
+    /// `text` read as a command reads a scenario file: a message or a plan.
+    fn read(text: &str) -> String {
+        let plane = text
+            .parse::<toml_edit::DocumentMut>()
+            .is_ok_and(|doc| doc.contains_key("body"));
+        fn place<S: DeserializeOwned + Serialize + Clone>(
+            text: &str,
+            scenario: S,
+            e: &InputError,
+        ) -> String {
+            let file = ScenarioFile {
+                path: "fuzz.toml".into(),
+                text: text.to_string(),
+                scenario,
+            };
+            file.place(e).0
+        }
+        let memory = 24.0 * 2f64.powi(30);
+        if plane {
+            match toml::from_str::<PlaneScenario>(text) {
+                Err(e) => parse_error("fuzz.toml", text, &e).0,
+                Ok(s) => match s
+                    .plan(Stability::Enforce)
+                    .and_then(|plan| s.check_memory(&plan, memory, 1).map(|_| plan))
+                {
+                    Ok(plan) => format!("{} steps", plan.steps),
+                    Err(e) => place(text, s, &e),
+                },
+            }
+        } else {
+            match toml::from_str::<Scenario>(text) {
+                Err(e) => parse_error("fuzz.toml", text, &e).0,
+                Ok(s) => match s
+                    .plan(Stability::Enforce)
+                    .and_then(|plan| s.check_memory(&plan, memory, 1).map(|_| plan))
+                {
+                    Ok(plan) => format!("{} steps", plan.steps),
+                    Err(e) => place(text, s, &e),
+                },
+            }
+        }
+    }
+
+    /// One change to a text, at fractions of its length.
+    #[derive(Debug, Clone)]
+    enum Change {
+        Byte(f64, u8),
+        Cut(f64, f64),
+        RepeatLine(f64),
+        Insert(f64, String),
+    }
+
+    fn change() -> impl Strategy<Value = Change> {
+        prop_oneof![
+            (0.0..1.0f64, any::<u8>()).prop_map(|(at, b)| Change::Byte(at, b)),
+            (0.0..1.0f64, 0.0..0.2f64).prop_map(|(at, len)| Change::Cut(at, len)),
+            (0.0..1.0f64).prop_map(Change::RepeatLine),
+            (0.0..1.0f64, "[ -~\n]{0,12}").prop_map(|(at, s)| Change::Insert(at, s)),
+        ]
+    }
+
+    fn apply(text: &str, change: &Change) -> Vec<u8> {
+        let mut bytes = text.as_bytes().to_vec();
+        let at = |f: f64, len: usize| ((len as f64) * f) as usize;
+        if text.is_empty() {
+            return bytes;
+        }
+        match change {
+            Change::Byte(f, b) => {
+                let i = at(*f, bytes.len()).min(bytes.len() - 1);
+                bytes[i] = *b;
+            }
+            Change::Cut(f, len) => {
+                let i = at(*f, bytes.len());
+                let j = (i + at(*len, bytes.len())).min(bytes.len());
+                bytes.drain(i..j);
+            }
+            Change::RepeatLine(f) => {
+                let lines: Vec<&str> = text.lines().collect();
+                let k = at(*f, lines.len()).min(lines.len() - 1);
+                let mut out = lines[..=k].join("\n");
+                out.push('\n');
+                out.push_str(&lines[k..].join("\n"));
+                bytes = out.into_bytes();
+            }
+            Change::Insert(f, s) => {
+                let i = at(*f, bytes.len());
+                bytes.splice(i..i, s.bytes());
+            }
+        }
+        bytes
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(cases()))]
+
+        #[test]
+        fn mutated_scenarios_are_read_without_panicking(
+            which in 0usize..64,
+            changes in proptest::collection::vec(change(), 1..4),
+        ) {
+            let texts = shipped();
+            let mut text = texts[which % texts.len()].clone();
+            for c in &changes {
+                // A change that breaks UTF-8 is a file the reader refuses before TOML.
+                text = String::from_utf8_lossy(&apply(&text, c)).into_owned();
+            }
+            prop_assert!(!read(&text).is_empty());
+        }
+
+        #[test]
+        fn random_text_is_read_without_panicking(text in "[ -~\n]{0,200}") {
+            prop_assert!(!read(&text).is_empty());
+        }
+    }
+}

@@ -571,7 +571,7 @@ where
 #[cfg(test)]
 mod tests {
     //! The reader under bodies that pass the checksum: random bytes, and a good
-    //! body with bytes changed, the checksum made to match. Nothing panics and
+    //! body with bytes changed or cut, the checksum made to match. Nothing panics and
     //! nothing allocates beyond what the bytes hold (serde's preallocation is
     //! bounded; a length past the end fails to read).
     use super::*;
@@ -614,6 +614,15 @@ mod tests {
         static GOOD: (Simulation<1>, Vec<u8>) = (simulation(), good_body());
     }
 
+    /// The cases of each property: `TSPH_FUZZ_CASES`, or 300 (a longer run by
+    /// hand, docs/reliability.md).
+    fn cases() -> u32 {
+        std::env::var("TSPH_FUZZ_CASES")
+            .ok()
+            .and_then(|c| c.parse().ok())
+            .unwrap_or(300)
+    }
+
     #[test]
     fn a_sealed_good_body_restores() {
         GOOD.with(|(sim, body)| {
@@ -624,7 +633,7 @@ mod tests {
     }
 
     proptest! {
-        #![proptest_config(ProptestConfig::with_cases(300))]
+        #![proptest_config(ProptestConfig::with_cases(cases()))]
 
         #[test]
         fn random_bodies_do_not_panic(body in proptest::collection::vec(any::<u8>(), 0..4096)) {

@@ -230,48 +230,6 @@ fn no_progress_bar_is_drawn_when_stderr_is_not_a_terminal() {
         .stderr(predicates::str::is_empty());
 }
 
-#[cfg(unix)]
-#[test]
-fn ctrl_c_stops_a_run_and_leaves_nothing_written() {
-    use std::process::{Command, Stdio};
-    use std::time::{Duration, Instant};
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("r");
-    let bin = assert_cmd::cargo::cargo_bin("tsph");
-    let child = Command::new(bin)
-        .arg("run")
-        .arg(scenario("smooth_pulse_bar.toml"))
-        .args(["--set", "bar.particles=100001", "--out"])
-        .arg(&out)
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Wait until the run is under way (its output directory exists), then interrupt.
-    let start = Instant::now();
-    while !out.exists() && start.elapsed() < Duration::from_secs(30) {
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    std::thread::sleep(Duration::from_millis(300));
-    let status = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let output = child.wait_with_output().unwrap();
-    assert_eq!(output.status.code(), Some(130));
-    let stderr = String::from_utf8_lossy(&output.stderr);
-    assert!(
-        stderr.contains("interrupted") && stderr.contains("nothing was written"),
-        "{stderr}"
-    );
-    assert_eq!(
-        std::fs::read_dir(&out).unwrap().count(),
-        0,
-        "files were left in {}",
-        out.display()
-    );
-}
-
 #[test]
 fn paper_reproduces_section_4_with_its_report_figures_and_data() {
     let dir = tempfile::tempdir().unwrap();

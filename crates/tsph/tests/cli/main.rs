@@ -5,6 +5,7 @@ mod errors;
 mod golden;
 mod plane;
 mod plane_studies;
+mod resume;
 mod run;
 mod scenarios;
 

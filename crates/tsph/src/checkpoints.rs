@@ -181,3 +181,24 @@ pub fn last_good(dir: &Path) -> Result<(Checkpoint, Note, PathBuf), BadInput> {
         format!("no good checkpoint to resume from: {}", problems.join("; "))
     }))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_cadence_is_steps_or_a_duration() {
+        assert_eq!(parse_cadence("500"), Ok(Cadence::Steps(500)));
+        assert_eq!(parse_cadence(" 1 "), Ok(Cadence::Steps(1)));
+        assert_eq!(parse_cadence("30s"), Ok(Cadence::Seconds(30.0)));
+        assert_eq!(parse_cadence("10m"), Ok(Cadence::Seconds(600.0)));
+        assert_eq!(parse_cadence("1.5h"), Ok(Cadence::Seconds(5400.0)));
+        assert_eq!(parse_cadence("0.25s"), Ok(Cadence::Seconds(0.25)));
+        for bad in [
+            "0", "-3", "0s", "-1m", "ten", "10 min", "s", "", "nans", "infh", "1e400s",
+        ] {
+            let e = parse_cadence(bad).unwrap_err();
+            assert!(e.contains("30s, 10m, 2h"), "{bad}: {e}");
+        }
+    }
+}

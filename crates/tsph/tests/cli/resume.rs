@@ -365,3 +365,48 @@ fn ctrl_c_writes_a_checkpoint_and_the_resumed_run_ends_as_the_whole_run() {
     resume(&out, "2").success();
     assert_eq!(results(&out), results(&whole));
 }
+
+#[test]
+fn a_cadence_that_is_neither_steps_nor_a_duration_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    for bad in ["0", "ten", "5 min", "0s"] {
+        let assert = tsph()
+            .arg("run")
+            .arg(scenario("damage_bar.toml"))
+            .args(["--checkpoint-every", bad, "--out"])
+            .arg(dir.path().join("r"))
+            .assert()
+            .code(2);
+        let stderr = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
+        assert!(
+            stderr.contains("--checkpoint-every") && stderr.contains("30s, 10m, 2h"),
+            "{bad}: {stderr}"
+        );
+    }
+    assert!(!dir.path().join("r").exists());
+}
+
+#[test]
+fn a_cadence_in_seconds_writes_checkpoints_as_the_run_goes() {
+    // Every 0.05 s of wall time: the 20001-particle bar takes about a second.
+    let root = tempfile::tempdir().unwrap();
+    let out = root.path().join("r");
+    let bar = scenario("smooth_pulse_bar.toml");
+    let args = [
+        bar.to_str().unwrap(),
+        "--set",
+        "bar.particles=20001",
+        "--set",
+        "time.end=2.5e-3",
+        "--set",
+        "output.snapshots=[2.5e-3]",
+    ];
+    assert!(
+        killed(&args, &out, "0.05s", "2", Duration::from_millis(150)),
+        "the run ended before the kill"
+    );
+    assert!(out.join("checkpoint.previous.tsph").exists() || out.join("checkpoint.tsph").exists());
+    resume(&out, "2").success();
+    assert!(out.join("summary.json").exists());
+    assert!(!out.join("checkpoint.tsph").exists());
+}

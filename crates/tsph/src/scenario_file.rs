@@ -391,40 +391,39 @@ mod fuzz {
         let plane = text
             .parse::<toml_edit::DocumentMut>()
             .is_ok_and(|doc| doc.contains_key("body"));
-        fn place<S: DeserializeOwned + Serialize + Clone>(
-            text: &str,
-            scenario: S,
-            e: &InputError,
-        ) -> String {
-            let file = ScenarioFile {
-                path: "fuzz.toml".into(),
-                text: text.to_string(),
-                scenario,
-            };
-            file.place(e).0
-        }
         let memory = 24.0 * 2f64.powi(30);
         if plane {
-            match toml::from_str::<PlaneScenario>(text) {
-                Err(e) => parse_error("fuzz.toml", text, &e).0,
-                Ok(s) => match s
-                    .plan(Stability::Enforce)
-                    .and_then(|plan| s.check_memory(&plan, memory, 1).map(|_| plan))
-                {
-                    Ok(plan) => format!("{} steps", plan.steps),
-                    Err(e) => place(text, s, &e),
-                },
-            }
+            read_as(text, |s: &PlaneScenario| {
+                let plan = s.plan(Stability::Enforce)?;
+                s.check_memory(&plan, memory, 1).map(|_| plan)
+            })
         } else {
-            match toml::from_str::<Scenario>(text) {
-                Err(e) => parse_error("fuzz.toml", text, &e).0,
-                Ok(s) => match s
-                    .plan(Stability::Enforce)
-                    .and_then(|plan| s.check_memory(&plan, memory, 1).map(|_| plan))
-                {
-                    Ok(plan) => format!("{} steps", plan.steps),
-                    Err(e) => place(text, s, &e),
-                },
+            read_as(text, |s: &Scenario| {
+                let plan = s.plan(Stability::Enforce)?;
+                s.check_memory(&plan, memory, 1).map(|_| plan)
+            })
+        }
+    }
+
+    /// `text` parsed as an `S` and planned by `plan`: the number of steps, or
+    /// the message of the error placed in the text.
+    fn read_as<S: DeserializeOwned + Serialize + Clone>(
+        text: &str,
+        plan: impl Fn(&S) -> Result<taylor_sph::Plan, InputError>,
+    ) -> String {
+        let scenario = match toml::from_str::<S>(text) {
+            Ok(s) => s,
+            Err(e) => return parse_error("fuzz.toml", text, &e).0,
+        };
+        match plan(&scenario) {
+            Ok(plan) => format!("{} steps", plan.steps),
+            Err(e) => {
+                let file = ScenarioFile {
+                    path: "fuzz.toml".into(),
+                    text: text.to_string(),
+                    scenario,
+                };
+                file.place(&e).0
             }
         }
     }

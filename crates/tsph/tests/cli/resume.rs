@@ -134,20 +134,25 @@ fn section_4_3_killed_and_resumed_equals_the_whole_run() {
     killed_and_resumed(&[bar], "1", ("1", "1"), &[0, 40, 150, 400]);
 }
 
-#[test]
-fn a_bar_on_two_threads_killed_and_resumed_on_one_equals_the_whole_run() {
-    // 20001 particles: its steps run in parallel.
-    let bar = scenario("smooth_pulse_bar.toml");
-    let args = [
-        bar.to_str().unwrap(),
-        "--set",
+/// The arguments of the smooth pulse `bar` with 20001 particles (its steps
+/// run in parallel) to t = 2.5 ms: 20 000 steps, about a second.
+fn long_bar(bar: &Path) -> Vec<&str> {
+    let sets = [
         "bar.particles=20001",
-        "--set",
         "time.end=2.5e-3",
-        "--set",
         "output.snapshots=[1e-3, 2.5e-3]",
     ];
-    killed_and_resumed(&args, "400", ("2", "1"), &[50, 300, 700]);
+    let mut args = vec![bar.to_str().unwrap()];
+    for set in sets {
+        args.extend(["--set", set]);
+    }
+    args
+}
+
+#[test]
+fn a_bar_on_two_threads_killed_and_resumed_on_one_equals_the_whole_run() {
+    let bar = scenario("smooth_pulse_bar.toml");
+    killed_and_resumed(&long_bar(&bar), "400", ("2", "1"), &[50, 300, 700]);
 }
 
 #[test]
@@ -392,17 +397,14 @@ fn a_cadence_in_seconds_writes_checkpoints_as_the_run_goes() {
     let root = tempfile::tempdir().unwrap();
     let out = root.path().join("r");
     let bar = scenario("smooth_pulse_bar.toml");
-    let args = [
-        bar.to_str().unwrap(),
-        "--set",
-        "bar.particles=20001",
-        "--set",
-        "time.end=2.5e-3",
-        "--set",
-        "output.snapshots=[2.5e-3]",
-    ];
     assert!(
-        killed(&args, &out, "0.05s", "2", Duration::from_millis(150)),
+        killed(
+            &long_bar(&bar),
+            &out,
+            "0.05s",
+            "2",
+            Duration::from_millis(150)
+        ),
         "the run ended before the kill"
     );
     assert!(out.join("checkpoint.previous.tsph").exists() || out.join("checkpoint.tsph").exists());

@@ -24,6 +24,16 @@ impl OutputDir {
                 .with_context(|| format!("cannot read {}", path.display()))?
                 .next()
                 .is_some();
+            let stopped = [crate::checkpoints::LATEST, crate::checkpoints::PREVIOUS]
+                .iter()
+                .any(|name| path.join(name).exists());
+            if non_empty && !force && stopped {
+                return Err(BadInput(format!(
+                    "{0}: the output directory holds a stopped run; continue it with `tsph resume {0}`, choose another directory, or pass --force to start again",
+                    path.display()
+                ))
+                .into());
+            }
             if non_empty && !force {
                 return Err(BadInput(format!(
                     "{}: the output directory is not empty; choose another, or pass --force to replace its results",

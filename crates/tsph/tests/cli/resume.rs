@@ -278,6 +278,22 @@ fn a_directory_that_cannot_resume_is_refused_and_left_as_it_was() {
         }
         assert_eq!(everything(dir), before, "{stderr}");
     };
+    // `tsph run` into the directory of a stopped run points to `tsph resume`.
+    let before = everything(&cut);
+    let assert = tsph()
+        .arg("run")
+        .arg(scenario("damage_bar.toml"))
+        .arg("--out")
+        .arg(&cut)
+        .assert()
+        .code(2);
+    let stderr = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
+    let hint = format!(
+        "holds a stopped run; continue it with `tsph resume {}`",
+        cut.display()
+    );
+    assert!(stderr.contains(&hint), "{stderr}");
+    assert_eq!(everything(&cut), before);
     // No checkpoint: an empty directory, and that of a completed run.
     let empty = root.path().join("empty");
     std::fs::create_dir(&empty).unwrap();

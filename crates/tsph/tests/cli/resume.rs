@@ -98,6 +98,12 @@ fn killed_and_resumed(args: &[&str], every: &str, threads: (&str, &str), delays:
         .assert()
         .success();
     let expected = results(&whole);
+    // The fixed moments, and one that changes from run to run (said on failure).
+    let nanos = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap()
+        .subsec_nanos();
+    let delays = [delays, &[u64::from(nanos) % 500]].concat();
     let mut kills = Vec::new();
     for (k, &ms) in delays.iter().enumerate() {
         let out = root.path().join(format!("cut{k}"));

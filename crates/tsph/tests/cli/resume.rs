@@ -43,6 +43,18 @@ fn results(dir: &Path) -> BTreeMap<String, Vec<u8>> {
 /// `threads` rayon threads; killed with SIGKILL `delay` after its first
 /// checkpoint appeared. Returns whether the kill landed before the run ended.
 fn killed(args: &[&str], out: &Path, every: &str, threads: &str, delay: Duration) -> bool {
+    killed_after("checkpoint.tsph", args, out, every, threads, delay)
+}
+
+/// As [`killed`], the delay counted from the appearance of `first` in `out`.
+fn killed_after(
+    first: &str,
+    args: &[&str],
+    out: &Path,
+    every: &str,
+    threads: &str,
+    delay: Duration,
+) -> bool {
     let mut child = Command::new(assert_cmd::cargo::cargo_bin("tsph"))
         .arg("run")
         .args(args)
@@ -53,7 +65,7 @@ fn killed(args: &[&str], out: &Path, every: &str, threads: &str, delay: Duration
         .spawn()
         .unwrap();
     let start = Instant::now();
-    while !out.join("checkpoint.tsph").exists() && start.elapsed() < Duration::from_secs(60) {
+    while !out.join(first).exists() && start.elapsed() < Duration::from_secs(60) {
         if child.try_wait().unwrap().is_some() {
             return false;
         }
@@ -185,9 +197,12 @@ fn killed_bar(root: &Path) -> (PathBuf, BTreeMap<String, Vec<u8>>) {
         .assert()
         .success();
     let cut = root.join("cut");
-    for ms in [100, 20, 0] {
+    // Killed soon after the second checkpoint; again if the kill fell between
+    // the renames of a checkpoint (then only one of the two is there).
+    for ms in [20, 5, 0, 50, 10] {
         let _ = std::fs::remove_dir_all(&cut);
-        if killed(
+        if killed_after(
+            "checkpoint.previous.tsph",
             &[bar.to_str().unwrap()],
             &cut,
             "1",

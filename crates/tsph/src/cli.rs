@@ -35,6 +35,8 @@ Examples:
   tsph check scenarios/damage_bar.toml
   tsph run scenarios/stability_bar.toml --out results/stability --plot
   tsph run scenarios/stability_bar.toml --out results/s06 --set kernel.h_over_dx=0.6
+  tsph run scenarios/compression_band.toml --out results/band --checkpoint-every 10m
+  tsph resume results/band
   tsph sweep scenarios/stability_bar.toml --vary kernel.h_over_dx=0.3:1.25:0.05 --out results/table1
   tsph compare scenarios/dyka_bar.toml --out results/compare
   tsph plot results/stability

@@ -82,17 +82,15 @@ pub struct Checkpointer<'a> {
     out: &'a OutputDir,
     note: Note,
     last: Instant,
-    last_step: u64,
 }
 
 impl<'a> Checkpointer<'a> {
-    /// The checkpoints of a run noted as `note`, into `out`, from step `step`.
-    pub fn new(out: &'a OutputDir, note: Note, step: u64) -> Self {
+    /// The checkpoints of a run noted as `note`, into `out`.
+    pub fn new(out: &'a OutputDir, note: Note) -> Self {
         Self {
             out,
             note,
             last: Instant::now(),
-            last_step: step,
         }
     }
 
@@ -121,15 +119,12 @@ impl<'a> Checkpointer<'a> {
     where
         Dim<D>: Dimension<D>,
     {
-        if sim.state().step != self.last_step || !self.out.path().join(LATEST).exists() {
-            let note = Note {
-                wall_seconds,
-                ..self.note.clone()
-            };
-            let bytes = sim.checkpoint(&serde_json::to_string(&note)?).to_bytes()?;
-            self.out.write_keeping(LATEST, PREVIOUS, &bytes)?;
-            self.last_step = sim.state().step;
-        }
+        let note = Note {
+            wall_seconds,
+            ..self.note.clone()
+        };
+        let bytes = sim.checkpoint(&serde_json::to_string(&note)?).to_bytes()?;
+        self.out.write_keeping(LATEST, PREVIOUS, &bytes)?;
         self.last = Instant::now();
         Ok(self.out.path().join(LATEST))
     }

@@ -24,21 +24,16 @@ impl OutputDir {
                 .with_context(|| format!("cannot read {}", path.display()))?
                 .next()
                 .is_some();
-            let stopped = [crate::checkpoints::LATEST, crate::checkpoints::PREVIOUS]
-                .iter()
-                .any(|name| path.join(name).exists());
-            if non_empty && !force && stopped {
-                return Err(BadInput(format!(
-                    "{0}: the output directory holds a stopped run; continue it with `tsph resume {0}`, choose another directory, or pass --force to start again",
-                    path.display()
-                ))
-                .into());
-            }
             if non_empty && !force {
-                return Err(BadInput(format!(
-                    "{}: the output directory is not empty; choose another, or pass --force to replace its results",
-                    path.display()
-                ))
+                let stopped = [crate::checkpoints::LATEST, crate::checkpoints::PREVIOUS]
+                    .iter()
+                    .any(|name| path.join(name).exists());
+                let shown = path.display();
+                return Err(BadInput(if stopped {
+                    format!("{shown}: the output directory holds a stopped run; continue it with `tsph resume {shown}`, choose another directory, or pass --force to start again")
+                } else {
+                    format!("{shown}: the output directory is not empty; choose another, or pass --force to replace its results")
+                })
                 .into());
             }
         } else {

@@ -68,7 +68,7 @@ pub fn complete(
     note: Note,
     (quiet, plot): (bool, bool),
 ) -> anyhow::Result<()> {
-    let mut checkpoints = Checkpointer::new(out, note, sim.state().step);
+    let mut checkpoints = Checkpointer::new(out, note);
     let outcome = run_with_progress(sim, quiet, &mut checkpoints, &file.path)?;
     let (sim, records) = (&outcome.sim, &outcome.records);
     let failure = failure(&outcome);

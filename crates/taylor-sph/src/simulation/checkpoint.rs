@@ -44,13 +44,13 @@ pub enum CheckpointError {
         /// The version found.
         found: u32,
     },
-    /// Shorter than its header says.
-    #[error("truncated: {found} bytes of the {expected} its header announces")]
+    /// Shorter than its header says, or cut within the header.
+    #[error("truncated: {found} bytes{}", .expected.map_or(" and a header cut short".to_string(), |e| format!(" of the {e} its header announces")))]
     Truncated {
         /// The bytes there are.
         found: u64,
-        /// The bytes the header announces.
-        expected: u64,
+        /// The bytes the header announces, if it is whole.
+        expected: Option<u64>,
     },
     /// The bytes do not hold what they say (a wrong checksum, a body that
     /// does not read).
@@ -116,7 +116,6 @@ struct SavedRecorder {
     snapshots: Vec<SavedSnapshot>,
     peak_damage: Option<Vec<f64>>,
     first_failure: Option<Vec<f64>>,
-    energy: EnergyAccount,
     edges: Vec<Vec<f64>>,
     edge_velocity: Vec<f64>,
     next_snapshot: u64,
@@ -181,7 +180,7 @@ impl Checkpoint {
             return Err(if magic.starts_with(bytes) && !bytes.is_empty() {
                 CheckpointError::Truncated {
                     found: bytes.len() as u64,
-                    expected: magic.len() as u64,
+                    expected: None,
                 }
             } else {
                 CheckpointError::NotACheckpoint
@@ -190,7 +189,7 @@ impl Checkpoint {
         let (header, body) = postcard::take_from_bytes::<Header>(bytes).map_err(|e| match e {
             postcard::Error::DeserializeUnexpectedEnd => CheckpointError::Truncated {
                 found: bytes.len() as u64,
-                expected: bytes.len() as u64 + 1,
+                expected: None,
             },
             e => CheckpointError::Corrupt(format!("the header does not read: {e}")),
         })?;
@@ -203,7 +202,7 @@ impl Checkpoint {
         if found < header.length {
             return Err(CheckpointError::Truncated {
                 found: bytes.len() as u64,
-                expected: bytes.len() as u64 - found + header.length,
+                expected: Some(bytes.len() as u64 - found + header.length),
             });
         }
         if found > header.length {
@@ -481,7 +480,8 @@ where
             .collect();
         records.peak_damage = saved.peak_damage.as_deref().map(event_of);
         records.first_failure = saved.first_failure.as_deref().map(event_of);
-        records.energy = saved.energy;
+        // The records' account is the meter's, as every step and record leave it.
+        records.energy = saved.account;
         records.edges = saved
             .edges
             .iter()
@@ -544,7 +544,6 @@ where
             .collect(),
         peak_damage: records.peak_damage.as_ref().map(flat_event),
         first_failure: records.first_failure.as_ref().map(flat_event),
-        energy: records.energy,
         edges: records
             .edges
             .iter()

@@ -221,30 +221,27 @@ where
             let observer = recorder.observer();
             let (info, totals) = match self.scheme.step_observed(&mut self.state, &observer) {
                 Ok(step) => step,
-                Err(error) => {
-                    let records = Box::new(recorder.records().clone());
-                    self.recorder = Some(recorder);
-                    return Err(RunFailure {
-                        error: error.into(),
-                        records,
-                    });
-                }
+                Err(error) => return Err(self.stopped(recorder, error.into())),
             };
             recorder.step(&self.state, dt, &info.failed, totals);
             self.record(&mut recorder);
             if progress(self.state.step, steps).is_break() {
-                let records = Box::new(recorder.records().clone());
-                self.recorder = Some(recorder);
-                return Err(RunFailure {
-                    error: RunError::Interrupted {
-                        step: self.state.step,
-                        steps,
-                        time: self.state.time,
-                    },
-                    records,
-                });
+                let error = RunError::Interrupted {
+                    step: self.state.step,
+                    steps,
+                    time: self.state.time,
+                };
+                return Err(self.stopped(recorder, error));
             }
         }
+    }
+
+    /// A run stopped early by `error`: the recorder is kept for the next run,
+    /// the failure carries a copy of its records.
+    fn stopped(&mut self, recorder: Box<Recorder<D>>, error: RunError) -> RunFailure<D> {
+        let records = Box::new(recorder.records().clone());
+        self.recorder = Some(recorder);
+        RunFailure { error, records }
     }
 
     /// The records of the run so far, if one has started and not completed.

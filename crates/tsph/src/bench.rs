@@ -357,7 +357,7 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
     if let Some(&largest) = sizes.last() {
         crate::runner::checks(Default::default(), 1)
             .plan(&scenario("damage", largest, 1.0))
-            .map_err(|e| BadInput(format!("--max-particles {}: {e}", args.max_particles)))?;
+            .map_err(|e| BadInput::new(format!("--max-particles {}: {e}", args.max_particles)))?;
     }
     let mut triads = Vec::new();
     for threads in [1, 2] {

@@ -167,7 +167,7 @@ pub fn last_good(dir: &Path) -> Result<(Checkpoint, Note, PathBuf), BadInput> {
             Err(e) => problems.push(format!("{}: {e}", path.display())),
         }
     }
-    Err(BadInput(if problems.is_empty() {
+    Err(BadInput::new(if problems.is_empty() {
         format!(
             "{}: no checkpoint to resume from ({LATEST}); a run writes one with --checkpoint-every, or when Ctrl-C stops it",
             dir.display()

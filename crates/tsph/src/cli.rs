@@ -5,8 +5,31 @@ use std::path::PathBuf;
 
 /// Bad input: the message says what and where; exit code 2.
 #[derive(Debug, thiserror::Error)]
-#[error("{0}")]
-pub struct BadInput(pub String);
+#[error("{message}")]
+pub struct BadInput {
+    /// What was wrong and where, as the command prints it.
+    pub message: String,
+    /// The dotted key at fault, where one is (`kernel.h_over_dx`).
+    pub key: Option<String>,
+}
+
+impl BadInput {
+    /// Bad input not tied to a key of the scenario.
+    pub fn new(message: impl Into<String>) -> Self {
+        Self {
+            message: message.into(),
+            key: None,
+        }
+    }
+
+    /// Bad input at the dotted `key` of the scenario.
+    pub fn at(key: impl Into<String>, message: impl Into<String>) -> Self {
+        Self {
+            message: message.into(),
+            key: Some(key.into()),
+        }
+    }
+}
 
 /// A run that started and failed; exit code 1.
 #[derive(Debug, thiserror::Error)]

@@ -4,7 +4,7 @@
 use crate::bar::BarSample;
 use serde::Serialize;
 use taylor_sph::energy::EnergyAccount;
-use taylor_sph::{Event, Plan, Records, Sample, Scenario, Snapshot};
+use taylor_sph::{Event, Plan, Records, Sample, Scenario, Simulation, Snapshot};
 
 /// The columns of every sample file.
 pub const COLUMNS: [&str; 7] = ["t", "x", "sigma", "v", "eps", "kappa", "damage"];
@@ -30,7 +30,8 @@ pub fn snapshots_csv(snapshots: &[Snapshot<1>]) -> anyhow::Result<Vec<u8>> {
 #[derive(Debug, Serialize)]
 pub struct Summary<'a> {
     pub name: Option<&'a str>,
-    /// "completed" or "failed".
+    /// "completed", "failed", or "in progress" (a run from Python not yet
+    /// at its end).
     pub status: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
@@ -110,6 +111,43 @@ impl<'a> Summary<'a> {
             jump_convention:
                 "a particle exactly on a jump of the exact solution takes the mean of both sides",
         }
+    }
+
+    /// The summary of a run of `scenario` by `sim`, which recorded `records`
+    /// in `wall_seconds`: "completed", "failed" with the `error` that stopped
+    /// it, or "in progress" at a state before its end.
+    pub fn of_run(
+        scenario: &'a Scenario,
+        sim: &Simulation<1>,
+        records: &Records<1>,
+        wall_seconds: f64,
+        error: Option<String>,
+    ) -> Self {
+        let mut summary = Summary::new(scenario, sim.plan(), records);
+        summary.wall_seconds = wall_seconds;
+        summary.probes = scenario
+            .output
+            .probes
+            .iter()
+            .zip(sim.probe_indices())
+            .map(|(&requested, &i)| ProbeSummary {
+                requested,
+                x: sim.body().real.positions[i][0],
+                particle: i,
+            })
+            .collect();
+        let state = sim.state();
+        if error.is_some() || state.step < sim.plan().steps {
+            summary.status = if error.is_some() {
+                "failed"
+            } else {
+                "in progress"
+            };
+            summary.error = error;
+            summary.steps = state.step;
+            summary.t_end = state.time;
+        }
+        summary
     }
 
     pub fn to_json(&self) -> anyhow::Result<Vec<u8>> {

@@ -54,7 +54,7 @@ pub fn plot_dir(args: &PlotArgs) -> anyhow::Result<()> {
     let body = dir.join("probes.csv").is_file() && crate::plane_figures::is_body(dir);
     let maps_chosen = !args.fields.is_empty() || !args.snapshots.is_empty();
     if maps_chosen && !body {
-        return Err(BadInput(format!(
+        return Err(BadInput::new(format!(
             "{}: --field and --snapshot choose the colour maps of a body's run; this is not one",
             dir.display()
         ))
@@ -71,7 +71,7 @@ pub fn plot_dir(args: &PlotArgs) -> anyhow::Result<()> {
     } else if dir.join("probes.csv").is_file() {
         plot_run(dir)
     } else {
-        Err(BadInput(format!(
+        Err(BadInput::new(format!(
             "{}: holds neither probes.csv (from tsph run) nor sweep.csv (from tsph sweep)",
             dir.display()
         ))

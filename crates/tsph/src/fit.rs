@@ -76,7 +76,7 @@ where
 /// `FIELD@X,Y:T=VALUE` (a body), e.g. `sxx@0.5,0.05:2e-3=-1e5`.
 pub fn parse_target(text: &str) -> Result<Target, BadInput> {
     let bad = || {
-        BadInput(format!(
+        BadInput::new(format!(
             "--target {text}: write FIELD@X:T=VALUE on a bar, with FIELD one of {}, e.g. \
              damage@2.0:1.5e-3=0.94 (the damage at the particle nearest x = 2 m, at the first \
              step at or after 1.5 ms), or FIELD@X,Y:T=VALUE on a body, with FIELD one of {}",
@@ -112,7 +112,7 @@ pub fn parse_target(text: &str) -> Result<Target, BadInput> {
 /// Parses `KEY=LO:HI`.
 pub fn parse_free(text: &str) -> Result<Free, BadInput> {
     let bad = || {
-        BadInput(format!(
+        BadInput::new(format!(
             "--free {text}: write KEY=LO:HI with LO < HI, e.g. material.fluidity=0.3:1.5"
         ))
     };
@@ -187,7 +187,7 @@ where
     }
     let s = &outcome.records.probes[step];
     field_value(s, &target.field)
-        .ok_or_else(|| BadInput(format!("--target: no field `{}` here", target.field)).into())
+        .ok_or_else(|| BadInput::new(format!("--target: no field `{}` here", target.field)).into())
 }
 
 /// The coarse samples of the bracket, run in parallel before the bisection.
@@ -274,7 +274,7 @@ pub fn fit_command(args: FitArgs) -> anyhow::Result<()> {
         } else {
             ("a bar", "FIELD@X:T=VALUE")
         };
-        return Err(BadInput(format!(
+        return Err(BadInput::new(format!(
             "--target {}: {} describes {kind}: write {form} (fields {})",
             args.target,
             args.scenario.scenario.display(),
@@ -341,7 +341,7 @@ where
         let place = target.y.map_or(format!("{} m", target.x), |y| {
             format!("({}, {y}) m", target.x)
         });
-        return Err(BadInput(format!(
+        return Err(BadInput::new(format!(
             "--target {}: the place must lie {}, in {domain} (got {place}), \
              and the time must be >= 0 (got {} s)",
             args.target,
@@ -355,7 +355,7 @@ where
         base.scenario.probing(target.at(), target.t).build(&checks)
     {
         if key == "output.probes[0]" {
-            return Err(BadInput(format!("--target {}: {message}", args.target)).into());
+            return Err(BadInput::new(format!("--target {}: {message}", args.target)).into());
         }
     }
     let out = args

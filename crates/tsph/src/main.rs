@@ -1,39 +1,7 @@
 //! The `tsph` command: checks, runs, sweeps and plots Taylor-SPH scenarios.
 
 use std::process::ExitCode;
-
-/// Prints a line on stdout; a closed pipe (`tsph ... | head`) ends the command
-/// quietly instead of panicking as `println!` would.
-macro_rules! say {
-    ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        writeln!(std::io::stdout().lock(), $($arg)*)?;
-    }};
-}
-
-mod bar;
-mod bench;
-mod check;
-mod checkpoints;
-mod cli;
-mod colour_map;
-mod compare;
-mod export;
-mod figures;
-mod fit;
-mod memory;
-mod output;
-mod paper;
-mod plane;
-mod plane_figures;
-mod plot;
-mod progress;
-mod resume;
-mod run;
-mod runner;
-mod scenario_file;
-mod sweep;
-mod vtu;
+use tsph::cli;
 
 fn main() -> ExitCode {
     match cli::run() {

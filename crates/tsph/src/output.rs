@@ -16,9 +16,11 @@ impl OutputDir {
     pub fn prepare(path: &Path, force: bool) -> anyhow::Result<Self> {
         if path.exists() {
             if !path.is_dir() {
-                return Err(
-                    BadInput(format!("{}: exists and is not a directory", path.display())).into(),
-                );
+                return Err(BadInput::new(format!(
+                    "{}: exists and is not a directory",
+                    path.display()
+                ))
+                .into());
             }
             let non_empty = std::fs::read_dir(path)
                 .with_context(|| format!("cannot read {}", path.display()))?
@@ -29,7 +31,7 @@ impl OutputDir {
                     .iter()
                     .any(|name| path.join(name).exists());
                 let shown = path.display();
-                return Err(BadInput(if stopped {
+                return Err(BadInput::new(if stopped {
                     format!("{shown}: the output directory holds a stopped run; continue it with `tsph resume {shown}`, choose another directory, or pass --force to start again")
                 } else {
                     format!("{shown}: the output directory is not empty; choose another, or pass --force to replace its results")

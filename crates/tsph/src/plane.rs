@@ -70,7 +70,8 @@ pub fn edges_csv(records: &Records<2>) -> anyhow::Result<Vec<u8>> {
 #[derive(Debug, Serialize)]
 struct PlaneSummary<'a> {
     name: Option<&'a str>,
-    /// "completed" or "failed".
+    /// "completed", "failed", or "in progress" (a run from Python not yet
+    /// at its end).
     status: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
     error: Option<String>,
@@ -116,7 +117,9 @@ struct SnapshotSummary {
     requested: f64,
     t: f64,
     step: u64,
-    file: String,
+    /// Its VTK file, where `tsph run` wrote one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    file: Option<String>,
     /// Relative L2 error of the velocity against the exact solution (eq.
     /// 35), where the body is in uniaxial strain; else absent.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -153,12 +156,12 @@ impl<'a> PlaneSummary<'a> {
             snapshots: records
                 .snapshots
                 .iter()
-                .zip(files)
-                .map(|(snapshot, (_, file))| SnapshotSummary {
+                .enumerate()
+                .map(|(k, snapshot)| SnapshotSummary {
                     requested: snapshot.requested,
                     t: snapshot.time,
                     step: snapshot.step,
-                    file: file.clone(),
+                    file: files.get(k).map(|(_, file)| file.clone()),
                     l2_velocity_error: snapshot.errors.and_then(|e| e.l2_velocity),
                     energy_error: snapshot.errors.and_then(|e| e.energy),
                 })
@@ -169,6 +172,51 @@ impl<'a> PlaneSummary<'a> {
             energy: records.energy,
         }
     }
+}
+
+/// The bytes of `summary.json` of a run of `s` by `sim`, which recorded
+/// `records` in `wall_seconds`, its snapshots written to `files` (none from
+/// Python): "completed", "failed" with the `error` that stopped it, or "in
+/// progress" at a state before its end.
+pub fn summary_json(
+    s: &PlaneScenario,
+    sim: &Simulation<2>,
+    records: &Records<2>,
+    files: &[(f64, String)],
+    wall_seconds: f64,
+    error: Option<String>,
+) -> anyhow::Result<Vec<u8>> {
+    let mut summary = PlaneSummary::new(s, sim, records, files);
+    summary.wall_seconds = wall_seconds;
+    summary.probes = s
+        .output
+        .probes
+        .iter()
+        .zip(sim.probe_indices())
+        .map(|(&requested, &i)| {
+            let [x, y] = sim.body().real.positions[i];
+            ProbeSummary {
+                requested,
+                x,
+                y,
+                particle: i,
+            }
+        })
+        .collect();
+    let state = sim.state();
+    if error.is_some() || state.step < sim.plan().steps {
+        summary.status = if error.is_some() {
+            "failed"
+        } else {
+            "in progress"
+        };
+        summary.error = error;
+        summary.steps = state.step;
+        summary.t_end = state.time;
+    }
+    let mut json = serde_json::to_vec_pretty(&summary)?;
+    json.push(b'\n');
+    Ok(json)
 }
 
 /// The name of snapshot `k` of `count` in `snapshots/`, numbered from 0 with
@@ -231,23 +279,8 @@ pub fn complete(
     // The lattice as the simulation built it, for the cells of the VTK files.
     let (_, lattice) = s.lattice()?;
     let files = write_vtk(out, &records.snapshots, &lattice.cells)?;
-    let mut summary = PlaneSummary::new(s, sim, records, &files);
-    summary.wall_seconds = outcome.wall_seconds;
-    summary.probes = s
-        .output
-        .probes
-        .iter()
-        .zip(sim.probe_indices())
-        .map(|(&requested, &i)| {
-            let [x, y] = sim.body().real.positions[i];
-            ProbeSummary {
-                requested,
-                x,
-                y,
-                particle: i,
-            }
-        })
-        .collect();
+    let error = failure.map(ToString::to_string);
+    let summary = summary_json(s, sim, records, &files, outcome.wall_seconds, error)?;
     out.write("probes.csv", &samples_csv(&records.probes)?)?;
     if !records.edge_keys.is_empty() {
         out.write("edges.csv", &edges_csv(records)?)?;
@@ -255,20 +288,14 @@ pub fn complete(
     let all = records.snapshots.iter().flat_map(|s| &s.samples);
     out.write("snapshots.csv", &samples_csv(all)?)?;
     out.write("snapshots.pvd", &crate::vtu::pvd(&files))?;
-    if let Some(error) = &failure {
+    if failure.is_some() {
         let state = sim.state();
-        summary.status = "failed";
-        summary.error = Some(error.to_string());
-        summary.steps = state.step;
-        summary.t_end = state.time;
         out.write(
             "last_state.csv",
             &samples_csv(&sim.samples(0..state.len()))?,
         )?;
     }
-    let mut json = serde_json::to_vec_pretty(&summary)?;
-    json.push(b'\n');
-    out.write("summary.json", &json)?;
+    out.write("summary.json", &summary)?;
     checkpoints.remove()?;
     if plot {
         let name = s.name.as_deref().unwrap_or("run");

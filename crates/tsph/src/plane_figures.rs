@@ -135,7 +135,7 @@ pub fn plot_body(dir: &Path, name: &str, maps: &Maps) -> anyhow::Result<()> {
     };
     for &k in &chosen {
         if k >= by_time.len() {
-            return Err(BadInput(format!(
+            return Err(BadInput::new(format!(
                 "--snapshot {k}: {} holds {} snapshots, numbered from 0",
                 dir.join("snapshots.csv").display(),
                 by_time.len()
@@ -145,7 +145,7 @@ pub fn plot_body(dir: &Path, name: &str, maps: &Maps) -> anyhow::Result<()> {
     }
     for &field in &chosen_fields {
         if !fields.contains(&field) {
-            return Err(BadInput(format!(
+            return Err(BadInput::new(format!(
                 "--field {field}: not a field of this run; accepted: {}",
                 fields.join(", ")
             ))

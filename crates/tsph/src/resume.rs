@@ -13,7 +13,7 @@ use taylor_sph::{Scenario, Simulation};
 pub fn resume(args: ResumeArgs) -> anyhow::Result<()> {
     let dir = &args.dir;
     if !dir.is_dir() {
-        return Err(BadInput(format!(
+        return Err(BadInput::new(format!(
             "{}: not a directory; name the output directory of a stopped `tsph run`",
             dir.display()
         ))
@@ -21,7 +21,7 @@ pub fn resume(args: ResumeArgs) -> anyhow::Result<()> {
     }
     let (checkpoint, mut note, from) = checkpoints::last_good(dir).map_err(|e| {
         if dir.join("summary.json").exists() {
-            BadInput(format!("{e}; its run completed (summary.json)"))
+            BadInput::new(format!("{e}; its run completed (summary.json)"))
         } else {
             e
         }
@@ -29,12 +29,12 @@ pub fn resume(args: ResumeArgs) -> anyhow::Result<()> {
     let path = dir.join("scenario.toml");
     let shown = path.display();
     let text = std::fs::read_to_string(&path).map_err(|e| {
-        BadInput(format!(
+        BadInput::new(format!(
             "{shown}: cannot read it ({e}); the run's checkpoint needs the scenario it ran"
         ))
     })?;
     if text != note.scenario {
-        return Err(BadInput(format!(
+        return Err(BadInput::new(format!(
             "{shown}: not the scenario that the run of {} (step {}) started with: edited since, or the checkpoint is of another run; a resumed run goes on with the scenario it started with: put that back, or start a new run with `tsph run`",
             from.display(),
             checkpoint.step()
@@ -59,7 +59,8 @@ pub fn resume(args: ResumeArgs) -> anyhow::Result<()> {
     let results = [&crate::run::RESULT_FILES[..], &crate::plane::RESULT_FILES];
     let strays = [&[checkpoints::LATEST][..], &results.concat()].concat();
     let checks = checks(stability(note.allow_unstable), 1);
-    let restore = |e: taylor_sph::CheckpointError| BadInput(format!("{}: {e}", from.display()));
+    let restore =
+        |e: taylor_sph::CheckpointError| BadInput::new(format!("{}: {e}", from.display()));
     let options = (args.quiet, args.plot);
     if is_plane(&path) {
         let file = ScenarioFile::<PlaneScenario>::read(&path)?;

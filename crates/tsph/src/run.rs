@@ -3,7 +3,7 @@
 
 use crate::checkpoints::{self, Checkpointer, Note};
 use crate::cli::{Interrupted, RunArgs, RunFailed};
-use crate::export::{samples_csv, snapshots_csv, ProbeSummary, Summary};
+use crate::export::{samples_csv, snapshots_csv, Summary};
 use crate::output::OutputDir;
 use crate::progress::{catch_interrupts, interrupted, Progress};
 use crate::runner::{End, Outcome};
@@ -72,28 +72,12 @@ pub fn complete(
     let outcome = run_with_progress(sim, quiet, &mut checkpoints, &file.path)?;
     let (sim, records) = (&outcome.sim, &outcome.records);
     let failure = failure(&outcome);
-    let mut summary = Summary::new(&file.scenario, sim.plan(), records);
-    summary.wall_seconds = outcome.wall_seconds;
-    summary.probes = file
-        .scenario
-        .output
-        .probes
-        .iter()
-        .zip(sim.probe_indices())
-        .map(|(&requested, &i)| ProbeSummary {
-            requested,
-            x: sim.body().real.positions[i][0],
-            particle: i,
-        })
-        .collect();
+    let error = failure.map(ToString::to_string);
+    let summary = Summary::of_run(&file.scenario, sim, records, outcome.wall_seconds, error);
     out.write("probes.csv", &samples_csv(&records.probes)?)?;
     out.write("snapshots.csv", &snapshots_csv(&records.snapshots)?)?;
-    if let Some(error) = &failure {
+    if failure.is_some() {
         let state = sim.state();
-        summary.status = "failed";
-        summary.error = Some(error.to_string());
-        summary.steps = state.step;
-        summary.t_end = state.time;
         out.write(
             "last_state.csv",
             &samples_csv(&sim.samples(0..state.len()))?,

@@ -43,7 +43,12 @@ impl<S: DeserializeOwned + Serialize + Clone> ScenarioFile<S> {
     pub fn read(path: &Path) -> Result<Self, BadInput> {
         let shown = path.display().to_string();
         let text = std::fs::read_to_string(path)
-            .map_err(|e| BadInput(format!("{shown}: cannot read the scenario file: {e}")))?;
+            .map_err(|e| BadInput::new(format!("{shown}: cannot read the scenario file: {e}")))?;
+        Self::parse(shown, text)
+    }
+
+    /// Parses the scenario `text`, its errors placed as in the file named `shown`.
+    pub fn parse(shown: String, text: String) -> Result<Self, BadInput> {
         let scenario = toml::from_str::<S>(&text).map_err(|e| parse_error(&shown, &text, &e))?;
         Ok(Self {
             path: shown,
@@ -54,8 +59,9 @@ impl<S: DeserializeOwned + Serialize + Clone> ScenarioFile<S> {
 
     /// A scenario built in code, given a text (TOML) so that overrides apply.
     pub fn from_scenario(path: &str, scenario: &S) -> Result<Self, BadInput> {
-        let text = toml::to_string(scenario)
-            .map_err(|e| BadInput(format!("{path}: cannot write the scenario as TOML: {e}")))?;
+        let text = toml::to_string(scenario).map_err(|e| {
+            BadInput::new(format!("{path}: cannot write the scenario as TOML: {e}"))
+        })?;
         Ok(Self {
             path: path.to_string(),
             text,
@@ -81,10 +87,10 @@ impl<S: DeserializeOwned + Serialize + Clone> ScenarioFile<S> {
         let mut doc: toml_edit::DocumentMut = self
             .text
             .parse()
-            .map_err(|e| BadInput(format!("{}: {e}", self.path)))?;
+            .map_err(|e| BadInput::new(format!("{}: {e}", self.path)))?;
         for o in overrides {
             let (key, value) = o.split_once('=').ok_or_else(|| {
-                BadInput(format!(
+                BadInput::new(format!(
                     "--set {o}: write key=value, e.g. --set kernel.h_over_dx=0.8"
                 ))
             })?;
@@ -103,11 +109,11 @@ impl<S: DeserializeOwned + Serialize + Clone> ScenarioFile<S> {
                         }
                         t.get_mut(part)
                     })
-                    .ok_or_else(|| BadInput(format!("--set {o}: `{part}` is not a table")))?;
+                    .ok_or_else(|| BadInput::new(format!("--set {o}: `{part}` is not a table")))?;
             }
             let last = parts[parts.len() - 1];
             item.as_table_like_mut()
-                .ok_or_else(|| BadInput(format!("--set {o}: cannot set `{key}`")))?
+                .ok_or_else(|| BadInput::new(format!("--set {o}: cannot set `{key}`")))?
                 .insert(last, toml_edit::Item::Value(value));
         }
         let text = doc.to_string();
@@ -115,8 +121,11 @@ impl<S: DeserializeOwned + Serialize + Clone> ScenarioFile<S> {
             // The key, not the line: the text with the overrides is not the file.
             let message = e.message().trim_end();
             match e.span().and_then(|s| key_at(&text, s.start, message)) {
-                Some(key) => BadInput(format!("{} with --set: `{key}`: {message}", self.path)),
-                None => BadInput(format!("{} with --set: {message}", self.path)),
+                Some(key) => {
+                    let shown = format!("{} with --set: `{key}`: {message}", self.path);
+                    BadInput::at(key, shown)
+                }
+                None => BadInput::new(format!("{} with --set: {message}", self.path)),
             }
         })?;
         self.text = text;
@@ -129,7 +138,7 @@ impl<S: DeserializeOwned + Serialize + Clone> ScenarioFile<S> {
         let place = span_of_key(&self.text, err.key())
             .map(|s| format!(":{}", line_col(&self.text, s.start)))
             .unwrap_or_default();
-        BadInput(format!("{}{place}: {err}", self.path))
+        BadInput::at(err.key(), format!("{}{place}: {err}", self.path))
     }
 }
 
@@ -149,7 +158,7 @@ impl ScenarioFile {
 fn parse_error(shown: &str, text: &str, e: &toml::de::Error) -> BadInput {
     let message = e.message().trim_end();
     let Some(span) = e.span() else {
-        return BadInput(format!("{shown}: {message}"));
+        return BadInput::new(format!("{shown}: {message}"));
     };
     match key_at(text, span.start, message) {
         Some(key) => {
@@ -157,12 +166,10 @@ fn parse_error(shown: &str, text: &str, e: &toml::de::Error) -> BadInput {
             let at = span_of_key(text, &key)
                 .filter(|s| s.start >= span.start)
                 .map_or(span.start, |s| s.start);
-            BadInput(format!(
-                "{shown}:{}: `{key}`: {message}",
-                line_col(text, at)
-            ))
+            let at = line_col(text, at);
+            BadInput::at(key.clone(), format!("{shown}:{at}: `{key}`: {message}"))
         }
-        None => BadInput(format!("{shown}:{}: {message}", line_col(text, span.start))),
+        None => BadInput::new(format!("{shown}:{}: {message}", line_col(text, span.start))),
     }
 }
 
@@ -413,7 +420,7 @@ mod fuzz {
     ) -> String {
         let scenario = match toml::from_str::<S>(text) {
             Ok(s) => s,
-            Err(e) => return parse_error("fuzz.toml", text, &e).0,
+            Err(e) => return parse_error("fuzz.toml", text, &e).message,
         };
         match plan(&scenario) {
             Ok(plan) => format!("{} steps", plan.steps),
@@ -423,7 +430,7 @@ mod fuzz {
                     text: text.to_string(),
                     scenario,
                 };
-                file.place(&e).0
+                file.place(&e).message
             }
         }
     }

@@ -25,7 +25,7 @@ pub struct Vary {
 /// Parses `key=v1,v2,...` or `key=start:stop:step` (stop included).
 pub fn parse_vary(text: &str) -> Result<Vary, BadInput> {
     let usage = || {
-        BadInput(format!(
+        BadInput::new(format!(
             "--vary {text}: write key=v1,v2,... or key=start:stop:step, e.g. --vary time.courant=0.1,0.6,1 \
              or --vary kernel.h_over_dx=0.3:1.25:0.05"
         ))
@@ -41,13 +41,13 @@ pub fn parse_vary(text: &str) -> Result<Vary, BadInput> {
         let num = |s: &str| s.trim().parse::<f64>().map_err(|_| usage());
         let (start, stop, step) = (num(parts[0])?, num(parts[1])?, num(parts[2])?);
         if !(step > 0.0 && stop >= start && start.is_finite() && stop.is_finite()) {
-            return Err(BadInput(format!(
+            return Err(BadInput::new(format!(
                 "--vary {text}: the range needs start <= stop and a step > 0"
             )));
         }
         let count = ((stop - start) / step * (1.0 + 1e-9) + 1e-9).floor() as usize + 1;
         if count > 100_000 {
-            return Err(BadInput(format!(
+            return Err(BadInput::new(format!(
                 "--vary {text}: {count} values; at most 100000"
             )));
         }
@@ -79,18 +79,21 @@ pub fn parse_vary(text: &str) -> Result<Vary, BadInput> {
 }
 
 /// The result of one run of a sweep.
-struct Row {
-    values: Vec<String>,
-    status: String,
-    numbers: Vec<Option<f64>>,
+pub struct Row {
+    /// The varied values, as given.
+    pub values: Vec<String>,
+    /// `completed`, `diverged: ...`, `refused: ...` or `interrupted`.
+    pub status: String,
+    /// The numbers of [`numeric_columns`], `None` where missing.
+    pub numbers: Vec<Option<f64>>,
 }
 
 /// The position of `steps` among the numeric columns.
-const STEPS_COLUMN: usize = 3;
+pub const STEPS_COLUMN: usize = 3;
 
 /// The numeric columns after the varied keys and `status`, for scenarios of
 /// `d` dimensions (a body's first failure has a `y` too).
-fn numeric_columns(snapshots: &[f64], d: usize) -> Vec<String> {
+pub fn numeric_columns(snapshots: &[f64], d: usize) -> Vec<String> {
     let mut columns: Vec<String> = ["dx", "dt", "courant", "steps", "wall_seconds"]
         .iter()
         .map(|s| s.to_string())
@@ -202,7 +205,9 @@ where
     crate::figures::plot_sweep(out.path())
 }
 
-fn run_one<S: Setup<D>, const D: usize>(
+/// Runs the scenario of `file`, one of a sweep with the varied `values`, and
+/// reports it under the columns of the base scenario's `snapshots`.
+pub fn run_one<S: Setup<D>, const D: usize>(
     file: &ScenarioFile<S>,
     values: Vec<String>,
     allow_unstable: bool,

@@ -11,6 +11,7 @@ use taylor_sph::{InputError, Scenario, Simulation};
 
 /// A scenario read from a file, with its text kept to place later errors: a
 /// bar ([`Scenario`]) or a body in plane strain ([`PlaneScenario`]).
+#[derive(Clone)]
 pub struct ScenarioFile<S = Scenario> {
     pub path: String,
     pub text: String,

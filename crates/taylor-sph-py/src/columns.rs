@@ -1,0 +1,145 @@
+//! Tables as dicts of NumPy float64 arrays, with the columns of the files
+//! that `tsph run` writes: `t, x, sigma, v, eps, kappa, damage` for a bar,
+//! `t, x, y, vx, vy, sxx, ..., kappa, damage` for a body.
+
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use taylor_sph::dimension::Tensor;
+use taylor_sph::{Sample, Simulation};
+
+/// The columns of a table of samples of a bar, or of a body.
+pub trait Columns<const D: usize>
+where
+    taylor_sph::dimension::Dim<D>: taylor_sph::dimension::Dimension<D>,
+{
+    /// The names, in the order of the files.
+    const NAMES: &'static [&'static str];
+
+    /// How many of [`Columns::NAMES`] after `t` the exact solution gives:
+    /// the position, the velocity and the stress.
+    const EXACT: usize;
+
+    /// A sample's values, in the order of [`Columns::NAMES`].
+    fn row(sample: &Sample<D>) -> Vec<f64>;
+
+    /// The exact velocity `v` and stress `s` at `position`, in the order of
+    /// the [`Columns::EXACT`] names after `t`.
+    fn exact_row(position: [f64; D], v: [f64; D], s: Tensor<D>) -> Vec<f64>;
+
+    /// The real particles of `sim` now, one array per name: copied straight
+    /// from the state's arrays.
+    fn state<'py>(py: Python<'py>, sim: &Simulation<D>) -> PyResult<Bound<'py, PyDict>>;
+}
+
+/// The columns of `samples`, one array per name of `C`.
+pub fn samples<'py, 'a, C: Columns<D>, const D: usize>(
+    py: Python<'py>,
+    samples: impl IntoIterator<Item = &'a Sample<D>>,
+) -> PyResult<Bound<'py, PyDict>>
+where
+    taylor_sph::dimension::Dim<D>: taylor_sph::dimension::Dimension<D>,
+{
+    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); C::NAMES.len()];
+    for s in samples {
+        for (column, value) in columns.iter_mut().zip(C::row(s)) {
+            column.push(value);
+        }
+    }
+    let dict = PyDict::new(py);
+    for (name, column) in C::NAMES.iter().zip(columns) {
+        dict.set_item(name, PyArray1::from_vec(py, column))?;
+    }
+    Ok(dict)
+}
+
+/// The table of a bar.
+pub struct Bar;
+
+/// The table of a body in plane strain.
+pub struct Plane;
+
+impl Columns<1> for Bar {
+    const NAMES: &'static [&'static str] = &tsph::export::COLUMNS;
+    const EXACT: usize = 3;
+
+    fn exact_row([x]: [f64; 1], [v]: [f64; 1], [sigma]: [f64; 1]) -> Vec<f64> {
+        vec![x, sigma, v]
+    }
+
+    fn row(s: &Sample<1>) -> Vec<f64> {
+        vec![
+            s.t,
+            s.position[0],
+            s.stress[0],
+            s.velocity[0],
+            s.strain[0],
+            s.kappa,
+            s.damage,
+        ]
+    }
+
+    fn state<'py>(py: Python<'py>, sim: &Simulation<1>) -> PyResult<Bound<'py, PyDict>> {
+        let state = sim.state();
+        let x: Vec<f64> = sim.body().real.positions.iter().map(|p| p[0]).collect();
+        let columns = [
+            PyArray1::from_vec(py, vec![state.time; state.len()]),
+            PyArray1::from_vec(py, x),
+            PyArray1::from_slice(py, &state.stress()[0]),
+            PyArray1::from_slice(py, &state.velocity()[0]),
+            PyArray1::from_slice(py, &state.strain()[0]),
+            PyArray1::from_slice(py, state.kappa()),
+            PyArray1::from_slice(py, state.damage()),
+        ];
+        named(py, Self::NAMES, columns)
+    }
+}
+
+impl Columns<2> for Plane {
+    const NAMES: &'static [&'static str] = &tsph::plane::COLUMNS;
+    const EXACT: usize = 8;
+
+    fn exact_row(position: [f64; 2], v: [f64; 2], s: [f64; 4]) -> Vec<f64> {
+        [&position[..], &v, &s].concat()
+    }
+
+    fn row(s: &Sample<2>) -> Vec<f64> {
+        let mut row = vec![s.t];
+        row.extend(s.position);
+        row.extend(s.velocity);
+        row.extend(s.stress);
+        row.extend(s.strain);
+        row.extend([s.kappa, s.damage]);
+        row
+    }
+
+    fn state<'py>(py: Python<'py>, sim: &Simulation<2>) -> PyResult<Bound<'py, PyDict>> {
+        let state = sim.state();
+        let positions = &sim.body().real.positions;
+        let axis = |a: usize| PyArray1::from_vec(py, positions.iter().map(|p| p[a]).collect());
+        let mut columns = vec![
+            PyArray1::from_vec(py, vec![state.time; state.len()]),
+            axis(0),
+            axis(1),
+        ];
+        columns.extend(state.velocity().iter().map(|v| PyArray1::from_slice(py, v)));
+        columns.extend(state.stress().iter().map(|c| PyArray1::from_slice(py, c)));
+        columns.extend(state.strain().iter().map(|c| PyArray1::from_slice(py, c)));
+        columns.push(PyArray1::from_slice(py, state.kappa()));
+        columns.push(PyArray1::from_slice(py, state.damage()));
+        named(py, Self::NAMES, columns)
+    }
+}
+
+/// A dict of `columns` under `names`, as many of each.
+fn named<'py>(
+    py: Python<'py>,
+    names: &[&str],
+    columns: impl IntoIterator<Item = Bound<'py, PyArray1<f64>>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let dict = PyDict::new(py);
+    for (name, column) in names.iter().zip(columns) {
+        dict.set_item(name, column)?;
+    }
+    Ok(dict)
+}

@@ -1,0 +1,468 @@
+//! `taylor_sph.Simulation`: a scenario built and run by the library, its
+//! fields, records and summary as NumPy arrays and dicts.
+
+use crate::columns::{self, Bar, Columns, Plane};
+use crate::errors::{checkpoint_error, run_error, scenario_error};
+use crate::scenario::{Kind, PyScenario};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::ops::ControlFlow;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+use taylor_sph::dimension::{Dim, Dimension};
+use taylor_sph::{Checkpoint, Records, RunError, Simulation};
+use tsph::checkpoints::Note;
+use tsph::progress::Progress;
+use tsph::runner::{checks, stability};
+
+/// How often a run started from the main thread looks for Ctrl-C.
+const SIGNALS: Duration = Duration::from_millis(50);
+
+/// A simulation of `D` dimensions and what its run has come to.
+struct Run<const D: usize>
+where
+    Dim<D>: Dimension<D>,
+{
+    sim: Simulation<D>,
+    /// The records of the run, once it has reached its end.
+    records: Option<Records<D>>,
+    /// Why the run stopped early, if it did.
+    failure: Option<String>,
+    /// Wall time of the run so far (s), building not included.
+    wall_seconds: f64,
+}
+
+/// A bar or a body.
+enum Runs {
+    Bar(Run<1>),
+    Plane(Run<2>),
+}
+
+/// `$body` with `$r` the run of `$runs` and `$C` its [`Columns`].
+macro_rules! each {
+    ($runs:expr, $r:ident, $C:ident => $body:expr) => {
+        match $runs {
+            Runs::Bar($r) => {
+                type $C = Bar;
+                $body
+            }
+            Runs::Plane($r) => {
+                type $C = Plane;
+                $body
+            }
+        }
+    };
+}
+
+impl<const D: usize> Run<D>
+where
+    Dim<D>: Dimension<D>,
+{
+    fn new(sim: Simulation<D>) -> Self {
+        Self {
+            sim,
+            records: None,
+            failure: None,
+            wall_seconds: 0.0,
+        }
+    }
+
+    /// Whether the run can take no further step: it reached its end or failed.
+    fn over(&self) -> bool {
+        self.records.is_some() || self.failure.is_some()
+    }
+
+    /// The records so far: of the whole run once complete, of the run under
+    /// way, or none before the first step.
+    fn records(&self) -> Records<D> {
+        match (&self.records, self.sim.records()) {
+            (Some(records), _) | (None, Some(records)) => records.clone(),
+            (None, None) => Records::default(),
+        }
+    }
+
+    /// Advances `steps` steps, or to the end if `None`, with the GIL
+    /// released; a progress bar on stderr if `progress`. The steps run on a
+    /// thread of their own while this one, every [`SIGNALS`], looks for
+    /// Ctrl-C: a KeyboardInterrupt stops the run after a whole step. A run
+    /// that diverges raises `RunError` with its last good state, which the
+    /// simulation keeps.
+    fn advance<C: Columns<D>>(
+        &mut self,
+        py: Python<'_>,
+        path: &str,
+        steps: Option<u64>,
+        progress: bool,
+    ) -> PyResult<()> {
+        if self.over() || steps == Some(0) {
+            return Ok(());
+        }
+        let until = steps.map(|n| self.sim.state().step.saturating_add(n));
+        let total = self.sim.plan().steps;
+        let stop = AtomicBool::new(false);
+        let started = Instant::now();
+        let sim = &mut self.sim;
+        let (result, interrupt) = std::thread::scope(|scope| {
+            let caller = std::thread::current();
+            let stop = &stop;
+            let worker = scope.spawn(move || {
+                let mut bar = progress.then(|| Progress::new(total, "steps", false));
+                let result = sim.run_until(|step, _| {
+                    if let Some(bar) = &mut bar {
+                        bar.set(step);
+                    }
+                    if stop.load(Ordering::Relaxed) || until.is_some_and(|u| step >= u) {
+                        ControlFlow::Break(())
+                    } else {
+                        ControlFlow::Continue(())
+                    }
+                });
+                if let Some(bar) = bar {
+                    bar.finish();
+                }
+                caller.unpark();
+                result
+            });
+            let mut interrupt = None;
+            while !worker.is_finished() {
+                py.detach(|| std::thread::park_timeout(SIGNALS));
+                if interrupt.is_none() {
+                    if let Err(e) = py.check_signals() {
+                        stop.store(true, Ordering::Relaxed);
+                        interrupt = Some(e);
+                    }
+                }
+            }
+            let result = worker
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            (result, interrupt)
+        });
+        self.wall_seconds += started.elapsed().as_secs_f64();
+        let diverged = match result {
+            Ok(records) => {
+                self.records = Some(records);
+                None
+            }
+            Err(f) => match f.error {
+                RunError::Interrupted { .. } => None,
+                RunError::Diverged(e) => Some(e),
+            },
+        };
+        if let Some(e) = interrupt {
+            return Err(e);
+        }
+        match diverged {
+            None => Ok(()),
+            Some(e) => {
+                self.failure = Some(e.to_string());
+                let state = self.sim.state();
+                let message = format!("{path}: {e}; the last good state is in the error's `state`");
+                let fields = C::state(py, &self.sim)?;
+                Err(run_error(py, message, fields, state.step, state.time))
+            }
+        }
+    }
+
+    /// The exact solution at the real particles now, if the problem has one.
+    fn exact<'py, C: Columns<D>>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let exact = self.sim.exact().ok_or_else(|| {
+            PyValueError::new_err(
+                "this scenario has no exact solution: it has one for a linear elastic bar, \
+                 or a body in uniaxial strain, with no damage",
+            )
+        })?;
+        let t = self.sim.state().time;
+        let names = &C::NAMES[..=C::EXACT];
+        let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+        for &p in &self.sim.body().real.positions {
+            let (v, s) = exact.fields(&p, t);
+            let row = std::iter::once(t).chain(C::exact_row(p, v, s));
+            for (column, value) in columns.iter_mut().zip(row) {
+                column.push(value);
+            }
+        }
+        let dict = PyDict::new(py);
+        for (name, column) in names.iter().zip(columns) {
+            dict.set_item(name, numpy::PyArray1::from_vec(py, column))?;
+        }
+        Ok(dict)
+    }
+
+    /// The loads of the `[[boundary]]` entries, one row per step: `t`, then
+    /// `boundary[k].fx`, `.fy`, `.ux`, `.uy` for each entry (`edges.csv`).
+    fn edges<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let records = self.records();
+        let mut names = vec!["t".to_string()];
+        let axes = &taylor_sph::records::AXES[..D];
+        for key in &records.edge_keys {
+            names.extend(axes.iter().map(|a| format!("{key}.f{a}")));
+            names.extend(axes.iter().map(|a| format!("{key}.u{a}")));
+        }
+        let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+        for loads in &records.edges {
+            let mut row = vec![loads.t];
+            for (f, u) in loads.force.iter().zip(&loads.displacement) {
+                row.extend(f);
+                row.extend(u);
+            }
+            for (column, value) in columns.iter_mut().zip(row) {
+                column.push(value);
+            }
+        }
+        let dict = PyDict::new(py);
+        for (name, column) in names.iter().zip(columns) {
+            dict.set_item(name, numpy::PyArray1::from_vec(py, column))?;
+        }
+        Ok(dict)
+    }
+}
+
+/// A scenario built into particles, operators and a state, ready to run.
+#[pyclass(name = "Simulation", module = "taylor_sph")]
+pub struct PySimulation {
+    scenario: Kind,
+    allow_unstable: bool,
+    runs: Runs,
+}
+
+impl PySimulation {
+    /// Builds `scenario` with every check of `tsph run`; errors are
+    /// `ScenarioError`s placed at their keys.
+    fn build(scenario: Kind, allow_unstable: bool) -> PyResult<Self> {
+        let checks = checks(stability(allow_unstable), 1);
+        let runs = match &scenario {
+            Kind::Bar(f) => Simulation::build(&f.scenario, &checks)
+                .map(|sim| Runs::Bar(Run::new(sim)))
+                .map_err(|e| f.place(&e)),
+            Kind::Plane(f) => Simulation::build_plane(&f.scenario, &checks)
+                .map(|sim| Runs::Plane(Run::new(sim)))
+                .map_err(|e| f.place(&e)),
+        }
+        .map_err(scenario_error)?;
+        Ok(Self {
+            scenario,
+            allow_unstable,
+            runs,
+        })
+    }
+
+    /// The JSON of `summary.json` for the run so far.
+    fn summary_json(&self) -> anyhow::Result<Vec<u8>> {
+        match (&self.runs, &self.scenario) {
+            (Runs::Bar(r), Kind::Bar(f)) => {
+                let records = r.records();
+                let summary = tsph::export::Summary::of_run(
+                    &f.scenario,
+                    &r.sim,
+                    &records,
+                    r.wall_seconds,
+                    r.failure.clone(),
+                );
+                summary.to_json()
+            }
+            (Runs::Plane(r), Kind::Plane(f)) => tsph::plane::summary_json(
+                &f.scenario,
+                &r.sim,
+                &r.records(),
+                &[],
+                r.wall_seconds,
+                r.failure.clone(),
+            ),
+            _ => anyhow::bail!("a simulation of another kind than its scenario"),
+        }
+    }
+}
+
+#[pymethods]
+impl PySimulation {
+    /// Builds the scenario: particles, stencils, the first state. The
+    /// stability limit C <= 1 is enforced unless `allow_unstable`.
+    #[new]
+    #[pyo3(signature = (scenario, *, allow_unstable = false))]
+    fn new(scenario: &PyScenario, allow_unstable: bool) -> PyResult<Self> {
+        Self::build(scenario.kind.clone(), allow_unstable)
+    }
+
+    /// Runs to the end time, with a progress bar on stderr if `progress` (on
+    /// a terminal, for runs longer than a second). Releases the GIL; Ctrl-C
+    /// stops the run after a whole step (KeyboardInterrupt) and `run()` goes
+    /// on from there. A diverged run raises `RunError`.
+    #[pyo3(signature = (*, progress = false))]
+    fn run(&mut self, py: Python<'_>, progress: bool) -> PyResult<()> {
+        let path = self.scenario.path().to_string();
+        each!(&mut self.runs, r, C => r.advance::<C>(py, &path, None, progress))
+    }
+
+    /// Advances `steps` steps (fewer at the end time), as `run()` does.
+    fn advance(&mut self, py: Python<'_>, steps: u64) -> PyResult<()> {
+        let path = self.scenario.path().to_string();
+        each!(&mut self.runs, r, C => r.advance::<C>(py, &path, Some(steps), false))
+    }
+
+    /// The time of the current state (s).
+    #[getter]
+    fn t(&self) -> f64 {
+        each!(&self.runs, r, _C => r.sim.state().time)
+    }
+
+    /// The steps taken.
+    #[getter]
+    fn steps(&self) -> u64 {
+        each!(&self.runs, r, _C => r.sim.state().step)
+    }
+
+    /// The steps of the whole run, to the end time.
+    #[getter]
+    fn total_steps(&self) -> u64 {
+        each!(&self.runs, r, _C => r.sim.plan().steps)
+    }
+
+    /// Whether the run has reached its end time.
+    #[getter]
+    fn done(&self) -> bool {
+        each!(&self.runs, r, _C => r.records.is_some())
+    }
+
+    /// The time step (s).
+    #[getter]
+    fn dt(&self) -> f64 {
+        each!(&self.runs, r, _C => r.sim.plan().dt)
+    }
+
+    /// The real particles.
+    #[getter]
+    fn particles(&self) -> usize {
+        each!(&self.runs, r, _C => r.sim.state().len())
+    }
+
+    /// The scenario it was built from.
+    #[getter]
+    fn scenario(&self) -> PyScenario {
+        PyScenario {
+            kind: self.scenario.clone(),
+        }
+    }
+
+    /// The real particles now: a dict of float64 arrays with the columns of
+    /// `snapshots.csv` (`t, x, sigma, v, eps, kappa, damage` for a bar;
+    /// `t, x, y, vx, vy, sxx, syy, sxy, szz, exx, eyy, exy, kappa, damage`
+    /// for a body).
+    fn fields<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        each!(&self.runs, r, C => C::state(py, &r.sim))
+    }
+
+    /// The probe histories: the columns of `probes.csv`, one row per probe
+    /// per recorded step, the probes of a step in the order of the scenario.
+    fn probes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        each!(&self.runs, r, C => columns::samples::<C, _>(py, &r.records().probes))
+    }
+
+    /// The snapshots taken so far: the columns of `snapshots.csv`, every real
+    /// particle at each snapshot time.
+    fn snapshots<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        each!(&self.runs, r, C => {
+            let records = r.records();
+            columns::samples::<C, _>(py, records.snapshots.iter().flat_map(|s| &s.samples))
+        })
+    }
+
+    /// The exact solution at the real particles now: `t`, the position, the
+    /// velocity and the stress under the names of `fields()`. Raises
+    /// ValueError where the problem has none.
+    fn exact_fields<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        each!(&self.runs, r, C => r.exact::<C>(py))
+    }
+
+    /// The loads of the body's `[[boundary]]` entries at every step: the
+    /// columns of `edges.csv` (only `t` for a bar).
+    fn edges<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        each!(&self.runs, r, _C => r.edges(py))
+    }
+
+    /// What `summary.json` says of the run so far: its status ("completed",
+    /// "failed" or "in progress"), the derived numbers, the probes, the
+    /// snapshots with their errors, the damage and the energy account.
+    fn summary<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let json = self
+            .summary_json()
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let text = String::from_utf8_lossy(&json).into_owned();
+        py.import("json")?.call_method1("loads", (text,))
+    }
+
+    /// Writes a checkpoint of the run so far to `path` (the format of `tsph
+    /// run --checkpoint-every`): `Simulation.load(path)` goes on from it to
+    /// the same bits. The file is written whole or not at all.
+    fn save(&self, path: PathBuf) -> PyResult<()> {
+        let (step, checkpoint) = each!(&self.runs, r, _C => {
+            if r.records.is_some() {
+                return Err(PyValueError::new_err(
+                    "the run is complete: there is nothing to continue; its results are in \
+                     probes(), snapshots() and summary()",
+                ));
+            }
+            let note = Note {
+                scenario_path: self.scenario.path().to_string(),
+                scenario: self.scenario.text().to_string(),
+                allow_unstable: self.allow_unstable,
+                every: None,
+                wall_seconds: r.wall_seconds,
+            };
+            let note = serde_json::to_string(&note)
+                .map_err(|e| PyValueError::new_err(e.to_string()))?;
+            (r.sim.state().step, r.sim.checkpoint(&note))
+        });
+        let shown = path.display().to_string();
+        let bytes = checkpoint
+            .to_bytes()
+            .map_err(|e| checkpoint_error(format!("{shown}: {e}")))?;
+        let partial = path.with_extension("partial");
+        let written = std::fs::write(&partial, bytes)
+            .and_then(|()| std::fs::File::open(&partial)?.sync_all())
+            .and_then(|()| std::fs::rename(&partial, &path));
+        written.map_err(|e| {
+            let _ = std::fs::remove_file(&partial);
+            pyo3::exceptions::PyOSError::new_err(format!(
+                "{shown}: cannot write the checkpoint of step {step}: {e}"
+            ))
+        })
+    }
+
+    /// The simulation of a checkpoint written by `save()` or by `tsph run
+    /// --checkpoint-every`, at the step it was written, ready to go on.
+    #[staticmethod]
+    fn load(path: PathBuf) -> PyResult<Self> {
+        let shown = path.display().to_string();
+        let bytes = std::fs::read(&path).map_err(|e| {
+            pyo3::exceptions::PyOSError::new_err(format!("{shown}: cannot read it: {e}"))
+        })?;
+        let checkpoint =
+            Checkpoint::from_bytes(&bytes).map_err(|e| checkpoint_error(format!("{shown}: {e}")))?;
+        let note: Note = serde_json::from_str(checkpoint.note()).map_err(|e| {
+            checkpoint_error(format!(
+                "{shown}: not a checkpoint of tsph or taylor_sph (its note: {e})"
+            ))
+        })?;
+        let scenario = Kind::parse(note.scenario_path, note.scenario)?;
+        let mut me = Self::build(scenario, note.allow_unstable)?;
+        let restored = each!(&mut me.runs, r, _C => {
+            r.wall_seconds = note.wall_seconds;
+            r.sim.restore(&checkpoint)
+        });
+        restored.map_err(|e| checkpoint_error(format!("{shown}: {e}")))?;
+        Ok(me)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Simulation({:?}, step {} of {}, t = {:e} s)",
+            self.scenario.path(),
+            self.steps(),
+            self.total_steps(),
+            self.t()
+        )
+    }
+}

@@ -43,7 +43,7 @@ pub fn stability_bar() -> Scenario {
                 duration: 2.5e-3,
             },
         },
-        right: Boundary::Fixed,
+        right: Boundary::Fixed {},
         output: OutputSpec {
             probes: vec![0.5, 1.0],
             snapshots: vec![2.0e-3, 4.0e-3, 6.0e-3, 7.5e-3],
@@ -87,8 +87,8 @@ pub fn dyka_bar() -> Scenario {
             velocity: -5.0,
             stress: amplitude,
         }],
-        left: Boundary::Free,
-        right: Boundary::Fixed,
+        left: Boundary::Free {},
+        right: Boundary::Fixed {},
         output: OutputSpec {
             probes: vec![1.6662e-2],
             snapshots: vec![1.0e-5, 3.0e-5, 6.0e-5, 1.0e-4],
@@ -131,7 +131,7 @@ pub fn smooth_pulse_bar(particles: usize, h_over_dx: f64, courant: f64) -> Scena
                 duration: 4.0e-3,
             },
         },
-        right: Boundary::Fixed,
+        right: Boundary::Fixed {},
         output: OutputSpec {
             probes: vec![0.5],
             snapshots: vec![4.5e-3, 14.5e-3],
@@ -190,7 +190,7 @@ pub fn damage_bar() -> Scenario {
                 duration: 5.0e-4,
             },
         },
-        right: Boundary::Fixed,
+        right: Boundary::Fixed {},
         output: OutputSpec {
             probes: vec![2.0, 1.9, 1.0],
             snapshots: vec![
@@ -255,7 +255,7 @@ pub fn ramped_viscoplastic_bar(particles: usize) -> Scenario {
                 values: vec![0.0, 1.5, 1.5, 0.0],
             },
         },
-        right: Boundary::Fixed,
+        right: Boundary::Fixed {},
         output: OutputSpec {
             probes: vec![2.0],
             snapshots: vec![6.0e-4, 9.0e-4, 1.2e-3],
@@ -352,7 +352,7 @@ pub fn plane_p_wave_bar() -> Scenario {
                 duration: 1.0e-3,
             },
         },
-        right: Boundary::Free,
+        right: Boundary::Free {},
         output: OutputSpec {
             probes: vec![0.5, 1.0],
             snapshots: plane.output.snapshots,

@@ -121,10 +121,11 @@ where
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
 pub enum Boundary {
-    /// A free end: stress 0.
-    Free,
+    /// A free end: stress 0. (Braced, so that `deny_unknown_fields` refuses
+    /// a key that only a loaded end has, as it would be silently ignored.)
+    Free {},
     /// A fixed end: velocity 0.
-    Fixed,
+    Fixed {},
     /// Prescribed velocity (m/s).
     Velocity {
         /// The velocity as a function of time.
@@ -141,8 +142,8 @@ impl Boundary {
     /// What this end prescribes along the bar.
     pub fn condition(&self) -> Condition {
         match self {
-            Boundary::Free => Condition::Stress(History::zero()),
-            Boundary::Fixed => Condition::Velocity(History::zero()),
+            Boundary::Free {} => Condition::Stress(History::zero()),
+            Boundary::Fixed {} => Condition::Velocity(History::zero()),
             Boundary::Velocity { history } => Condition::Velocity(history.clone()),
             Boundary::Stress { history } => Condition::Stress(history.clone()),
         }
@@ -151,7 +152,7 @@ impl Boundary {
     /// The history of a loaded end; `None` for free and fixed ends.
     pub fn history(&self) -> Option<&History> {
         match self {
-            Boundary::Free | Boundary::Fixed => None,
+            Boundary::Free {} | Boundary::Fixed {} => None,
             Boundary::Velocity { history } | Boundary::Stress { history } => Some(history),
         }
     }
@@ -168,7 +169,7 @@ impl Boundary {
 
     /// Whether this end prescribes the velocity (else the stress).
     pub fn prescribes_velocity(&self) -> bool {
-        matches!(self, Boundary::Fixed | Boundary::Velocity { .. })
+        matches!(self, Boundary::Fixed {} | Boundary::Velocity { .. })
     }
 }
 
@@ -178,10 +179,10 @@ mod tests {
 
     #[test]
     fn free_and_fixed_ends_prescribe_zero_stress_and_zero_velocity() {
-        let Condition::Stress(free) = Boundary::Free.condition() else {
+        let Condition::Stress(free) = Boundary::Free {}.condition() else {
             panic!("a free end prescribes the stress");
         };
-        let Condition::Velocity(fixed) = Boundary::Fixed.condition() else {
+        let Condition::Velocity(fixed) = Boundary::Fixed {}.condition() else {
             panic!("a fixed end prescribes the velocity");
         };
         assert_eq!(free.value(1.0), 0.0);

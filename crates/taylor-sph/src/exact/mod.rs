@@ -164,7 +164,7 @@ mod tests {
                     duration: 2.5e-3,
                 },
             },
-            Boundary::Fixed,
+            Boundary::Fixed {},
         )
     }
 
@@ -203,8 +203,8 @@ mod tests {
                 velocity: -1.0,
                 stress: 1.0,
             }],
-            Boundary::Free,
-            Boundary::Free,
+            Boundary::Free {},
+            Boundary::Free {},
         );
         for k in 0..50 {
             let t = 2.0 * k as f64;

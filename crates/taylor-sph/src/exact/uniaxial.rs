@@ -58,7 +58,7 @@ impl UniaxialStrainExact {
                 _ => return None,
             }
         }
-        let mut ends = [Boundary::Free, Boundary::Free];
+        let mut ends = [Boundary::Free {}, Boundary::Free {}];
         for (end, edge) in ends.iter_mut().zip([Edge::Left, Edge::Right]) {
             match on(edge)[..] {
                 [] => {}
@@ -104,8 +104,8 @@ fn along_x(condition: &EdgeCondition) -> Option<Boundary> {
         _ => return None,
     }
     Some(match x {
-        Condition::Velocity(h) if h == zero => Boundary::Fixed,
-        Condition::Stress(h) if h == zero => Boundary::Free,
+        Condition::Velocity(h) if h == zero => Boundary::Fixed {},
+        Condition::Stress(h) if h == zero => Boundary::Free {},
         Condition::Velocity(history) => Boundary::Velocity { history },
         Condition::Stress(history) => Boundary::Stress { history },
     })

@@ -154,9 +154,9 @@ fn the_fused_step_equals_the_reference_step_over_blocks_and_on_irregular_bars() 
     let mut m = section_4_3_material();
     m.viscoplastic.fluidity = 500.0;
     let cases = [
-        (2601, false, 0.6, (Boundary::Fixed, Boundary::Fixed)),
-        (2601, false, 1.3, (Boundary::Fixed, Boundary::Free)),
-        (1501, true, 1.3, (Boundary::Free, Boundary::Fixed)),
+        (2601, false, 0.6, (Boundary::Fixed {}, Boundary::Fixed {})),
+        (2601, false, 1.3, (Boundary::Fixed {}, Boundary::Free {})),
+        (1501, true, 1.3, (Boundary::Free {}, Boundary::Fixed {})),
     ];
     for (n, jitter, h_over_dx, ends_of) in cases {
         let body = bar(n, jitter);
@@ -201,7 +201,7 @@ fn the_fused_step_equals_the_reference_step_over_blocks_and_on_irregular_bars() 
 fn stiff_sources_take_the_reference_steps() {
     let n = 2601;
     let body = bar(n, false);
-    let regions = ends(n, (Boundary::Fixed, Boundary::Free));
+    let regions = ends(n, (Boundary::Fixed {}, Boundary::Free {}));
     for (fluidity, source) in [
         (2e3, SourceIntegration::Auto),
         (1e6, SourceIntegration::Auto),
@@ -249,7 +249,7 @@ fn a_point_that_starts_to_flow_reads_no_damage_left_by_another_block() {
     let n = 2601;
     for h_over_dx in [0.6, 1.3] {
         let body = bar(n, false);
-        let regions = ends(n, (Boundary::Fixed, Boundary::Fixed));
+        let regions = ends(n, (Boundary::Fixed {}, Boundary::Fixed {}));
         let mut setup = setup(
             Material::ViscoplasticDamage(m),
             &body,
@@ -312,7 +312,7 @@ fn in_two_dimensions_the_fused_step_equals_the_reference_step() {
         particles: left,
         axis: 0,
         outward: -1.0,
-        conditions: [Boundary::Fixed.condition(), Boundary::Fixed.condition()],
+        conditions: [Boundary::Fixed {}.condition(), Boundary::Fixed {}.condition()],
     };
     for (fluidity, source) in [
         (500.0, SourceIntegration::Explicit),

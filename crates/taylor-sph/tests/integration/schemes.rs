@@ -77,7 +77,7 @@ fn checkerboard(scheme: SchemeKind) -> Scenario {
             stress: 0.0,
         })
         .collect();
-    s.left = taylor_sph::boundary::Boundary::Fixed;
+    s.left = taylor_sph::boundary::Boundary::Fixed {};
     s.time.end = 40.0 * dx / s.material.wave_speed();
     s.output = Default::default();
     s

@@ -47,6 +47,24 @@ fn an_unknown_key_is_named_with_its_line() {
 }
 
 #[test]
+fn a_key_that_a_free_or_fixed_end_does_not_have_is_refused() {
+    // A free end has no history: a `history` left there is a mistake, not
+    // something to ignore.
+    let dir = tempfile::tempdir().unwrap();
+    let file = edited(
+        dir.path(),
+        "dyka_bar.toml",
+        "type = \"free\"",
+        "type = \"free\"\nhistory = { shape = \"step\", amplitude = 1.0 }",
+    );
+    let at = format!(
+        "dyka_bar.toml:{}:",
+        line_of("dyka_bar.toml", "type = \"free\"") + 1
+    );
+    refused(&file, &[&at, "`left.history`: unknown field `history`"]);
+}
+
+#[test]
 fn a_wrong_type_is_named_with_its_line() {
     let dir = tempfile::tempdir().unwrap();
     let file = edited(

@@ -7,11 +7,7 @@ use tsph::cli::BadInput;
 
 /// An instance of the exception class `name` of `taylor_sph._errors`, made
 /// with `args`; if that fails, the error that made it fail.
-fn exception<'py>(
-    py: Python<'py>,
-    name: &str,
-    args: impl pyo3::call::PyCallArgs<'py>,
-) -> PyErr {
+fn exception<'py>(py: Python<'py>, name: &str, args: impl pyo3::call::PyCallArgs<'py>) -> PyErr {
     let made = py
         .import("taylor_sph._errors")
         .and_then(|m| m.getattr(name))

@@ -76,7 +76,7 @@ impl Kind {
 }
 
 /// A scenario: a bar (1D) or a body in plane strain (2D), with the keys of a
-/// `tsph` scenario file (docs/scenarios.md).
+/// `tsph` scenario file (docs/scenario.md).
 #[pyclass(name = "Scenario", module = "taylor_sph", frozen)]
 #[derive(Clone)]
 pub struct PyScenario {

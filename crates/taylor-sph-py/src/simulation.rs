@@ -8,7 +8,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::ops::ControlFlow;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 use taylor_sph::dimension::{Dim, Dimension};
@@ -419,16 +419,24 @@ impl PySimulation {
         let bytes = checkpoint
             .to_bytes()
             .map_err(|e| checkpoint_error(format!("{shown}: {e}")))?;
-        let partial = path.with_extension("partial");
-        let written = std::fs::write(&partial, bytes)
-            .and_then(|()| std::fs::File::open(&partial)?.sync_all())
-            .and_then(|()| std::fs::rename(&partial, &path));
-        written.map_err(|e| {
-            let _ = std::fs::remove_file(&partial);
-            pyo3::exceptions::PyOSError::new_err(format!(
-                "{shown}: cannot write the checkpoint of step {step}: {e}"
-            ))
-        })
+        // Whole or not at all, as tsph writes its files: a synced temporary
+        // file beside it, renamed into place.
+        let (dir, name) = match (path.parent(), path.file_name()) {
+            (Some(dir), Some(name)) => (dir, name.to_string_lossy()),
+            _ => return Err(PyValueError::new_err(format!("{shown}: not a file name"))),
+        };
+        let dir = if dir.as_os_str().is_empty() {
+            Path::new(".")
+        } else {
+            dir
+        };
+        tsph::output::OutputDir::existing(dir)
+            .write(&name, &bytes)
+            .map_err(|e| {
+                pyo3::exceptions::PyOSError::new_err(format!(
+                    "{shown}: cannot write the checkpoint of step {step}: {e:#}"
+                ))
+            })
     }
 
     /// The simulation of a checkpoint written by `save()` or by `tsph run
@@ -439,8 +447,8 @@ impl PySimulation {
         let bytes = std::fs::read(&path).map_err(|e| {
             pyo3::exceptions::PyOSError::new_err(format!("{shown}: cannot read it: {e}"))
         })?;
-        let checkpoint =
-            Checkpoint::from_bytes(&bytes).map_err(|e| checkpoint_error(format!("{shown}: {e}")))?;
+        let checkpoint = Checkpoint::from_bytes(&bytes)
+            .map_err(|e| checkpoint_error(format!("{shown}: {e}")))?;
         let note: Note = serde_json::from_str(checkpoint.note()).map_err(|e| {
             checkpoint_error(format!(
                 "{shown}: not a checkpoint of tsph or taylor_sph (its note: {e})"

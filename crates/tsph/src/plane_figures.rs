@@ -11,7 +11,7 @@ use std::path::Path;
 use taylor_sph::dimension::{Dim, Dimension};
 
 /// The fields mapped when none is chosen.
-const DEFAULT_FIELDS: [&str; 2] = ["speed", "mises"];
+pub const DEFAULT_FIELDS: [&str; 2] = ["speed", "mises"];
 
 /// Fields computed from the columns: |v|, the von Mises stress
 /// sqrt(3/2 s:s) with σzz, and the pressure -(σxx + σyy + σzz)/3.

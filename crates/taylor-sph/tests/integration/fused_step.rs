@@ -312,7 +312,10 @@ fn in_two_dimensions_the_fused_step_equals_the_reference_step() {
         particles: left,
         axis: 0,
         outward: -1.0,
-        conditions: [Boundary::Fixed {}.condition(), Boundary::Fixed {}.condition()],
+        conditions: [
+            Boundary::Fixed {}.condition(),
+            Boundary::Fixed {}.condition(),
+        ],
     };
     for (fluidity, source) in [
         (500.0, SourceIntegration::Explicit),

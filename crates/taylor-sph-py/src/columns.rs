@@ -40,17 +40,28 @@ pub fn samples<'py, 'a, C: Columns<D>, const D: usize>(
 where
     taylor_sph::dimension::Dim<D>: taylor_sph::dimension::Dimension<D>,
 {
-    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); C::NAMES.len()];
-    for s in samples {
-        for (column, value) in columns.iter_mut().zip(C::row(s)) {
+    rows(py, C::NAMES, samples.into_iter().map(C::row))
+}
+
+/// The table of `rows`, each with a value for each of `names` in order: a
+/// dict of one array per name.
+pub fn rows<'py, N: AsRef<str>, R: IntoIterator<Item = f64>>(
+    py: Python<'py>,
+    names: &[N],
+    rows: impl IntoIterator<Item = R>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
+    for row in rows {
+        for (column, value) in columns.iter_mut().zip(row) {
             column.push(value);
         }
     }
-    let dict = PyDict::new(py);
-    for (name, column) in C::NAMES.iter().zip(columns) {
-        dict.set_item(name, PyArray1::from_vec(py, column))?;
-    }
-    Ok(dict)
+    let names = names.iter().map(AsRef::as_ref);
+    named(
+        py,
+        names,
+        columns.into_iter().map(|c| PyArray1::from_vec(py, c)),
+    )
 }
 
 /// The table of a bar.
@@ -91,7 +102,7 @@ impl Columns<1> for Bar {
             PyArray1::from_slice(py, state.kappa()),
             PyArray1::from_slice(py, state.damage()),
         ];
-        named(py, Self::NAMES, columns)
+        named(py, Self::NAMES.iter().copied(), columns)
     }
 }
 
@@ -127,18 +138,18 @@ impl Columns<2> for Plane {
         columns.extend(state.strain().iter().map(|c| PyArray1::from_slice(py, c)));
         columns.push(PyArray1::from_slice(py, state.kappa()));
         columns.push(PyArray1::from_slice(py, state.damage()));
-        named(py, Self::NAMES, columns)
+        named(py, Self::NAMES.iter().copied(), columns)
     }
 }
 
 /// A dict of `columns` under `names`, as many of each.
-fn named<'py>(
+fn named<'py, 'a>(
     py: Python<'py>,
-    names: &[&str],
+    names: impl IntoIterator<Item = &'a str>,
     columns: impl IntoIterator<Item = Bound<'py, PyArray1<f64>>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let dict = PyDict::new(py);
-    for (name, column) in names.iter().zip(columns) {
+    for (name, column) in names.into_iter().zip(columns) {
         dict.set_item(name, column)?;
     }
     Ok(dict)

@@ -175,20 +175,11 @@ where
             )
         })?;
         let t = self.sim.state().time;
-        let names = &C::NAMES[..=C::EXACT];
-        let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
-        for &p in &self.sim.body().real.positions {
+        let rows = self.sim.body().real.positions.iter().map(|&p| {
             let (v, s) = exact.fields(&p, t);
-            let row = std::iter::once(t).chain(C::exact_row(p, v, s));
-            for (column, value) in columns.iter_mut().zip(row) {
-                column.push(value);
-            }
-        }
-        let dict = PyDict::new(py);
-        for (name, column) in names.iter().zip(columns) {
-            dict.set_item(name, numpy::PyArray1::from_vec(py, column))?;
-        }
-        Ok(dict)
+            std::iter::once(t).chain(C::exact_row(p, v, s))
+        });
+        columns::rows(py, &C::NAMES[..=C::EXACT], rows)
     }
 
     /// The loads of the `[[boundary]]` entries, one row per step: `t`, then
@@ -201,22 +192,15 @@ where
             names.extend(axes.iter().map(|a| format!("{key}.f{a}")));
             names.extend(axes.iter().map(|a| format!("{key}.u{a}")));
         }
-        let mut columns: Vec<Vec<f64>> = vec![Vec::new(); names.len()];
-        for loads in &records.edges {
+        let rows = records.edges.iter().map(|loads| {
             let mut row = vec![loads.t];
             for (f, u) in loads.force.iter().zip(&loads.displacement) {
                 row.extend(f);
                 row.extend(u);
             }
-            for (column, value) in columns.iter_mut().zip(row) {
-                column.push(value);
-            }
-        }
-        let dict = PyDict::new(py);
-        for (name, column) in names.iter().zip(columns) {
-            dict.set_item(name, numpy::PyArray1::from_vec(py, column))?;
-        }
-        Ok(dict)
+            row
+        });
+        columns::rows(py, &names, rows)
     }
 }
 

@@ -3,6 +3,7 @@
 
 use crate::bar::BarSample;
 use serde::Serialize;
+use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::energy::EnergyAccount;
 use taylor_sph::{Event, Plan, Records, Sample, Scenario, Simulation, Snapshot};
 
@@ -136,16 +137,9 @@ impl<'a> Summary<'a> {
                 particle: i,
             })
             .collect();
-        let state = sim.state();
-        if error.is_some() || state.step < sim.plan().steps {
-            summary.status = if error.is_some() {
-                "failed"
-            } else {
-                "in progress"
-            };
+        if let Some((status, steps, t)) = unfinished(sim, error.is_some()) {
+            (summary.status, summary.steps, summary.t_end) = (status, steps, t);
             summary.error = error;
-            summary.steps = state.step;
-            summary.t_end = state.time;
         }
         summary
     }
@@ -170,4 +164,25 @@ pub fn table_csv<R: AsRef<[String]>>(header: &[String], rows: &[R]) -> anyhow::R
 /// A number of a table: `{:?}` (every digit of an f64), empty where missing.
 pub fn cell(value: Option<f64>) -> String {
     value.map(|x| format!("{x:?}")).unwrap_or_default()
+}
+
+/// How far a run of `sim` has got, if not to its end: "failed" (if
+/// `failed`) or "in progress", with its steps and its time; `None` for a
+/// completed run.
+pub fn unfinished<const D: usize>(
+    sim: &Simulation<D>,
+    failed: bool,
+) -> Option<(&'static str, u64, f64)>
+where
+    Dim<D>: Dimension<D>,
+{
+    let state = sim.state();
+    let status = if failed {
+        "failed"
+    } else if state.step < sim.plan().steps {
+        "in progress"
+    } else {
+        return None;
+    };
+    Some((status, state.step, state.time))
 }

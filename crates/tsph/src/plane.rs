@@ -203,16 +203,9 @@ pub fn summary_json(
             }
         })
         .collect();
-    let state = sim.state();
-    if error.is_some() || state.step < sim.plan().steps {
-        summary.status = if error.is_some() {
-            "failed"
-        } else {
-            "in progress"
-        };
+    if let Some((status, steps, t)) = crate::export::unfinished(sim, error.is_some()) {
+        (summary.status, summary.steps, summary.t_end) = (status, steps, t);
         summary.error = error;
-        summary.steps = state.step;
-        summary.t_end = state.time;
     }
     let mut json = serde_json::to_vec_pretty(&summary)?;
     json.push(b'\n');

@@ -7,7 +7,7 @@ use pyo3::types::PyDict;
 use std::path::PathBuf;
 use taylor_sph::scenario::PlaneScenario;
 use taylor_sph::Scenario;
-use tsph::scenario_file::{is_plane, ScenarioFile};
+use tsph::scenario_file::{is_plane, is_plane_text, ScenarioFile};
 
 /// A bar (1D) or a body in plane strain (2D), with the text it was read from.
 #[derive(Clone)]
@@ -22,10 +22,7 @@ impl Kind {
     /// Parses `text`, its errors placed as in a file named `shown`: a body
     /// if it has a `[body]` table, else a bar.
     pub fn parse(shown: String, text: String) -> PyResult<Self> {
-        let plane = text
-            .parse::<toml::Table>()
-            .is_ok_and(|t| t.contains_key("body"));
-        let kind = if plane {
+        let kind = if is_plane_text(&text) {
             ScenarioFile::parse(shown, text).map(Kind::Plane)
         } else {
             ScenarioFile::parse(shown, text).map(Kind::Bar)

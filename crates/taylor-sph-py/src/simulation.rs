@@ -7,6 +7,7 @@ use crate::scenario::{Kind, PyScenario};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::borrow::Cow;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -76,10 +77,10 @@ where
 
     /// The records so far: of the whole run once complete, of the run under
     /// way, or none before the first step.
-    fn records(&self) -> Records<D> {
+    fn records(&self) -> Cow<'_, Records<D>> {
         match (&self.records, self.sim.records()) {
-            (Some(records), _) | (None, Some(records)) => records.clone(),
-            (None, None) => Records::default(),
+            (Some(records), _) | (None, Some(records)) => Cow::Borrowed(records),
+            (None, None) => Cow::Owned(Records::default()),
         }
     }
 

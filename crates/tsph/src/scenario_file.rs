@@ -22,10 +22,14 @@ pub struct ScenarioFile<S = Scenario> {
 /// has a `[body]` table); a file that cannot be read or parsed counts as a
 /// bar, whose reader then says what is wrong.
 pub fn is_plane(path: &Path) -> bool {
-    std::fs::read_to_string(path)
-        .ok()
-        .and_then(|text| text.parse::<toml_edit::DocumentMut>().ok())
-        .is_some_and(|doc| doc.contains_key("body"))
+    std::fs::read_to_string(path).is_ok_and(|text| is_plane_text(&text))
+}
+
+/// Whether the scenario `text` describes a body (a `[body]` table) rather
+/// than a bar.
+pub fn is_plane_text(text: &str) -> bool {
+    text.parse::<toml_edit::DocumentMut>()
+        .is_ok_and(|doc| doc.contains_key("body"))
 }
 
 impl ScenarioFile<PlaneScenario> {

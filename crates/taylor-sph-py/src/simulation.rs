@@ -18,8 +18,11 @@ use tsph::checkpoints::Note;
 use tsph::progress::Progress;
 use tsph::runner::{checks, stability};
 
-/// How often a run started from the main thread looks for Ctrl-C.
-const SIGNALS: Duration = Duration::from_millis(50);
+/// How often a run started from the main thread looks for Ctrl-C. Each look
+/// wakes the calling thread, which takes a core from the solver's workers for
+/// a moment: every 50 ms cost a run on two threads about 5 % (docs/python.md,
+/// "Speed").
+const SIGNALS: Duration = Duration::from_millis(200);
 
 /// A simulation of `D` dimensions and what its run has come to.
 struct Run<const D: usize>
@@ -218,15 +221,22 @@ impl PySimulation {
     /// `ScenarioError`s placed at their keys.
     fn build(scenario: Kind, allow_unstable: bool) -> PyResult<Self> {
         let checks = checks(stability(allow_unstable), 1);
-        let runs = match &scenario {
+        let build = || match &scenario {
             Kind::Bar(f) => Simulation::build(&f.scenario, &checks)
                 .map(|sim| Runs::Bar(Run::new(sim)))
                 .map_err(|e| f.place(&e)),
             Kind::Plane(f) => Simulation::build_plane(&f.scenario, &checks)
                 .map(|sim| Runs::Plane(Run::new(sim)))
                 .map_err(|e| f.place(&e)),
-        }
-        .map_err(scenario_error)?;
+        };
+        // Built on a thread of its own: the allocator then serves the
+        // solver's work arrays from a heap that Python's objects have not
+        // fragmented, laid out as in `tsph`, and a run of the section 4.3 bar
+        // on one thread costs 0.96 of its time from `tsph` instead of 1.16
+        // (docs/python.md, "Speed").
+        let runs = std::thread::scope(|scope| scope.spawn(build).join())
+            .unwrap_or_else(|panic| std::panic::resume_unwind(panic))
+            .map_err(scenario_error)?;
         Ok(Self {
             scenario,
             allow_unstable,

@@ -7,7 +7,7 @@ use pyo3::types::PyDict;
 use std::path::PathBuf;
 use taylor_sph::scenario::PlaneScenario;
 use taylor_sph::Scenario;
-use tsph::scenario_file::{is_plane, is_plane_text, ScenarioFile};
+use tsph::scenario_file::{is_plane_text, read_text, ScenarioFile};
 
 /// A bar (1D) or a body in plane strain (2D), with the text it was read from.
 #[derive(Clone)]
@@ -85,13 +85,9 @@ impl PyScenario {
     /// Reads a scenario file; errors name its line and dotted key.
     #[staticmethod]
     fn from_toml(path: PathBuf) -> PyResult<Self> {
-        let kind = if is_plane(&path) {
-            ScenarioFile::read(&path).map(Kind::Plane)
-        } else {
-            ScenarioFile::read(&path).map(Kind::Bar)
-        };
+        let (shown, text) = read_text(&path).map_err(scenario_error)?;
         Ok(Self {
-            kind: kind.map_err(scenario_error)?,
+            kind: Kind::parse(shown, text)?,
         })
     }
 

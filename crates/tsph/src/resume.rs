@@ -6,7 +6,7 @@ use crate::checkpoints;
 use crate::cli::{BadInput, ResumeArgs};
 use crate::output::OutputDir;
 use crate::runner::{checks, stability};
-use crate::scenario_file::{is_plane, ScenarioFile};
+use crate::scenario_file::{is_plane_text, ScenarioFile};
 use taylor_sph::scenario::PlaneScenario;
 use taylor_sph::{Scenario, Simulation};
 
@@ -62,15 +62,16 @@ pub fn resume(args: ResumeArgs) -> anyhow::Result<()> {
     let restore =
         |e: taylor_sph::CheckpointError| BadInput::new(format!("{}: {e}", from.display()));
     let options = (args.quiet, args.plot);
-    if is_plane(&path) {
-        let file = ScenarioFile::<PlaneScenario>::read(&path)?;
+    let shown = shown.to_string();
+    if is_plane_text(&text) {
+        let file = ScenarioFile::<PlaneScenario>::parse(shown, text)?;
         let mut sim =
             Simulation::build_plane(&file.scenario, &checks).map_err(|e| file.place(&e))?;
         sim.restore(&checkpoint).map_err(restore)?;
         out.remove_temporaries(&strays)?;
         crate::plane::complete(file, sim, &out, note, options)
     } else {
-        let file = ScenarioFile::<Scenario>::read(&path)?;
+        let file = ScenarioFile::<Scenario>::parse(shown, text)?;
         let mut sim = crate::runner::build(&file, &checks)?;
         sim.restore(&checkpoint).map_err(restore)?;
         out.remove_temporaries(&strays)?;

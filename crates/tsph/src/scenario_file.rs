@@ -25,6 +25,14 @@ pub fn is_plane(path: &Path) -> bool {
     std::fs::read_to_string(path).is_ok_and(|text| is_plane_text(&text))
 }
 
+/// The name that messages show for the scenario file at `path`, and its text.
+pub fn read_text(path: &Path) -> Result<(String, String), BadInput> {
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| BadInput::new(format!("{shown}: cannot read the scenario file: {e}")))?;
+    Ok((shown, text))
+}
+
 /// Whether the scenario `text` describes a body (a `[body]` table) rather
 /// than a bar.
 pub fn is_plane_text(text: &str) -> bool {
@@ -46,9 +54,7 @@ impl<S: DeserializeOwned + Serialize + Clone> ScenarioFile<S> {
     /// Reads and parses `path`; a malformed file, an unknown, missing or
     /// mistyped key is a [`BadInput`] naming the line.
     pub fn read(path: &Path) -> Result<Self, BadInput> {
-        let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| BadInput::new(format!("{shown}: cannot read the scenario file: {e}")))?;
+        let (shown, text) = read_text(path)?;
         Self::parse(shown, text)
     }
 

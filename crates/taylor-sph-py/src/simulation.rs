@@ -232,7 +232,7 @@ impl PySimulation {
         // Built on a thread of its own: the allocator then serves the
         // solver's work arrays from a heap that Python's objects have not
         // fragmented, laid out as in `tsph`, and a run of the section 4.3 bar
-        // on one thread costs 0.96 of its time from `tsph` instead of 1.16
+        // on one thread costs 0.92-0.96 of its time from `tsph` instead of 1.16
         // (docs/python.md, "Speed").
         let runs = std::thread::scope(|scope| scope.spawn(build).join())
             .unwrap_or_else(|panic| std::panic::resume_unwind(panic))

@@ -131,6 +131,14 @@ pub trait Dimension<const D: usize>: 'static {
     /// (paper eq. 5, J2 form); |σ| in uniaxial stress.
     fn von_mises(stress: &Self::Tensor) -> f64;
 
+    /// Whether `von_mises(stress) <= f0` certainly, for f0 > 0, found without
+    /// the square root where q takes one: `true` only where that holds, and
+    /// `false` also where q lies within a rounding of f0, or f0 is outside
+    /// [1e-150, 1e150] (where the squares would leave the normal range). A
+    /// scheme's test for points at rest; `false` only sends a point to its
+    /// model, which finds it at rest.
+    fn within_von_mises(stress: &Self::Tensor, f0: f64) -> bool;
+
     /// The pressure p = -tr(σ)/3 (Pa, positive in compression): -σ/3 in
     /// uniaxial stress, -(σxx + σyy + σzz)/3 in plane strain.
     fn pressure(stress: &Self::Tensor) -> f64;
@@ -228,6 +236,12 @@ impl Dimension<1> for Dim<1> {
         stress[0].abs()
     }
 
+    /// |σ| <= f0: no square root to leave out, the test is exact.
+    #[inline(always)]
+    fn within_von_mises(stress: &[f64; 1], f0: f64) -> bool {
+        Self::von_mises(stress) <= f0
+    }
+
     #[inline(always)]
     fn pressure(stress: &[f64; 1]) -> f64 {
         -stress[0] / 3.0
@@ -269,6 +283,14 @@ const XX: usize = 0;
 const YY: usize = 1;
 const XY: usize = 2;
 const ZZ: usize = 3;
+
+/// q² = 3/2 s:s of a plane-strain stress, as rounded before q's root.
+#[inline(always)]
+fn von_mises_squared(s: &[f64; 4]) -> f64 {
+    let mean = (s[XX] + s[YY] + s[ZZ]) / 3.0;
+    let (dx, dy, dz) = (s[XX] - mean, s[YY] - mean, s[ZZ] - mean);
+    1.5 * (dx * dx + dy * dy + dz * dz + 2.0 * s[XY] * s[XY])
+}
 
 /// D = 2: plane strain.
 impl Dimension<2> for Dim<2> {
@@ -389,9 +411,17 @@ impl Dimension<2> for Dim<2> {
 
     #[inline(always)]
     fn von_mises(s: &[f64; 4]) -> f64 {
-        let mean = (s[XX] + s[YY] + s[ZZ]) / 3.0;
-        let (dx, dy, dz) = (s[XX] - mean, s[YY] - mean, s[ZZ] - mean);
-        (1.5 * (dx * dx + dy * dy + dz * dz + 2.0 * s[XY] * s[XY])).sqrt()
+        von_mises_squared(s).sqrt()
+    }
+
+    /// y <= fl(f0²), y = fl(q²) as [`Dimension::von_mises`] computes it
+    /// before its root. Where f0² is normal, fl(f0²) <= f0² (1 + u) (u =
+    /// 2^-53), so sqrt(y) <= f0 (1 + u/2), which is less than half an ulp of
+    /// f0 above it: the correctly rounded root q is at most f0.
+    #[inline(always)]
+    fn within_von_mises(s: &[f64; 4], f0: f64) -> bool {
+        // `&`, not `&&`: no branch on the squares.
+        (1e-150..=1e150).contains(&f0) & (von_mises_squared(s) <= f0 * f0)
     }
 
     #[inline(always)]
@@ -453,6 +483,33 @@ mod tests {
             assert!((q - sigma.abs()).abs() <= 4.0 * f64::EPSILON * sigma.abs());
             assert_eq!(Dim::<1>::von_mises(&[sigma]), sigma.abs());
             assert!((Dim::<2>::von_mises(&[sigma, 0.0, 0.0, 0.0]) - q).abs() <= 1e-15 * q.abs());
+        }
+    }
+
+    proptest::proptest! {
+        /// The test without the root is never wrong, and gives up only within
+        /// a few roundings of the yield surface: at f0 = q and at its
+        /// neighbouring doubles it says "within" only where q <= f0, and at
+        /// f0 = q (1 + 1e-14) always. In 1D it is the exact test.
+        #[test]
+        fn within_von_mises_is_never_wrong_and_rarely_gives_up(
+            s in proptest::array::uniform4(-1.0e9f64..1.0e9),
+            scale in -30i32..30,
+        ) {
+            let s = s.map(|c| c * 2f64.powi(scale));
+            let q = Dim::<2>::von_mises(&s);
+            proptest::prop_assume!(q > 1e-140);
+            for f0 in [q.next_down(), q, q.next_up(), q.next_up().next_up()] {
+                proptest::prop_assert!(!Dim::<2>::within_von_mises(&s, f0) || q <= f0);
+            }
+            proptest::prop_assert!(Dim::<2>::within_von_mises(&s, q * (1.0 + 1e-14)));
+            let sigma = [s[0]];
+            for f0 in [s[0].abs().next_down(), s[0].abs(), s[0].abs().next_up()] {
+                proptest::prop_assert_eq!(
+                    Dim::<1>::within_von_mises(&sigma, f0),
+                    Dim::<1>::von_mises(&sigma) <= f0
+                );
+            }
         }
     }
 

@@ -232,9 +232,9 @@ impl Model for ViscoplasticDamage {
         Dim<D>: Dimension<D>,
     {
         let f0 = self.viscoplastic.current_yield(point.kappa);
-        let q = Dim::<D>::von_mises(&point.stress);
+        let within = Dim::<D>::within_von_mises(&point.stress, f0);
         // `&`, not `&&`: no branches, so that a loop over points vectorises.
-        (point.damage == 0.0) & (point.kappa < self.damage_threshold) & (f0 > 0.0) & (q <= f0)
+        (point.damage == 0.0) & (point.kappa < self.damage_threshold) & (f0 > 0.0) & within
     }
 }
 

@@ -221,7 +221,7 @@ impl Model for Perzyna {
     {
         let f0 = self.current_yield(point.kappa);
         // `&`, not `&&`: no branches, so that a loop over points vectorises.
-        (f0 > 0.0) & (Dim::<D>::von_mises(&point.stress) <= f0)
+        (f0 > 0.0) & Dim::<D>::within_von_mises(&point.stress, f0)
     }
 }
 

@@ -41,6 +41,9 @@ where
     }
     // The sources that are not at rest at t^n, from the rates the state keeps.
     let active = kept_active(&cx.state.rates.active, block.sources.clone());
+    if active.is_empty() && quiet_half_step(cx, block, scratch) {
+        return (active, 0..0);
+    }
     let near = gather_internal(cx, block, scratch, active.clone());
     // Over `near`, then, where the damage and the rates are zeros, outside it.
     for (range, near) in near_first(&near, nv) {
@@ -71,6 +74,56 @@ fn gather_fields<const D: usize, Z, O>(
         (&mut scratch.stress, &mut scratch.grad_stress),
         (&mut scratch.velocity, &mut scratch.grad_v),
     );
+}
+
+/// The first step of a block whose sources are all at rest at t^n, if it
+/// leaves every virtual particle at rest: then it is the elastic step (at a
+/// quiet source D^n = 0 and the rates vanish, so the inelastic update gives
+/// the elastic bits), κ^{n+1/2} = κ^n, and the half-step damage and rates are
+/// zeros that no one reads, the second step's gathers of them stopping where
+/// no virtual particle moves. Returns whether it did; where it did not (a
+/// point starts to flow, or one is stiff), the caller takes the step again
+/// point by point from the same gathers.
+#[inline(always)]
+fn quiet_half_step<const D: usize, Z: Models, O>(
+    cx: &StepContext<'_, D, Z, O>,
+    block: &Block,
+    scratch: &mut Scratch,
+) -> bool
+where
+    Dim<D>: Dimension<D>,
+{
+    let (nv, s0) = (block.virtuals.len(), block.sources.start);
+    let kappa = [&cx.state.kappa[block.sources.clone()]];
+    values(
+        cx.real_to_virtual,
+        block.virtuals.clone(),
+        s0,
+        kappa,
+        [&mut scratch.kappa[..nv]],
+    );
+    let models = Local::virtuals(cx.material, block.virtuals.start);
+    if any_stiff::<D, Z>(models, &scratch.kappa[..nv], 0..nv, cx.horizon) {
+        return false;
+    }
+    let s = &mut *scratch;
+    half_step_elastic(
+        (cx.balance, 0.5 * cx.dt, nv),
+        Gathered::new([&s.stress, &s.velocity, &s.grad_v, &s.grad_stress], nv),
+        parts_mut(&mut s.stress_half, 0..nv),
+        parts_mut(&mut s.velocity_half, 0..nv),
+    );
+    let stress: PerStress<D, &[f64]> = parts(&s.stress_half, 0..nv);
+    let kappa = &s.kappa[..nv];
+    // A fold with `&`, not `all`: no early exit, so that the loop vectorises.
+    (0..nv).fold(true, |quiet, k| {
+        let point = Point {
+            stress: Tensor::<D>::from_fn(|c| stress[c][k]),
+            kappa: kappa[k],
+            damage: 0.0,
+        };
+        quiet & models.at(k).at_rest(&point)
+    })
 }
 
 /// κ^n at the block's virtual particles, and the damage and the rates kept at

@@ -30,13 +30,7 @@ where
     let nv = block.virtuals.len();
     gather_fields(cx, block, scratch);
     if !INELASTIC {
-        let s = &mut *scratch;
-        half_step_elastic(
-            (cx.balance, 0.5 * cx.dt, nv),
-            Gathered::new([&s.stress, &s.velocity, &s.grad_v, &s.grad_stress], nv),
-            parts_mut(&mut s.stress_half, 0..nv),
-            parts_mut(&mut s.velocity_half, 0..nv),
-        );
+        elastic_half_step(cx, scratch, nv);
         return (0..0, 0..0);
     }
     // The sources that are not at rest at t^n, from the rates the state keeps.
@@ -76,6 +70,25 @@ fn gather_fields<const D: usize, Z, O>(
     );
 }
 
+/// The first step (eq. 19) of an elastic body at the block's `nv` virtual
+/// particles, from the gathered fields.
+#[inline(always)]
+fn elastic_half_step<const D: usize, Z, O>(
+    cx: &StepContext<'_, D, Z, O>,
+    scratch: &mut Scratch,
+    nv: usize,
+) where
+    Dim<D>: Dimension<D>,
+{
+    let s = scratch;
+    half_step_elastic(
+        (cx.balance, 0.5 * cx.dt, nv),
+        Gathered::new([&s.stress, &s.velocity, &s.grad_v, &s.grad_stress], nv),
+        parts_mut(&mut s.stress_half, 0..nv),
+        parts_mut(&mut s.velocity_half, 0..nv),
+    );
+}
+
 /// The first step of a block whose sources are all at rest at t^n, if it
 /// leaves every virtual particle at rest: then it is the elastic step (at a
 /// quiet source D^n = 0 and the rates vanish, so the inelastic update gives
@@ -106,16 +119,10 @@ where
     if any_stiff::<D, Z>(models, &scratch.kappa[..nv], 0..nv, cx.horizon) {
         return false;
     }
-    let s = &mut *scratch;
-    half_step_elastic(
-        (cx.balance, 0.5 * cx.dt, nv),
-        Gathered::new([&s.stress, &s.velocity, &s.grad_v, &s.grad_stress], nv),
-        parts_mut(&mut s.stress_half, 0..nv),
-        parts_mut(&mut s.velocity_half, 0..nv),
-    );
-    let stress: PerStress<D, &[f64]> = parts(&s.stress_half, 0..nv);
-    let kappa = &s.kappa[..nv];
-    // A fold with `&`, not `all`: no early exit, so that the loop vectorises.
+    elastic_half_step(cx, scratch, nv);
+    let stress: PerStress<D, &[f64]> = parts(&scratch.stress_half, 0..nv);
+    let kappa = &scratch.kappa[..nv];
+    // A fold with `&`, not `all`: no early exit, no branch.
     (0..nv).fold(true, |quiet, k| {
         let point = Point {
             stress: Tensor::<D>::from_fn(|c| stress[c][k]),

@@ -35,6 +35,7 @@ where
     }
     // The sources that are not at rest at t^n, from the rates the state keeps.
     let active = kept_active(&cx.state.rates.active, block.sources.clone());
+    gather_kappa(cx, block, scratch);
     if active.is_empty() && quiet_half_step(cx, block, scratch) {
         return (active, 0..0);
     }
@@ -89,7 +90,27 @@ fn elastic_half_step<const D: usize, Z, O>(
     );
 }
 
-/// The first step of a block whose sources are all at rest at t^n, if it
+/// κ^n at the block's virtual particles (eq. 33).
+#[inline(always)]
+fn gather_kappa<const D: usize, Z, O>(
+    cx: &StepContext<'_, D, Z, O>,
+    block: &Block,
+    scratch: &mut Scratch,
+) where
+    Dim<D>: Dimension<D>,
+{
+    let nv = block.virtuals.len();
+    values(
+        cx.real_to_virtual,
+        block.virtuals.clone(),
+        block.sources.start,
+        [&cx.state.kappa[block.sources.clone()]],
+        [&mut scratch.kappa[..nv]],
+    );
+}
+
+/// The first step of a block whose sources are all at rest at t^n (κ^n
+/// gathered at its virtual particles by [`gather_kappa`]), if it
 /// leaves every virtual particle at rest: then it is the elastic step (at a
 /// quiet source D^n = 0 and the rates vanish, so the inelastic update gives
 /// the elastic bits), κ^{n+1/2} = κ^n, and the half-step damage and rates are
@@ -106,15 +127,7 @@ fn quiet_half_step<const D: usize, Z: Models, O>(
 where
     Dim<D>: Dimension<D>,
 {
-    let (nv, s0) = (block.virtuals.len(), block.sources.start);
-    let kappa = [&cx.state.kappa[block.sources.clone()]];
-    values(
-        cx.real_to_virtual,
-        block.virtuals.clone(),
-        s0,
-        kappa,
-        [&mut scratch.kappa[..nv]],
-    );
+    let nv = block.virtuals.len();
     let models = Local::virtuals(cx.material, block.virtuals.start);
     if any_stiff::<D, Z>(models, &scratch.kappa[..nv], 0..nv, cx.horizon) {
         return false;
@@ -133,10 +146,9 @@ where
     })
 }
 
-/// κ^n at the block's virtual particles, and the damage and the rates kept at
-/// t^n where a virtual particle may read a source of `active`, the range
-/// returned (local indices); elsewhere the damage is zero and the rates are
-/// not read.
+/// The damage and the rates kept at t^n at the block's virtual particles
+/// where one may read a source of `active`, the range returned (local
+/// indices); elsewhere the damage is zero and the rates are not read.
 #[inline(always)]
 fn gather_internal<const D: usize, Z, O>(
     cx: &StepContext<'_, D, Z, O>,
@@ -151,14 +163,6 @@ where
     let (s0, v0, nv) = (sources.start, block.virtuals.start, block.virtuals.len());
     let near = reading(active, block.reach[0], block.virtuals.clone());
     let near_local = near.start - v0..near.end - v0;
-    let kappa = [&state.kappa[sources.clone()]];
-    values(
-        rv,
-        block.virtuals.clone(),
-        s0,
-        kappa,
-        [&mut scratch.kappa[..nv]],
-    );
     let (damage, kappa_rate) = (&mut scratch.damage[..nv], &mut scratch.kappa_rate[..nv]);
     // A point outside `near` may start to flow at the half step: it reads
     // D^n = 0 there (the scratch holds another block's damage).

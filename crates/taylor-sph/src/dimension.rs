@@ -284,12 +284,13 @@ const YY: usize = 1;
 const XY: usize = 2;
 const ZZ: usize = 3;
 
-/// q² = 3/2 s:s of a plane-strain stress, as rounded before q's root.
+/// q² = 3/2 s:s of a plane-strain stress, as rounded before q's root, in the
+/// form of the principal differences, ½ [(σxx - σyy)² + (σyy - σzz)² +
+/// (σzz - σxx)²] + 3 σxy², which needs no mean and so no division.
 #[inline(always)]
 fn von_mises_squared(s: &[f64; 4]) -> f64 {
-    let mean = (s[XX] + s[YY] + s[ZZ]) / 3.0;
-    let (dx, dy, dz) = (s[XX] - mean, s[YY] - mean, s[ZZ] - mean);
-    1.5 * (dx * dx + dy * dy + dz * dz + 2.0 * s[XY] * s[XY])
+    let (a, b, c) = (s[XX] - s[YY], s[YY] - s[ZZ], s[ZZ] - s[XX]);
+    0.5 * (a * a + b * b + c * c) + 3.0 * (s[XY] * s[XY])
 }
 
 /// D = 2: plane strain.

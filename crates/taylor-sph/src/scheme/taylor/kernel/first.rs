@@ -135,15 +135,19 @@ where
     elastic_half_step(cx, scratch, nv);
     let stress: PerStress<D, &[f64]> = parts(&scratch.stress_half, 0..nv);
     let kappa = &scratch.kappa[..nv];
-    // A fold with `&`, not `all`: no early exit, no branch.
-    (0..nv).fold(true, |quiet, k| {
+    // `&=`, not `all`: no early exit, no branch; and a loop, not a fold,
+    // which the compiler left out of line, compiled for the baseline
+    // processor rather than for the step's.
+    let mut quiet = true;
+    for k in 0..nv {
         let point = Point {
             stress: Tensor::<D>::from_fn(|c| stress[c][k]),
             kappa: kappa[k],
             damage: 0.0,
         };
-        quiet & models.at(k).at_rest(&point)
-    })
+        quiet &= models.at(k).at_rest(&point);
+    }
+    quiet
 }
 
 /// The damage and the rates kept at t^n at the block's virtual particles

@@ -442,7 +442,7 @@ fn full_step_inelastic<const D: usize, Z: Models, const NEAR: bool, const STIFF:
 ) where
     Dim<D>: Dimension<D>,
 {
-    for m in range {
+    for m in range.clone() {
         let sigma = Tensor::<D>::from_fn(|c| stress_now[c][m]);
         let model = models.at(m);
         let (s, kappa) = if STIFF && model.stiff::<D>(kappa_now[m], horizon) {
@@ -483,17 +483,48 @@ fn full_step_inelastic<const D: usize, Z: Models, const NEAR: bool, const STIFF:
                 kappa_now[m] + dt * if NEAR { kappa_rate_half[m] } else { 0.0 },
             )
         };
-        let point = Point {
-            stress: s,
-            kappa,
-            damage: damage_now[m],
-        };
-        out.rest[m] = u8::from(!failed_now[m] & model.at_rest(&point));
         for (c, s) in s.as_ref().iter().enumerate() {
             out.stress[c][m] = *s;
         }
         out.kappa[m] = kappa;
         out.damage[m] = 0.0f64.max(damage_now[m]);
-        out.failed[m] = false;
+    }
+    out.failed[range.clone()].fill(false);
+    let stress = PerStress::<D, &[f64]>::from_fn(|c| &*out.stress[c]);
+    mark_rest(
+        models,
+        range,
+        (stress, out.kappa),
+        (damage_now, failed_now),
+        out.rest,
+    );
+}
+
+/// Which points of `range` are at rest after the second step: not failed at
+/// t^n, and at rest for their model at (σ^{n+1}, κ^{n+1}, D^n), into `rest`.
+/// A loop of its own over slices cut to the range, with no bounds checks,
+/// which the compiler vectorises.
+#[inline(always)]
+fn mark_rest<const D: usize, Z: Models>(
+    models: Local<'_, Z>,
+    range: Range<usize>,
+    (stress, kappa): (PerStress<D, &[f64]>, &[f64]),
+    (damage, failed): (&[f64], &[bool]),
+    rest: &mut [u8],
+) where
+    Dim<D>: Dimension<D>,
+{
+    let n = range.len();
+    let models = models.from(range.start);
+    let stress = PerStress::<D, &[f64]>::from_fn(|c| &stress[c][range.clone()][..n]);
+    let (kappa, damage) = (&kappa[range.clone()][..n], &damage[range.clone()][..n]);
+    let (failed, rest) = (&failed[range.clone()][..n], &mut rest[range][..n]);
+    for k in 0..n {
+        let point = Point {
+            stress: Tensor::<D>::from_fn(|c| stress[c][k]),
+            kappa: kappa[k],
+            damage: damage[k],
+        };
+        rest[k] = u8::from(!failed[k] & models.at(k).at_rest(&point));
     }
 }

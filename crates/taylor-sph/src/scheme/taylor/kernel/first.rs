@@ -136,7 +136,7 @@ where
     let stress: PerStress<D, &[f64]> = parts(&scratch.stress_half, 0..nv);
     let kappa = &scratch.kappa[..nv];
     // `&=`, not `all`: no early exit, no branch; and a loop, not a fold,
-    // which the compiler left out of line, compiled for the baseline
+    // which the compiler leaves out of line, compiled for the baseline
     // processor rather than for the step's.
     let mut quiet = true;
     for k in 0..nv {

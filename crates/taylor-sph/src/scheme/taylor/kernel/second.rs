@@ -4,7 +4,7 @@
 use super::finish::{clear_rates, outside};
 use super::model::{any_stiff, dense, new_state_model_dense, NewPoints};
 use super::slices::{
-    at, gather_stress_and_velocity, grid, near_first, parts, reborrow, Gathered, Grid,
+    at, cut, gather_stress_and_velocity, grid, near_first, parts, reborrow, Gathered, Grid,
 };
 use super::{Local, Out, PerStrain, PerStress, StepContext};
 use crate::balance::{Balance, HalfStepTerms};
@@ -516,7 +516,7 @@ fn mark_rest<const D: usize, Z: Models>(
 {
     let n = range.len();
     let models = models.from(range.start);
-    let stress = PerStress::<D, &[f64]>::from_fn(|c| &stress[c][range.clone()][..n]);
+    let stress = cut(cut(stress, &range), &(0..n));
     let (kappa, damage) = (&kappa[range.clone()][..n], &damage[range.clone()][..n]);
     let (failed, rest) = (&failed[range.clone()][..n], &mut rest[range][..n]);
     for k in 0..n {

@@ -1,5 +1,6 @@
 //! Isotropic damage coupled to Perzyna viscoplasticity (eq. 8-13).
 
+use super::exp_m1::exp_m1_nonpositive;
 use super::{Elastic, Flow, Model, Perzyna, Point, Rates};
 use crate::dimension::{Components, Dim, Dimension, Tensor};
 use serde::{Deserialize, Serialize};
@@ -111,13 +112,17 @@ impl From<ViscoplasticDamage> for DamageKeys {
 }
 
 impl ViscoplasticDamage {
-    /// The damage D(κ) of eq. 9, in [0, 1).
+    /// The damage D(κ) of eq. 9, in [0, 1): 1 - e^{-α (κ - κ0)} computed at
+    /// every κ and selected where κ >= κ0 (a select, not a branch, so that a
+    /// loop over points vectorises), by `exp_m1_nonpositive`: the bits of
+    /// the C library's `expm1`, with no call.
     #[inline(always)]
     pub fn damage(&self, kappa: f64) -> f64 {
+        let grown = -exp_m1_nonpositive(-self.damage_alpha * (kappa - self.damage_threshold));
         if kappa < self.damage_threshold {
             0.0
         } else {
-            -(-self.damage_alpha * (kappa - self.damage_threshold)).exp_m1()
+            grown
         }
     }
 }

@@ -13,6 +13,7 @@
 
 mod damage;
 mod elastic;
+mod exp_m1;
 mod implicit;
 mod perzyna;
 pub mod point;

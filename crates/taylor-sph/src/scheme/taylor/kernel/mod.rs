@@ -187,10 +187,12 @@ pub(super) struct Outcome<S> {
 /// vanish for the elastic material; the arithmetic of the rest is the same, so
 /// an inelastic body below its yield stress gives the elastic bits.
 ///
-/// Compiled also for x86-64 with AVX2 and chosen at run time where the
-/// processor has it: the plain loops then run four lanes wide. Rust never fuses
-/// a multiply and an add, so both versions give the same bits.
-#[multiversion::multiversion(targets("x86_64+avx2"))]
+/// Compiled also for x86-64 with AVX2 and FMA and chosen at run time where the
+/// processor has them: the plain loops then run four lanes wide, and the
+/// damage law's `mul_add`s are single instructions. Rust never fuses a
+/// multiply and an add of its own, and `mul_add` rounds once in both
+/// versions, so both give the same bits.
+#[multiversion::multiversion(targets("x86_64+avx2+fma"))]
 pub(super) fn advance<const D: usize, const INELASTIC: bool, Z: Models, O: Observer<D>>(
     cx: &StepContext<'_, D, Z, O>,
     block: &Block,

@@ -103,8 +103,8 @@ where
     }
 }
 
-/// The model at every virtual point of `range` at the half step: the damage
-/// (a library call), then the rates, in a loop of their own.
+/// The model at every virtual point of `range` at the half step: the damage,
+/// then the rates, in a loop of their own.
 #[inline(always)]
 pub(super) fn half_step_model_dense<const D: usize, Z: Models>(
     models: Local<'_, Z>,
@@ -171,14 +171,12 @@ where
         }
     }
 
-    /// D^{n+1} = max(D(κ^{n+1}), D^n) at point m; 1 where it had failed.
+    /// D^{n+1} = max(D(κ^{n+1}), D^n) at point m; [`NewPoints::finish_at`]
+    /// takes D = 1 where the point had failed. No test of `failed` here: the
+    /// loop then vectorises.
     #[inline(always)]
     pub(super) fn damage_at<M: Model>(&mut self, material: &M, m: usize) {
-        self.damage[m] = if self.failed_now[m] {
-            1.0
-        } else {
-            material.damage(self.kappa[m]).max(self.damage_now[m])
-        };
+        self.damage[m] = material.damage(self.kappa[m]).max(self.damage_now[m]);
     }
 
     /// The rest of the new state at point m, with its D^{n+1}: a point that
@@ -191,7 +189,7 @@ where
         let point = Point {
             stress: Tensor::<D>::from_fn(|c| self.stress[c][m]),
             kappa: self.kappa[m],
-            damage: self.damage[m],
+            damage: if frozen { 1.0 } else { self.damage[m] },
         };
         let rates = material.rates(&point);
         let dead = frozen | fails_within(material, &point, &rates, self.dt);
@@ -215,7 +213,7 @@ where
 }
 
 /// The model at every real point of `range` after the second step: the
-/// damage (a library call), then the rest, in a loop of its own.
+/// damage, then the rest, in a loop of its own.
 #[inline(always)]
 pub(super) fn new_state_model_dense<const D: usize, Z: Models>(
     models: Local<'_, Z>,

@@ -282,7 +282,9 @@ where
             });
             self.next_snapshot += 1;
         }
-        self.records.energy = self.meter.account();
+        if self.meter.is_current() {
+            self.records.energy = self.meter.account();
+        }
         if !self.edges.0.is_empty() {
             let before = self.records.edges.last().map(|l| (l, &self.edges.1[..]));
             let (loads, velocity) = edge_loads(state, &self.edges.0, before);
@@ -293,8 +295,18 @@ where
 
     /// What the step hands each block of its new state to, for the energy
     /// account.
-    pub fn observer(&self) -> Measure<'_> {
-        self.meter.observer(&self.material)
+    /// The kinetic and stored energies are measured only if `stored`: a
+    /// run needs them of the states it ends at ([`Recorder::refresh`]).
+    pub fn observer(&self, stored: bool) -> Measure<'_> {
+        self.meter.observer(&self.material).with_stored(stored)
+    }
+
+    /// Measures the kinetic and stored energies of `state`, the last state
+    /// stepped to, if its step left them unmeasured: the records' account is
+    /// then the state's.
+    pub fn refresh(&mut self, state: &State<D>) {
+        self.meter.refresh(&self.material, state);
+        self.records.energy = self.meter.account();
     }
 
     /// Adds the step to `state` (time step dt), in which the particles
@@ -314,7 +326,9 @@ where
             });
         }
         self.meter.step(&self.material, state, dt, failed, totals);
-        self.records.energy = self.meter.account();
+        if self.meter.is_current() {
+            self.records.energy = self.meter.account();
+        }
     }
 
     /// The records so far.

@@ -65,6 +65,10 @@ where
     pub(crate) last: Totals,
     /// The zones of the material, whose points dissipate by their own model.
     zones: Option<Arc<Zones>>,
+    /// Whether the kinetic and stored energies of `last` were left unmeasured
+    /// by the step ([`Measure::with_stored`]): the account's are then those of
+    /// an earlier state until [`EnergyMeter::refresh`].
+    stale: bool,
 }
 
 impl<const D: usize> EnergyMeter<D>
@@ -88,6 +92,7 @@ where
             regions,
             last: Totals::default(),
             zones: None,
+            stale: false,
         };
         meter.last = totals(material, None, state, meter.weights());
         meter.account.initial = meter.last.kinetic + meter.last.elastic;
@@ -118,6 +123,7 @@ where
     ) {
         let zones = self.zones.as_deref();
         let now = now.unwrap_or_else(|| totals(material, zones, state, self.weights()));
+        self.stale = !now.stored;
         let power = power(state, &self.regions);
         self.account.boundary_work += 0.5 * dt * (self.power + power);
         self.account.dissipated += 0.5 * dt * (self.last.dissipation + now.dissipation);
@@ -134,11 +140,38 @@ where
         }
         self.power = power;
         self.last = now;
+        if !self.stale {
+            self.update_totals();
+        }
+    }
+
+    /// Measures the kinetic and stored energies of `state`, the state of the
+    /// last step, if that step left them unmeasured: the account is then the
+    /// state's, with the bits that a step measuring them would have given
+    /// (the same pass, block by block).
+    pub fn refresh(&mut self, material: &Material, state: &State<D>) {
+        if !self.stale {
+            return;
+        }
+        let zones = self.zones.as_deref();
+        let measured = totals(material, zones, state, self.weights());
+        self.last.kinetic = measured.kinetic;
+        self.last.elastic = measured.elastic;
+        self.last.stored = true;
+        self.stale = false;
         self.update_totals();
     }
 
+    /// Whether the account is that of the last state stepped to: false after
+    /// a step that left the stored energies unmeasured, until
+    /// [`EnergyMeter::refresh`].
+    pub fn is_current(&self) -> bool {
+        !self.stale
+    }
+
     /// What a step hands each block of its new state to, for the totals of
-    /// [`EnergyMeter::step`].
+    /// [`EnergyMeter::step`]: all of them ([`Measure::with_stored`] leaves
+    /// out the kinetic and stored energies).
     pub fn observer<'a>(&'a self, material: &Material) -> Measure<'a> {
         let elastic = material.elastic();
         Measure {
@@ -146,6 +179,7 @@ where
             e: elastic.young_modulus,
             nu: elastic.poisson(),
             weights: self.weights(),
+            stored: true,
         }
     }
 
@@ -160,7 +194,9 @@ where
         }
     }
 
-    /// The account so far.
+    /// The account so far: of the last state stepped to where
+    /// [`EnergyMeter::is_current`]; else its kinetic and stored energies and
+    /// its imbalance are those of the last state measured in full.
     pub fn account(&self) -> EnergyAccount {
         self.account
     }
@@ -198,6 +234,8 @@ pub struct Totals {
     pub dissipation: f64,
     /// The largest damage above 0, at its lowest index.
     pub peak_damage: Option<(usize, f64)>,
+    /// Whether `kinetic` and `elastic` were measured (else they are 0).
+    pub stored: bool,
 }
 
 impl Totals {
@@ -212,6 +250,7 @@ impl Totals {
             elastic: self.elastic + next.elastic,
             dissipation: self.dissipation + next.dissipation,
             peak_damage,
+            stored: self.stored & next.stored,
         }
     }
 }
@@ -249,6 +288,18 @@ pub struct Measure<'a> {
     e: f64,
     nu: f64,
     weights: Weights<'a>,
+    /// Whether the kinetic and stored energies are measured.
+    stored: bool,
+}
+
+impl Measure<'_> {
+    /// This measure, taking the kinetic and stored energies only if `stored`;
+    /// the dissipation and the peak damage, which the account integrates and
+    /// the records follow step by step, always. A run needs the stored
+    /// energies only of the states it ends at.
+    pub fn with_stored(self, stored: bool) -> Self {
+        Measure { stored, ..self }
+    }
 }
 
 impl<const D: usize> Observer<D> for Measure<'_>
@@ -290,6 +341,7 @@ where
         e: elastic.young_modulus,
         nu: elastic.poisson(),
         weights,
+        stored: true,
     };
     let moduli = (measure.e, measure.nu);
     let n = state.len();
@@ -365,11 +417,15 @@ where
             offset: range.start,
         };
         let moduli = (measure.rho, measure.e, measure.nu);
-        match (view.inelastic, weights) {
-            (true, Some(w)) => energies::<D, true, true>(moduli, w, &part),
-            (true, None) => energies::<D, true, false>(moduli, &[], &part),
-            (false, Some(w)) => energies::<D, false, true>(moduli, w, &part),
-            (false, None) => energies::<D, false, false>(moduli, &[], &part),
+        match (view.inelastic, weights, measure.stored) {
+            (true, Some(w), true) => energies::<D, true, true, true>(moduli, w, &part),
+            (true, None, true) => energies::<D, true, false, true>(moduli, &[], &part),
+            (false, Some(w), true) => energies::<D, false, true, true>(moduli, w, &part),
+            (false, None, true) => energies::<D, false, false, true>(moduli, &[], &part),
+            (true, Some(w), false) => energies::<D, true, true, false>(moduli, w, &part),
+            (true, None, false) => energies::<D, true, false, false>(moduli, &[], &part),
+            // An elastic body neither dissipates nor damages.
+            (false, _, false) => [0.0; 4],
         }
     };
     let [kinetic, elastic, dissipation, peak] = match measure.weights {
@@ -398,6 +454,7 @@ where
         elastic,
         dissipation,
         peak_damage,
+        stored: measure.stored,
     }
 }
 
@@ -426,11 +483,12 @@ const LANES: usize = 4;
 /// sum w E σ : C⁻¹ : σ / (1 - D) / (2 E) (none where failed), in [`LANES`]
 /// lanes; the dissipation rate sum w d over the flowing points, in index
 /// order; the largest damage. `INELASTIC = false` skips what the elastic
-/// material does not have (the last two are then 0).
+/// material does not have (the last two are then 0), `STORED = false` the
+/// kinetic and stored energies (the first two).
 ///
 /// Compiled also for AVX2, as the step is: the lanes then run in one register.
 #[multiversion::multiversion(targets("x86_64+avx2"))]
-fn energies<const D: usize, const INELASTIC: bool, const WEIGHTED: bool>(
+fn energies<const D: usize, const INELASTIC: bool, const WEIGHTED: bool, const STORED: bool>(
     (rho, e, nu): (f64, f64, f64),
     w: &[f64],
     part: &Part<'_, D>,
@@ -465,6 +523,12 @@ where
             ([0.0; LANES], [false; LANES])
         };
         for k in 0..LANES {
+            if INELASTIC {
+                top[k] = top[k].max(d[k]);
+            }
+            if !STORED {
+                continue;
+            }
             for v in &v {
                 kinetic[k] += weights[k] * v[k] * v[k];
             }
@@ -473,13 +537,18 @@ where
             if INELASTIC {
                 let stored = stored / (1.0 - d[k]);
                 elastic[k] += if f[k] { 0.0 } else { stored };
-                top[k] = top[k].max(d[k]);
             } else {
                 elastic[k] += stored;
             }
         }
     }
     for (k, i) in (chunks * LANES..len).enumerate() {
+        if INELASTIC {
+            top[k] = top[k].max(damage[i]);
+        }
+        if !STORED {
+            continue;
+        }
         let w = weight(i);
         for v in &part.velocity {
             kinetic[k] += w * v[i] * v[i];
@@ -489,7 +558,6 @@ where
         if INELASTIC {
             let stored = stored / (1.0 - damage[i]);
             elastic[k] += if failed[i] { 0.0 } else { stored };
-            top[k] = top[k].max(damage[i]);
         } else {
             elastic[k] += stored;
         }

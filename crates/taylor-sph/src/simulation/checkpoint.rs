@@ -509,6 +509,7 @@ where
             elastic,
             dissipation,
             peak_damage: peak.map(|(i, d)| (i as usize, d)),
+            stored: true,
         };
         Ok(recorder)
     }

@@ -216,9 +216,12 @@ where
         };
         loop {
             if self.state.step >= steps {
+                recorder.refresh(&self.state);
                 return Ok(recorder.into_records());
             }
-            let observer = recorder.observer();
+            // The stored energies of the last state only: the others' the
+            // account does not read.
+            let observer = recorder.observer(self.state.step + 1 >= steps);
             let (info, totals) = match self.scheme.step_observed(&mut self.state, &observer) {
                 Ok(step) => step,
                 Err(error) => return Err(self.stopped(recorder, error.into())),
@@ -238,7 +241,8 @@ where
 
     /// A run stopped early by `error`: the recorder is kept for the next run,
     /// the failure carries a copy of its records.
-    fn stopped(&mut self, recorder: Box<Recorder<D>>, error: RunError) -> RunFailure<D> {
+    fn stopped(&mut self, mut recorder: Box<Recorder<D>>, error: RunError) -> RunFailure<D> {
+        recorder.refresh(&self.state);
         let records = Box::new(recorder.records().clone());
         self.recorder = Some(recorder);
         RunFailure { error, records }

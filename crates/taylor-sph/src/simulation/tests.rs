@@ -6,7 +6,9 @@ use crate::initial::Interval;
 /// yet: the totals a step takes block by block are still those of the meter's
 /// pass over the new state, to the bit. One meter is given the step's totals,
 /// the other makes its own pass; their accounts and peak damages agree after
-/// every step.
+/// every step. The step measures the stored energies at one step in three
+/// only, and the first meter measures them itself at one in two: where it
+/// has, its account is the other's to the bit, and its peak damage always.
 #[test]
 fn a_step_sums_explicit_weights_as_the_meter_does() {
     let mut s = crate::problems::damage_bar();
@@ -29,16 +31,28 @@ fn a_step_sums_explicit_weights_as_the_meter_does() {
     let (mut by_steps, mut by_passes) = (meter(), meter());
     let dt = sim.plan.dt;
     let (mut flowing, mut damaged) = (false, false);
-    for _ in 0..100 {
-        let observer = by_steps.observer(&s.material);
+    let mut refreshed = 0;
+    for step in 0..100 {
+        let stored = step % 3 == 0;
+        let observer = by_steps.observer(&s.material).with_stored(stored);
         let (info, got) = sim.scheme.step_observed(&mut sim.state, &observer).unwrap();
         assert!(got.is_some(), "the Taylor step takes the totals");
         by_steps.step(&s.material, &sim.state, dt, &info.failed, got);
         by_passes.step(&s.material, &sim.state, dt, &info.failed, None);
-        assert_eq!(by_steps.account(), by_passes.account());
+        assert_eq!(by_steps.is_current(), stored);
+        if step % 2 == 0 && !stored {
+            by_steps.refresh(&s.material, &sim.state);
+            refreshed += 1;
+        }
+        if by_steps.is_current() {
+            assert_eq!(by_steps.account(), by_passes.account(), "step {step}");
+        }
         assert_eq!(by_steps.peak_damage(), by_passes.peak_damage());
         flowing |= by_passes.account().dissipated > 0.0;
         damaged |= by_passes.peak_damage().is_some();
     }
     assert!(flowing && damaged, "the band flows and damages");
+    assert_eq!(refreshed, 33, "steps measured by the meter itself");
+    by_steps.refresh(&s.material, &sim.state);
+    assert_eq!(by_steps.account(), by_passes.account());
 }

@@ -2,6 +2,7 @@
 //! they write the new state; they are the bits of the meter's own pass over
 //! each state (`EnergyMeter::step`), and so is the peak damage.
 
+use std::ops::ControlFlow;
 use taylor_sph::energy::EnergyMeter;
 use taylor_sph::initial::Interval;
 use taylor_sph::problems::{damage_bar, dyka_bar, ramped_viscoplastic_bar};
@@ -11,6 +12,14 @@ use taylor_sph::{Event, Scenario, Simulation};
 /// The account and the peak damage of `s`, step by step with the meter's own
 /// pass over each state.
 fn by_the_meter(s: &Scenario) -> (taylor_sph::energy::EnergyAccount, Option<Event<1>>) {
+    by_the_meter_to(s, u64::MAX)
+}
+
+/// [`by_the_meter`] to step `stop` (or the end, if sooner).
+fn by_the_meter_to(
+    s: &Scenario,
+    stop: u64,
+) -> (taylor_sph::energy::EnergyAccount, Option<Event<1>>) {
     let mut sim = Simulation::try_from(s).unwrap();
     let weights = sim.body().weights.clone();
     let mut meter = EnergyMeter::new(&s.material, sim.state(), weights, sim.regions().to_vec());
@@ -33,7 +42,7 @@ fn by_the_meter(s: &Scenario) -> (taylor_sph::energy::EnergyAccount, Option<Even
                 value: d,
             });
         }
-        if state.step >= sim.plan().steps {
+        if state.step >= sim.plan().steps.min(stop) {
             return (meter.account(), peak);
         }
         let failed = sim.step().unwrap();
@@ -86,4 +95,32 @@ fn the_account_a_run_takes_from_its_steps_is_the_meters_to_the_bit() {
             assert!(records.first_failure.is_some() && account.dissipated > 0.0);
         }
     }
+}
+
+/// A run measures the kinetic and stored energies only of the state it ends
+/// at: one stopped early measures them of the state it keeps, and its account
+/// is the meter's to the bit, in the failure's records and in the records the
+/// simulation keeps; run on, it ends with the account of one run.
+#[test]
+fn a_stopped_run_keeps_the_account_of_the_state_it_stopped_at() {
+    let s = damage_bar();
+    let stop = 300;
+    let mut sim = Simulation::try_from(&s).unwrap();
+    let failure = sim
+        .run_until(|step, _| {
+            if step >= stop {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        })
+        .unwrap_err();
+    let (account, _) = by_the_meter_to(&s, stop);
+    assert!(account.kinetic > 0.0 && account.elastic > 0.0);
+    assert_eq!(failure.records.energy, account);
+    assert_eq!(sim.records().unwrap().energy, account);
+    let records = sim.run(|_, _| {}).unwrap();
+    let whole = Simulation::try_from(&s).unwrap().run(|_, _| {}).unwrap();
+    assert_eq!(records.energy, whole.energy);
+    assert_eq!(records.energy, by_the_meter(&s).0);
 }

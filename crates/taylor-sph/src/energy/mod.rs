@@ -65,10 +65,6 @@ where
     pub(crate) last: Totals,
     /// The zones of the material, whose points dissipate by their own model.
     zones: Option<Arc<Zones>>,
-    /// Whether the kinetic and stored energies of `last` were left unmeasured
-    /// by the step ([`Measure::with_stored`]): the account's are then those of
-    /// an earlier state until [`EnergyMeter::refresh`].
-    stale: bool,
 }
 
 impl<const D: usize> EnergyMeter<D>
@@ -92,7 +88,6 @@ where
             regions,
             last: Totals::default(),
             zones: None,
-            stale: false,
         };
         meter.last = totals(material, None, state, meter.weights());
         meter.account.initial = meter.last.kinetic + meter.last.elastic;
@@ -123,7 +118,6 @@ where
     ) {
         let zones = self.zones.as_deref();
         let now = now.unwrap_or_else(|| totals(material, zones, state, self.weights()));
-        self.stale = !now.stored;
         let power = power(state, &self.regions);
         self.account.boundary_work += 0.5 * dt * (self.power + power);
         self.account.dissipated += 0.5 * dt * (self.last.dissipation + now.dissipation);
@@ -140,7 +134,7 @@ where
         }
         self.power = power;
         self.last = now;
-        if !self.stale {
+        if self.is_current() {
             self.update_totals();
         }
     }
@@ -150,15 +144,14 @@ where
     /// state's, with the bits that a step measuring them would have given
     /// (the same pass, block by block).
     pub fn refresh(&mut self, material: &Material, state: &State<D>) {
-        if !self.stale {
+        if self.is_current() {
             return;
         }
         let zones = self.zones.as_deref();
-        let measured = totals(material, zones, state, self.weights());
+        let measured = pass(material, zones, state, self.weights(), false);
         self.last.kinetic = measured.kinetic;
         self.last.elastic = measured.elastic;
         self.last.stored = true;
-        self.stale = false;
         self.update_totals();
     }
 
@@ -166,7 +159,7 @@ where
     /// a step that left the stored energies unmeasured, until
     /// [`EnergyMeter::refresh`].
     pub fn is_current(&self) -> bool {
-        !self.stale
+        self.last.stored
     }
 
     /// What a step hands each block of its new state to, for the totals of
@@ -335,6 +328,21 @@ fn totals<const D: usize>(
 where
     Dim<D>: Dimension<D>,
 {
+    pass(material, zones, state, weights, true)
+}
+
+/// [`totals`], with the dissipation rate (and the model's rates it needs)
+/// only if `dissipating`: else it is 0, and the pass reads the fields alone.
+fn pass<const D: usize>(
+    material: &Material,
+    zones: Option<&Zones>,
+    state: &State<D>,
+    weights: Weights<'_>,
+    dissipating: bool,
+) -> Totals
+where
+    Dim<D>: Dimension<D>,
+{
     let elastic = material.elastic();
     let measure = Measure {
         rho: elastic.density,
@@ -347,7 +355,8 @@ where
     let n = state.len();
     let chunk = |c: usize| {
         let range = c * CHUNK..((c + 1) * CHUNK).min(n);
-        let dissipation: Vec<f64> = range
+        let flowing = if dissipating { range.clone() } else { 0..0 };
+        let dissipation: Vec<f64> = flowing
             .clone()
             .map(|i| {
                 let point = state.point(i);
@@ -372,7 +381,7 @@ where
             damage: &state.damage[range.clone()],
             failed: &state.failed[range.clone()],
             dissipation: &dissipation,
-            flowing: 0..range.len(),
+            flowing: 0..dissipation.len(),
         };
         part_totals(&measure, &view)
     };

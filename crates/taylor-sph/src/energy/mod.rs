@@ -444,9 +444,8 @@ where
             // n >= 2: two ends.
             for end in [0, n - 1] {
                 if points.contains(&end) {
-                    let k = end - start;
-                    let terms = sums(k..k + 1, None);
-                    for (sum, term) in total.iter_mut().zip(terms).take(3) {
+                    let terms = point_terms(measure, view, end - start);
+                    for (sum, term) in total.iter_mut().zip(terms) {
                         *sum -= 0.5 * term;
                     }
                 }
@@ -465,6 +464,33 @@ where
         peak_damage,
         stored: measure.stored,
     }
+}
+
+/// The kinetic, stored and dissipated terms of the one point `k` of `view`,
+/// unweighted: what [`energies`] gives for the part of that point alone, the
+/// same operations in the same order (so the same bits), without a pass.
+fn point_terms<const D: usize>(measure: &Measure<'_>, view: &BlockView<'_, D>, k: usize) -> [f64; 3]
+where
+    Dim<D>: Dimension<D>,
+{
+    let mut terms = [0.0; 3];
+    if measure.stored {
+        // A lane of `energies` starts at 0 and the other lanes add nothing.
+        let kinetic = view.velocity.iter().fold(0.0, |sum, v| sum + v[k] * v[k]);
+        let sigma = crate::dimension::Tensor::<D>::from_fn(|c| view.stress[c][k]);
+        let stored = Dim::<D>::weighted_complementary(1.0, &sigma, measure.nu);
+        let stored = match (view.inelastic, view.failed[k]) {
+            (false, _) => stored,
+            (true, true) => 0.0,
+            (true, false) => stored / (1.0 - view.damage[k]),
+        };
+        terms[0] = 0.5 * measure.rho * kinetic;
+        terms[1] = (0.0 + stored) / (2.0 * measure.e);
+    }
+    if view.inelastic && view.flowing.contains(&k) {
+        terms[2] = 0.0 + view.dissipation[k];
+    }
+    terms
 }
 
 /// A part of a block for [`energies`]: its fields, and the dissipation rates
@@ -523,21 +549,20 @@ where
         w.as_chunks::<LANES>().0,
     );
     for c in 0..chunks {
+        let d = if INELASTIC { d4[c] } else { [0.0; LANES] };
+        if INELASTIC {
+            for k in 0..LANES {
+                top[k] = larger(top[k], d[k]);
+            }
+        }
+        if !STORED {
+            continue;
+        }
         let weights = if WEIGHTED { w4[c] } else { [1.0; LANES] };
         let v: [[f64; LANES]; D] = std::array::from_fn(|a| v4[a][c]);
         let stress = <Dim<D> as Dimension<D>>::PerStress::<[f64; LANES]>::from_fn(|i| s4[i][c]);
-        let (d, f) = if INELASTIC {
-            (d4[c], f4[c])
-        } else {
-            ([0.0; LANES], [false; LANES])
-        };
+        let f = if INELASTIC { f4[c] } else { [false; LANES] };
         for k in 0..LANES {
-            if INELASTIC {
-                top[k] = top[k].max(d[k]);
-            }
-            if !STORED {
-                continue;
-            }
             for v in &v {
                 kinetic[k] += weights[k] * v[k] * v[k];
             }
@@ -553,7 +578,7 @@ where
     }
     for (k, i) in (chunks * LANES..len).enumerate() {
         if INELASTIC {
-            top[k] = top[k].max(damage[i]);
+            top[k] = larger(top[k], damage[i]);
         }
         if !STORED {
             continue;
@@ -586,6 +611,18 @@ where
     ]
 }
 
+/// The larger of `top` and `d`: `f64::max` of damages (never NaN, never -0),
+/// as one compare and select, which a loop of lanes compiles to one vector
+/// instruction (`max` also orders NaN, at three).
+#[inline(always)]
+fn larger(top: f64, d: f64) -> f64 {
+    if d > top {
+        d
+    } else {
+        top
+    }
+}
+
 /// The power through the boundaries, sum over their particles of w (σ · n) · v,
 /// w the measure of the boundary each represents: σ(L) v(L) - σ(0) v(0) in a
 /// bar (w = 1, which changes no bit).
@@ -593,20 +630,19 @@ fn power<const D: usize>(state: &State<D>, regions: &[Region<D>]) -> f64
 where
     Dim<D>: Dimension<D>,
 {
-    regions
-        .iter()
-        .flat_map(|r| {
-            r.particles
-                .iter()
-                .zip(&r.weights)
-                .flat_map(move |(&i, &w)| {
-                    // outward = ±1: (outward σ) v is outward (σ v) to the bit.
-                    let traction = r.traction(state, i);
-                    (0..D).map(move |d| w * (traction[d] * state.velocity[d][i]))
-                })
-        })
-        .reduce(|a, b| a + b)
-        .unwrap_or(0.0)
+    // The terms added in order, the first as it is (no 0 + before it).
+    let mut sum: Option<f64> = None;
+    for r in regions {
+        for (&i, &w) in r.particles.iter().zip(&r.weights) {
+            // outward = ±1: (outward σ) v is outward (σ v) to the bit.
+            let traction = r.traction(state, i);
+            for (t, v) in traction.iter().zip(&state.velocity) {
+                let term = w * (t * v[i]);
+                sum = Some(sum.map_or(term, |s| s + term));
+            }
+        }
+    }
+    sum.unwrap_or(0.0)
 }
 
 #[cfg(test)]

@@ -222,6 +222,14 @@ impl Model for ViscoplasticDamage {
     }
 
     #[inline(always)]
+    fn may_be_stiff<const D: usize>(&self, kappa: (f64, f64), horizon: f64) -> bool
+    where
+        Dim<D>: Dimension<D>,
+    {
+        self.may_be_stiff_within::<D>(kappa, horizon)
+    }
+
+    #[inline(always)]
     fn relax<const D: usize>(&self, predictor: &Point<D>, h: f64) -> Point<D>
     where
         Dim<D>: Dimension<D>,

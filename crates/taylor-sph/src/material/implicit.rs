@@ -38,6 +38,17 @@ impl Perzyna {
         self.current_yield(kappa) < horizon * (self.fluidity * self.exponent * g)
     }
 
+    /// [`Perzyna::stiff_at`] at some κ between `lo` and `hi`: f0 is monotone
+    /// in κ, in floating point too (each operation of it is), and the bound
+    /// does not depend on κ, so the least f0 is at one end: exact.
+    #[inline(always)]
+    pub fn may_be_stiff_within<const D: usize>(&self, (lo, hi): (f64, f64), horizon: f64) -> bool
+    where
+        Dim<D>: Dimension<D>,
+    {
+        self.stiff_at::<D>(lo, horizon) | self.stiff_at::<D>(hi, horizon)
+    }
+
     /// Backward Euler over a time h from the elastic predictor `stress` at
     /// accumulated strain κ^n: the stress and κ after h (eq. I1). A point that
     /// does not flow keeps its predictor; one whose yield stress softens to
@@ -173,6 +184,29 @@ impl ViscoplasticDamage {
             0.0
         };
         f0 < horizon * (v.fluidity * v.exponent * (g + alpha * f0))
+    }
+
+    /// Whether [`ViscoplasticDamage::stiff_at`] may hold at some κ between
+    /// `lo` and `hi`: the least f0 of the range against the bound of
+    /// `stiff_at` with the largest f0 and the largest α, both at an end (f0 is
+    /// monotone in κ, α grows with it). Each operation of the bound is
+    /// monotone in f0 and α (γ, N, G, α and the horizon are not negative), so
+    /// its value at a point is at most this one, rounding included: never
+    /// false where a point of the range is stiff.
+    #[inline(always)]
+    pub fn may_be_stiff_within<const D: usize>(&self, (lo, hi): (f64, f64), horizon: f64) -> bool
+    where
+        Dim<D>: Dimension<D>,
+    {
+        let v = &self.viscoplastic;
+        let g = Dim::<D>::flow_modulus(&v.elastic.stiffness::<D>());
+        let (a, b) = (v.current_yield(lo), v.current_yield(hi));
+        let alpha = if hi >= self.damage_threshold {
+            self.damage_alpha
+        } else {
+            0.0
+        };
+        a.min(b) < horizon * (v.fluidity * v.exponent * (g + alpha * a.max(b)))
     }
 
     /// Backward Euler over h from the elastic predictor `predictor` (its
@@ -374,5 +408,59 @@ mod tests {
         assert!(
             !m.stiff_at::<1>(0.0, 1.01 / rate) && m.stiff_at::<1>(0.0, 1.01 * 1.5 / 1.2 / rate)
         );
+    }
+
+    /// Section 4.3's material: the bound of a range of κ up to failure (D =
+    /// 0.99 at κ = 1.02e-3) at the paper's step finds no stiff point.
+    #[test]
+    fn the_bound_of_section_4_3_finds_no_stiff_point() {
+        let mut viscoplastic = plane(-3.6e9, 0.0, 1.0);
+        viscoplastic.fluidity = 5.0;
+        let m = ViscoplasticDamage {
+            viscoplastic,
+            damage_alpha: 5000.0,
+            damage_threshold: 1e-4,
+            critical_damage: 0.99,
+        };
+        let dt = 2.58e-6;
+        assert!(!m.may_be_stiff_within::<1>((0.0, 1.1e-3), dt));
+        // Past κ = 2.64e-3 (f0 = 0.5 MPa) a point is stiff over that step.
+        assert!(!m.stiff_at::<1>(2.6e-3, dt) && m.stiff_at::<1>(2.7e-3, dt));
+        assert!(m.may_be_stiff_within::<1>((0.0, 2.7e-3), dt));
+    }
+
+    proptest::proptest! {
+        /// Wherever a point of a set is stiff, the bound of the set's least
+        /// and largest κ says that one may be: hardening and softening, with
+        /// and without a residual yield stress and damage, over horizons from
+        /// far below to far above the relaxation times.
+        #[test]
+        fn the_bound_of_a_range_never_misses_a_stiff_point(
+            hm in -4e9f64..4e9,
+            residual in proptest::prop_oneof![proptest::strategy::Just(0.0), 0.0f64..5e6],
+            alpha in proptest::prop_oneof![proptest::strategy::Just(0.0), 1.0f64..1e5],
+            threshold in 0.0f64..1e-3,
+            log_horizon in -12.0f64..0.0,
+            kappa in proptest::collection::vec(0.0f64..5e-3, 1..12),
+        ) {
+            let horizon = 10f64.powf(log_horizon);
+            let (lo, hi) = kappa.iter().fold((kappa[0], kappa[0]), |(a, b), &k| (a.min(k), b.max(k)));
+            let perzyna = plane(hm, residual, 1.0);
+            if kappa.iter().any(|&k| perzyna.stiff_at::<2>(k, horizon)) {
+                proptest::prop_assert!(perzyna.may_be_stiff_within::<2>((lo, hi), horizon));
+            }
+            let damage = ViscoplasticDamage {
+                viscoplastic: perzyna,
+                damage_alpha: alpha,
+                damage_threshold: threshold,
+                critical_damage: 0.99,
+            };
+            if kappa.iter().any(|&k| damage.stiff_at::<2>(k, horizon)) {
+                proptest::prop_assert!(damage.may_be_stiff_within::<2>((lo, hi), horizon));
+            }
+            if kappa.iter().any(|&k| damage.stiff_at::<1>(k, horizon)) {
+                proptest::prop_assert!(damage.may_be_stiff_within::<1>((lo, hi), horizon));
+            }
+        }
     }
 }

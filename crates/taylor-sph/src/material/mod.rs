@@ -123,6 +123,18 @@ pub trait Model: Sync {
         false
     }
 
+    /// Whether [`Model::stiff`] may hold at some accumulated strain between
+    /// `kappa.0` and `kappa.1` (the least and the largest of a set of points):
+    /// true wherever it holds at one of them, rounding included, so that a
+    /// pass that finds this false needs no test of its points. A model that
+    /// has stiff points gives its own; never for the elastic model.
+    fn may_be_stiff<const D: usize>(&self, _kappa: (f64, f64), _horizon: f64) -> bool
+    where
+        Dim<D>: Dimension<D>,
+    {
+        false
+    }
+
     /// Backward Euler of the point's equations over a time h from its elastic
     /// predictor (stress σ^n + h (1 - D^n) C : sym(∇v), with κ^n and D^n): the
     /// point after h (eq. I1). The elastic model keeps the predictor.
@@ -208,6 +220,14 @@ impl<M: Flow> Model for Linear<M> {
     }
 
     #[inline(always)]
+    fn may_be_stiff<const D: usize>(&self, kappa: (f64, f64), horizon: f64) -> bool
+    where
+        Dim<D>: Dimension<D>,
+    {
+        self.0.may_be_stiff::<D>(kappa, horizon)
+    }
+
+    #[inline(always)]
     fn relax<const D: usize>(&self, predictor: &Point<D>, h: f64) -> Point<D>
     where
         Dim<D>: Dimension<D>,
@@ -281,6 +301,14 @@ impl Model for Material {
         Dim<D>: Dimension<D>,
     {
         with_model!(self, m => m.stiff::<D>(kappa, horizon))
+    }
+
+    #[inline(always)]
+    fn may_be_stiff<const D: usize>(&self, kappa: (f64, f64), horizon: f64) -> bool
+    where
+        Dim<D>: Dimension<D>,
+    {
+        with_model!(self, m => m.may_be_stiff::<D>(kappa, horizon))
     }
 
     #[inline(always)]

@@ -22,6 +22,11 @@ pub trait Models: Sync {
 
     /// The model of virtual particle `k`.
     fn virtual_(&self, k: usize) -> &Self::Model;
+
+    /// The model of every point, if they all have the same.
+    fn uniform(&self) -> Option<&Self::Model> {
+        None
+    }
 }
 
 /// One model everywhere: every index reads it, at no cost.
@@ -41,6 +46,11 @@ impl<M: Model> Models for M {
     #[inline(always)]
     fn virtual_(&self, _k: usize) -> &M {
         self
+    }
+
+    #[inline(always)]
+    fn uniform(&self) -> Option<&M> {
+        Some(self)
     }
 }
 

@@ -260,10 +260,10 @@ where
             observer,
         };
         let n = state.len();
-        let mut outcomes = vec![Outcome::<O::Summary>::default(); blocks.len()];
         let threads = rayon::current_num_threads();
-        let mut outs = cut(next);
-        if n >= PARALLEL_MIN && threads > 1 {
+        let outcome = if n >= PARALLEL_MIN && threads > 1 {
+            let mut outcomes = vec![Outcome::<O::Summary>::default(); blocks.len()];
+            let mut outs: Vec<_> = cut(next).collect();
             while scratch.len() < threads {
                 scratch.push(Scratch::new::<D>(INELASTIC, *scratch_len));
             }
@@ -292,21 +292,28 @@ where
                         }
                     }),
             );
+            outcomes.into_iter().reduce(Outcome::then::<D, O>)
         } else {
-            for ((out, block), outcome) in
-                outs.iter_mut().zip(blocks.iter()).zip(outcomes.iter_mut())
-            {
-                *outcome = advance::<D, INELASTIC, Z, O>(&context, block, &mut scratch[0], out);
-            }
+            // Block after block, with no vectors: a short body's step allocates nothing.
+            cut(next)
+                .zip(blocks.iter())
+                .map(|(mut out, block)| {
+                    advance::<D, INELASTIC, Z, O>(&context, block, &mut scratch[0], &mut out)
+                })
+                .reduce(Outcome::then::<D, O>)
         }
-        drop(outs);
-        let newly_failed = if INELASTIC && outcomes.iter().any(|o| o.failures) {
+        .unwrap_or(Outcome {
+            finite: true,
+            failures: false,
+            summary: Default::default(),
+        });
+        let newly_failed = if INELASTIC && outcome.failures {
             Failed::newly(state, next)
         } else {
             Vec::new()
         };
-        let suspect = outcomes.iter().any(|o| !o.finite);
-        let summary = observer.and_then(|_| outcomes.iter().map(|o| o.summary).reduce(O::then));
+        let suspect = !outcome.finite;
+        let summary = observer.map(|_| outcome.summary);
         next.rates.known = INELASTIC;
         let info = end_step(&self.problem, (state, next, t_next), suspect, newly_failed)?;
         Ok((info, summary))
@@ -360,8 +367,8 @@ where
     state.rates = rates;
 }
 
-/// `next` cut into the blocks' parts.
-fn cut<const D: usize>(next: &mut State<D>) -> Vec<Out<'_, D>>
+/// `next` cut into the blocks' parts, in order.
+fn cut<const D: usize>(next: &mut State<D>) -> impl Iterator<Item = Out<'_, D>>
 where
     Dim<D>: Dimension<D>,
 {
@@ -399,22 +406,20 @@ where
     let mut failed = failed.chunks_mut(BLOCK);
     let mut kappa_rate = rates.kappa.chunks_mut(BLOCK);
     let mut active = rates.active.iter_mut();
-    (0..blocks)
-        .map(|_| Out {
-            velocity: std::array::from_fn(|a| v[a].next().expect("a block")),
-            stress: PerStress::<D, &mut [f64]>::from_fn(|c| s[c].next().expect("a block")),
-            strain: PerStrain::<D, &mut [f64]>::from_fn(|c| e[c].next().expect("a block")),
-            kappa: kappa.next().expect("a block"),
-            damage: damage.next().expect("a block"),
-            failed: failed.next().expect("a block"),
-            source: PerStress::<D, &mut [f64]>::from_fn(|c| {
-                source[c]
-                    .as_mut()
-                    .and_then(|s| s.next())
-                    .unwrap_or_default()
-            }),
-            kappa_rate: kappa_rate.next().unwrap_or_default(),
-            active: active.next().expect("a range per block"),
-        })
-        .collect()
+    (0..blocks).map(move |_| Out {
+        velocity: std::array::from_fn(|a| v[a].next().expect("a block")),
+        stress: PerStress::<D, &mut [f64]>::from_fn(|c| s[c].next().expect("a block")),
+        strain: PerStrain::<D, &mut [f64]>::from_fn(|c| e[c].next().expect("a block")),
+        kappa: kappa.next().expect("a block"),
+        damage: damage.next().expect("a block"),
+        failed: failed.next().expect("a block"),
+        source: PerStress::<D, &mut [f64]>::from_fn(|c| {
+            source[c]
+                .as_mut()
+                .and_then(|s| s.next())
+                .unwrap_or_default()
+        }),
+        kappa_rate: kappa_rate.next().unwrap_or_default(),
+        active: active.next().expect("a range per block"),
+    })
 }

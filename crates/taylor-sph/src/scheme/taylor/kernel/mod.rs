@@ -110,6 +110,12 @@ impl<'a, Z: Models> Local<'a, Z> {
             self.models.real(self.first + k)
         }
     }
+
+    /// The model of every point, if they all have the same.
+    #[inline(always)]
+    pub(super) fn uniform(&self) -> Option<&'a Z::Model> {
+        self.models.uniform()
+    }
 }
 
 /// What every block of one step reads.
@@ -180,6 +186,20 @@ pub(super) struct Outcome<S> {
     pub(super) failures: bool,
     /// What the observer made of the block, if it was asked.
     pub(super) summary: S,
+}
+
+impl<S> Outcome<S> {
+    /// The outcome of two consecutive parts of the body, `self` first.
+    pub(super) fn then<const D: usize, O: Observer<D, Summary = S>>(self, next: Self) -> Self
+    where
+        Dim<D>: Dimension<D>,
+    {
+        Outcome {
+            finite: self.finite & next.finite,
+            failures: self.failures | next.failures,
+            summary: O::then(self.summary, next.summary),
+        }
+    }
 }
 
 /// Both steps for the real particles of `block`, into `out`. `INELASTIC =

@@ -18,9 +18,11 @@ pub(super) fn dense(rest: &[u8], range: &Range<usize>) -> bool {
     2 * at_rest < range.len()
 }
 
-/// Whether a point of `range` with accumulated strain `kappa` is stiff over
-/// `horizon` (eq. I2): then a step's pass takes the branch to backward Euler
-/// at such points. Never where the horizon is 0, the explicit source.
+/// Whether a point of `range` with accumulated strain `kappa` may be stiff
+/// over `horizon` (eq. I2): then a step's pass tests each point, and takes the
+/// branch to backward Euler at those that are. Never where the horizon is 0,
+/// the explicit source. One model everywhere answers from the least and the
+/// largest κ of the range ([`Model::may_be_stiff`]); zones, point by point.
 #[inline(always)]
 pub(super) fn any_stiff<const D: usize, Z: Models>(
     models: Local<'_, Z>,
@@ -35,11 +37,43 @@ where
         return false;
     }
     let kappa = &kappa[range.clone()];
+    if kappa.is_empty() {
+        return false;
+    }
+    if let Some(model) = models.uniform() {
+        return model.may_be_stiff::<D>(extremes(kappa), horizon);
+    }
     let models = models.from(range.start);
     // A fold with `|`, not `any`: no early exit, so that the loop vectorises.
     (0..kappa.len()).fold(false, |stiff, k| {
         stiff | models.at(k).stiff::<D>(kappa[k], horizon)
     })
+}
+
+/// Lanes of [`extremes`].
+const LANES: usize = 4;
+
+/// The least and the largest of `values` (not empty, never NaN), in
+/// [`LANES`] lanes: selects, one vector instruction each, where a fold of
+/// `min` and `max` would run point by point.
+#[inline(always)]
+fn extremes(values: &[f64]) -> (f64, f64) {
+    let (chunks, rest) = values.as_chunks::<LANES>();
+    let (mut lo, mut hi) = ([values[0]; LANES], [values[0]; LANES]);
+    for chunk in chunks {
+        for k in 0..LANES {
+            lo[k] = if chunk[k] < lo[k] { chunk[k] } else { lo[k] };
+            hi[k] = if chunk[k] > hi[k] { chunk[k] } else { hi[k] };
+        }
+    }
+    for &v in rest {
+        lo[0] = if v < lo[0] { v } else { lo[0] };
+        hi[0] = if v > hi[0] { v } else { hi[0] };
+    }
+    (
+        lo.into_iter().fold(lo[0], f64::min),
+        hi.into_iter().fold(hi[0], f64::max),
+    )
 }
 
 /// The virtual points of a block at the half step, for the model pass.
@@ -230,5 +264,23 @@ pub(super) fn new_state_model_dense<const D: usize, Z: Models>(
     }
     for m in 0..n {
         points.finish_at(models.at(m), m);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::extremes;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Any length, whole chunks of lanes or not, the extremes anywhere.
+        #[test]
+        fn the_extremes_are_the_least_and_the_largest_value(
+            values in proptest::collection::vec(-1e3f64..1e3, 1..40),
+        ) {
+            let least = values.iter().copied().fold(f64::INFINITY, f64::min);
+            let largest = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            prop_assert_eq!(extremes(&values), (least, largest));
+        }
     }
 }

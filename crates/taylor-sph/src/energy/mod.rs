@@ -19,7 +19,7 @@
 //! other step it makes its own pass.
 
 use crate::boundary::Region;
-use crate::dimension::{Components, Dim, Dimension};
+use crate::dimension::{Components, Dim, Dimension, Tensor};
 use crate::material::{Material, Model, Zones};
 use crate::scheme::{BlockView, Failed, Observer, BLOCK, PARALLEL_MIN};
 use crate::state::State;
@@ -476,16 +476,18 @@ where
     let mut terms = [0.0; 3];
     if measure.stored {
         // A lane of `energies` starts at 0 and the other lanes add nothing.
-        let kinetic = view.velocity.iter().fold(0.0, |sum, v| sum + v[k] * v[k]);
-        let sigma = crate::dimension::Tensor::<D>::from_fn(|c| view.stress[c][k]);
-        let stored = Dim::<D>::weighted_complementary(1.0, &sigma, measure.nu);
-        let stored = match (view.inelastic, view.failed[k]) {
-            (false, _) => stored,
-            (true, true) => 0.0,
-            (true, false) => stored / (1.0 - view.damage[k]),
-        };
+        let (mut kinetic, mut elastic) = (0.0, 0.0);
+        let velocity = std::array::from_fn(|a| view.velocity[a][k]);
+        let sigma = Tensor::<D>::from_fn(|c| view.stress[c][k]);
+        let sums = (&mut kinetic, &mut elastic);
+        if view.inelastic {
+            let point = (view.damage[k], view.failed[k]);
+            add_point::<D, true>(sums, 1.0, velocity, &sigma, measure.nu, point);
+        } else {
+            add_point::<D, false>(sums, 1.0, velocity, &sigma, measure.nu, (0.0, false));
+        }
         terms[0] = 0.5 * measure.rho * kinetic;
-        terms[1] = (0.0 + stored) / (2.0 * measure.e);
+        terms[1] = elastic / (2.0 * measure.e);
     }
     if view.inelastic && view.flowing.contains(&k) {
         terms[2] = 0.0 + view.dissipation[k];
@@ -563,17 +565,10 @@ where
         let stress = <Dim<D> as Dimension<D>>::PerStress::<[f64; LANES]>::from_fn(|i| s4[i][c]);
         let f = if INELASTIC { f4[c] } else { [false; LANES] };
         for k in 0..LANES {
-            for v in &v {
-                kinetic[k] += weights[k] * v[k] * v[k];
-            }
-            let sigma = crate::dimension::Tensor::<D>::from_fn(|i| stress[i][k]);
-            let stored = Dim::<D>::weighted_complementary(weights[k], &sigma, nu);
-            if INELASTIC {
-                let stored = stored / (1.0 - d[k]);
-                elastic[k] += if f[k] { 0.0 } else { stored };
-            } else {
-                elastic[k] += stored;
-            }
+            let sums = (&mut kinetic[k], &mut elastic[k]);
+            let velocity = std::array::from_fn(|a| v[a][k]);
+            let sigma = Tensor::<D>::from_fn(|i| stress[i][k]);
+            add_point::<D, INELASTIC>(sums, weights[k], velocity, &sigma, nu, (d[k], f[k]));
         }
     }
     for (k, i) in (chunks * LANES..len).enumerate() {
@@ -583,18 +578,15 @@ where
         if !STORED {
             continue;
         }
-        let w = weight(i);
-        for v in &part.velocity {
-            kinetic[k] += w * v[i] * v[i];
-        }
-        let sigma = crate::dimension::Tensor::<D>::from_fn(|c| part.stress[c][i]);
-        let stored = Dim::<D>::weighted_complementary(w, &sigma, nu);
-        if INELASTIC {
-            let stored = stored / (1.0 - damage[i]);
-            elastic[k] += if failed[i] { 0.0 } else { stored };
+        let sums = (&mut kinetic[k], &mut elastic[k]);
+        let velocity = std::array::from_fn(|a| part.velocity[a][i]);
+        let sigma = Tensor::<D>::from_fn(|c| part.stress[c][i]);
+        let point = if INELASTIC {
+            (damage[i], failed[i])
         } else {
-            elastic[k] += stored;
-        }
+            (0.0, false)
+        };
+        add_point::<D, INELASTIC>(sums, weight(i), velocity, &sigma, nu, point);
     }
     let mut dissipation = 0.0;
     if INELASTIC {
@@ -609,6 +601,34 @@ where
         dissipation,
         top.into_iter().fold(0.0, f64::max),
     ]
+}
+
+/// Adds one point of weight `w` to the sums of [`energies`]: w |v|² to
+/// `kinetic`, a component at a time, and w σ : C⁻¹ : σ E / (1 - D) to
+/// `elastic` (0 where the point has failed; `damage` and `failed` are read
+/// only when `INELASTIC`). The one formula of every pass, so that a point
+/// measured alone ([`point_terms`]) gives the bits of a pass.
+#[inline(always)]
+fn add_point<const D: usize, const INELASTIC: bool>(
+    (kinetic, elastic): (&mut f64, &mut f64),
+    w: f64,
+    velocity: [f64; D],
+    sigma: &Tensor<D>,
+    nu: f64,
+    (damage, failed): (f64, bool),
+) where
+    Dim<D>: Dimension<D>,
+{
+    for v in velocity {
+        *kinetic += w * v * v;
+    }
+    let stored = Dim::<D>::weighted_complementary(w, sigma, nu);
+    if INELASTIC {
+        let stored = stored / (1.0 - damage);
+        *elastic += if failed { 0.0 } else { stored };
+    } else {
+        *elastic += stored;
+    }
 }
 
 /// The larger of `top` and `d`: `f64::max` of damages (never NaN, never -0),

@@ -3,32 +3,49 @@
 
 use std::ops::Range;
 
-/// Whether a chunk of up to eight points of a mask of `Scratch::rest` is
-/// all at rest; eight at a time for a whole chunk.
+/// The first k of `from..end` whose mask is not `value` (`end` if none),
+/// comparing eight points at a time while it can.
 #[inline(always)]
-fn all_at_rest(chunk: &[u8]) -> bool {
-    match <[u8; 8]>::try_from(chunk) {
-        Ok(eight) => u64::from_ne_bytes(eight) == u64::from_ne_bytes([1; 8]),
-        Err(_) => chunk.iter().all(|&r| r == 1),
+fn skip(rest: &[u8], from: usize, end: usize, value: u8) -> usize {
+    let eight = u64::from_ne_bytes([value; 8]);
+    let mut k = from;
+    while k + 8 <= end {
+        let chunk: [u8; 8] = rest[k..k + 8].try_into().expect("eight");
+        if u64::from_ne_bytes(chunk) != eight {
+            break;
+        }
+        k += 8;
     }
+    while k < end && rest[k] == value {
+        k += 1;
+    }
+    k
 }
 
-/// Every k of `range` with `rest[k] == 0`, in order, skipping eight points at
-/// rest at a time: a loop over them is a plain loop, its body inlined.
+/// The runs of consecutive points of `range` with `rest[k] == 0`, in order;
+/// where `whole`, `range` itself, points at rest included, as one run. A
+/// model's pass over a run is a plain loop over a dense range, which the
+/// compiler vectorises, whichever of the two gives the runs.
 #[inline(always)]
-pub(super) fn moving_points(rest: &[u8], range: Range<usize>) -> impl Iterator<Item = usize> + '_ {
-    let start = range.start;
-    rest[range]
-        .chunks(8)
-        .enumerate()
-        .filter(|(_, chunk)| !all_at_rest(chunk))
-        .flat_map(move |(c, chunk)| {
-            chunk
-                .iter()
-                .enumerate()
-                .filter(|(_, &r)| r == 0)
-                .map(move |(j, _)| start + 8 * c + j)
-        })
+pub(super) fn moving_runs(
+    rest: &[u8],
+    range: Range<usize>,
+    whole: bool,
+) -> impl Iterator<Item = Range<usize>> + '_ {
+    let (mut next, end) = (range.start, range.end);
+    std::iter::from_fn(move || {
+        if whole {
+            let run = next..end;
+            next = end;
+            return Some(run).filter(|run| !run.is_empty());
+        }
+        let start = skip(rest, next, end, 1);
+        if start == end {
+            return None;
+        }
+        next = skip(rest, start, end, 0);
+        Some(start..next)
+    })
 }
 
 /// Mask bytes compared at once where [`moving_range`] skips points at rest.
@@ -84,6 +101,35 @@ mod tests {
                 _ => 0..0,
             };
             prop_assert_eq!(moving_range(&rest), want);
+        }
+
+        /// The runs are the maximal runs of moving points, in order, and
+        /// together every moving point of the range; whole, the range. Masks
+        /// of runs of up to 20 points, moving or at rest, cut anywhere.
+        #[test]
+        fn the_moving_runs_are_the_maximal_runs_of_moving_points(
+            segments in proptest::collection::vec((any::<bool>(), 1usize..20), 0..12),
+            from in 0usize..240,
+            to in 0usize..240,
+        ) {
+            let rest: Vec<u8> = segments
+                .iter()
+                .flat_map(|&(moving, len)| std::iter::repeat_n(u8::from(!moving), len))
+                .collect();
+            let (from, to) = (from.min(rest.len()), to.min(rest.len()));
+            let range = from.min(to)..from.max(to);
+            let mut want: Vec<std::ops::Range<usize>> = Vec::new();
+            for k in range.clone().filter(|&k| rest[k] == 0) {
+                match want.last_mut() {
+                    Some(run) if run.end == k => run.end = k + 1,
+                    _ => want.push(k..k + 1),
+                }
+            }
+            let runs: Vec<_> = moving_runs(&rest, range.clone(), false).collect();
+            prop_assert_eq!(runs, want);
+            let whole: Vec<_> = moving_runs(&rest, range.clone(), true).collect();
+            let expected = if range.is_empty() { vec![] } else { vec![range] };
+            prop_assert_eq!(whole, expected);
         }
     }
 }

@@ -10,7 +10,7 @@ use crate::material::{Model, Models, Point};
 use crate::scheme::gather::values;
 use crate::scheme::observe::Observer;
 use crate::scheme::taylor::blocks::{hull, reading, Block};
-use crate::scheme::taylor::rest::{moving_points, moving_range};
+use crate::scheme::taylor::rest::{moving_range, moving_runs};
 use crate::scheme::taylor::scratch::Scratch;
 use crate::scheme::taylor::BLOCK;
 use std::ops::Range;
@@ -263,13 +263,9 @@ where
         kappa_rate_half: &mut scratch.kappa_rate_half[..nv],
         source_half: parts_mut(&mut scratch.source_half, 0..nv),
     };
-    if dense(rest, &moving_half) {
-        half_step_model_dense(models, moving_half.clone(), points);
-    } else {
-        for k in moving_points(rest, moving_half.clone()) {
-            points.damage_at(models.at(k), k);
-            points.rates_at(models.at(k), k);
-        }
+    let whole = dense(rest, &moving_half);
+    for run in moving_runs(rest, moving_half.clone(), whole) {
+        half_step_model_dense(models, run, points.reborrow());
     }
     moving_half
 }

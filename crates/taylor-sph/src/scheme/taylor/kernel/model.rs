@@ -1,7 +1,7 @@
 //! The model's pass of each step: the rates and the damage at the points that
 //! are not at rest, in loops of their own over a dense range.
 
-use super::slices::{cut, cut_mut};
+use super::slices::{cut, cut_mut, reborrow, shared};
 use super::{Local, PerStrain, PerStress};
 use crate::dimension::{Components, Dim, Dimension, Tensor};
 use crate::material::{Model, Models, Point};
@@ -94,6 +94,19 @@ impl<'a, const D: usize> HalfPoints<'a, D>
 where
     Dim<D>: Dimension<D>,
 {
+    /// The same points, borrowed for one pass.
+    #[inline(always)]
+    pub(super) fn reborrow(&mut self) -> HalfPoints<'_, D> {
+        HalfPoints {
+            stress: shared(self.stress.as_ref()),
+            kappa: self.kappa,
+            damage: self.damage,
+            damage_half: &mut *self.damage_half,
+            kappa_rate_half: &mut *self.kappa_rate_half,
+            source_half: reborrow::<D, _>(self.source_half.as_mut()),
+        }
+    }
+
     /// The points `range`, numbered from 0, every slice of the range's
     /// length: a loop over them then needs no bounds checks, and vectorises.
     #[inline(always)]
@@ -184,6 +197,27 @@ impl<'a, const D: usize> NewPoints<'a, D>
 where
     Dim<D>: Dimension<D>,
 {
+    /// The same points, borrowed for one pass.
+    #[inline(always)]
+    pub(super) fn reborrow(&mut self) -> NewPoints<'_, D> {
+        NewPoints {
+            moduli: self.moduli,
+            dt: self.dt,
+            strain_now: shared(self.strain_now.as_ref()),
+            kappa_now: self.kappa_now,
+            damage_now: self.damage_now,
+            failed_now: self.failed_now,
+            stress: reborrow::<D, _>(self.stress.as_mut()),
+            strain: reborrow::<D, _>(self.strain.as_mut()),
+            kappa: &mut *self.kappa,
+            damage: &mut *self.damage,
+            failed: &mut *self.failed,
+            source: reborrow::<D, _>(self.source.as_mut()),
+            kappa_rate: &mut *self.kappa_rate,
+            dissipation: &mut *self.dissipation,
+        }
+    }
+
     /// The points `range`, numbered from 0, as [`HalfPoints::cut`].
     #[inline(always)]
     fn cut(self, range: Range<usize>) -> Self {

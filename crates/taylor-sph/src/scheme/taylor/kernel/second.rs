@@ -14,7 +14,7 @@ use crate::material::{Model, Models, Point};
 use crate::scheme::gather::values;
 use crate::scheme::observe::Observer;
 use crate::scheme::taylor::blocks::{hull, reading, Block};
-use crate::scheme::taylor::rest::{moving_points, moving_range};
+use crate::scheme::taylor::rest::{moving_range, moving_runs};
 use crate::scheme::taylor::scratch::Scratch;
 use std::ops::Range;
 
@@ -356,13 +356,8 @@ fn new_state_model<const D: usize, Z: Models, O>(
         kappa_rate: &mut *out.kappa_rate,
         dissipation,
     };
-    if dense {
-        new_state_model_dense(models, moving, points);
-    } else {
-        for m in moving_points(rest, moving) {
-            points.damage_at(models.at(m), m);
-            points.finish_at(models.at(m), m);
-        }
+    for run in moving_runs(rest, moving, dense) {
+        new_state_model_dense(models, run, points.reborrow());
     }
 }
 

@@ -165,6 +165,12 @@ pub(super) fn cut_mut<'a, C: Components<&'a mut [f64]>>(parts: C, range: &Range<
     C::from_fn(|_| &mut parts.next().expect("one slice per component")[range.clone()])
 }
 
+/// Shared slices, one per component, copied from `parts`.
+#[inline(always)]
+pub(super) fn shared<'b, C: Components<&'b [f64]>>(parts: &[&'b [f64]]) -> C {
+    C::from_fn(|c| parts[c])
+}
+
 /// Mutable slices, one per component, reborrowed from `parts`.
 #[inline(always)]
 pub(super) fn reborrow<'b, const D: usize, C: Components<&'b mut [f64]>>(

@@ -37,6 +37,12 @@ macro_rules! with_width {
 /// for each axis b, `gradient[b][i - targets.start] = sum_j g_ij,b f_j + s_i,b
 /// value_i`, with f_j = `field[j - base]`. Every neighbour of the targets must
 /// lie in `field`.
+///
+/// In 1D out of line, and compiled also for x86-64 with AVX2 and FMA (chosen
+/// at run time, as the step is): a step calls it at four places, which then
+/// share one copy of its code in the instruction cache, where a bar's short
+/// steps fetch it. Inlined at each, the bar of section 4.3 takes 1.1 times
+/// the time (`docs/performance.md`); a lattice's gathers stay inlined.
 #[inline(always)]
 pub(super) fn value_and_gradient<const D: usize>(
     stencils: &Stencils<D>,
@@ -44,7 +50,37 @@ pub(super) fn value_and_gradient<const D: usize>(
     base: usize,
     field: &[f64],
     value: &mut [f64],
-    mut gradient: [&mut [f64]; D],
+    gradient: [&mut [f64]; D],
+) {
+    let out = (value, gradient);
+    if D == 1 {
+        shared_value_and_gradient(stencils, targets, base, field, out);
+    } else {
+        inlined_value_and_gradient(stencils, targets, base, field, out);
+    }
+}
+
+/// [`value_and_gradient`] as one function of its own.
+#[multiversion::multiversion(targets("x86_64+avx2+fma"))]
+#[inline(never)]
+fn shared_value_and_gradient<const D: usize>(
+    stencils: &Stencils<D>,
+    targets: Range<usize>,
+    base: usize,
+    field: &[f64],
+    out: (&mut [f64], [&mut [f64]; D]),
+) {
+    inlined_value_and_gradient(stencils, targets, base, field, out);
+}
+
+/// [`value_and_gradient`], inlined where it is called.
+#[inline(always)]
+fn inlined_value_and_gradient<const D: usize>(
+    stencils: &Stencils<D>,
+    targets: Range<usize>,
+    base: usize,
+    field: &[f64],
+    (value, mut gradient): (&mut [f64], [&mut [f64]; D]),
 ) {
     let t0 = targets.start;
     let explicit = |i: usize, value: &mut [f64], gradient: &mut [&mut [f64]; D]| {

@@ -9,9 +9,10 @@ use crate::scheme::step::fails_within;
 use std::ops::Range;
 
 /// Whether most points of `range` are not at rest: then the model runs at
-/// every point of the range, in loops the compiler vectorises, rather than at
-/// the moving ones alone. At a point at rest it gives what the pass as if at
-/// rest gave, to the bit: no rates, D(κ) = 0, no failure.
+/// every point of the range, in one run of the loops the compiler vectorises,
+/// rather than over each run of moving points alone (`rest::moving_runs`).
+/// At a point at rest it gives what the pass as if at rest gave, to the bit:
+/// no rates, D(κ) = 0, no failure.
 #[inline(always)]
 pub(super) fn dense(rest: &[u8], range: &Range<usize>) -> bool {
     let at_rest: usize = rest[range.clone()].iter().map(|&r| usize::from(r)).sum();

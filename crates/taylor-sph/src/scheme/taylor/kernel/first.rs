@@ -265,7 +265,7 @@ where
     };
     let whole = dense(rest, &moving_half);
     for run in moving_runs(rest, moving_half.clone(), whole) {
-        half_step_model_dense(models, run, points.reborrow());
+        half_step_model_dense(models, run, &mut points);
     }
     moving_half
 }

@@ -95,43 +95,31 @@ impl<'a, const D: usize> HalfPoints<'a, D>
 where
     Dim<D>: Dimension<D>,
 {
-    /// The same points, borrowed for one pass.
+    /// The points `range`, numbered from 0, borrowed for one pass, every
+    /// slice of the range's length: a loop over them then needs no bounds
+    /// checks, and vectorises.
     #[inline(always)]
-    pub(super) fn reborrow(&mut self) -> HalfPoints<'_, D> {
+    fn cut(&mut self, range: Range<usize>) -> HalfPoints<'_, D> {
         HalfPoints {
-            stress: shared(self.stress.as_ref()),
-            kappa: self.kappa,
-            damage: self.damage,
-            damage_half: &mut *self.damage_half,
-            kappa_rate_half: &mut *self.kappa_rate_half,
-            source_half: reborrow::<D, _>(self.source_half.as_mut()),
-        }
-    }
-
-    /// The points `range`, numbered from 0, every slice of the range's
-    /// length: a loop over them then needs no bounds checks, and vectorises.
-    #[inline(always)]
-    fn cut(self, range: Range<usize>) -> Self {
-        HalfPoints {
-            stress: cut(self.stress, &range),
+            stress: cut(shared(self.stress.as_ref()), &range),
             kappa: &self.kappa[range.clone()],
             damage: &self.damage[range.clone()],
             damage_half: &mut self.damage_half[range.clone()],
             kappa_rate_half: &mut self.kappa_rate_half[range.clone()],
-            source_half: cut_mut(self.source_half, &range),
+            source_half: cut_mut(reborrow::<D, _>(self.source_half.as_mut()), &range),
         }
     }
 
     /// D^{n+1/2} = max(D(κ^{n+1/2}), D^n) at point k, at most 1.
     #[inline(always)]
-    pub(super) fn damage_at<M: Model>(&mut self, material: &M, k: usize) {
+    fn damage_at<M: Model>(&mut self, material: &M, k: usize) {
         self.damage_half[k] = material.damage(self.kappa[k]).max(self.damage[k]).min(1.0);
     }
 
     /// The rates at point k at the half step, with its D^{n+1/2} (none where
     /// failed).
     #[inline(always)]
-    pub(super) fn rates_at<M: Model>(&mut self, material: &M, k: usize) {
+    fn rates_at<M: Model>(&mut self, material: &M, k: usize) {
         let (kappa, d) = (self.kappa[k], self.damage_half[k]);
         let point = Point {
             stress: Tensor::<D>::from_fn(|c| self.stress[c][k]),
@@ -157,7 +145,7 @@ where
 pub(super) fn half_step_model_dense<const D: usize, Z: Models>(
     models: Local<'_, Z>,
     range: Range<usize>,
-    points: HalfPoints<'_, D>,
+    points: &mut HalfPoints<'_, D>,
 ) where
     Dim<D>: Dimension<D>,
 {
@@ -198,43 +186,22 @@ impl<'a, const D: usize> NewPoints<'a, D>
 where
     Dim<D>: Dimension<D>,
 {
-    /// The same points, borrowed for one pass.
-    #[inline(always)]
-    pub(super) fn reborrow(&mut self) -> NewPoints<'_, D> {
-        NewPoints {
-            moduli: self.moduli,
-            dt: self.dt,
-            strain_now: shared(self.strain_now.as_ref()),
-            kappa_now: self.kappa_now,
-            damage_now: self.damage_now,
-            failed_now: self.failed_now,
-            stress: reborrow::<D, _>(self.stress.as_mut()),
-            strain: reborrow::<D, _>(self.strain.as_mut()),
-            kappa: &mut *self.kappa,
-            damage: &mut *self.damage,
-            failed: &mut *self.failed,
-            source: reborrow::<D, _>(self.source.as_mut()),
-            kappa_rate: &mut *self.kappa_rate,
-            dissipation: &mut *self.dissipation,
-        }
-    }
-
     /// The points `range`, numbered from 0, as [`HalfPoints::cut`].
     #[inline(always)]
-    fn cut(self, range: Range<usize>) -> Self {
+    fn cut(&mut self, range: Range<usize>) -> NewPoints<'_, D> {
         NewPoints {
             moduli: self.moduli,
             dt: self.dt,
-            strain_now: cut(self.strain_now, &range),
+            strain_now: cut(shared(self.strain_now.as_ref()), &range),
             kappa_now: &self.kappa_now[range.clone()],
             damage_now: &self.damage_now[range.clone()],
             failed_now: &self.failed_now[range.clone()],
-            stress: cut_mut(self.stress, &range),
-            strain: cut_mut(self.strain, &range),
+            stress: cut_mut(reborrow::<D, _>(self.stress.as_mut()), &range),
+            strain: cut_mut(reborrow::<D, _>(self.strain.as_mut()), &range),
             kappa: &mut self.kappa[range.clone()],
             damage: &mut self.damage[range.clone()],
             failed: &mut self.failed[range.clone()],
-            source: cut_mut(self.source, &range),
+            source: cut_mut(reborrow::<D, _>(self.source.as_mut()), &range),
             kappa_rate: &mut self.kappa_rate[range.clone()],
             dissipation: &mut self.dissipation[range.clone()],
         }
@@ -244,7 +211,7 @@ where
     /// takes D = 1 where the point had failed. No test of `failed` here: the
     /// loop then vectorises.
     #[inline(always)]
-    pub(super) fn damage_at<M: Model>(&mut self, material: &M, m: usize) {
+    fn damage_at<M: Model>(&mut self, material: &M, m: usize) {
         self.damage[m] = material.damage(self.kappa[m]).max(self.damage_now[m]);
     }
 
@@ -253,7 +220,7 @@ where
     /// next step fails now, with no stress; the rates of the others, which the
     /// next step and the energy account read, are kept.
     #[inline(always)]
-    pub(super) fn finish_at<M: Model>(&mut self, material: &M, m: usize) {
+    fn finish_at<M: Model>(&mut self, material: &M, m: usize) {
         let frozen = self.failed_now[m];
         let point = Point {
             stress: Tensor::<D>::from_fn(|c| self.stress[c][m]),
@@ -287,7 +254,7 @@ where
 pub(super) fn new_state_model_dense<const D: usize, Z: Models>(
     models: Local<'_, Z>,
     range: Range<usize>,
-    points: NewPoints<'_, D>,
+    points: &mut NewPoints<'_, D>,
 ) where
     Dim<D>: Dimension<D>,
 {

@@ -357,7 +357,7 @@ fn new_state_model<const D: usize, Z: Models, O>(
         dissipation,
     };
     for run in moving_runs(rest, moving, dense) {
-        new_state_model_dense(models, run, points.reborrow());
+        new_state_model_dense(models, run, &mut points);
     }
 }
 

@@ -1,7 +1,7 @@
 //! The stencils of a target set: storage and the queries the schemes make.
 
 use super::neighbours::CellGrid;
-use super::uniform::{Run, Uniform};
+use super::uniform::{Candidate, Run, Uniform};
 use super::{Interpolation, OperatorError};
 use crate::kernel::Kernel;
 use crate::particles::ParticleSet;
@@ -175,20 +175,20 @@ impl<const D: usize> Stencils<D> {
         } else {
             None
         };
-        let tolerance = candidate
+        let matching = candidate
             .as_ref()
-            .map_or(0.0, |c| Uniform::tolerance(c, middle, targets, sources));
+            .map(|c| Candidate::new(c, middle, targets, sources));
         let mut stencils = Self::empty();
         stencils.offsets.reserve(targets.len());
         let mut runs: Vec<Run> = Vec::new();
         for target in 0..targets.len() {
             build_one(&mut stencils, target)?;
-            let Some(canonical) = candidate.as_ref() else {
+            let Some(matching) = matching.as_ref() else {
                 continue;
             };
             // A run that has ended is not resumed: in a bar the one run is the
             // interior between the ends' own stencils.
-            let Some(delta) = stencils.last_matches(target, canonical, middle, tolerance) else {
+            let Some(delta) = stencils.last_matches(target, matching) else {
                 continue;
             };
             match runs.last_mut() {

@@ -69,13 +69,51 @@ impl<const D: usize> Uniform<D> {
             self_gradient: canonical.self_gradient[0],
         }
     }
+}
+
+/// The largest magnitude of `values`.
+fn largest<'v>(values: impl Iterator<Item = &'v f64>) -> f64 {
+    values.fold(0.0f64, |m, x| m.max(x.abs()))
+}
+
+/// The candidate for the shared stencil, that of the middle target, and the
+/// tolerances within which another target's stencil is the same.
+pub(super) struct Candidate<'a, const D: usize> {
+    /// Holds one stencil: that of `middle`.
+    stencils: &'a Stencils<D>,
+    middle: usize,
+    /// The absolute tolerances of the interpolation weights and of the
+    /// gradient weights: [`Candidate::tolerance`] times the largest of each.
+    value_tolerance: f64,
+    gradient_tolerance: f64,
+}
+
+impl<'a, const D: usize> Candidate<'a, D> {
+    /// The candidate `canonical`, the stencil of target `middle`.
+    pub(super) fn new(
+        canonical: &'a Stencils<D>,
+        middle: usize,
+        targets: &ParticleSet<D>,
+        sources: &ParticleSet<D>,
+    ) -> Self {
+        let tolerance = Self::tolerance(canonical, middle, targets, sources);
+        let k = canonical.offsets[1];
+        let value_scale = largest(canonical.value[..k].iter());
+        let gradient_scale = largest(canonical.gradient[..k].iter().flatten());
+        Candidate {
+            stencils: canonical,
+            middle,
+            value_tolerance: tolerance * value_scale,
+            gradient_tolerance: tolerance * gradient_scale,
+        }
+    }
 
     /// The relative tolerance within which a stencil is that of `canonical`
     /// (of target `middle`). Positions carry a round-off of eps |x|; their
     /// differences, which the weights depend on, carry it relative to the
     /// spacing. Stencils that differ by no more than that are the same
     /// stencil: 16 eps max|x| / r_min on top of [`UNIFORM_TOLERANCE`].
-    pub(super) fn tolerance(
+    fn tolerance(
         canonical: &Stencils<D>,
         middle: usize,
         targets: &ParticleSet<D>,
@@ -111,15 +149,14 @@ impl<const D: usize> Stencils<D> {
     }
 
     /// The offset `delta` by which the last explicit stencil, of `target`, is
-    /// that of `middle` in `canonical` (j - target = j' - middle + delta for
-    /// every neighbour), if it is.
+    /// that of the candidate (j - target = j' - middle + delta for every
+    /// neighbour), if it is.
     pub(super) fn last_matches(
         &self,
         target: usize,
-        canonical: &Stencils<D>,
-        middle: usize,
-        tolerance: f64,
+        candidate: &Candidate<'_, D>,
     ) -> Option<isize> {
+        let (canonical, middle) = (candidate.stencils, candidate.middle);
         let n = self.self_gradient.len();
         let range = self.offsets[n - 1]..self.offsets[n];
         let k = canonical.offsets[1];
@@ -128,18 +165,13 @@ impl<const D: usize> Stencils<D> {
         }
         let delta = (self.neighbours[range.start] as isize - target as isize)
             - (canonical.neighbours[0] as isize - middle as isize);
-        let scale = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let wscale = scale(&canonical.value[..k]);
-        let gscale = canonical.gradient[..k]
-            .iter()
-            .flatten()
-            .fold(0.0f64, |m, x| m.max(x.abs()));
-        let close = |a: f64, b: f64, s: f64| (a - b).abs() <= tolerance * s;
+        let close = |a: f64, b: f64, tolerance: f64| (a - b).abs() <= tolerance;
+        let (tv, tg) = (candidate.value_tolerance, candidate.gradient_tolerance);
         for (m, at) in range.enumerate() {
             let shift = self.neighbours[at] as isize - target as isize;
             if shift != canonical.neighbours[m] as isize - middle as isize + delta
-                || !close(self.value[at], canonical.value[m], wscale)
-                || (0..D).any(|a| !close(self.gradient[at][a], canonical.gradient[m][a], gscale))
+                || !close(self.value[at], canonical.value[m], tv)
+                || (0..D).any(|a| !close(self.gradient[at][a], canonical.gradient[m][a], tg))
             {
                 return None;
             }
@@ -149,7 +181,7 @@ impl<const D: usize> Stencils<D> {
                 close(
                     self.self_gradient[n - 1][a],
                     canonical.self_gradient[0][a],
-                    gscale,
+                    tg,
                 )
             })
             .then_some(delta)

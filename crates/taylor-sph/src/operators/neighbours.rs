@@ -1,44 +1,113 @@
 //! Neighbour search: the sources within the kernel support of a point.
 
 use crate::kernel::norm;
-use std::collections::HashMap;
 
-/// A uniform grid of cells of the kernel radius over the source particles, to find
-/// neighbours in O(1) per particle. In 1D, sources sorted along x (a bar) need no
-/// grid: a binary search finds the window of the support.
+/// A uniform grid of cells over the source particles, to find neighbours in
+/// O(1) per particle: the sources of each cell stored together (compressed
+/// rows, in increasing index), the cells those of the sources' bounding box.
+/// A cell is the kernel radius wide, so that the support of a point lies in
+/// the 3^D cells around its own; wider (doubled until the box holds at most
+/// four cells per source and 64 more) where the sources are too sparse for
+/// that, which gives the same neighbours from more candidates. In 1D, sources
+/// sorted along x (a bar) need no grid: a search from where even spacing puts
+/// the support's edge finds its window.
 pub(super) struct CellGrid<const D: usize> {
     cell: f64,
-    cells: HashMap<[i64; D], Vec<u32>>,
+    /// The key of the box's first cell along each axis.
+    low: [i64; D],
+    /// Cells along each axis.
+    cells: [usize; D],
+    /// The sources of cell c are `members[starts[c]..starts[c + 1]]`; cell
+    /// (k_0, k_1, ...) is c = k_0 + cells_0 (k_1 + cells_1 (...)).
+    starts: Vec<usize>,
+    members: Vec<u32>,
     /// The 1D sources are sorted: search them directly.
     sorted: bool,
 }
 
 impl<const D: usize> CellGrid<D> {
-    pub(super) fn new(points: &[[f64; D]], cell: f64) -> Self {
-        if D == 1 && points.windows(2).all(|p| p[0][0] <= p[1][0]) {
-            return Self {
-                cell,
-                cells: HashMap::new(),
-                sorted: true,
-            };
+    pub(super) fn new(points: &[[f64; D]], radius: f64) -> Self {
+        let mut grid = Self {
+            cell: radius,
+            low: [0; D],
+            cells: [0; D],
+            starts: vec![0],
+            members: Vec::new(),
+            sorted: D == 1 && points.windows(2).all(|p| p[0][0] <= p[1][0]),
+        };
+        if grid.sorted || points.is_empty() {
+            return grid;
         }
-        let mut cells: HashMap<[i64; D], Vec<u32>> = HashMap::new();
-        for (j, &x) in points.iter().enumerate() {
-            let j = u32::try_from(j).expect("particle sets hold fewer than 2^32 particles");
-            cells.entry(Self::key(x, cell)).or_default().push(j);
+        let (mut lo, mut hi) = ([f64::INFINITY; D], [f64::NEG_INFINITY; D]);
+        for x in points {
+            for a in 0..D {
+                (lo[a], hi[a]) = (lo[a].min(x[a]), hi[a].max(x[a]));
+            }
         }
-        Self {
-            cell,
-            cells,
-            sorted: false,
+        // Cells of at least the radius, and not too many (a cell wider
+        // than every span, or one that is not a positive number, makes one
+        // or two cells per axis: the loop ends).
+        let most = 4.0 * points.len() as f64 + 64.0;
+        loop {
+            grid.low = lo.map(|x| Self::key_of(x, grid.cell));
+            let count: [f64; D] = std::array::from_fn(|a| {
+                Self::key_of(hi[a], grid.cell).saturating_sub(grid.low[a]) as f64 + 1.0
+            });
+            if count.iter().product::<f64>() <= most || !(grid.cell < f64::MAX) {
+                grid.cells = count.map(|c| c as usize);
+                break;
+            }
+            grid.cell *= 2.0;
         }
+        // A counting sort of the sources by cell, stable: each cell's in
+        // increasing index.
+        let total = grid.cells.iter().product::<usize>();
+        let flat: Vec<usize> = points
+            .iter()
+            .map(|&x| {
+                grid.flat(x.map(|c| Self::key_of(c, grid.cell)))
+                    .unwrap_or(0)
+            })
+            .collect();
+        let mut starts = vec![0usize; total + 1];
+        for &c in &flat {
+            starts[c + 1] += 1;
+        }
+        for c in 0..total {
+            starts[c + 1] += starts[c];
+        }
+        let mut next = starts.clone();
+        let mut members = vec![0u32; points.len()];
+        for (j, &c) in flat.iter().enumerate() {
+            members[next[c]] =
+                u32::try_from(j).expect("particle sets hold fewer than 2^32 particles");
+            next[c] += 1;
+        }
+        grid.starts = starts;
+        grid.members = members;
+        grid
     }
 
-    fn key(x: [f64; D], cell: f64) -> [i64; D] {
-        x.map(|c| (c / cell).floor() as i64)
+    /// The cell of coordinate x along an axis (`as` saturates, and makes NaN 0).
+    fn key_of(x: f64, cell: f64) -> i64 {
+        (x / cell).floor() as i64
     }
 
-    /// The sources within `radius` of `x`, in increasing index, appended to `out`.
+    /// The index of the cell of keys `key`, if it lies in the box.
+    fn flat(&self, key: [i64; D]) -> Option<usize> {
+        let mut flat = 0;
+        for a in (0..D).rev() {
+            let k = usize::try_from(key[a].checked_sub(self.low[a])?).ok()?;
+            if k >= self.cells[a] {
+                return None;
+            }
+            flat = flat * self.cells[a] + k;
+        }
+        Some(flat)
+    }
+
+    /// The sources within `radius` of `x` (at most the grid's radius),
+    /// appended to `out`: in increasing index in 1D, cell by cell otherwise.
     pub(super) fn neighbours_within(
         &self,
         points: &[[f64; D]],
@@ -59,19 +128,18 @@ impl<const D: usize> CellGrid<D> {
             }
             return;
         }
-        let centre = Self::key(x, self.cell);
-        let count = 3usize.pow(D as u32);
-        for flat in 0..count {
-            let mut rest = flat;
+        let centre = x.map(|c| Self::key_of(c, self.cell));
+        for around in 0..3usize.pow(D as u32) {
+            let mut rest = around;
             let key: [i64; D] = std::array::from_fn(|a| {
                 let d = (rest % 3) as i64 - 1;
                 rest /= 3;
-                centre[a] + d
+                centre[a].saturating_add(d)
             });
-            let Some(members) = self.cells.get(&key) else {
+            let Some(c) = self.flat(key) else {
                 continue;
             };
-            for &j in members {
+            for &j in &self.members[self.starts[c]..self.starts[c + 1]] {
                 let y = points[j as usize];
                 let r = norm(std::array::from_fn::<f64, D, _>(|a| x[a] - y[a]));
                 if r < radius {
@@ -125,7 +193,8 @@ fn first_above<const D: usize>(points: &[[f64; D]], y: f64) -> usize {
 
 #[cfg(test)]
 mod tests {
-    use super::first_above;
+    use super::{first_above, CellGrid};
+    use crate::kernel::norm;
     use proptest::prelude::*;
 
     proptest! {
@@ -150,6 +219,44 @@ mod tests {
                     points.partition_point(|q| q[0] <= p[0])
                 );
             }
+        }
+    }
+
+    proptest! {
+        /// The grid finds exactly the sources within the radius of a point,
+        /// on clustered and on sparse sets (where its cells widen), in 2D
+        /// and in an unsorted 1D set.
+        #[test]
+        fn the_grid_finds_the_sources_within_the_radius(
+            points in prop::collection::vec((-1.0..1.0f64, -1.0..1.0f64), 1..80),
+            spread in prop_oneof![Just(1.0), Just(1e6)],
+            radius in 0.01..0.5f64,
+            at in (-1.2..1.2f64, -1.2..1.2f64),
+        ) {
+            let plane: Vec<[f64; 2]> = points
+                .iter()
+                .enumerate()
+                .map(|(j, &(x, y))| if j % 2 == 0 { [x, y] } else { [x * spread, y] })
+                .collect();
+            let grid = CellGrid::new(&plane, radius);
+            for x in plane.iter().copied().chain([[at.0, at.1]]) {
+                let mut found = Vec::new();
+                grid.neighbours_within(&plane, x, radius, &mut found);
+                found.sort_unstable();
+                let all: Vec<u32> = (0..plane.len() as u32)
+                    .filter(|&j| norm([x[0] - plane[j as usize][0], x[1] - plane[j as usize][1]]) < radius)
+                    .collect();
+                prop_assert_eq!(found, all);
+            }
+            let line: Vec<[f64; 1]> = points.iter().map(|&(x, _)| [x * spread]).collect();
+            let grid = CellGrid::new(&line, radius);
+            let mut found = Vec::new();
+            grid.neighbours_within(&line, [at.0], radius, &mut found);
+            found.sort_unstable();
+            let all: Vec<u32> = (0..line.len() as u32)
+                .filter(|&j| (at.0 - line[j as usize][0]).abs() < radius)
+                .collect();
+            prop_assert_eq!(found, all);
         }
     }
 }

@@ -28,7 +28,9 @@ pub(super) struct CellGrid<const D: usize> {
 impl<const D: usize> CellGrid<D> {
     pub(super) fn new(points: &[[f64; D]], radius: f64) -> Self {
         let mut grid = Self {
-            cell: radius,
+            // A radius that is not a positive number finds no neighbour: one
+            // cell then holds every source.
+            cell: if radius > 0.0 { radius } else { f64::INFINITY },
             low: [0; D],
             cells: [0; D],
             starts: vec![0],
@@ -44,16 +46,17 @@ impl<const D: usize> CellGrid<D> {
                 (lo[a], hi[a]) = (lo[a].min(x[a]), hi[a].max(x[a]));
             }
         }
-        // Cells of at least the radius, and not too many (a cell wider
-        // than every span, or one that is not a positive number, makes one
-        // or two cells per axis: the loop ends).
+        // Cells of at least the radius, and not too many (doubled without
+        // end, a cell becomes infinite, which makes one cell of the box).
         let most = 4.0 * points.len() as f64 + 64.0;
         loop {
             grid.low = lo.map(|x| Self::key_of(x, grid.cell));
             let count: [f64; D] = std::array::from_fn(|a| {
-                Self::key_of(hi[a], grid.cell).saturating_sub(grid.low[a]) as f64 + 1.0
+                let span = Self::key_of(hi[a], grid.cell).saturating_sub(grid.low[a]);
+                // At least one cell, also where no coordinate is a number.
+                span.max(0) as f64 + 1.0
             });
-            if count.iter().product::<f64>() <= most || !(grid.cell < f64::MAX) {
+            if count.iter().product::<f64>() <= most {
                 grid.cells = count.map(|c| c as usize);
                 break;
             }
@@ -258,5 +261,29 @@ mod tests {
                 .collect();
             prop_assert_eq!(found, all);
         }
+    }
+
+    /// Coordinates that are not numbers, infinite ones and a radius of zero
+    /// build a grid that finds what the radius admits, with no panic.
+    #[test]
+    fn a_degenerate_set_or_radius_builds_a_grid_that_finds_nothing_wrong() {
+        let points = [
+            [f64::NAN, 0.0],
+            [f64::INFINITY, 1.0],
+            [0.0, 0.0],
+            [0.5, 0.0],
+        ];
+        for radius in [0.0, -1.0, f64::NAN, 1.0] {
+            let grid = CellGrid::new(&points, radius);
+            let mut found = Vec::new();
+            grid.neighbours_within(&points, [0.0, 0.0], radius, &mut found);
+            found.sort_unstable();
+            let expected: Vec<u32> = if radius == 1.0 { vec![2, 3] } else { vec![] };
+            assert_eq!(found, expected, "radius {radius}");
+        }
+        let nowhere = [[f64::NAN, f64::NAN]; 3];
+        let mut found = Vec::new();
+        CellGrid::new(&nowhere, 1.0).neighbours_within(&nowhere, [0.0, 0.0], 1.0, &mut found);
+        assert!(found.is_empty());
     }
 }

@@ -242,4 +242,73 @@ mod tests {
             );
         }
     }
+
+    /// The stencils built on a pool of two threads, chunk by chunk, are
+    /// those built on one: a lattice with its shared interior stencil, a
+    /// jittered set whose stencils are all its own, and a bar, each of more
+    /// targets than a chunk holds.
+    #[test]
+    fn the_stencils_do_not_depend_on_the_threads_that_build_them() {
+        fn on<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("a pool")
+                .install(f)
+        }
+        let (sources, targets) = staggered::<2>(90);
+        let mut jittered = targets.clone();
+        for (i, p) in jittered.positions.iter_mut().enumerate() {
+            p[0] += 0.01 * ((i * 7919 % 13) as f64 / 13.0 - 0.5);
+        }
+        let bar = ParticleSet::lattice([0.0], 1e-3, [20_001]);
+        let bar_targets = ParticleSet::lattice([5e-4], 1e-3, [20_000]);
+        let plane = |targets: &ParticleSet<2>| {
+            Stencils::build(targets, &sources, CubicBSpline, 0.1, Interpolation::Shepard)
+        };
+        for targets in [&targets, &jittered] {
+            let one = on(1, || plane(targets)).expect("stencils");
+            assert_eq!(on(2, || plane(targets)).expect("stencils"), one);
+        }
+        assert!(on(1, || plane(&targets))
+            .expect("stencils")
+            .uniform
+            .is_some());
+        // Each target's stencil is the one it has built alone: its own
+        // neighbours, its weights to round-off (the shared stencil's are the
+        // middle target's), whatever chunk and run it fell in.
+        let built = on(2, || plane(&jittered)).expect("stencils");
+        assert!(built.uniform_runs().count() > 1, "runs of the jittered set");
+        for i in (0..jittered.len()).step_by(7) {
+            let alone = ParticleSet {
+                positions: vec![jittered.positions[i]],
+                volumes: vec![jittered.volumes[i]],
+            };
+            let (want, want_self) = plane(&alone).expect("a stencil").stencil(0);
+            let (got, got_self) = built.stencil(i);
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
+            assert_eq!(got.len(), want.len(), "target {i}");
+            for ((j, w, g), (k, v, f)) in got.iter().zip(&want) {
+                assert_eq!(j, k, "target {i}");
+                assert!(
+                    close(*w, *v) && close(g[0], f[0]) && close(g[1], f[1]),
+                    "target {i}"
+                );
+            }
+            assert!(close(got_self[0], want_self[0]) && close(got_self[1], want_self[1]));
+        }
+        let line = || {
+            Stencils::build(
+                &bar_targets,
+                &bar,
+                CubicBSpline,
+                1e-3,
+                Interpolation::Linear,
+            )
+        };
+        assert_eq!(
+            on(2, line).expect("stencils"),
+            on(1, line).expect("stencils")
+        );
+    }
 }

@@ -5,6 +5,8 @@ use super::uniform::{Candidate, Run, Uniform};
 use super::{Interpolation, OperatorError};
 use crate::kernel::Kernel;
 use crate::particles::ParticleSet;
+use rayon::prelude::*;
+use std::ops::Range;
 
 /// The corrected interpolation and gradient from a source set onto a target set,
 /// stored contiguously: the neighbours of target `i` are
@@ -127,6 +129,18 @@ pub struct UniformStencil<'a, const D: usize> {
     pub self_gradient: [f64; D],
 }
 
+/// Targets per task of [`Stencils::build`].
+const CHUNK: usize = 4096;
+
+/// The stencils of consecutive targets: the explicit stencils of those that
+/// do not match the candidate for the shared stencil, in order, and for each
+/// target the offset by which it matches, if it does.
+struct Chunk<const D: usize> {
+    targets: Range<usize>,
+    explicit: Stencils<D>,
+    matches: Vec<Option<isize>>,
+}
+
 /// One neighbour of a stencil: source index, interpolation weight, gradient weight.
 pub type Neighbour<const D: usize> = (usize, f64, [f64; D]);
 
@@ -145,17 +159,16 @@ impl<const D: usize> Stencils<D> {
     ) -> Result<Self, OperatorError> {
         let radius = kernel.support() * h;
         let grid = CellGrid::new(&sources.positions, radius);
-        let mut found = Vec::new();
-        let mut build_one = |st: &mut Stencils<D>, target: usize| -> Result<(), OperatorError> {
+        let one = |st: &mut Stencils<D>, target: usize, found: &mut Vec<u32>| {
             let x_i = targets.positions[target];
             found.clear();
-            grid.neighbours_within(&sources.positions, x_i, radius, &mut found);
+            grid.neighbours_within(&sources.positions, x_i, radius, found);
             found.sort_unstable();
-            st.push_target(target, x_i, &found, sources, (kernel, h, radius))?;
+            st.push_target(target, x_i, found, sources, (kernel, h, radius))?;
             if interpolation == Interpolation::Linear {
                 st.correct_linearly(x_i, sources);
             }
-            Ok(())
+            Ok::<(), OperatorError>(())
         };
         // The candidate uniform stencil: that of the middle target.
         let middle = middle_target(targets, |target| {
@@ -170,7 +183,7 @@ impl<const D: usize> Stencils<D> {
         });
         let candidate = if targets.len() >= Uniform::<D>::MIN_TARGETS {
             let mut canonical = Self::empty();
-            build_one(&mut canonical, middle)?;
+            one(&mut canonical, middle, &mut Vec::new())?;
             Some(canonical)
         } else {
             None
@@ -178,41 +191,90 @@ impl<const D: usize> Stencils<D> {
         let matching = candidate
             .as_ref()
             .map(|c| Candidate::new(c, middle, targets, sources));
+        // Each chunk's stencils, on the caller's rayon pool where it has
+        // threads: a pure function of the chunk's targets, so the result does
+        // not depend on the threads.
+        let chunk = |range: Range<usize>| -> Result<Chunk<D>, OperatorError> {
+            let (mut found, mut explicit) = (Vec::new(), Self::empty());
+            let mut matches = Vec::with_capacity(range.len());
+            for target in range.clone() {
+                one(&mut explicit, target, &mut found)?;
+                let delta = matching
+                    .as_ref()
+                    .and_then(|m| explicit.last_matches(target, m));
+                if delta.is_some() {
+                    explicit.pop_last();
+                }
+                matches.push(delta);
+            }
+            Ok(Chunk {
+                targets: range,
+                explicit,
+                matches,
+            })
+        };
+        let n = targets.len();
+        let ranges = (0..n).step_by(CHUNK).map(|a| a..(a + CHUNK).min(n));
+        let chunks: Vec<_> = if n > CHUNK && rayon::current_num_threads() > 1 {
+            ranges
+                .collect::<Vec<_>>()
+                .into_par_iter()
+                .map(chunk)
+                .collect()
+        } else {
+            ranges.map(chunk).collect()
+        };
+        // The runs, target by target in order; the first error in order.
         let mut stencils = Self::empty();
-        stencils.offsets.reserve(targets.len());
         let mut runs: Vec<Run> = Vec::new();
-        for target in 0..targets.len() {
-            build_one(&mut stencils, target)?;
-            let Some(matching) = matching.as_ref() else {
-                continue;
-            };
-            // A run that has ended is not resumed: in a bar the one run is the
-            // interior between the ends' own stencils.
-            let Some(delta) = stencils.last_matches(target, matching) else {
-                continue;
-            };
-            match runs.last_mut() {
-                Some(run) if run.delta == delta && run.hi == target => run.hi += 1,
-                Some(run) if run.delta == delta => continue,
-                last => {
-                    let before = last.map_or(0, |r| r.before + (r.hi - r.lo));
-                    runs.push(Run {
-                        lo: target,
-                        hi: target + 1,
-                        delta,
-                        before,
-                    });
+        let mut found = Vec::new();
+        for chunk in chunks {
+            let chunk = chunk?;
+            let mut own = 0..chunk.explicit.self_gradient.len();
+            for (target, delta) in chunk.targets.zip(chunk.matches) {
+                let Some(delta) = delta else {
+                    let k = own
+                        .next()
+                        .expect("a stencil of its own where one does not match");
+                    stencils.push_copy(&chunk.explicit, k);
+                    continue;
+                };
+                match runs.last_mut() {
+                    Some(run) if run.delta == delta && run.hi == target => run.hi += 1,
+                    // A run that has ended is not resumed: in a bar the one
+                    // run is the interior between the ends' own stencils. The
+                    // target keeps its stencil, computed again.
+                    Some(run) if run.delta == delta => one(&mut stencils, target, &mut found)?,
+                    last => {
+                        let before = last.map_or(0, |r| r.before + (r.hi - r.lo));
+                        runs.push(Run {
+                            lo: target,
+                            hi: target + 1,
+                            delta,
+                            before,
+                        });
+                    }
                 }
             }
-            stencils.pop_last();
         }
-        stencils.len = targets.len();
+        stencils.len = n;
         stencils.shrink_to_fit();
         runs.shrink_to_fit();
         stencils.uniform = candidate
             .filter(|_| !runs.is_empty())
             .map(|canonical| Uniform::new(runs, &canonical, middle));
         Ok(stencils)
+    }
+
+    /// Appends the explicit stencil `k` of `other`.
+    fn push_copy(&mut self, other: &Stencils<D>, k: usize) {
+        let range = other.offsets[k]..other.offsets[k + 1];
+        self.neighbours
+            .extend_from_slice(&other.neighbours[range.clone()]);
+        self.value.extend_from_slice(&other.value[range.clone()]);
+        self.gradient.extend_from_slice(&other.gradient[range]);
+        self.self_gradient.push(other.self_gradient[k]);
+        self.offsets.push(self.neighbours.len());
     }
 
     /// No target yet.

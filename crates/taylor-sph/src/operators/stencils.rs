@@ -224,10 +224,27 @@ impl<const D: usize> Stencils<D> {
         } else {
             ranges.map(chunk).collect()
         };
-        // The runs, target by target in order; the first error in order.
+        let (mut stencils, mut runs) =
+            Self::from_chunks(chunks, |st, target| one(st, target, &mut Vec::new()))?;
+        stencils.len = n;
+        stencils.shrink_to_fit();
+        runs.shrink_to_fit();
+        stencils.uniform = candidate
+            .filter(|_| !runs.is_empty())
+            .map(|canonical| Uniform::new(runs, &canonical, middle));
+        Ok(stencils)
+    }
+
+    /// The explicit stencils and the runs of the shared stencil from the
+    /// chunks' stencils, target by target in order; the first error in
+    /// order. A target that matches a run that has ended keeps its own
+    /// stencil, which `again` computes.
+    fn from_chunks(
+        chunks: Vec<Result<Chunk<D>, OperatorError>>,
+        mut again: impl FnMut(&mut Self, usize) -> Result<(), OperatorError>,
+    ) -> Result<(Self, Vec<Run>), OperatorError> {
         let mut stencils = Self::empty();
         let mut runs: Vec<Run> = Vec::new();
-        let mut found = Vec::new();
         for chunk in chunks {
             let chunk = chunk?;
             let mut own = 0..chunk.explicit.self_gradient.len();
@@ -242,9 +259,8 @@ impl<const D: usize> Stencils<D> {
                 match runs.last_mut() {
                     Some(run) if run.delta == delta && run.hi == target => run.hi += 1,
                     // A run that has ended is not resumed: in a bar the one
-                    // run is the interior between the ends' own stencils. The
-                    // target keeps its stencil, computed again.
-                    Some(run) if run.delta == delta => one(&mut stencils, target, &mut found)?,
+                    // run is the interior between the ends' own stencils.
+                    Some(run) if run.delta == delta => again(&mut stencils, target)?,
                     last => {
                         let before = last.map_or(0, |r| r.before + (r.hi - r.lo));
                         runs.push(Run {
@@ -257,13 +273,7 @@ impl<const D: usize> Stencils<D> {
                 }
             }
         }
-        stencils.len = n;
-        stencils.shrink_to_fit();
-        runs.shrink_to_fit();
-        stencils.uniform = candidate
-            .filter(|_| !runs.is_empty())
-            .map(|canonical| Uniform::new(runs, &canonical, middle));
-        Ok(stencils)
+        Ok((stencils, runs))
     }
 
     /// Appends the explicit stencil `k` of `other`.

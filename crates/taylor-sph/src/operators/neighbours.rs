@@ -72,19 +72,20 @@ impl<const D: usize> CellGrid<D> {
                     .unwrap_or(0)
             })
             .collect();
+        // starts[c] counts the sources of cells 0..=c, then, the sources
+        // placed from the last, falls to the first of cell c.
         let mut starts = vec![0usize; total + 1];
         for &c in &flat {
-            starts[c + 1] += 1;
+            starts[c] += 1;
         }
-        for c in 0..total {
-            starts[c + 1] += starts[c];
+        for c in 1..=total {
+            starts[c] += starts[c - 1];
         }
-        let mut next = starts.clone();
         let mut members = vec![0u32; points.len()];
-        for (j, &c) in flat.iter().enumerate() {
-            members[next[c]] =
+        for (j, &c) in flat.iter().enumerate().rev() {
+            starts[c] -= 1;
+            members[starts[c]] =
                 u32::try_from(j).expect("particle sets hold fewer than 2^32 particles");
-            next[c] += 1;
         }
         grid.starts = starts;
         grid.members = members;

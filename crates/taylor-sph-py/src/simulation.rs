@@ -105,12 +105,12 @@ where
         }
         let until = steps.map(|n| self.sim.state().step.saturating_add(n));
         let total = self.sim.plan().steps;
-        let stop = AtomicBool::new(false);
+        let (stop, done) = (AtomicBool::new(false), AtomicBool::new(false));
         let started = Instant::now();
         let sim = &mut self.sim;
         let (result, interrupt) = std::thread::scope(|scope| {
             let caller = std::thread::current();
-            let stop = &stop;
+            let (stop, done) = (&stop, &done);
             let worker = scope.spawn(move || {
                 let mut bar = progress.then(|| Progress::new(total, "steps", false));
                 let result = sim.run_until(|step, _| {
@@ -126,11 +126,16 @@ where
                 if let Some(bar) = bar {
                     bar.finish();
                 }
+                done.store(true, Ordering::Release);
                 caller.unpark();
                 result
             });
+            // `done`, not `is_finished` alone: woken by the worker, this thread
+            // may run before the worker has returned (on two busy cores the
+            // wake-up preempts it), and would then sleep a whole `SIGNALS`
+            // more. `is_finished` ends the wait if the worker panicked.
             let mut interrupt = None;
-            while !worker.is_finished() {
+            while !(done.load(Ordering::Acquire) || worker.is_finished()) {
                 py.detach(|| std::thread::park_timeout(SIGNALS));
                 if interrupt.is_none() {
                     if let Err(e) = py.check_signals() {

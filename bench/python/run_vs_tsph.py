@@ -15,7 +15,9 @@ Each round runs it once with `tsph run` (the solver's time, the
 included), alternating which goes first; the medians and their ratio are
 printed. Then `fields()` of a built bar of `--fields-particles` particles,
 called `--fields-calls` times, alternating with NumPy copying the same
-columns (`ndarray.copy()`), which is what a copy of the state costs here.
+columns (`ndarray.copy()`), which is what a copy of the state costs here;
+then each of the two `--fields-calls` times in a loop whose every result
+replaces the one before, as a notebook's loop over steps has it.
 """
 
 from __future__ import annotations
@@ -92,20 +94,39 @@ def main() -> None:
     )
     # The reference: NumPy copying as many arrays of as many values.
     sources = [column.copy() for column in sim.fields().values()]
-    times: dict[str, list[float]] = {"fields()": [], "numpy copies": []}
+    calls = {
+        "fields()": sim.fields,
+        "numpy copies": lambda: [c.copy() for c in sources],
+    }
+    # Alternating, each result freed before the other side's call.
+    times: dict[str, list[float]] = {who: [] for who in calls}
     for _ in range(args.fields_calls):
-        for who in times:
+        for who, call in calls.items():
             start = time.perf_counter()
-            fields = sim.fields() if who == "fields()" else [c.copy() for c in sources]
+            fields = call()
             times[who].append(time.perf_counter() - start)
             del fields
     print(f"{len(sources)} columns of {sim.particles} values, {args.fields_calls} calls alternating:")
+    report(times)
+    # As a loop in a notebook has it: each result replaces the one before.
+    times = {who: [] for who in calls}
+    for who, call in calls.items():
+        fields = None
+        for _ in range(args.fields_calls):
+            start = time.perf_counter()
+            fields = call()
+            times[who].append(time.perf_counter() - start)
+        del fields
+    print(f"the same, {args.fields_calls} calls of each in a loop, each replacing the one before:")
+    report(times)
+
+
+def report(times: dict[str, list[float]]) -> None:
     for who, spent in times.items():
         print(
             f"  {who:13} median {statistics.median(spent) * 1e3:.2f} ms, "
-            f"min {min(spent) * 1e3:.2f} ms"
+            f"min {min(spent) * 1e3:.2f} ms, max {max(spent) * 1e3:.2f} ms"
         )
-
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -59,6 +59,34 @@ def test_fields_are_float64_arrays_of_the_real_particles(scenario_path):
     assert all(c.dtype == np.float64 for c in g.values())
 
 
+def test_fields_reuse_only_memory_that_nothing_holds(scenario_path):
+    """The arrays of `fields()` reuse the memory of freed ones (which the
+    speed of `bench/python/run_vs_tsph.py` shows, not this test): an array
+    kept, or a view of one whose dict is gone, keeps its values through later
+    calls and steps, and a later call holds the new values."""
+    sim = ts.Simulation(dyka(scenario_path))
+    sim.advance(5)
+    kept = sim.fields()
+    before = {name: column.copy() for name, column in kept.items()}
+    viewed = sim.fields()
+    view = viewed["sigma"][3:9]
+    view_before = view.copy()
+    del viewed
+    sim.fields()  # freed at once
+    sim.advance(5)
+    now = sim.fields()
+    for name, column in kept.items():
+        np.testing.assert_array_equal(column, before[name])
+    np.testing.assert_array_equal(view, view_before)
+    fresh = ts.Simulation(dyka(scenario_path))
+    fresh.advance(10)
+    for name, column in fresh.fields().items():
+        np.testing.assert_array_equal(now[name], column)
+    assert not np.array_equal(now["v"], kept["v"])
+    now["sigma"][:] = 1.0  # the caller's memory until freed, not the state
+    np.testing.assert_array_equal(sim.fields()["sigma"], fresh.fields()["sigma"])
+
+
 def read_csv(path):
     names = path.read_text().splitlines()[0].split(",")
     data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)

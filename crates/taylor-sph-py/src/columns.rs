@@ -2,6 +2,7 @@
 //! that `tsph run` writes: `t, x, sigma, v, eps, kappa, damage` for a bar,
 //! `t, x, y, vx, vy, sxx, ..., kappa, damage` for a body.
 
+use crate::buffers::Buffers;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -28,8 +29,12 @@ where
     fn exact_row(position: [f64; D], v: [f64; D], s: Tensor<D>) -> Vec<f64>;
 
     /// The real particles of `sim` now, one array per name: copied straight
-    /// from the state's arrays.
-    fn state<'py>(py: Python<'py>, sim: &Simulation<D>) -> PyResult<Bound<'py, PyDict>>;
+    /// from the state's arrays into memory from `buffers`.
+    fn state<'py>(
+        py: Python<'py>,
+        sim: &Simulation<D>,
+        buffers: &Buffers,
+    ) -> PyResult<Bound<'py, PyDict>>;
 }
 
 /// The columns of `samples`, one array per name of `C`.
@@ -90,17 +95,22 @@ impl Columns<1> for Bar {
         ]
     }
 
-    fn state<'py>(py: Python<'py>, sim: &Simulation<1>) -> PyResult<Bound<'py, PyDict>> {
+    fn state<'py>(
+        py: Python<'py>,
+        sim: &Simulation<1>,
+        buffers: &Buffers,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let state = sim.state();
-        let x: Vec<f64> = sim.body().real.positions.iter().map(|p| p[0]).collect();
+        let positions = &sim.body().real.positions;
+        let copy = |values: &[f64]| buffers.array(py, values.len(), |a| a.copy_from_slice(values));
         let columns = [
-            PyArray1::from_vec(py, vec![state.time; state.len()]),
-            PyArray1::from_vec(py, x),
-            PyArray1::from_slice(py, &state.stress()[0]),
-            PyArray1::from_slice(py, &state.velocity()[0]),
-            PyArray1::from_slice(py, &state.strain()[0]),
-            PyArray1::from_slice(py, state.kappa()),
-            PyArray1::from_slice(py, state.damage()),
+            buffers.array(py, state.len(), |a| a.fill(state.time))?,
+            buffers.array(py, state.len(), |a| fill_axis(a, positions, 0))?,
+            copy(&state.stress()[0])?,
+            copy(&state.velocity()[0])?,
+            copy(&state.strain()[0])?,
+            copy(state.kappa())?,
+            copy(state.damage())?,
         ];
         named(py, Self::NAMES.iter().copied(), columns)
     }
@@ -124,21 +134,33 @@ impl Columns<2> for Plane {
         row
     }
 
-    fn state<'py>(py: Python<'py>, sim: &Simulation<2>) -> PyResult<Bound<'py, PyDict>> {
+    fn state<'py>(
+        py: Python<'py>,
+        sim: &Simulation<2>,
+        buffers: &Buffers,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let state = sim.state();
         let positions = &sim.body().real.positions;
-        let axis = |a: usize| PyArray1::from_vec(py, positions.iter().map(|p| p[a]).collect());
+        let copy = |values: &[f64]| buffers.array(py, values.len(), |a| a.copy_from_slice(values));
         let mut columns = vec![
-            PyArray1::from_vec(py, vec![state.time; state.len()]),
-            axis(0),
-            axis(1),
+            buffers.array(py, state.len(), |a| a.fill(state.time))?,
+            buffers.array(py, state.len(), |a| fill_axis(a, positions, 0))?,
+            buffers.array(py, state.len(), |a| fill_axis(a, positions, 1))?,
         ];
-        columns.extend(state.velocity().iter().map(|v| PyArray1::from_slice(py, v)));
-        columns.extend(state.stress().iter().map(|c| PyArray1::from_slice(py, c)));
-        columns.extend(state.strain().iter().map(|c| PyArray1::from_slice(py, c)));
-        columns.push(PyArray1::from_slice(py, state.kappa()));
-        columns.push(PyArray1::from_slice(py, state.damage()));
+        let fields = state.velocity().iter().map(Vec::as_slice);
+        let fields = fields.chain(state.stress().iter().map(Vec::as_slice));
+        let fields = fields.chain(state.strain().iter().map(Vec::as_slice));
+        for values in fields.chain([state.kappa(), state.damage()]) {
+            columns.push(copy(values)?);
+        }
         named(py, Self::NAMES.iter().copied(), columns)
+    }
+}
+
+/// Coordinate `axis` of each of `positions`, into `out`.
+fn fill_axis<const D: usize>(out: &mut [f64], positions: &[[f64; D]], axis: usize) {
+    for (o, p) in out.iter_mut().zip(positions) {
+        *o = p[axis];
     }
 }
 

@@ -4,6 +4,7 @@
 //! The package's Python part (`python/taylor_sph/`) holds the exceptions and
 //! the sweeps.
 
+mod buffers;
 mod columns;
 mod errors;
 mod scenario;

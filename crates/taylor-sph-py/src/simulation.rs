@@ -1,6 +1,7 @@
 //! `taylor_sph.Simulation`: a scenario built and run by the library, its
 //! fields, records and summary as NumPy arrays and dicts.
 
+use crate::buffers::Buffers;
 use crate::columns::{self, Bar, Columns, Plane};
 use crate::errors::{checkpoint_error, run_error, scenario_error};
 use crate::scenario::{Kind, PyScenario};
@@ -36,6 +37,8 @@ where
     failure: Option<String>,
     /// Wall time of the run so far (s), building not included.
     wall_seconds: f64,
+    /// The memory of the arrays of `fields()`, reused.
+    buffers: Buffers,
 }
 
 /// A bar or a body.
@@ -70,6 +73,7 @@ where
             records: None,
             failure: None,
             wall_seconds: 0.0,
+            buffers: Buffers::default(),
         }
     }
 
@@ -169,7 +173,7 @@ where
                 self.failure = Some(e.to_string());
                 let state = self.sim.state();
                 let message = format!("{path}: {e}; the last good state is in the error's `state`");
-                let fields = C::state(py, &self.sim)?;
+                let fields = C::state(py, &self.sim, &self.buffers)?;
                 Err(run_error(py, message, fields, state.step, state.time))
             }
         }
@@ -351,7 +355,7 @@ impl PySimulation {
     /// `t, x, y, vx, vy, sxx, syy, sxy, szz, exx, eyy, exy, kappa, damage`
     /// for a body).
     fn fields<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        each!(&self.runs, r, C => C::state(py, &r.sim))
+        each!(&self.runs, r, C => C::state(py, &r.sim, &r.buffers))
     }
 
     /// The probe histories: the columns of `probes.csv`, one row per probe

@@ -75,7 +75,8 @@ class Simulation:
     def scenario(self) -> Scenario:
         """The scenario it was built from."""
     def fields(self) -> Columns:
-        """The real particles now, with the columns of ``snapshots.csv``."""
+        """The real particles now, with the columns of ``snapshots.csv``; each
+        array a copy of its own, which later steps do not change."""
     def probes(self) -> Columns:
         """The probe histories, with the columns of ``probes.csv``."""
     def snapshots(self) -> Columns:

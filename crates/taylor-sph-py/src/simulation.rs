@@ -353,7 +353,8 @@ impl PySimulation {
     /// The real particles now: a dict of float64 arrays with the columns of
     /// `snapshots.csv` (`t, x, sigma, v, eps, kappa, damage` for a bar;
     /// `t, x, y, vx, vy, sxx, syy, sxy, szz, exx, eyy, exy, kappa, damage`
-    /// for a body).
+    /// for a body). Each array is a copy of its own, which later steps do not
+    /// change.
     fn fields<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         each!(&self.runs, r, C => C::state(py, &r.sim, &r.buffers))
     }

@@ -31,6 +31,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Callable
 
 import taylor_sph as ts
 
@@ -102,9 +103,8 @@ def main() -> None:
     times: dict[str, list[float]] = {who: [] for who in calls}
     for _ in range(args.fields_calls):
         for who, call in calls.items():
-            start = time.perf_counter()
-            fields = call()
-            times[who].append(time.perf_counter() - start)
+            fields, spent = timed(call)
+            times[who].append(spent)
             del fields
     print(f"{len(sources)} columns of {sim.particles} values, {args.fields_calls} calls alternating:")
     report(times)
@@ -113,12 +113,18 @@ def main() -> None:
     for who, call in calls.items():
         fields = None
         for _ in range(args.fields_calls):
-            start = time.perf_counter()
-            fields = call()
-            times[who].append(time.perf_counter() - start)
+            fields, spent = timed(call)
+            times[who].append(spent)
         del fields
     print(f"the same, {args.fields_calls} calls of each in a loop, each replacing the one before:")
     report(times)
+
+
+def timed(call: Callable[[], object]) -> tuple[object, float]:
+    """What `call` returns, and the seconds it took."""
+    start = time.perf_counter()
+    result = call()
+    return result, time.perf_counter() - start
 
 
 def report(times: dict[str, list[float]]) -> None:

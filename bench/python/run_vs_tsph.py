@@ -134,5 +134,6 @@ def report(times: dict[str, list[float]]) -> None:
             f"min {min(spent) * 1e3:.2f} ms, max {max(spent) * 1e3:.2f} ms"
         )
 
+
 if __name__ == "__main__":
     sys.exit(main())

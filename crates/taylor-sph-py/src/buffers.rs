@@ -62,6 +62,15 @@ impl Buffers {
         })
     }
 
+    /// A NumPy array holding a copy of `values`, as [`Buffers::array`].
+    pub fn copy<'py>(
+        &self,
+        py: Python<'py>,
+        values: &[f64],
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.array(py, values.len(), |a| a.copy_from_slice(values))
+    }
+
     /// Keeps `values` for a later array, unless [`KEPT`] are kept already.
     fn give_back(&self, values: Vec<f64>) {
         let mut free = self.0.lock().unwrap_or_else(PoisonError::into_inner);

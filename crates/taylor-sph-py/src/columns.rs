@@ -102,15 +102,14 @@ impl Columns<1> for Bar {
     ) -> PyResult<Bound<'py, PyDict>> {
         let state = sim.state();
         let positions = &sim.body().real.positions;
-        let copy = |values: &[f64]| buffers.array(py, values.len(), |a| a.copy_from_slice(values));
         let columns = [
             buffers.array(py, state.len(), |a| a.fill(state.time))?,
             buffers.array(py, state.len(), |a| fill_axis(a, positions, 0))?,
-            copy(&state.stress()[0])?,
-            copy(&state.velocity()[0])?,
-            copy(&state.strain()[0])?,
-            copy(state.kappa())?,
-            copy(state.damage())?,
+            buffers.copy(py, &state.stress()[0])?,
+            buffers.copy(py, &state.velocity()[0])?,
+            buffers.copy(py, &state.strain()[0])?,
+            buffers.copy(py, state.kappa())?,
+            buffers.copy(py, state.damage())?,
         ];
         named(py, Self::NAMES.iter().copied(), columns)
     }
@@ -141,7 +140,6 @@ impl Columns<2> for Plane {
     ) -> PyResult<Bound<'py, PyDict>> {
         let state = sim.state();
         let positions = &sim.body().real.positions;
-        let copy = |values: &[f64]| buffers.array(py, values.len(), |a| a.copy_from_slice(values));
         let mut columns = vec![
             buffers.array(py, state.len(), |a| a.fill(state.time))?,
             buffers.array(py, state.len(), |a| fill_axis(a, positions, 0))?,
@@ -151,7 +149,7 @@ impl Columns<2> for Plane {
         let fields = fields.chain(state.stress().iter().map(Vec::as_slice));
         let fields = fields.chain(state.strain().iter().map(Vec::as_slice));
         for values in fields.chain([state.kappa(), state.damage()]) {
-            columns.push(copy(values)?);
+            columns.push(buffers.copy(py, values)?);
         }
         named(py, Self::NAMES.iter().copied(), columns)
     }

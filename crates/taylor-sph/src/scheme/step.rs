@@ -305,13 +305,25 @@ pub fn fails_within<M: Model, const D: usize>(
 where
     Dim<D>: Dimension<D>,
 {
+    fails_at_rate(model, (point.kappa, point.damage), rates.damage, dt)
+}
+
+/// [`fails_within`] for a point of accumulated strain and damage
+/// `(kappa, damage)` whose damage rate is `damage_rate`.
+#[inline(always)]
+pub(crate) fn fails_at_rate<M: Model>(
+    model: &M,
+    (kappa, damage): (f64, f64),
+    damage_rate: f64,
+    dt: f64,
+) -> bool {
     // `|` and `&`, not `||` and `&&`: no branches, so that a loop over
     // points vectorises.
     let predicted = match model.damage_limits() {
         Some((threshold, critical)) => {
-            (point.kappa >= threshold) & (point.damage + dt * rates.damage >= critical)
+            (kappa >= threshold) & (damage + dt * damage_rate >= critical)
         }
         None => false,
     };
-    model.has_failed(point.kappa, point.damage) | predicted
+    model.has_failed(kappa, damage) | predicted
 }

@@ -49,6 +49,8 @@ pub(super) struct AtReal {
     pub(super) kappa_rate: Vec<f64>,
     /// The dissipation rate of each particle of the new state (where flowing).
     pub(super) dissipation: Vec<f64>,
+    /// The damage rate there, between two passes of the model.
+    pub(super) damage_rate: Vec<f64>,
 }
 
 impl Scratch {
@@ -84,6 +86,7 @@ impl Scratch {
                 source: arrays(n, some(reals)),
                 kappa_rate: vec![0.0; some(reals)],
                 dissipation: vec![0.0; some(reals)],
+                damage_rate: vec![0.0; some(reals)],
             },
             rest: vec![0; some(virtuals.max(reals))],
         }
@@ -117,6 +120,7 @@ impl Scratch {
             &r.damage,
             &r.kappa_rate,
             &r.dissipation,
+            &r.damage_rate,
         ];
         groups
             .iter()

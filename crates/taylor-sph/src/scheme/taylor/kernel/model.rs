@@ -5,7 +5,7 @@ use super::slices::{cut, cut_mut, reborrow, shared};
 use super::{Local, PerStrain, PerStress};
 use crate::dimension::{Components, Dim, Dimension, Tensor};
 use crate::material::{Model, Models, Point};
-use crate::scheme::step::fails_within;
+use crate::scheme::step::fails_at_rate;
 use std::ops::Range;
 
 /// Whether most points of `range` are not at rest: then the model runs at
@@ -180,6 +180,8 @@ where
     pub(super) source: PerStress<D, &'a mut [f64]>,
     pub(super) kappa_rate: &'a mut [f64],
     pub(super) dissipation: &'a mut [f64],
+    /// The damage rate at the new state, between two passes.
+    pub(super) damage_rate: &'a mut [f64],
 }
 
 impl<'a, const D: usize> NewPoints<'a, D>
@@ -204,52 +206,79 @@ where
             source: cut_mut(reborrow::<D, _>(self.source.as_mut()), &range),
             kappa_rate: &mut self.kappa_rate[range.clone()],
             dissipation: &mut self.dissipation[range.clone()],
+            damage_rate: &mut self.damage_rate[range.clone()],
         }
     }
 
-    /// D^{n+1} = max(D(κ^{n+1}), D^n) at point m; [`NewPoints::finish_at`]
-    /// takes D = 1 where the point had failed. No test of `failed` here: the
-    /// loop then vectorises.
+    /// D^{n+1} = max(D(κ^{n+1}), D^n) at point m: 1 where the point had
+    /// failed, for it failed with D = 1. No test of `failed` here: the loop
+    /// then vectorises.
     #[inline(always)]
     fn damage_at<M: Model>(&mut self, material: &M, m: usize) {
         self.damage[m] = material.damage(self.kappa[m]).max(self.damage_now[m]);
     }
 
-    /// The rest of the new state at point m, with its D^{n+1}: a point that
-    /// had failed stays frozen, its strain with it; one that fails within the
-    /// next step fails now, with no stress; the rates of the others, which the
-    /// next step and the energy account read, are kept.
+    /// The rates at point m of the new state with its D^{n+1}, as if it lived
+    /// on, with the dissipation and the damage rate. A point that had failed
+    /// has D^{n+1} = 1 (it failed with D = 1) and no rates: no test of
+    /// `failed` here, and the loop is of the shape of the half step's, which
+    /// vectorises.
     #[inline(always)]
-    fn finish_at<M: Model>(&mut self, material: &M, m: usize) {
-        let frozen = self.failed_now[m];
+    fn rates_at<M: Model>(&mut self, material: &M, m: usize) {
         let point = Point {
             stress: Tensor::<D>::from_fn(|c| self.stress[c][m]),
             kappa: self.kappa[m],
-            damage: if frozen { 1.0 } else { self.damage[m] },
+            damage: self.damage[m],
         };
         let rates = material.rates(&point);
-        let dead = frozen | fails_within(material, &point, &rates, self.dt);
-        let dissipation = rates.dissipation(&point.stress, point.damage, self.moduli);
         for c in 0..Dim::<D>::STRESS.len() {
-            self.stress[c][m] = if dead { 0.0 } else { point.stress[c] };
-            self.source[c][m] = if dead { 0.0 } else { rates.source[c] };
+            self.source[c][m] = rates.source[c];
         }
+        self.kappa_rate[m] = rates.kappa;
+        self.damage_rate[m] = rates.damage;
+        self.dissipation[m] = rates.dissipation(&point.stress, point.damage, self.moduli);
+    }
+
+    /// The new state at point m: one that had failed, or fails within the
+    /// next step and fails now ([`fails_at_rate`]), is dead, with no stress,
+    /// no rates and D = 1; the rates of the others, which the next step and
+    /// the energy account read, are kept.
+    #[inline(always)]
+    fn settle_at<M: Model>(&mut self, material: &M, m: usize) {
+        let (kappa, damage) = (self.kappa[m], self.damage[m]);
+        let dead = self.failed_now[m]
+            | fails_at_rate(material, (kappa, damage), self.damage_rate[m], self.dt);
+        for c in 0..Dim::<D>::STRESS.len() {
+            let (stress, source) = (self.stress[c][m], self.source[c][m]);
+            self.stress[c][m] = if dead { 0.0 } else { stress };
+            self.source[c][m] = if dead { 0.0 } else { source };
+        }
+        let (kappa_rate, dissipation) = (self.kappa_rate[m], self.dissipation[m]);
+        self.damage[m] = if dead { 1.0 } else { damage };
+        self.failed[m] = dead;
+        self.kappa_rate[m] = if dead { 0.0 } else { kappa_rate };
+        self.dissipation[m] = if dead { 0.0 } else { dissipation };
+    }
+
+    /// A point that had failed stays frozen, its strain and κ with it.
+    #[inline(always)]
+    fn freeze_at(&mut self, m: usize) {
+        let frozen = self.failed_now[m];
         // Both values read before one is chosen: a select, not a branch.
         for c in 0..Dim::<D>::STRAIN.len() {
             let (now, new) = (self.strain_now[c][m], self.strain[c][m]);
             self.strain[c][m] = if frozen { now } else { new };
         }
-        let kappa_now = self.kappa_now[m];
-        self.kappa[m] = if frozen { kappa_now } else { point.kappa };
-        self.damage[m] = if dead { 1.0 } else { point.damage };
-        self.failed[m] = dead;
-        self.kappa_rate[m] = if dead { 0.0 } else { rates.kappa };
-        self.dissipation[m] = if dead { 0.0 } else { dissipation };
+        let (now, new) = (self.kappa_now[m], self.kappa[m]);
+        self.kappa[m] = if frozen { now } else { new };
     }
 }
 
-/// The model at every real point of `range` after the second step: the
-/// damage, then the rest, in a loop of its own.
+/// The model at every real point of `range` after the second step, in loops
+/// of their own: the damage and the rates as if every point lived on, which
+/// vectorise; then which points are dead, and the frozen ones, if the range
+/// has any. In one loop with the choices of the dead points the rates stay
+/// scalar: LLVM's cost model does not find four lanes of it worth their cost.
 #[inline(always)]
 pub(super) fn new_state_model_dense<const D: usize, Z: Models>(
     models: Local<'_, Z>,
@@ -265,7 +294,15 @@ pub(super) fn new_state_model_dense<const D: usize, Z: Models>(
         points.damage_at(models.at(m), m);
     }
     for m in 0..n {
-        points.finish_at(models.at(m), m);
+        points.rates_at(models.at(m), m);
+    }
+    for m in 0..n {
+        points.settle_at(models.at(m), m);
+    }
+    if points.failed_now.iter().any(|&f| f) {
+        for m in 0..n {
+            points.freeze_at(m);
+        }
     }
 }
 

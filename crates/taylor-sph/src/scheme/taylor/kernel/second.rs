@@ -355,6 +355,7 @@ fn new_state_model<const D: usize, Z: Models, O>(
         source: reborrow::<D, _>(out.source.as_mut()),
         kappa_rate: &mut *out.kappa_rate,
         dissipation,
+        damage_rate: &mut scratch.at_real.damage_rate[..nr],
     };
     for run in moving_runs(rest, moving, dense) {
         new_state_model_dense(models, run, &mut points);

@@ -1,6 +1,6 @@
 //! Isotropic damage coupled to Perzyna viscoplasticity (eq. 8-13).
 
-use super::exp_m1::exp_m1_nonpositive;
+use super::exp_m1::{exp_m1_nonpositive, exp_m1_short, is_short};
 use super::{Elastic, Flow, Model, Perzyna, Point, Rates};
 use crate::dimension::{Components, Dim, Dimension, Tensor};
 use serde::{Deserialize, Serialize};
@@ -118,7 +118,19 @@ impl ViscoplasticDamage {
     /// the C library's `expm1`, with no call.
     #[inline(always)]
     pub fn damage(&self, kappa: f64) -> f64 {
-        let grown = -exp_m1_nonpositive(-self.damage_alpha * (kappa - self.damage_threshold));
+        self.damage_of::<false>(kappa)
+    }
+
+    /// [`ViscoplasticDamage::damage`]; where `SHORT`, for a κ whose exponent
+    /// is in the first range of `expm1` (`exp_m1_short`), or below κ0.
+    #[inline(always)]
+    fn damage_of<const SHORT: bool>(&self, kappa: f64) -> f64 {
+        let x = -self.damage_alpha * (kappa - self.damage_threshold);
+        let grown = -if SHORT {
+            exp_m1_short(x)
+        } else {
+            exp_m1_nonpositive(x)
+        };
         if kappa < self.damage_threshold {
             0.0
         } else {
@@ -201,6 +213,19 @@ impl Model for ViscoplasticDamage {
     #[inline(always)]
     fn damage(&self, kappa: f64) -> f64 {
         ViscoplasticDamage::damage(self, kappa)
+    }
+
+    /// The exponent -α (κ - κ0) of eq. 9 grows in magnitude with κ >= κ0,
+    /// rounding included: if the largest κ's is in the first range of
+    /// `expm1`, every κ's from κ0 to it is.
+    #[inline(always)]
+    fn damage_is_short(&self, kappa_max: f64) -> bool {
+        is_short(-self.damage_alpha * (kappa_max - self.damage_threshold))
+    }
+
+    #[inline(always)]
+    fn damage_short(&self, kappa: f64) -> f64 {
+        self.damage_of::<true>(kappa)
     }
 
     #[inline(always)]

@@ -44,10 +44,33 @@ const fn above(high: u64) -> f64 {
 /// x > 0 the value is not e^x - 1: callers select it away.
 #[inline(always)]
 pub(crate) fn exp_m1_nonpositive(x: f64) -> f64 {
+    exp_m1_of::<false>(x)
+}
+
+/// [`exp_m1_nonpositive`] of an x in the C code's first range, |x| < ln2 / 2
+/// ([`is_short`]), or NaN: the same operations, but those of the other
+/// ranges.
+#[inline(always)]
+pub(crate) fn exp_m1_short(x: f64) -> f64 {
+    exp_m1_of::<true>(x)
+}
+
+/// Whether x is in the first range of the C code, |x| < ln2 / 2, where
+/// k = 0 and [`exp_m1_short`] gives the bits of [`exp_m1_nonpositive`].
+/// False for NaN.
+#[inline(always)]
+pub(crate) fn is_short(x: f64) -> bool {
+    x.abs() < above(0x3fd6_2e42)
+}
+
+/// e^x - 1 as [`exp_m1_nonpositive`] says; where `SHORT`, for x in the first
+/// range only ([`is_short`]): k = 0, and the other ranges are left out.
+#[inline(always)]
+fn exp_m1_of<const SHORT: bool>(x: f64) -> f64 {
     let magnitude = x.abs();
     // x = k ln2 + r with |r| <= ln2 / 2: k = 0, -1, or x / ln2 - 1/2 rounded
     // towards zero (the C code converts to an integer), as the float t.
-    let t = if magnitude < above(0x3fd6_2e42) {
+    let t = if SHORT || is_short(x) {
         0.0
     } else if magnitude < above(0x3ff0_a2b1) {
         -1.0
@@ -76,7 +99,7 @@ pub(crate) fn exp_m1_nonpositive(x: f64) -> f64 {
     let y = 1.0 - (e - r);
     let k = (t + INTEGER_BITS).to_bits() << 52;
     let scaled = f64::from_bits(y.to_bits().wrapping_add(k)) - 1.0;
-    let value = if t == 0.0 {
+    let value = if SHORT || t == 0.0 {
         reduced
     } else if t == -1.0 {
         minus_one
@@ -85,7 +108,7 @@ pub(crate) fn exp_m1_nonpositive(x: f64) -> f64 {
     };
     if magnitude < above(0x3c8f_ffff) {
         x
-    } else if magnitude < above(0x4043_6879) {
+    } else if magnitude < above(0x4043_6879) || (SHORT && !x.is_nan()) {
         value
     } else if x.is_nan() {
         x + x
@@ -148,6 +171,35 @@ mod tests {
                 bits(ours),
                 bits(library),
                 "x = {x:e}: {ours:e} against {library:e}"
+            );
+        }
+    }
+
+    /// The first range's edges and 1e6 points over it, both signs (x > 0
+    /// is selected away by the callers, but must give the same value too).
+    #[test]
+    fn the_short_path_gives_the_bits_of_every_range_in_the_first() {
+        let edge = -f64::from_bits(0x3fd6_2e42_ffff_ffff);
+        assert!(is_short(edge) && !is_short(edge.next_down()) && !is_short(f64::NAN));
+        let mut xs = vec![0.0, -0.0, -5e-324, edge, -1e-17, -6e-17];
+        let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+        for _ in 0..1_000_000u64 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let unit = (state >> 11) as f64 / (1u64 << 53) as f64;
+            xs.push(edge * unit);
+            xs.push(-edge * unit);
+            xs.push(-f64::from_bits(
+                (state >> 12) | (((state % 0x3fd) + 1) << 52),
+            ));
+        }
+        xs.extend([f64::NAN, -f64::NAN]);
+        for x in xs.into_iter().filter(|&x| is_short(x) || x.is_nan()) {
+            assert_eq!(
+                exp_m1_short(x).to_bits(),
+                exp_m1_nonpositive(x).to_bits(),
+                "x = {x:e}"
             );
         }
     }

@@ -103,6 +103,20 @@ pub trait Model: Sync {
         0.0
     }
 
+    /// Whether [`Model::damage_short`] gives the bits of [`Model::damage`] at
+    /// every κ up to `kappa_max` (the largest of a set of points), where the
+    /// damage law's exponent is small. Never for the models without damage,
+    /// whose damage is a constant anyway.
+    fn damage_is_short(&self, _kappa_max: f64) -> bool {
+        false
+    }
+
+    /// [`Model::damage`] at a κ for which [`Model::damage_is_short`] holds,
+    /// in fewer operations.
+    fn damage_short(&self, kappa: f64) -> f64 {
+        self.damage(kappa)
+    }
+
     /// Whether a point of this state has failed: damage at or above the
     /// critical damage, or a yield stress softened to zero.
     fn has_failed(&self, kappa: f64, damage: f64) -> bool;
@@ -202,6 +216,16 @@ impl<M: Flow> Model for Linear<M> {
     }
 
     #[inline(always)]
+    fn damage_is_short(&self, kappa_max: f64) -> bool {
+        self.0.damage_is_short(kappa_max)
+    }
+
+    #[inline(always)]
+    fn damage_short(&self, kappa: f64) -> f64 {
+        self.0.damage_short(kappa)
+    }
+
+    #[inline(always)]
     fn has_failed(&self, kappa: f64, damage: f64) -> bool {
         self.0.has_failed(kappa, damage)
     }
@@ -284,6 +308,16 @@ impl Model for Material {
     #[inline(always)]
     fn damage(&self, kappa: f64) -> f64 {
         with_model!(self, m => m.damage(kappa))
+    }
+
+    #[inline(always)]
+    fn damage_is_short(&self, kappa_max: f64) -> bool {
+        with_model!(self, m => m.damage_is_short(kappa_max))
+    }
+
+    #[inline(always)]
+    fn damage_short(&self, kappa: f64) -> f64 {
+        with_model!(self, m => m.damage_short(kappa))
     }
 
     #[inline(always)]

@@ -77,6 +77,28 @@ fn extremes(values: &[f64]) -> (f64, f64) {
     )
 }
 
+/// The one model of the points whose accumulated strains are `kappa`, if
+/// their damage may take the short path ([`Model::damage_is_short`] at the
+/// largest): a pass then needs no test of the other ranges of the damage law.
+#[inline(always)]
+fn short_damage<'a, Z: Models>(models: Local<'a, Z>, kappa: &[f64]) -> Option<&'a Z::Model> {
+    let model = models.uniform()?;
+    let short = model.damage_limits().is_some()
+        && !kappa.is_empty()
+        && model.damage_is_short(extremes(kappa).1);
+    short.then_some(model)
+}
+
+/// D(κ) of `material`, by [`Model::damage_short`] where `SHORT`.
+#[inline(always)]
+fn damage_of<M: Model, const SHORT: bool>(material: &M, kappa: f64) -> f64 {
+    if SHORT {
+        material.damage_short(kappa)
+    } else {
+        material.damage(kappa)
+    }
+}
+
 /// The virtual points of a block at the half step, for the model pass.
 pub(super) struct HalfPoints<'a, const D: usize>
 where
@@ -110,10 +132,12 @@ where
         }
     }
 
-    /// D^{n+1/2} = max(D(κ^{n+1/2}), D^n) at point k, at most 1.
+    /// D^{n+1/2} = max(D(κ^{n+1/2}), D^n) at point k, at most 1; D(κ) by
+    /// [`Model::damage_short`] where `SHORT`.
     #[inline(always)]
-    fn damage_at<M: Model>(&mut self, material: &M, k: usize) {
-        self.damage_half[k] = material.damage(self.kappa[k]).max(self.damage[k]).min(1.0);
+    fn damage_at<M: Model, const SHORT: bool>(&mut self, material: &M, k: usize) {
+        let grown = damage_of::<M, SHORT>(material, self.kappa[k]);
+        self.damage_half[k] = grown.max(self.damage[k]).min(1.0);
     }
 
     /// The rates at point k at the half step, with its D^{n+1/2} (none where
@@ -152,8 +176,16 @@ pub(super) fn half_step_model_dense<const D: usize, Z: Models>(
     let n = range.len();
     let models = models.from(range.start);
     let mut points = points.cut(range);
-    for k in 0..n {
-        points.damage_at(models.at(k), k);
+    // Plain loops, not closures: a closure not inlined into the step is
+    // compiled without its AVX2 and FMA.
+    if let Some(model) = short_damage(models, points.kappa) {
+        for k in 0..n {
+            points.damage_at::<_, true>(model, k);
+        }
+    } else {
+        for k in 0..n {
+            points.damage_at::<_, false>(models.at(k), k);
+        }
     }
     for k in 0..n {
         points.rates_at(models.at(k), k);
@@ -214,8 +246,9 @@ where
     /// failed, for it failed with D = 1. No test of `failed` here: the loop
     /// then vectorises.
     #[inline(always)]
-    fn damage_at<M: Model>(&mut self, material: &M, m: usize) {
-        self.damage[m] = material.damage(self.kappa[m]).max(self.damage_now[m]);
+    fn damage_at<M: Model, const SHORT: bool>(&mut self, material: &M, m: usize) {
+        let grown = damage_of::<M, SHORT>(material, self.kappa[m]);
+        self.damage[m] = grown.max(self.damage_now[m]);
     }
 
     /// The rates at point m of the new state with its D^{n+1}, as if it lived
@@ -290,8 +323,16 @@ pub(super) fn new_state_model_dense<const D: usize, Z: Models>(
     let n = range.len();
     let models = models.from(range.start);
     let mut points = points.cut(range);
-    for m in 0..n {
-        points.damage_at(models.at(m), m);
+    // Plain loops, not closures: a closure not inlined into the step is
+    // compiled without its AVX2 and FMA.
+    if let Some(model) = short_damage(models, points.kappa) {
+        for m in 0..n {
+            points.damage_at::<_, true>(model, m);
+        }
+    } else {
+        for m in 0..n {
+            points.damage_at::<_, false>(models.at(m), m);
+        }
     }
     for m in 0..n {
         points.rates_at(models.at(m), m);

@@ -77,6 +77,11 @@ fn extremes(values: &[f64]) -> (f64, f64) {
     )
 }
 
+/// The fewest points of a pass that looks for the short path of the damage
+/// law: in shorter passes (section 4.3's bar has them) the scan costs more
+/// than it saves, and the code of a second loop is fetched for little.
+const FEW: usize = 64;
+
 /// The one model of the points whose accumulated strains are `kappa`, if
 /// their damage may take the short path ([`Model::damage_is_short`] at the
 /// largest): a pass then needs no test of the other ranges of the damage law.
@@ -84,7 +89,7 @@ fn extremes(values: &[f64]) -> (f64, f64) {
 fn short_damage<'a, Z: Models>(models: Local<'a, Z>, kappa: &[f64]) -> Option<&'a Z::Model> {
     let model = models.uniform()?;
     let short = model.damage_limits().is_some()
-        && !kappa.is_empty()
+        && kappa.len() >= FEW
         && model.damage_is_short(extremes(kappa).1);
     short.then_some(model)
 }
@@ -333,6 +338,16 @@ pub(super) fn new_state_model_dense<const D: usize, Z: Models>(
         for m in 0..n {
             points.damage_at::<_, false>(models.at(m), m);
         }
+    }
+    if n < FEW {
+        // A short pass fetches less code, and scans nothing, in one loop.
+        for m in 0..n {
+            let model = models.at(m);
+            points.rates_at(model, m);
+            points.settle_at(model, m);
+            points.freeze_at(m);
+        }
+        return;
     }
     for m in 0..n {
         points.rates_at(models.at(m), m);

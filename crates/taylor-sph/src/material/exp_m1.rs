@@ -121,6 +121,15 @@ fn exp_m1_of<const SHORT: bool>(x: f64) -> f64 {
 mod tests {
     use super::*;
 
+    /// The next state of a xorshift generator, and a number in [0, 1) from
+    /// its top 53 bits.
+    fn xorshift(state: &mut u64) -> f64 {
+        *state ^= *state << 13;
+        *state ^= *state >> 7;
+        *state ^= *state << 17;
+        (*state >> 11) as f64 / (1u64 << 53) as f64
+    }
+
     /// The result's bits, NaNs as one.
     fn bits(x: f64) -> u64 {
         if x.is_nan() {
@@ -155,10 +164,7 @@ mod tests {
         }
         let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
         for i in 0..4_000_000u64 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let unit = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let unit = xorshift(&mut state);
             xs.push(match i % 3 {
                 0 => -f64::from_bits((state >> 12) | (((state % 1100) + 0x3a0) << 52)),
                 1 => -45.0 * unit,
@@ -184,10 +190,7 @@ mod tests {
         let mut xs = vec![0.0, -0.0, -5e-324, edge, -1e-17, -6e-17];
         let mut state: u64 = 0x2545_f491_4f6c_dd1d;
         for _ in 0..1_000_000u64 {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            let unit = (state >> 11) as f64 / (1u64 << 53) as f64;
+            let unit = xorshift(&mut state);
             xs.push(edge * unit);
             xs.push(-edge * unit);
             xs.push(-f64::from_bits(

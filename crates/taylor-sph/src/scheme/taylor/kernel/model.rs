@@ -94,6 +94,46 @@ fn short_damage<'a, Z: Models>(models: Local<'a, Z>, kappa: &[f64]) -> Option<&'
     short.then_some(model)
 }
 
+/// D = max(D(κ), D before) at the points of a pass, at most 1 where
+/// `CAPPED`: from their accumulated strains `kappa` and their damage `before`
+/// into `damage`, by the short path where every point may take it
+/// ([`short_damage`]). Plain loops, not closures: a closure not inlined into
+/// the step is compiled without its AVX2 and FMA.
+#[inline(always)]
+fn damage_pass<Z: Models, const CAPPED: bool>(
+    models: Local<'_, Z>,
+    kappa: &[f64],
+    before: &[f64],
+    damage: &mut [f64],
+) {
+    let n = damage.len();
+    let (kappa, before) = (&kappa[..n], &before[..n]);
+    if let Some(model) = short_damage(models, kappa) {
+        for k in 0..n {
+            damage[k] = grown::<_, true, CAPPED>(model, kappa[k], before[k]);
+        }
+    } else {
+        for k in 0..n {
+            damage[k] = grown::<_, false, CAPPED>(models.at(k), kappa[k], before[k]);
+        }
+    }
+}
+
+/// max(D(κ), `before`) of `material`, at most 1 where `CAPPED`.
+#[inline(always)]
+fn grown<M: Model, const SHORT: bool, const CAPPED: bool>(
+    material: &M,
+    kappa: f64,
+    before: f64,
+) -> f64 {
+    let damage = damage_of::<M, SHORT>(material, kappa).max(before);
+    if CAPPED {
+        damage.min(1.0)
+    } else {
+        damage
+    }
+}
+
 /// D(κ) of `material`, by [`Model::damage_short`] where `SHORT`.
 #[inline(always)]
 fn damage_of<M: Model, const SHORT: bool>(material: &M, kappa: f64) -> f64 {
@@ -137,14 +177,6 @@ where
         }
     }
 
-    /// D^{n+1/2} = max(D(κ^{n+1/2}), D^n) at point k, at most 1; D(κ) by
-    /// [`Model::damage_short`] where `SHORT`.
-    #[inline(always)]
-    fn damage_at<M: Model, const SHORT: bool>(&mut self, material: &M, k: usize) {
-        let grown = damage_of::<M, SHORT>(material, self.kappa[k]);
-        self.damage_half[k] = grown.max(self.damage[k]).min(1.0);
-    }
-
     /// The rates at point k at the half step, with its D^{n+1/2} (none where
     /// failed).
     #[inline(always)]
@@ -181,17 +213,8 @@ pub(super) fn half_step_model_dense<const D: usize, Z: Models>(
     let n = range.len();
     let models = models.from(range.start);
     let mut points = points.cut(range);
-    // Plain loops, not closures: a closure not inlined into the step is
-    // compiled without its AVX2 and FMA.
-    if let Some(model) = short_damage(models, points.kappa) {
-        for k in 0..n {
-            points.damage_at::<_, true>(model, k);
-        }
-    } else {
-        for k in 0..n {
-            points.damage_at::<_, false>(models.at(k), k);
-        }
-    }
+    // D^{n+1/2} = max(D(κ^{n+1/2}), D^n), at most 1.
+    damage_pass::<_, true>(models, points.kappa, points.damage, points.damage_half);
     for k in 0..n {
         points.rates_at(models.at(k), k);
     }
@@ -245,15 +268,6 @@ where
             dissipation: &mut self.dissipation[range.clone()],
             damage_rate: &mut self.damage_rate[range.clone()],
         }
-    }
-
-    /// D^{n+1} = max(D(κ^{n+1}), D^n) at point m: 1 where the point had
-    /// failed, for it failed with D = 1. No test of `failed` here: the loop
-    /// then vectorises.
-    #[inline(always)]
-    fn damage_at<M: Model, const SHORT: bool>(&mut self, material: &M, m: usize) {
-        let grown = damage_of::<M, SHORT>(material, self.kappa[m]);
-        self.damage[m] = grown.max(self.damage_now[m]);
     }
 
     /// The rates at point m of the new state with its D^{n+1}, as if it lived
@@ -328,17 +342,9 @@ pub(super) fn new_state_model_dense<const D: usize, Z: Models>(
     let n = range.len();
     let models = models.from(range.start);
     let mut points = points.cut(range);
-    // Plain loops, not closures: a closure not inlined into the step is
-    // compiled without its AVX2 and FMA.
-    if let Some(model) = short_damage(models, points.kappa) {
-        for m in 0..n {
-            points.damage_at::<_, true>(model, m);
-        }
-    } else {
-        for m in 0..n {
-            points.damage_at::<_, false>(models.at(m), m);
-        }
-    }
+    // D^{n+1} = max(D(κ^{n+1}), D^n): 1 where the point had failed, for it
+    // failed with D = 1. No test of `failed` here: the loop vectorises.
+    damage_pass::<_, false>(models, points.kappa, points.damage_now, points.damage);
     if n < FEW {
         // A short pass fetches less code, and scans nothing, in one loop.
         for m in 0..n {

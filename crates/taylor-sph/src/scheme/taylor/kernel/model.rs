@@ -78,8 +78,9 @@ fn extremes(values: &[f64]) -> (f64, f64) {
 }
 
 /// The fewest points of a pass that looks for the short path of the damage
-/// law: in shorter passes (section 4.3's bar has them) the scan costs more
-/// than it saves, and the code of a second loop is fetched for little.
+/// law, and of a new state's pass that takes its parts in loops of their own:
+/// in shorter passes (section 4.3's bar has them) the scans cost more than
+/// they save, and the code of more loops is fetched for lanes seldom filled.
 const FEW: usize = 64;
 
 /// The one model of the points whose accumulated strains are `kappa`, if
@@ -88,6 +89,7 @@ const FEW: usize = 64;
 #[inline(always)]
 fn short_damage<'a, Z: Models>(models: Local<'a, Z>, kappa: &[f64]) -> Option<&'a Z::Model> {
     let model = models.uniform()?;
+    // A model without damage has no short path: no scan of κ for it.
     let short = model.damage_limits().is_some()
         && kappa.len() >= FEW
         && model.damage_is_short(extremes(kappa).1);
@@ -119,28 +121,24 @@ fn damage_pass<Z: Models, const CAPPED: bool>(
     }
 }
 
-/// max(D(κ), `before`) of `material`, at most 1 where `CAPPED`.
+/// max(D(κ), `before`) of `material`, at most 1 where `CAPPED`; D(κ) by
+/// [`Model::damage_short`] where `SHORT`.
 #[inline(always)]
 fn grown<M: Model, const SHORT: bool, const CAPPED: bool>(
     material: &M,
     kappa: f64,
     before: f64,
 ) -> f64 {
-    let damage = damage_of::<M, SHORT>(material, kappa).max(before);
+    let law = if SHORT {
+        material.damage_short(kappa)
+    } else {
+        material.damage(kappa)
+    };
+    let damage = law.max(before);
     if CAPPED {
         damage.min(1.0)
     } else {
         damage
-    }
-}
-
-/// D(κ) of `material`, by [`Model::damage_short`] where `SHORT`.
-#[inline(always)]
-fn damage_of<M: Model, const SHORT: bool>(material: &M, kappa: f64) -> f64 {
-    if SHORT {
-        material.damage_short(kappa)
-    } else {
-        material.damage(kappa)
     }
 }
 
@@ -271,9 +269,10 @@ where
     }
 
     /// The rates at point m of the new state with its D^{n+1}, as if it lived
-    /// on, with the dissipation and the damage rate. A point that had failed
-    /// has D^{n+1} = 1 (it failed with D = 1) and no rates: no test of
-    /// `failed` here, and the loop is of the shape of the half step's, which
+    /// on, with the dissipation and the damage rate. No test of `failed`
+    /// here: [`NewPoints::settle_at`] zeroes the rates of every dead point,
+    /// failed before or now (one that had failed has D = 1 and no rates
+    /// anyway), and the loop is of the shape of the half step's, which
     /// vectorises.
     #[inline(always)]
     fn rates_at<M: Model>(&mut self, material: &M, m: usize) {

@@ -13,7 +13,7 @@ mod neighbours;
 mod stencils;
 mod uniform;
 
-pub use stencils::{Neighbour, Segments, Stencils, UniformStencil};
+pub use stencils::{Neighbour, OneRun, Segments, Stencils, UniformStencil, Window};
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;

@@ -116,6 +116,31 @@ impl Iterator for Segments<'_> {
     }
 }
 
+/// The run of the uniform stencil in a bar's range of targets
+/// ([`Stencils::one_run`]).
+#[derive(Debug, Clone)]
+pub struct OneRun<'a> {
+    /// The targets of the run in the range (empty where it has none).
+    pub run: std::ops::Range<usize>,
+    /// The window of sources that the run's first target reads, if its
+    /// sources are consecutive.
+    pub window: Option<Window<'a>>,
+}
+
+/// The window of consecutive sources of a target of a 1D run: target
+/// `run.start + t` reads the sources `start + t ..`.
+#[derive(Debug, Clone, Copy)]
+pub struct Window<'a> {
+    /// The first source of the run's first target.
+    pub start: usize,
+    /// Interpolation weights.
+    pub value: &'a [f64],
+    /// Derivative weights.
+    pub gradient: &'a [f64],
+    /// The self weight of the derivative.
+    pub self_gradient: f64,
+}
+
 /// The stencil that the runs of [`Stencils::uniform_runs`] share.
 #[derive(Debug, Clone, Copy)]
 pub struct UniformStencil<'a, const D: usize> {
@@ -479,16 +504,29 @@ impl<const D: usize> Stencils<D> {
         }
     }
 
-    /// For a target in the uniform range of a 1D set whose sources are
-    /// consecutive: the first source index, the interpolation and derivative
-    /// weights of the window of sources that starts there, and the self weight.
-    /// `None` elsewhere, and in more than one dimension.
+    /// A bar's targets `targets` where the uniform stencil has one run (the
+    /// interior, between the targets near the ends): the run's part in
+    /// `targets`, and the window its first target reads if its sources are
+    /// consecutive. `None` in more than one dimension or where the runs are
+    /// not one.
     #[inline]
-    pub fn window(&self, i: usize) -> Option<(usize, &[f64], &[f64], f64)> {
+    pub fn one_run(&self, targets: &std::ops::Range<usize>) -> Option<OneRun<'_>> {
         let u = self.uniform.as_ref().filter(|_| D == 1)?;
-        let delta = self.explicit(i).err()?;
-        let start = (i as isize + delta + u.window?) as usize;
-        Some((start, &u.value, &u.gradient_x, u.self_gradient[0]))
+        let [run] = &u.runs[..] else {
+            return None;
+        };
+        let lo = run.lo.clamp(targets.start, targets.end);
+        let hi = run.hi.clamp(lo, targets.end);
+        let window = u.window.filter(|_| lo < hi).map(|w| Window {
+            start: (lo as isize + run.delta + w) as usize,
+            value: &u.value,
+            gradient: &u.gradient_x,
+            self_gradient: u.self_gradient[0],
+        });
+        Some(OneRun {
+            run: lo..hi,
+            window,
+        })
     }
 }
 

@@ -2,14 +2,17 @@
 //! of a field (eq. 27) and, where asked, its corrected gradient (eq. 31), from
 //! the sources of the target's stencil, into slices.
 //!
-//! The interior targets of a uniform bar share one stencil over a window of W
-//! consecutive sources; there W is made a compile-time constant, so the sums are
-//! unrolled, free of bounds checks and of index loads, and the loop over the
-//! targets is a plain one the compiler can vectorise. Both paths add the terms
-//! in the order of the stencil, so they give the same bits. Every other target
-//! (the ends of a bar, any target in more dimensions) reads its own stencil.
+//! The interior targets of a uniform bar are one run of a shared stencil over a
+//! window of W consecutive sources; there W is made a compile-time constant, so
+//! the sums are unrolled, free of bounds checks and of index loads, and the loop
+//! over the targets is a plain one the compiler can vectorise. The runs of a
+//! lattice (one per row) read their K sources through fixed shifts, K a
+//! constant for the stencils of h/dx = 0.6 and 1.0. Both paths add the terms in
+//! the order of the stencil, so they give the same bits as the general one, by
+//! which every other target (the ends of a bar, the edges of a lattice) reads
+//! its own stencil.
 
-use crate::operators::Stencils;
+use crate::operators::{OneRun, Stencils};
 use std::ops::Range;
 
 /// Runs `$body` with `$w` a constant equal to `$len` for the widths of the
@@ -96,31 +99,42 @@ fn inlined_value_and_gradient<const D: usize>(
             gradient[i - t0] = b + s * a;
         }
     };
+    // A bar: the targets near its ends, and its interior, one run of the
+    // uniform stencil reading windows of consecutive sources.
+    if let Some(OneRun { run, window }) = stencils.one_run(&targets) {
+        (t0..run.start).for_each(|i| explicit(i, value, &mut gradient));
+        let (lo, hi) = (run.start - t0, run.end - t0);
+        // No closure here: one the compiler left out of line would lose the
+        // step's AVX2.
+        let mut windowed = false;
+        if let Some(w) = window {
+            let source = &field[w.start - base..];
+            with_width!(w.value.len(), W => {
+                window_value_and_gradient::<W>(
+                    w.value.try_into().expect("width"),
+                    w.gradient.try_into().expect("width"),
+                    w.self_gradient,
+                    source,
+                    &mut value[lo..hi],
+                    &mut gradient[0][lo..hi],
+                );
+                windowed = true;
+            },
+                _ => ()
+            );
+        }
+        if !windowed {
+            run.clone().for_each(|i| explicit(i, value, &mut gradient));
+        }
+        (run.end..targets.end).for_each(|i| explicit(i, value, &mut gradient));
+        return;
+    }
     for (part, delta) in stencils.segments(targets) {
         let Some(delta) = delta else {
             part.for_each(|i| explicit(i, value, &mut gradient));
             continue;
         };
         let (lo, hi) = (part.start - t0, part.end - t0);
-        // A bar's runs read windows of consecutive sources; a lattice's do not.
-        if D == 1 {
-            let Some((start, w, g, s)) = stencils.window(part.start) else {
-                part.for_each(|i| explicit(i, value, &mut gradient));
-                continue;
-            };
-            let source = &field[start - base..];
-            with_width!(w.len(), W => window_value_and_gradient::<W>(
-                    w.try_into().expect("width"),
-                    g.try_into().expect("width"),
-                    s,
-                    source,
-                    &mut value[lo..hi],
-                    &mut gradient[0][lo..hi],
-                ),
-                _ => part.clone().for_each(|i| explicit(i, value, &mut gradient))
-            );
-            continue;
-        }
         let u = stencils.uniform_stencil().expect("a uniform stencil");
         let (shift, w, g, s) = (u.shift, u.value, u.gradient, u.self_gradient);
         let first = part.start as isize + delta;
@@ -167,6 +181,28 @@ pub(super) fn values<const D: usize, const F: usize>(
             value[i - t0] = a;
         }
     };
+    // A bar: as in [`value_and_gradient`].
+    if let Some(OneRun { run, window }) = stencils.one_run(&targets) {
+        (t0..run.start).for_each(|i| explicit(i, &mut values));
+        let (lo, hi) = (run.start - t0, run.end - t0);
+        let mut windowed = false;
+        if let Some(w) = window {
+            with_width!(w.value.len(), W => {
+                let weights: &[f64; W] = w.value.try_into().expect("width");
+                for (value, field) in values.iter_mut().zip(&fields) {
+                    window_value::<W>(weights, &field[w.start - base..], &mut value[lo..hi]);
+                }
+                windowed = true;
+            },
+                _ => ()
+            );
+        }
+        if !windowed {
+            run.clone().for_each(|i| explicit(i, &mut values));
+        }
+        (run.end..targets.end).for_each(|i| explicit(i, &mut values));
+        return;
+    }
     for (part, delta) in stencils.segments(targets) {
         let Some(delta) = delta else {
             part.for_each(|i| explicit(i, &mut values));
@@ -174,23 +210,6 @@ pub(super) fn values<const D: usize, const F: usize>(
         };
         let (lo, hi) = (part.start - t0, part.end - t0);
         let n = hi - lo;
-        if D == 1 {
-            let Some((start, w, _, _)) = stencils.window(part.start) else {
-                part.for_each(|i| explicit(i, &mut values));
-                continue;
-            };
-            let sources = fields.map(|f| &f[start - base..]);
-            with_width!(w.len(), W => {
-                let sources = sources.map(|f| &f[..n + W - 1]);
-                let w: &[f64; W] = w.try_into().expect("width");
-                for (value, source) in values.iter_mut().zip(sources) {
-                    window_value::<W>(w, source, &mut value[lo..hi]);
-                }
-            },
-                _ => part.clone().for_each(|i| explicit(i, &mut values))
-            );
-            continue;
-        }
         let u = stencils.uniform_stencil().expect("a uniform stencil");
         let (shift, w) = (u.shift, u.value);
         let first = part.start as isize + delta;

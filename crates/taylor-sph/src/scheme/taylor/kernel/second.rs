@@ -70,11 +70,59 @@ pub(super) fn second_step<const D: usize, const INELASTIC: bool, Z: Models, O: O
         return;
     };
     drop(half);
-    // Over `near`, then, where the damage and the rates are zeros, outside it.
-    for (range, near) in near_first(&near, nr) {
-        full_step_pass(cx, block, scratch, out, (range, near));
+    if !(near.is_empty() && quiet_full_step(cx, block, scratch, out)) {
+        // Over `near`, then, where the damage and the rates are zeros, outside it.
+        for (range, near) in near_first(&near, nr) {
+            full_step_pass(cx, block, scratch, out, (range, near));
+        }
     }
     new_state_model(cx, block, scratch, out);
+}
+
+/// The second step of a block none of whose real points reads a half-step
+/// rate or moved at t^n (`near` empty), if none is stiff: then D^n = 0 there
+/// and every rate vanishes, so the inelastic update of
+/// [`full_step_inelastic`] gives the bits of the elastic one, as at the half
+/// step (`quiet_half_step` of [`super::first`]); κ^{n+1} = κ^n + dt 0 and
+/// D^{n+1} = max(0, D^n) as there, then which points are at rest. Returns
+/// whether it did; where it did not, the caller takes the general passes.
+#[inline(always)]
+fn quiet_full_step<const D: usize, Z: Models, O>(
+    cx: &StepContext<'_, D, Z, O>,
+    block: &Block,
+    scratch: &mut Scratch,
+    out: &mut Out<'_, D>,
+) -> bool
+where
+    Dim<D>: Dimension<D>,
+{
+    let (state, dt, reals, nr) = (cx.state, cx.dt, block.reals.clone(), block.reals.len());
+    let models = Local::reals(cx.material, reals.start);
+    let (kappa_now, damage_now) = (&state.kappa[reals.clone()], &state.damage[reals.clone()]);
+    if any_stiff::<D, Z>(models, kappa_now, 0..nr, cx.horizon) {
+        return false;
+    }
+    full_step_elastic(
+        (cx.balance, dt, nr),
+        &grid::<D>(&scratch.at_real.grad_v, 0..nr),
+        parts(&state.stress, reals.clone()),
+        reborrow::<D, _>(out.stress.as_mut()),
+    );
+    let (kappa, damage) = (&mut out.kappa[..nr], &mut out.damage[..nr]);
+    for m in 0..nr {
+        kappa[m] = kappa_now[m] + dt * 0.0;
+        damage[m] = 0.0f64.max(damage_now[m]);
+    }
+    out.failed[..nr].fill(false);
+    let stress = PerStress::<D, &[f64]>::from_fn(|c| &*out.stress[c]);
+    mark_rest(
+        models,
+        0..nr,
+        (stress, out.kappa),
+        (damage_now, &state.failed[reals]),
+        &mut scratch.rest[..nr],
+    );
+    true
 }
 
 /// The stress and the velocity at the half step, with their gradients, at the

@@ -113,15 +113,8 @@ where
         kappa[m] = kappa_now[m] + dt * 0.0;
         damage[m] = 0.0f64.max(damage_now[m]);
     }
-    out.failed[..nr].fill(false);
-    let stress = PerStress::<D, &[f64]>::from_fn(|c| &*out.stress[c]);
-    mark_rest(
-        models,
-        0..nr,
-        (stress, out.kappa),
-        (damage_now, &state.failed[reals]),
-        &mut scratch.rest[..nr],
-    );
+    let out = FullOut::of(out, &mut scratch.rest[..nr]);
+    settle_rest(models, 0..nr, (damage_now, &state.failed[reals]), out);
     true
 }
 
@@ -327,13 +320,7 @@ fn full_step_pass<const D: usize, Z: Models, O>(
         &r.damage[..nr],
         &r.kappa_rate[..nr],
     );
-    let out = FullOut {
-        stress: reborrow::<D, _>(out.stress.as_mut()),
-        kappa: &mut *out.kappa,
-        damage: &mut *out.damage,
-        failed: &mut *out.failed,
-        rest: &mut scratch.rest[..nr],
-    };
+    let out = FullOut::of(out, &mut scratch.rest[..nr]);
     let models = Local::reals(cx.material, reals.start);
     let now = (
         &state.failed[reals.clone()],
@@ -467,6 +454,24 @@ where
     rest: &'a mut [u8],
 }
 
+impl<'a, const D: usize> FullOut<'a, D>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// The parts of a block's new state `out` that a second step writes, with
+    /// the block's flags of rest `rest`.
+    #[inline(always)]
+    fn of(out: &'a mut Out<'_, D>, rest: &'a mut [u8]) -> Self {
+        FullOut {
+            stress: reborrow::<D, _>(out.stress.as_mut()),
+            kappa: &mut *out.kappa,
+            damage: &mut *out.damage,
+            failed: &mut *out.failed,
+            rest,
+        }
+    }
+}
+
 /// σ^{n+1} and κ^{n+1} (eq. 23) of an inelastic body at the points `range`,
 /// every point as if at rest (D(κ) = 0, no failure), with the gradients
 /// `(∇v^{n+1/2}, ∇v^n)`, the interpolated half-step `(S, D, κ̇)` (and ∇v^n)
@@ -533,6 +538,21 @@ fn full_step_inelastic<const D: usize, Z: Models, const NEAR: bool, const STIFF:
         out.kappa[m] = kappa;
         out.damage[m] = 0.0f64.max(damage_now[m]);
     }
+    settle_rest(models, range, (damage_now, failed_now), out);
+}
+
+/// The end of a second step at the points `range`, their stress and κ
+/// written: none has failed in it (the model decides that after it), and
+/// `out.rest` says which are at rest.
+#[inline(always)]
+fn settle_rest<const D: usize, Z: Models>(
+    models: Local<'_, Z>,
+    range: Range<usize>,
+    (damage_now, failed_now): (&[f64], &[bool]),
+    out: FullOut<'_, D>,
+) where
+    Dim<D>: Dimension<D>,
+{
     out.failed[range.clone()].fill(false);
     let stress = PerStress::<D, &[f64]>::from_fn(|c| &*out.stress[c]);
     mark_rest(

@@ -106,25 +106,18 @@ fn inlined_value_and_gradient<const D: usize>(
         let (lo, hi) = (run.start - t0, run.end - t0);
         // No closure here: one the compiler left out of line would lose the
         // step's AVX2.
-        let mut windowed = false;
-        if let Some(w) = window {
-            let source = &field[w.start - base..];
-            with_width!(w.value.len(), W => {
-                window_value_and_gradient::<W>(
+        match window {
+            Some(w) => with_width!(w.value.len(), W => window_value_and_gradient::<W>(
                     w.value.try_into().expect("width"),
                     w.gradient.try_into().expect("width"),
                     w.self_gradient,
-                    source,
+                    &field[w.start - base..],
                     &mut value[lo..hi],
                     &mut gradient[0][lo..hi],
-                );
-                windowed = true;
-            },
-                _ => ()
-            );
-        }
-        if !windowed {
-            run.clone().for_each(|i| explicit(i, value, &mut gradient));
+                ),
+                _ => run.clone().for_each(|i| explicit(i, value, &mut gradient))
+            ),
+            None => run.clone().for_each(|i| explicit(i, value, &mut gradient)),
         }
         (run.end..targets.end).for_each(|i| explicit(i, value, &mut gradient));
         return;
@@ -185,20 +178,16 @@ pub(super) fn values<const D: usize, const F: usize>(
     if let Some(OneRun { run, window }) = stencils.one_run(&targets) {
         (t0..run.start).for_each(|i| explicit(i, &mut values));
         let (lo, hi) = (run.start - t0, run.end - t0);
-        let mut windowed = false;
-        if let Some(w) = window {
-            with_width!(w.value.len(), W => {
+        match window {
+            Some(w) => with_width!(w.value.len(), W => {
                 let weights: &[f64; W] = w.value.try_into().expect("width");
                 for (value, field) in values.iter_mut().zip(&fields) {
                     window_value::<W>(weights, &field[w.start - base..], &mut value[lo..hi]);
                 }
-                windowed = true;
             },
-                _ => ()
-            );
-        }
-        if !windowed {
-            run.clone().for_each(|i| explicit(i, &mut values));
+                _ => run.clone().for_each(|i| explicit(i, &mut values))
+            ),
+            None => run.clone().for_each(|i| explicit(i, &mut values)),
         }
         (run.end..targets.end).for_each(|i| explicit(i, &mut values));
         return;

@@ -131,7 +131,7 @@ pub trait Dimension<const D: usize>: 'static {
     /// (paper eq. 5, J2 form); |σ| in uniaxial stress.
     fn von_mises(stress: &Self::Tensor) -> f64;
 
-    /// Whether `von_mises(stress) <= f0` certainly, for f0 > 0, found without
+    /// Whether f0 > 0 and `von_mises(stress) <= f0` certainly, found without
     /// the square root where q takes one: `true` only where that holds, and
     /// `false` also where q lies within a rounding of f0, or f0 is outside
     /// [1e-150, 1e150] (where the squares would leave the normal range). A
@@ -236,10 +236,11 @@ impl Dimension<1> for Dim<1> {
         stress[0].abs()
     }
 
-    /// |σ| <= f0: no square root to leave out, the test is exact.
+    /// f0 > 0 and |σ| <= f0: no square root to leave out, the test is exact.
     #[inline(always)]
     fn within_von_mises(stress: &[f64; 1], f0: f64) -> bool {
-        Self::von_mises(stress) <= f0
+        // `&`, not `&&`: no branches, so that a loop over points vectorises.
+        (f0 > 0.0) & (Self::von_mises(stress) <= f0)
     }
 
     #[inline(always)]
@@ -508,9 +509,19 @@ mod tests {
             for f0 in [s[0].abs().next_down(), s[0].abs(), s[0].abs().next_up()] {
                 proptest::prop_assert_eq!(
                     Dim::<1>::within_von_mises(&sigma, f0),
-                    Dim::<1>::von_mises(&sigma) <= f0
+                    f0 > 0.0 && Dim::<1>::von_mises(&sigma) <= f0
                 );
             }
+        }
+    }
+
+    /// No yield stress, no point within it: f0 = 0 (softening consumed) or
+    /// below, even at zero stress.
+    #[test]
+    fn nothing_is_within_a_yield_stress_that_is_not_positive() {
+        for f0 in [0.0, -0.0, -1.0e6, f64::NAN] {
+            assert!(!Dim::<1>::within_von_mises(&[0.0], f0));
+            assert!(!Dim::<2>::within_von_mises(&[0.0; 4], f0));
         }
     }
 

@@ -269,10 +269,10 @@ impl Model for ViscoplasticDamage {
     where
         Dim<D>: Dimension<D>,
     {
-        let f0 = self.viscoplastic.current_yield(point.kappa);
+        let f0 = self.viscoplastic.yield_to_compare(point.kappa);
         let within = Dim::<D>::within_von_mises(&point.stress, f0);
         // `&`, not `&&`: no branches, so that a loop over points vectorises.
-        (point.damage == 0.0) & (point.kappa < self.damage_threshold) & (f0 > 0.0) & within
+        (point.damage == 0.0) & (point.kappa < self.damage_threshold) & within
     }
 }
 

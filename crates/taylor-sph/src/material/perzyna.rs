@@ -105,6 +105,20 @@ impl Perzyna {
         (self.yield_stress + self.hardening_modulus * kappa).max(self.residual_yield_stress)
     }
 
+    /// [`Self::current_yield`] for a test that only compares it, with 0 and
+    /// with stresses: the larger term chosen by `>`, one instruction where
+    /// `max` also treats NaN apart. Both give f_res where the sum is NaN;
+    /// they differ only in the sign of a zero f0, which no comparison sees.
+    #[inline(always)]
+    pub(crate) fn yield_to_compare(&self, kappa: f64) -> f64 {
+        let sum = self.yield_stress + self.hardening_modulus * kappa;
+        if sum > self.residual_yield_stress {
+            sum
+        } else {
+            self.residual_yield_stress
+        }
+    }
+
     /// The flow of a stress `stress` (the effective stress of a damaged point)
     /// at a current yield stress `f0 > 0`: κ̇ = γ <Φ> and ε̇_vp = κ̇ (3/2) s / q
     /// (eq. 3-5), with whether it flows at all (q > f0 and Φ > 0); the rates
@@ -227,9 +241,7 @@ impl Model for Perzyna {
     where
         Dim<D>: Dimension<D>,
     {
-        let f0 = self.current_yield(point.kappa);
-        // `&`, not `&&`: no branches, so that a loop over points vectorises.
-        (f0 > 0.0) & Dim::<D>::within_von_mises(&point.stress, f0)
+        Dim::<D>::within_von_mises(&point.stress, self.yield_to_compare(point.kappa))
     }
 }
 

@@ -373,6 +373,70 @@ fn plane_body_takes_the_reference_steps(
     let _: &Point<2> = &point;
 }
 
+/// Blocks whose κ is +0 wherever they read (pristine) take their quiet steps
+/// with κ the constant 0, and, where a point of one starts to flow at the half
+/// step, the general passes from the gathered κ, not the κ another block left
+/// in the scratch. A lattice of three blocks (32 rows of 32 each): in the
+/// first a damaged band that flows, in the second, 0.5 MPa below the yield
+/// stress, a band moving at 1 m/s, the third at rest: step after step the
+/// reference step's bits.
+#[test]
+fn in_two_dimensions_a_pristine_block_that_starts_to_flow_takes_the_reference_steps() {
+    let (nx, ny, dx) = (32usize, 96usize, 0.01);
+    let real = ParticleSet::<2>::lattice([0.0, 0.0], dx, [nx, ny]);
+    let virtual_ = ParticleSet::<2>::lattice([0.5 * dx, 0.5 * dx], dx, [nx - 1, ny - 1]);
+    let body = Body {
+        weights: vec![dx * dx; nx * ny],
+        real,
+        virtual_,
+        spacing: dx,
+    };
+    let left: Vec<usize> = (0..ny).map(|j| j * nx).collect();
+    let fixed = Region::<2> {
+        key: "left".into(),
+        weights: vec![dx; left.len()],
+        particles: left,
+        axis: 0,
+        outward: -1.0,
+        conditions: [
+            Boundary::Fixed {}.condition(),
+            Boundary::Fixed {}.condition(),
+        ],
+    };
+    let mut m: ViscoplasticDamage = section_4_3_material();
+    m.viscoplastic.fluidity = 500.0;
+    m.viscoplastic.elastic.poisson_ratio = Some(0.25);
+    let material = Material::ViscoplasticDamage(m);
+    let mut setup = setup(material, &body, std::slice::from_ref(&fixed), (1.0, 0.5));
+    let mut state = State::<2>::zeros(nx * ny);
+    let middle = 1024..2048;
+    let f = state.fields_mut();
+    for i in 10 * nx..14 * nx {
+        f.stress[0][i] = 1.2e7;
+        f.kappa[i] = 3e-4;
+        f.damage[i] = Model::damage(&m, 3e-4);
+    }
+    for i in middle.clone() {
+        f.stress[0][i] = 9.5e6;
+        let x = body.real.positions[i][0];
+        if (0.1..0.2).contains(&x) {
+            f.velocity[0][i] = 1.0;
+        }
+    }
+    let rest = |state: &State<2>, i: usize| m.at_rest(&state.point(i));
+    assert!(
+        (16 * nx..nx * ny).all(|i| rest(&state, i)),
+        "the second and third blocks' points are at rest at t^0"
+    );
+    compare(&mut setup, &mut state, 12, "a pristine block");
+    let flowing = |range: std::ops::Range<usize>| range.filter(|&i| state.kappa()[i] > 0.0).count();
+    assert!(
+        flowing(middle) > 10,
+        "the middle block's points start to flow"
+    );
+    assert_eq!(flowing(2560..nx * ny), 0, "far from it none does");
+}
+
 /// A body of every edge condition (a velocity edge, a traction pulse on a
 /// segment, a roller, a free edge and its corners), built as a scenario is,
 /// whole and with a hole and a notch cut out: the traction edges' normal

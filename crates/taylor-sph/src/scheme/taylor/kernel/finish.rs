@@ -78,6 +78,14 @@ pub(super) fn keep_rates<const D: usize, Z: Models, O: Observer<D>>(
     let a = block.reals.start;
     for constraint in cx.constraints_in(&block.reals) {
         let m = constraint.particle - a;
+        // A prescribed velocity leaves the point as the second step found it:
+        // at rest there, it is at rest now (D^n = 0, not failed, so the model
+        // left its D and failed as they were). A prescribed stress of the same
+        // particle has an entry of its own.
+        let velocity = matches!(constraint.field, Field::Velocity(_));
+        if velocity && scratch.rest[m] == 1 && !out.active.contains(&m) {
+            continue;
+        }
         let material = cx.material.real(constraint.particle);
         let point = Point {
             stress: Tensor::<D>::from_fn(|c| out.stress[c][m]),

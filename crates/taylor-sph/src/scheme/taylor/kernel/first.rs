@@ -1,7 +1,7 @@
 //! The first step, eq. 19 and 33: the gathers at a block's virtual particles
 //! and the half step there.
 
-use super::model::{any_stiff, dense, half_step_model_dense, HalfPoints};
+use super::model::{any_stiff, dense, half_step_model_dense, kappa_at, pristine, HalfPoints};
 use super::slices::{gather_stress_and_velocity, near_first, parts, parts_mut, Gathered};
 use super::{Local, PerStress, StepContext};
 use crate::balance::Balance;
@@ -15,38 +15,62 @@ use crate::scheme::taylor::scratch::Scratch;
 use crate::scheme::taylor::BLOCK;
 use std::ops::Range;
 
+/// What a first step tells the second.
+pub(super) struct FirstStep {
+    /// The block's sources that are not at rest at t^n (global indices).
+    pub(super) active: Range<usize>,
+    /// The block's virtual particles not at rest at the half step (local
+    /// indices).
+    pub(super) moving_half: Range<usize>,
+    /// Whether the block is pristine: no source is active, and κ^n is +0 at
+    /// every source and every real particle of the block (no point it reads
+    /// has ever flowed), so that the quiet steps take κ as the constant 0.
+    pub(super) pristine: bool,
+}
+
 /// The first step, eq. 19 and 33: U^{n+1/2} at the block's virtual particles.
-/// Returns the block's sources that are not at rest at t^n (global indices)
-/// and its virtual particles not at rest at the half step (local indices).
 #[inline(always)]
 pub(super) fn first_step<const D: usize, const INELASTIC: bool, Z: Models, O: Observer<D>>(
     cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
-) -> (Range<usize>, Range<usize>)
+) -> FirstStep
 where
     Dim<D>: Dimension<D>,
 {
     let nv = block.virtuals.len();
     gather_fields(cx, block, scratch);
+    let mut first = FirstStep {
+        active: 0..0,
+        moving_half: 0..0,
+        pristine: false,
+    };
     if !INELASTIC {
         elastic_half_step(cx, scratch, nv);
-        return (0..0, 0..0);
+        return first;
     }
     // The sources that are not at rest at t^n, from the rates the state keeps.
-    let active = kept_active(&cx.state.rates.active, block.sources.clone());
-    gather_kappa(cx, block, scratch);
-    if active.is_empty() && quiet_half_step(cx, block, scratch) {
-        return (active, 0..0);
+    first.active = kept_active(&cx.state.rates.active, block.sources.clone());
+    let read = hull(block.sources.clone(), block.reals.clone());
+    first.pristine = first.active.is_empty() && pristine(&cx.state.kappa[read]);
+    // A pristine block needs no κ at its virtual particles (they are +0, a
+    // gather of +0s) unless a point there flows or is stiff.
+    if first.pristine && quiet_half_step::<D, Z, O, true>(cx, block, scratch) {
+        return first;
     }
-    let near = gather_internal(cx, block, scratch, active.clone());
+    gather_kappa(cx, block, scratch);
+    let quiet = first.active.is_empty() && !first.pristine;
+    if quiet && quiet_half_step::<D, Z, O, false>(cx, block, scratch) {
+        return first;
+    }
+    let near = gather_internal(cx, block, scratch, first.active.clone());
     // Over `near`, then, where the damage and the rates are zeros, outside it.
     for (range, near) in near_first(&near, nv) {
         half_step_pass(cx, block, scratch, nv, (range, near));
     }
     let models = Local::virtuals(cx.material, block.virtuals.start);
-    let moving_half = half_step_model(models, scratch, nv);
-    (active, moving_half)
+    first.moving_half = half_step_model(models, scratch, nv);
+    first
 }
 
 /// The stress and the velocity at t^n, with their gradients, at the block's
@@ -110,8 +134,9 @@ fn gather_kappa<const D: usize, Z, O>(
 }
 
 /// The first step of a block whose sources are all at rest at t^n (κ^n
-/// gathered at its virtual particles by [`gather_kappa`]), if it
-/// leaves every virtual particle at rest: then it is the elastic step (at a
+/// gathered at its virtual particles by [`gather_kappa`], or, where
+/// `PRISTINE`, +0 there and not read), if it leaves every virtual particle at
+/// rest: then it is the elastic step (at a
 /// quiet source D^n = 0 and the rates vanish, so the inelastic update gives
 /// the elastic bits), κ^{n+1/2} = κ^n, and the half-step damage and rates are
 /// zeros that no one reads, the second step's gathers of them stopping where
@@ -119,7 +144,7 @@ fn gather_kappa<const D: usize, Z, O>(
 /// point starts to flow, or one is stiff), the caller takes the step again
 /// point by point from the same gathers.
 #[inline(always)]
-fn quiet_half_step<const D: usize, Z: Models, O>(
+fn quiet_half_step<const D: usize, Z: Models, O, const PRISTINE: bool>(
     cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
@@ -129,7 +154,7 @@ where
 {
     let nv = block.virtuals.len();
     let models = Local::virtuals(cx.material, block.virtuals.start);
-    if any_stiff::<D, Z>(models, &scratch.kappa[..nv], 0..nv, cx.horizon) {
+    if any_stiff::<D, Z, PRISTINE>(models, &scratch.kappa[..nv], 0..nv, cx.horizon) {
         return false;
     }
     elastic_half_step(cx, scratch, nv);
@@ -142,7 +167,7 @@ where
     for k in 0..nv {
         let point = Point {
             stress: Tensor::<D>::from_fn(|c| stress[c][k]),
-            kappa: kappa[k],
+            kappa: kappa_at::<PRISTINE>(kappa, k),
             damage: 0.0,
         };
         quiet &= models.at(k).at_rest(&point);
@@ -226,7 +251,7 @@ fn half_step_pass<const D: usize, Z: Models, O>(
     };
     let models = Local::virtuals(cx.material, block.virtuals.start);
     let kappa = &mut s.kappa[..nv];
-    let stiff = any_stiff::<D, Z>(models, kappa, range.clone(), cx.horizon);
+    let stiff = any_stiff::<D, Z, false>(models, kappa, range.clone(), cx.horizon);
     let setting = (models, cx.balance, (0.5 * cx.dt, cx.horizon), range);
     match (near, stiff) {
         (true, false) => {

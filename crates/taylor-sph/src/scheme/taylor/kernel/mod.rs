@@ -222,8 +222,8 @@ pub(super) fn advance<const D: usize, const INELASTIC: bool, Z: Models, O: Obser
 where
     Dim<D>: Dimension<D>,
 {
-    let (active, moving_half) = first_step::<D, INELASTIC, Z, O>(cx, block, scratch);
-    second_step::<D, INELASTIC, Z, O>(cx, block, scratch, out, (active, moving_half));
+    let first = first_step::<D, INELASTIC, Z, O>(cx, block, scratch);
+    second_step::<D, INELASTIC, Z, O>(cx, block, scratch, out, first);
     let constrained = constrain::<D, INELASTIC, Z, O>(cx, block, out);
     if INELASTIC {
         keep_rates::<D, Z, O>(cx, block, scratch, out, constrained);

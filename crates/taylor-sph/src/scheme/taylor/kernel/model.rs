@@ -24,8 +24,10 @@ pub(super) fn dense(rest: &[u8], range: &Range<usize>) -> bool {
 /// branch to backward Euler at those that are. Never where the horizon is 0,
 /// the explicit source. One model everywhere answers from the least and the
 /// largest κ of the range ([`Model::may_be_stiff`]); zones, point by point.
+/// Where `PRISTINE`, every κ of the range is +0 ([`pristine`]) and `kappa`
+/// is not read.
 #[inline(always)]
-pub(super) fn any_stiff<const D: usize, Z: Models>(
+pub(super) fn any_stiff<const D: usize, Z: Models, const PRISTINE: bool>(
     models: Local<'_, Z>,
     kappa: &[f64],
     range: Range<usize>,
@@ -34,21 +36,49 @@ pub(super) fn any_stiff<const D: usize, Z: Models>(
 where
     Dim<D>: Dimension<D>,
 {
-    if horizon == 0.0 {
+    if horizon == 0.0 || range.is_empty() {
         return false;
     }
-    let kappa = &kappa[range.clone()];
-    if kappa.is_empty() {
-        return false;
-    }
+    let kappa = if PRISTINE {
+        &[][..]
+    } else {
+        &kappa[range.clone()]
+    };
     if let Some(model) = models.uniform() {
-        return model.may_be_stiff::<D>(extremes(kappa), horizon);
+        let extremes = if PRISTINE {
+            (0.0, 0.0)
+        } else {
+            extremes(kappa)
+        };
+        return model.may_be_stiff::<D>(extremes, horizon);
     }
     let models = models.from(range.start);
     // A fold with `|`, not `any`: no early exit, so that the loop vectorises.
-    (0..kappa.len()).fold(false, |stiff, k| {
-        stiff | models.at(k).stiff::<D>(kappa[k], horizon)
+    (0..range.len()).fold(false, |stiff, k| {
+        stiff
+            | models
+                .at(k)
+                .stiff::<D>(kappa_at::<PRISTINE>(kappa, k), horizon)
     })
+}
+
+/// Whether every κ of `kappa` is +0 (its bits all zero): no point has ever
+/// flowed there. A fold of the bits with `|`, which vectorises, and exact:
+/// -0 and NaN are not +0.
+#[inline(always)]
+pub(super) fn pristine(kappa: &[f64]) -> bool {
+    kappa.iter().fold(0u64, |bits, k| bits | k.to_bits()) == 0
+}
+
+/// κ at point `k`: `kappa[k]`, or +0 where `PRISTINE` (every κ is +0, and
+/// `kappa` is not read), a constant the compiler folds into the tests.
+#[inline(always)]
+pub(super) fn kappa_at<const PRISTINE: bool>(kappa: &[f64], k: usize) -> f64 {
+    if PRISTINE {
+        0.0
+    } else {
+        kappa[k]
+    }
 }
 
 /// Lanes of [`extremes`].
@@ -369,7 +399,7 @@ pub(super) fn new_state_model_dense<const D: usize, Z: Models>(
 
 #[cfg(test)]
 mod tests {
-    use super::extremes;
+    use super::{extremes, pristine};
     use proptest::prelude::*;
 
     proptest! {
@@ -381,6 +411,23 @@ mod tests {
             let least = values.iter().copied().fold(f64::INFINITY, f64::min);
             let largest = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             prop_assert_eq!(extremes(&values), (least, largest));
+        }
+
+        /// Pristine only where every κ is +0: one -0, NaN or the least
+        /// positive double anywhere, in whole chunks of lanes or the rest,
+        /// and it is not.
+        #[test]
+        fn a_block_is_pristine_only_where_every_kappa_is_plus_zero(
+            len in 0usize..40,
+            at in 0usize..40,
+            odd in 0usize..3,
+        ) {
+            let mut kappa = vec![0.0; len];
+            prop_assert!(pristine(&kappa));
+            if at < len {
+                kappa[at] = [-0.0, f64::NAN, f64::from_bits(1)][odd];
+                prop_assert!(!pristine(&kappa));
+            }
         }
     }
 }

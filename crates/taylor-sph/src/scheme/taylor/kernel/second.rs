@@ -2,7 +2,8 @@
 //! and the new state there.
 
 use super::finish::{clear_rates, outside};
-use super::model::{any_stiff, dense, new_state_model_dense, NewPoints};
+use super::first::FirstStep;
+use super::model::{any_stiff, dense, kappa_at, new_state_model_dense, NewPoints};
 use super::slices::{
     at, cut, gather_stress_and_velocity, grid, near_first, parts, reborrow, Gathered, Grid,
 };
@@ -19,18 +20,23 @@ use crate::scheme::taylor::scratch::Scratch;
 use std::ops::Range;
 
 /// The second step, eq. 23 and 34: U^{n+1} at the block's real particles,
-/// into `out`; the failure of each particle that flows. `active` and
-/// `moving_half` are what [`super::first::first_step`] returned.
+/// into `out`; the failure of each particle that flows, from what
+/// [`super::first::first_step`] returned.
 #[inline(always)]
 pub(super) fn second_step<const D: usize, const INELASTIC: bool, Z: Models, O: Observer<D>>(
     cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
     out: &mut Out<'_, D>,
-    (active, moving_half): (Range<usize>, Range<usize>),
+    first: FirstStep,
 ) where
     Dim<D>: Dimension<D>,
 {
+    let FirstStep {
+        active,
+        moving_half,
+        pristine,
+    } = first;
     let (state, dt) = (cx.state, cx.dt);
     let (reals, nr) = (block.reals.clone(), block.reals.len());
     gather_fields(cx, block, scratch);
@@ -70,7 +76,13 @@ pub(super) fn second_step<const D: usize, const INELASTIC: bool, Z: Models, O: O
         return;
     };
     drop(half);
-    if !(near.is_empty() && quiet_full_step(cx, block, scratch, out)) {
+    let quiet = near.is_empty()
+        && if pristine {
+            quiet_full_step::<D, Z, O, true>(cx, block, scratch, out)
+        } else {
+            quiet_full_step::<D, Z, O, false>(cx, block, scratch, out)
+        };
+    if !quiet {
         // Over `near`, then, where the damage and the rates are zeros, outside it.
         for (range, near) in near_first(&near, nr) {
             full_step_pass(cx, block, scratch, out, (range, near));
@@ -84,10 +96,12 @@ pub(super) fn second_step<const D: usize, const INELASTIC: bool, Z: Models, O: O
 /// and every rate vanishes, so the inelastic update of
 /// [`full_step_inelastic`] gives the bits of the elastic one, as at the half
 /// step (`quiet_half_step` of [`super::first`]); κ^{n+1} = κ^n + dt 0 and
-/// D^{n+1} = max(0, D^n) as there, then which points are at rest. Returns
-/// whether it did; where it did not, the caller takes the general passes.
+/// D^{n+1} = max(0, D^n) as there, then which points are at rest. Where
+/// `PRISTINE`, κ^n is +0 at every point ([`FirstStep::pristine`]) and is not
+/// read. Returns whether it did; where it did not, the caller takes the
+/// general passes.
 #[inline(always)]
-fn quiet_full_step<const D: usize, Z: Models, O>(
+fn quiet_full_step<const D: usize, Z: Models, O, const PRISTINE: bool>(
     cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
@@ -99,7 +113,7 @@ where
     let (state, dt, reals, nr) = (cx.state, cx.dt, block.reals.clone(), block.reals.len());
     let models = Local::reals(cx.material, reals.start);
     let (kappa_now, damage_now) = (&state.kappa[reals.clone()], &state.damage[reals.clone()]);
-    if any_stiff::<D, Z>(models, kappa_now, 0..nr, cx.horizon) {
+    if any_stiff::<D, Z, PRISTINE>(models, kappa_now, 0..nr, cx.horizon) {
         return false;
     }
     full_step_elastic(
@@ -110,11 +124,11 @@ where
     );
     let (kappa, damage) = (&mut out.kappa[..nr], &mut out.damage[..nr]);
     for m in 0..nr {
-        kappa[m] = kappa_now[m] + dt * 0.0;
+        kappa[m] = kappa_at::<PRISTINE>(kappa_now, m) + dt * 0.0;
         damage[m] = 0.0f64.max(damage_now[m]);
     }
     let out = FullOut::of(out, &mut scratch.rest[..nr]);
-    settle_rest(models, 0..nr, (damage_now, &state.failed[reals]), out);
+    settle_rest::<D, Z, PRISTINE>(models, 0..nr, (damage_now, &state.failed[reals]), out);
     true
 }
 
@@ -327,7 +341,7 @@ fn full_step_pass<const D: usize, Z: Models, O>(
         &state.kappa[reals.clone()],
         &state.damage[reals],
     );
-    let stiff = any_stiff::<D, Z>(models, now.1, range.clone(), cx.horizon);
+    let stiff = any_stiff::<D, Z, false>(models, now.1, range.clone(), cx.horizon);
     let setting = (models, cx.balance, (cx.dt, cx.horizon), range);
     let (g, h) = (grads, halves);
     match (near, stiff) {
@@ -538,14 +552,14 @@ fn full_step_inelastic<const D: usize, Z: Models, const NEAR: bool, const STIFF:
         out.kappa[m] = kappa;
         out.damage[m] = 0.0f64.max(damage_now[m]);
     }
-    settle_rest(models, range, (damage_now, failed_now), out);
+    settle_rest::<D, Z, false>(models, range, (damage_now, failed_now), out);
 }
 
 /// The end of a second step at the points `range`, their stress and κ
-/// written: none has failed in it (the model decides that after it), and
-/// `out.rest` says which are at rest.
+/// written (+0 where `PRISTINE`): none has failed in it (the model decides
+/// that after it), and `out.rest` says which are at rest.
 #[inline(always)]
-fn settle_rest<const D: usize, Z: Models>(
+fn settle_rest<const D: usize, Z: Models, const PRISTINE: bool>(
     models: Local<'_, Z>,
     range: Range<usize>,
     (damage_now, failed_now): (&[f64], &[bool]),
@@ -555,7 +569,7 @@ fn settle_rest<const D: usize, Z: Models>(
 {
     out.failed[range.clone()].fill(false);
     let stress = PerStress::<D, &[f64]>::from_fn(|c| &*out.stress[c]);
-    mark_rest(
+    mark_rest::<D, Z, PRISTINE>(
         models,
         range,
         (stress, out.kappa),
@@ -565,11 +579,12 @@ fn settle_rest<const D: usize, Z: Models>(
 }
 
 /// Which points of `range` are at rest after the second step: not failed at
-/// t^n, and at rest for their model at (σ^{n+1}, κ^{n+1}, D^n), into `rest`.
-/// A loop of its own over slices cut to the range, with no bounds checks,
-/// which the compiler vectorises.
+/// t^n, and at rest for their model at (σ^{n+1}, κ^{n+1}, D^n), into `rest`;
+/// where `PRISTINE`, κ^{n+1} is +0 and not read. A loop of its own over
+/// slices cut to the range, with no bounds checks, which the compiler
+/// vectorises.
 #[inline(always)]
-fn mark_rest<const D: usize, Z: Models>(
+fn mark_rest<const D: usize, Z: Models, const PRISTINE: bool>(
     models: Local<'_, Z>,
     range: Range<usize>,
     (stress, kappa): (PerStress<D, &[f64]>, &[f64]),
@@ -586,7 +601,7 @@ fn mark_rest<const D: usize, Z: Models>(
     for k in 0..n {
         let point = Point {
             stress: Tensor::<D>::from_fn(|c| stress[c][k]),
-            kappa: kappa[k],
+            kappa: kappa_at::<PRISTINE>(kappa, k),
             damage: damage[k],
         };
         rest[k] = u8::from(!failed[k] & models.at(k).at_rest(&point));

@@ -27,6 +27,15 @@ pub struct State<const D: usize> {
     pub(crate) rates: MaterialRates,
 }
 
+/// Whether κ and D are +0 (their bits all zero: -0 and NaN are not) and none
+/// has failed at every particle: none has ever flowed there
+/// ([`MaterialRates::pristine`]). Folds of the bits with `|`, which
+/// vectorise.
+pub(crate) fn pristine(kappa: &[f64], damage: &[f64], failed: &[bool]) -> bool {
+    let bits = |values: &[f64]| values.iter().fold(0u64, |bits, x| bits | x.to_bits());
+    bits(kappa) | bits(damage) == 0 && !failed.contains(&true)
+}
+
 /// The fields of a [`State`], to write.
 #[derive(Debug)]
 pub struct FieldsMut<'a, const D: usize> {
@@ -56,6 +65,11 @@ pub(crate) struct MaterialRates {
     pub(crate) source: Vec<Vec<f64>>,
     pub(crate) kappa: Vec<f64>,
     pub(crate) active: Vec<Range<usize>>,
+    /// Per block of that step, of an inelastic body: whether κ and D are +0
+    /// and no particle has failed at every particle of the block
+    /// ([`pristine`]), so that its internal variables need not be read, nor
+    /// written again where they stay so. All `false` for an elastic body.
+    pub(crate) pristine: Vec<bool>,
 }
 
 impl<const D: usize> PartialEq for State<D> {
@@ -108,6 +122,16 @@ impl<const D: usize> State<D> {
     /// Number of particles.
     pub fn len(&self) -> usize {
         self.kappa.len()
+    }
+
+    /// [`pristine`] at the particles `particles`.
+    pub(crate) fn is_pristine(&self, particles: Range<usize>) -> bool {
+        let p = particles;
+        pristine(
+            &self.kappa[p.clone()],
+            &self.damage[p.clone()],
+            &self.failed[p],
+        )
     }
 
     /// Whether the state has no particle.
@@ -170,5 +194,38 @@ impl<const D: usize> State<D> {
             + self.failed.capacity()
             + arrays(&self.rates.source)
             + self.rates.kappa.capacity() * 8
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::State;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Pristine only where κ and D are +0 and none has failed: one -0,
+        /// NaN or the least positive double in κ or in D, or one failed
+        /// particle, anywhere in the range (in whole chunks of lanes or the
+        /// rest), and it is not; outside the range, it still is.
+        #[test]
+        fn a_range_is_pristine_only_where_every_internal_variable_is_plus_zero(
+            len in 1usize..40,
+            at in 0usize..40,
+            odd in 0usize..7,
+        ) {
+            let mut state = State::<2>::zeros(len + 1);
+            prop_assert!(state.is_pristine(0..len + 1));
+            let at = at % (len + 1);
+            let f = state.fields_mut();
+            let values = [-0.0, f64::NAN, f64::from_bits(1)];
+            match odd {
+                0..3 => f.kappa[at] = values[odd],
+                3..6 => f.damage[at] = values[odd - 3],
+                _ => f.failed[at] = true,
+            }
+            prop_assert!(!state.is_pristine(0..len + 1));
+            let other = if at == 0 { 1..len + 1 } else { 0..at };
+            prop_assert!(state.is_pristine(other));
+        }
     }
 }

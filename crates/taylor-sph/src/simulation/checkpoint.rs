@@ -416,13 +416,15 @@ where
                     .iter()
                     .map(|&(start, end)| start as usize..end as usize)
                     .collect(),
+                // Not saved: found again below, from the fields.
+                pristine: Vec::new(),
             }
         } else {
             // Rates not known are found again by the next step.
             MaterialRates::default()
         };
         let mut velocity = c.velocity.iter().cloned();
-        Ok(State {
+        let mut state = State {
             step: c.step,
             time: c.time,
             velocity: std::array::from_fn(|_| velocity.next().unwrap_or_default()),
@@ -432,7 +434,14 @@ where
             damage: c.damage.clone(),
             failed: c.failed.clone(),
             rates,
-        })
+        };
+        if state.rates.known {
+            // The pristine blocks, as the step that wrote the state found them.
+            state.rates.pristine = (0..blocks)
+                .map(|b| state.is_pristine(b * BLOCK..((b + 1) * BLOCK).min(n)))
+                .collect();
+        }
+        Ok(state)
     }
 
     /// The recorder of `saved`, over a new one of this simulation at `state`.

@@ -290,25 +290,24 @@ fn a_point_that_starts_to_flow_reads_no_damage_left_by_another_block() {
     }
 }
 
-/// The same kernel in two dimensions: a plane-strain lattice of two blocks, a
-/// band that flows and damages, its edges free of conditions (the corrected
-/// one-sided stencils) and its left edge fixed.
-#[test]
-fn in_two_dimensions_the_fused_step_equals_the_reference_step() {
-    let (nx, ny, dx) = (48usize, 30usize, 0.01);
-    let real = ParticleSet::<2>::lattice([0.0, 0.0], dx, [nx, ny]);
-    let virtual_ = ParticleSet::<2>::lattice([0.5 * dx, 0.5 * dx], dx, [nx - 1, ny - 1]);
-    let weights = vec![dx * dx; nx * ny];
-    let body = Body {
-        real,
-        virtual_,
+/// A plane-strain lattice of `nx` by `ny` real particles 1 cm apart, the
+/// virtual ones at the centres of its cells.
+fn lattice(nx: usize, ny: usize) -> Body<2> {
+    let dx = 0.01;
+    Body {
+        weights: vec![dx * dx; nx * ny],
+        real: ParticleSet::<2>::lattice([0.0, 0.0], dx, [nx, ny]),
+        virtual_: ParticleSet::<2>::lattice([0.5 * dx, 0.5 * dx], dx, [nx - 1, ny - 1]),
         spacing: dx,
-        weights,
-    };
+    }
+}
+
+/// The left edge of [`lattice`], fixed.
+fn fixed_left(nx: usize, ny: usize) -> Region<2> {
     let left: Vec<usize> = (0..ny).map(|j| j * nx).collect();
-    let fixed = Region::<2> {
+    Region::<2> {
         key: "left".into(),
-        weights: vec![dx; left.len()],
+        weights: vec![0.01; left.len()],
         particles: left,
         axis: 0,
         outward: -1.0,
@@ -316,7 +315,16 @@ fn in_two_dimensions_the_fused_step_equals_the_reference_step() {
             Boundary::Fixed {}.condition(),
             Boundary::Fixed {}.condition(),
         ],
-    };
+    }
+}
+
+/// The same kernel in two dimensions: a plane-strain lattice of two blocks, a
+/// band that flows and damages, its edges free of conditions (the corrected
+/// one-sided stencils) and its left edge fixed.
+#[test]
+fn in_two_dimensions_the_fused_step_equals_the_reference_step() {
+    let (nx, ny) = (48usize, 30usize);
+    let (body, fixed) = (lattice(nx, ny), fixed_left(nx, ny));
     for (fluidity, source) in [
         (500.0, SourceIntegration::Explicit),
         (100.0, SourceIntegration::Auto),
@@ -382,27 +390,8 @@ fn plane_body_takes_the_reference_steps(
 /// reference step's bits.
 #[test]
 fn in_two_dimensions_a_pristine_block_that_starts_to_flow_takes_the_reference_steps() {
-    let (nx, ny, dx) = (32usize, 96usize, 0.01);
-    let real = ParticleSet::<2>::lattice([0.0, 0.0], dx, [nx, ny]);
-    let virtual_ = ParticleSet::<2>::lattice([0.5 * dx, 0.5 * dx], dx, [nx - 1, ny - 1]);
-    let body = Body {
-        weights: vec![dx * dx; nx * ny],
-        real,
-        virtual_,
-        spacing: dx,
-    };
-    let left: Vec<usize> = (0..ny).map(|j| j * nx).collect();
-    let fixed = Region::<2> {
-        key: "left".into(),
-        weights: vec![dx; left.len()],
-        particles: left,
-        axis: 0,
-        outward: -1.0,
-        conditions: [
-            Boundary::Fixed {}.condition(),
-            Boundary::Fixed {}.condition(),
-        ],
-    };
+    let (nx, ny) = (32usize, 96usize);
+    let (body, fixed) = (lattice(nx, ny), fixed_left(nx, ny));
     let mut m: ViscoplasticDamage = section_4_3_material();
     m.viscoplastic.fluidity = 500.0;
     m.viscoplastic.elastic.poisson_ratio = Some(0.25);
@@ -435,6 +424,35 @@ fn in_two_dimensions_a_pristine_block_that_starts_to_flow_takes_the_reference_st
         "the middle block's points start to flow"
     );
     assert_eq!(flowing(2560..nx * ny), 0, "far from it none does");
+}
+
+/// A pristine block leaves its κ, D and failed unwritten where the arrays of
+/// the new state hold them already, which the scheme's flags of the state
+/// before tell; an edit of the fields makes them be found again. A body at
+/// rest whose middle block holds κ > 0, stepped, then κ set to 0 there: the
+/// next step must write the +0s over the κ its arrays held two steps back.
+#[test]
+fn a_block_made_pristine_by_an_edit_takes_the_reference_steps() {
+    let (nx, ny) = (32usize, 96usize);
+    let body = lattice(nx, ny);
+    let mut m: ViscoplasticDamage = section_4_3_material();
+    m.viscoplastic.elastic.poisson_ratio = Some(0.25);
+    let mut setup = setup(Material::ViscoplasticDamage(m), &body, &[], (1.0, 0.5));
+    let mut state = State::<2>::zeros(nx * ny);
+    let middle = 1024..2048;
+    let f = state.fields_mut();
+    for i in middle.clone() {
+        f.kappa[i] = 1e-5;
+        f.stress[0][i] = 2.0e6;
+    }
+    assert!(
+        (0..nx * ny).all(|i| m.at_rest(&state.point(i))),
+        "every point is at rest"
+    );
+    compare(&mut setup, &mut state, 3, "κ > 0 in the middle block");
+    state.fields_mut().kappa[middle.clone()].fill(0.0);
+    compare(&mut setup, &mut state, 4, "κ set to 0");
+    assert!(state.kappa().iter().all(|&k| k.to_bits() == 0), "κ is +0");
 }
 
 /// A body of every edge condition (a velocity edge, a traction pulse on a

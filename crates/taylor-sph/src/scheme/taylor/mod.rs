@@ -115,6 +115,7 @@ where
         } else {
             MaterialRates {
                 active: vec![0..0; blocks.len()],
+                pristine: vec![false; blocks.len()],
                 ..MaterialRates::default()
             }
         };
@@ -235,8 +236,17 @@ where
         if INELASTIC && !state.rates.known {
             find_rates(material, state, &self.work.blocks);
         }
-        // The state becomes the next step's work: one range of kept rates per block.
-        state.rates.active.resize(self.work.blocks.len(), 0..0);
+        // The state becomes the next step's work: one range of kept rates and
+        // one flag of a pristine block per block, found where not known (a
+        // state restored from a checkpoint keeps no flags).
+        let blocks = &self.work.blocks;
+        state.rates.active.resize(blocks.len(), 0..0);
+        if state.rates.pristine.len() != blocks.len() {
+            state.rates.pristine = blocks
+                .iter()
+                .map(|b| INELASTIC && state.is_pristine(b.reals.clone()))
+                .collect();
+        }
         self.constrain(state, t_next);
         let Work {
             blocks,
@@ -330,12 +340,13 @@ where
         source: (0..Dim::<D>::STRESS.len()).map(|_| vec![0.0; n]).collect(),
         kappa: vec![0.0; n],
         active: vec![0..0; blocks],
+        pristine: vec![false; blocks],
     }
 }
 
 /// Finds the material rates of `state` where no step has: the particles that
-/// are not at rest, block by block, and the rates of those that have not
-/// failed.
+/// are not at rest, block by block, the rates of those that have not failed,
+/// and which blocks are pristine.
 fn find_rates<const D: usize, Z: Models>(models: &Z, state: &mut State<D>, blocks: &[Block])
 where
     Dim<D>: Dimension<D>,
@@ -362,6 +373,7 @@ where
             }
         }
         rates.active[b] = moving;
+        rates.pristine[b] = state.is_pristine(reals);
     }
     rates.known = true;
     state.rates = rates;
@@ -406,6 +418,7 @@ where
     let mut failed = failed.chunks_mut(BLOCK);
     let mut kappa_rate = rates.kappa.chunks_mut(BLOCK);
     let mut active = rates.active.iter_mut();
+    let mut pristine = rates.pristine.iter_mut();
     (0..blocks).map(move |_| Out {
         velocity: std::array::from_fn(|a| v[a].next().expect("a block")),
         stress: PerStress::<D, &mut [f64]>::from_fn(|c| s[c].next().expect("a block")),
@@ -421,5 +434,6 @@ where
         }),
         kappa_rate: kappa_rate.next().unwrap_or_default(),
         active: active.next().expect("a range per block"),
+        pristine: pristine.next().expect("a flag per block"),
     })
 }

@@ -155,8 +155,10 @@ where
             .as_ref()
             .iter()
             .fold(true, |ok, e| ok & within(e, f64::MAX))
-        & (!INELASTIC || within(out.kappa, f64::MAX));
+        & (!INELASTIC || *out.pristine || within(out.kappa, f64::MAX));
+    // A pristine block's κ is +0 and none of its particles has failed.
     let failures = INELASTIC
+        && !*out.pristine
         && out
             .failed
             .iter()

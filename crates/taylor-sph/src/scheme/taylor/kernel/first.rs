@@ -1,7 +1,7 @@
 //! The first step, eq. 19 and 33: the gathers at a block's virtual particles
 //! and the half step there.
 
-use super::model::{any_stiff, dense, half_step_model_dense, kappa_at, pristine, HalfPoints};
+use super::model::{any_stiff, dense, half_step_model_dense, or_zero, HalfPoints};
 use super::slices::{gather_stress_and_velocity, near_first, parts, parts_mut, Gathered};
 use super::{Local, PerStress, StepContext};
 use crate::balance::Balance;
@@ -22,9 +22,10 @@ pub(super) struct FirstStep {
     /// The block's virtual particles not at rest at the half step (local
     /// indices).
     pub(super) moving_half: Range<usize>,
-    /// Whether the block is pristine: no source is active, and κ^n is +0 at
-    /// every source and every real particle of the block (no point it reads
-    /// has ever flowed), so that the quiet steps take κ as the constant 0.
+    /// Whether the block is pristine: no source is active, and κ^n and D^n
+    /// are +0 and none has failed at every source and every real particle of
+    /// the block (every block they lie in is pristine, `State::rates`), so
+    /// that the quiet steps take κ, D and failed as constants.
     pub(super) pristine: bool,
 }
 
@@ -52,7 +53,7 @@ where
     // The sources that are not at rest at t^n, from the rates the state keeps.
     first.active = kept_active(&cx.state.rates.active, block.sources.clone());
     let read = hull(block.sources.clone(), block.reals.clone());
-    first.pristine = first.active.is_empty() && pristine(&cx.state.kappa[read]);
+    first.pristine = first.active.is_empty() && pristine(&cx.state.rates.pristine, read);
     // A pristine block needs no κ at its virtual particles (they are +0, a
     // gather of +0s) unless a point there flows or is stiff.
     if first.pristine && quiet_half_step::<D, Z, O, true>(cx, block, scratch) {
@@ -167,7 +168,7 @@ where
     for k in 0..nv {
         let point = Point {
             stress: Tensor::<D>::from_fn(|c| stress[c][k]),
-            kappa: kappa_at::<PRISTINE>(kappa, k),
+            kappa: or_zero::<PRISTINE>(kappa, k),
             damage: 0.0,
         };
         quiet &= models.at(k).at_rest(&point);
@@ -407,6 +408,13 @@ fn half_step_inelastic<const D: usize, Z: Models, const NEAR: bool, const STIFF:
             out.velocity[a][k] = *v;
         }
     }
+}
+
+/// Whether every block that holds a particle of `particles` (not empty) is
+/// pristine by the flags `pristine` of a state's blocks.
+fn pristine(pristine: &[bool], particles: Range<usize>) -> bool {
+    let blocks = particles.start / BLOCK..(particles.end - 1) / BLOCK + 1;
+    !pristine[blocks].contains(&false)
 }
 
 /// The particles of `sources` that the kept rates say are not at rest: the

@@ -161,6 +161,9 @@ where
     /// state these arrays held before (two steps back), on return those of the
     /// new state (local indices).
     pub(super) active: &'a mut Range<usize>,
+    /// Whether κ and D are +0 and none has failed across the block: on entry
+    /// of the state these arrays held before, on return of the new state.
+    pub(super) pristine: &'a mut bool,
 }
 
 impl<const D: usize, Z, O> StepContext<'_, D, Z, O>

@@ -24,7 +24,7 @@ pub(super) fn dense(rest: &[u8], range: &Range<usize>) -> bool {
 /// branch to backward Euler at those that are. Never where the horizon is 0,
 /// the explicit source. One model everywhere answers from the least and the
 /// largest κ of the range ([`Model::may_be_stiff`]); zones, point by point.
-/// Where `PRISTINE`, every κ of the range is +0 ([`pristine`]) and `kappa`
+/// Where `PRISTINE`, every κ of the range is +0 and `kappa`
 /// is not read.
 #[inline(always)]
 pub(super) fn any_stiff<const D: usize, Z: Models, const PRISTINE: bool>(
@@ -58,26 +58,18 @@ where
         stiff
             | models
                 .at(k)
-                .stiff::<D>(kappa_at::<PRISTINE>(kappa, k), horizon)
+                .stiff::<D>(or_zero::<PRISTINE>(kappa, k), horizon)
     })
 }
 
-/// Whether every κ of `kappa` is +0 (its bits all zero): no point has ever
-/// flowed there. A fold of the bits with `|`, which vectorises, and exact:
-/// -0 and NaN are not +0.
+/// `values[k]`, or +0 where `PRISTINE` (every value is +0, and `values` is
+/// not read): a constant the compiler folds into the tests.
 #[inline(always)]
-pub(super) fn pristine(kappa: &[f64]) -> bool {
-    kappa.iter().fold(0u64, |bits, k| bits | k.to_bits()) == 0
-}
-
-/// κ at point `k`: `kappa[k]`, or +0 where `PRISTINE` (every κ is +0, and
-/// `kappa` is not read), a constant the compiler folds into the tests.
-#[inline(always)]
-pub(super) fn kappa_at<const PRISTINE: bool>(kappa: &[f64], k: usize) -> f64 {
+pub(super) fn or_zero<const PRISTINE: bool>(values: &[f64], k: usize) -> f64 {
     if PRISTINE {
         0.0
     } else {
-        kappa[k]
+        values[k]
     }
 }
 
@@ -399,7 +391,7 @@ pub(super) fn new_state_model_dense<const D: usize, Z: Models>(
 
 #[cfg(test)]
 mod tests {
-    use super::{extremes, pristine};
+    use super::extremes;
     use proptest::prelude::*;
 
     proptest! {
@@ -413,21 +405,5 @@ mod tests {
             prop_assert_eq!(extremes(&values), (least, largest));
         }
 
-        /// Pristine only where every κ is +0: one -0, NaN or the least
-        /// positive double anywhere, in whole chunks of lanes or the rest,
-        /// and it is not.
-        #[test]
-        fn a_block_is_pristine_only_where_every_kappa_is_plus_zero(
-            len in 0usize..40,
-            at in 0usize..40,
-            odd in 0usize..3,
-        ) {
-            let mut kappa = vec![0.0; len];
-            prop_assert!(pristine(&kappa));
-            if at < len {
-                kappa[at] = [-0.0, f64::NAN, f64::from_bits(1)][odd];
-                prop_assert!(!pristine(&kappa));
-            }
-        }
     }
 }

@@ -3,7 +3,7 @@
 
 use super::finish::{clear_rates, outside};
 use super::first::FirstStep;
-use super::model::{any_stiff, dense, kappa_at, new_state_model_dense, NewPoints};
+use super::model::{any_stiff, dense, new_state_model_dense, or_zero, NewPoints};
 use super::slices::{
     at, cut, gather_stress_and_velocity, grid, near_first, parts, reborrow, Gathered, Grid,
 };
@@ -39,6 +39,9 @@ pub(super) fn second_step<const D: usize, const INELASTIC: bool, Z: Models, O: O
     } = first;
     let (state, dt) = (cx.state, cx.dt);
     let (reals, nr) = (block.reals.clone(), block.reals.len());
+    // Whether the arrays of `out` hold a pristine block's internal variables
+    // now; false until the new state is found to be one.
+    let kept = std::mem::replace(out.pristine, false);
     gather_fields(cx, block, scratch);
     let near = if INELASTIC {
         let near = gather_internal(cx, block, scratch, (active, moving_half));
@@ -78,9 +81,9 @@ pub(super) fn second_step<const D: usize, const INELASTIC: bool, Z: Models, O: O
     drop(half);
     let quiet = near.is_empty()
         && if pristine {
-            quiet_full_step::<D, Z, O, true>(cx, block, scratch, out)
+            quiet_full_step::<D, Z, O, true>(cx, block, scratch, out, kept)
         } else {
-            quiet_full_step::<D, Z, O, false>(cx, block, scratch, out)
+            quiet_full_step::<D, Z, O, false>(cx, block, scratch, out, false)
         };
     if !quiet {
         // Over `near`, then, where the damage and the rates are zeros, outside it.
@@ -89,6 +92,10 @@ pub(super) fn second_step<const D: usize, const INELASTIC: bool, Z: Models, O: O
         }
     }
     new_state_model(cx, block, scratch, out);
+    // At rest everywhere, the model wrote nothing: κ, D and failed are the
+    // quiet step's constants; else they are read while in cache.
+    *out.pristine = quiet && pristine && Range::is_empty(out.active)
+        || crate::state::pristine(&out.kappa[..nr], &out.damage[..nr], &out.failed[..nr]);
 }
 
 /// The second step of a block none of whose real points reads a half-step
@@ -97,15 +104,17 @@ pub(super) fn second_step<const D: usize, const INELASTIC: bool, Z: Models, O: O
 /// [`full_step_inelastic`] gives the bits of the elastic one, as at the half
 /// step (`quiet_half_step` of [`super::first`]); κ^{n+1} = κ^n + dt 0 and
 /// D^{n+1} = max(0, D^n) as there, then which points are at rest. Where
-/// `PRISTINE`, κ^n is +0 at every point ([`FirstStep::pristine`]) and is not
-/// read. Returns whether it did; where it did not, the caller takes the
-/// general passes.
+/// `PRISTINE`, κ^n and D^n are +0 and none has failed
+/// ([`FirstStep::pristine`]): they are not read, and where `kept`, the arrays
+/// of `out` hold those constants already and are not written. Returns
+/// whether it did; where it did not, the caller takes the general passes.
 #[inline(always)]
 fn quiet_full_step<const D: usize, Z: Models, O, const PRISTINE: bool>(
     cx: &StepContext<'_, D, Z, O>,
     block: &Block,
     scratch: &mut Scratch,
     out: &mut Out<'_, D>,
+    kept: bool,
 ) -> bool
 where
     Dim<D>: Dimension<D>,
@@ -122,13 +131,19 @@ where
         parts(&state.stress, reals.clone()),
         reborrow::<D, _>(out.stress.as_mut()),
     );
-    let (kappa, damage) = (&mut out.kappa[..nr], &mut out.damage[..nr]);
-    for m in 0..nr {
-        kappa[m] = kappa_at::<PRISTINE>(kappa_now, m) + dt * 0.0;
-        damage[m] = 0.0f64.max(damage_now[m]);
+    // At a pristine block κ^{n+1} = +0 + dt 0 = +0 and D^{n+1} = max(0, +0)
+    // = +0: arrays that hold them already are left as they are.
+    let write = !(PRISTINE && kept && (dt * 0.0).to_bits() == 0);
+    if write {
+        let (kappa, damage) = (&mut out.kappa[..nr], &mut out.damage[..nr]);
+        for m in 0..nr {
+            kappa[m] = or_zero::<PRISTINE>(kappa_now, m) + dt * 0.0;
+            damage[m] = 0.0f64.max(or_zero::<PRISTINE>(damage_now, m));
+        }
     }
     let out = FullOut::of(out, &mut scratch.rest[..nr]);
-    settle_rest::<D, Z, PRISTINE>(models, 0..nr, (damage_now, &state.failed[reals]), out);
+    let now = (damage_now, &state.failed[reals]);
+    settle_rest::<D, Z, PRISTINE>(models, 0..nr, now, write, out);
     true
 }
 
@@ -552,22 +567,26 @@ fn full_step_inelastic<const D: usize, Z: Models, const NEAR: bool, const STIFF:
         out.kappa[m] = kappa;
         out.damage[m] = 0.0f64.max(damage_now[m]);
     }
-    settle_rest::<D, Z, false>(models, range, (damage_now, failed_now), out);
+    settle_rest::<D, Z, false>(models, range, (damage_now, failed_now), true, out);
 }
 
 /// The end of a second step at the points `range`, their stress and κ
 /// written (+0 where `PRISTINE`): none has failed in it (the model decides
-/// that after it), and `out.rest` says which are at rest.
+/// that after it; written where `write`, else `out.failed` holds it already),
+/// and `out.rest` says which are at rest.
 #[inline(always)]
 fn settle_rest<const D: usize, Z: Models, const PRISTINE: bool>(
     models: Local<'_, Z>,
     range: Range<usize>,
     (damage_now, failed_now): (&[f64], &[bool]),
+    write: bool,
     out: FullOut<'_, D>,
 ) where
     Dim<D>: Dimension<D>,
 {
-    out.failed[range.clone()].fill(false);
+    if write {
+        out.failed[range.clone()].fill(false);
+    }
     let stress = PerStress::<D, &[f64]>::from_fn(|c| &*out.stress[c]);
     mark_rest::<D, Z, PRISTINE>(
         models,
@@ -580,7 +599,8 @@ fn settle_rest<const D: usize, Z: Models, const PRISTINE: bool>(
 
 /// Which points of `range` are at rest after the second step: not failed at
 /// t^n, and at rest for their model at (σ^{n+1}, κ^{n+1}, D^n), into `rest`;
-/// where `PRISTINE`, κ^{n+1} is +0 and not read. A loop of its own over
+/// where `PRISTINE`, κ^{n+1} and D^n are +0, none has failed, and they are
+/// not read. A loop of its own over
 /// slices cut to the range, with no bounds checks, which the compiler
 /// vectorises.
 #[inline(always)]
@@ -601,9 +621,10 @@ fn mark_rest<const D: usize, Z: Models, const PRISTINE: bool>(
     for k in 0..n {
         let point = Point {
             stress: Tensor::<D>::from_fn(|c| stress[c][k]),
-            kappa: kappa_at::<PRISTINE>(kappa, k),
-            damage: damage[k],
+            kappa: or_zero::<PRISTINE>(kappa, k),
+            damage: or_zero::<PRISTINE>(damage, k),
         };
-        rest[k] = u8::from(!failed[k] & models.at(k).at_rest(&point));
+        let failed = !PRISTINE && failed[k];
+        rest[k] = u8::from(!failed & models.at(k).at_rest(&point));
     }
 }

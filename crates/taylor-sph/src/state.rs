@@ -124,19 +124,18 @@ impl<const D: usize> State<D> {
         self.kappa.len()
     }
 
-    /// [`pristine`] at the particles `particles`.
-    pub(crate) fn is_pristine(&self, particles: Range<usize>) -> bool {
-        let p = particles;
+    /// Whether the state has no particle.
+    pub fn is_empty(&self) -> bool {
+        self.kappa.is_empty()
+    }
+
+    /// [`pristine`] at the particles `p`.
+    pub(crate) fn is_pristine(&self, p: Range<usize>) -> bool {
         pristine(
             &self.kappa[p.clone()],
             &self.damage[p.clone()],
             &self.failed[p],
         )
-    }
-
-    /// Whether the state has no particle.
-    pub fn is_empty(&self) -> bool {
-        self.kappa.is_empty()
     }
 
     /// Velocity components v_a (m/s).

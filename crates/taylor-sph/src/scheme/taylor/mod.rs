@@ -237,16 +237,10 @@ where
             find_rates(material, state, &self.work.blocks);
         }
         // The state becomes the next step's work: one range of kept rates and
-        // one flag of a pristine block per block, found where not known (a
-        // state restored from a checkpoint keeps no flags).
-        let blocks = &self.work.blocks;
-        state.rates.active.resize(blocks.len(), 0..0);
-        if state.rates.pristine.len() != blocks.len() {
-            state.rates.pristine = blocks
-                .iter()
-                .map(|b| INELASTIC && state.is_pristine(b.reals.clone()))
-                .collect();
-        }
+        // one flag of a pristine block per block (an elastic body's, false).
+        let blocks = self.work.blocks.len();
+        state.rates.active.resize(blocks, 0..0);
+        state.rates.pristine.resize(blocks, false);
         self.constrain(state, t_next);
         let Work {
             blocks,

@@ -53,7 +53,7 @@ where
     // The sources that are not at rest at t^n, from the rates the state keeps.
     first.active = kept_active(&cx.state.rates.active, block.sources.clone());
     let read = hull(block.sources.clone(), block.reals.clone());
-    first.pristine = first.active.is_empty() && pristine(&cx.state.rates.pristine, read);
+    first.pristine = first.active.is_empty() && all_pristine(&cx.state.rates.pristine, read);
     // A pristine block needs no κ at its virtual particles (they are +0, a
     // gather of +0s) unless a point there flows or is stiff.
     if first.pristine && quiet_half_step::<D, Z, O, true>(cx, block, scratch) {
@@ -137,9 +137,8 @@ fn gather_kappa<const D: usize, Z, O>(
 /// The first step of a block whose sources are all at rest at t^n (κ^n
 /// gathered at its virtual particles by [`gather_kappa`], or, where
 /// `PRISTINE`, +0 there and not read), if it leaves every virtual particle at
-/// rest: then it is the elastic step (at a
-/// quiet source D^n = 0 and the rates vanish, so the inelastic update gives
-/// the elastic bits), κ^{n+1/2} = κ^n, and the half-step damage and rates are
+/// rest: then it is the elastic step (at a quiet source D^n = 0 and the rates
+/// vanish, so the inelastic update gives the elastic bits), κ^{n+1/2} = κ^n, and the half-step damage and rates are
 /// zeros that no one reads, the second step's gathers of them stopping where
 /// no virtual particle moves. Returns whether it did; where it did not (a
 /// point starts to flow, or one is stiff), the caller takes the step again
@@ -412,7 +411,7 @@ fn half_step_inelastic<const D: usize, Z: Models, const NEAR: bool, const STIFF:
 
 /// Whether every block that holds a particle of `particles` (not empty) is
 /// pristine by the flags `pristine` of a state's blocks.
-fn pristine(pristine: &[bool], particles: Range<usize>) -> bool {
+fn all_pristine(pristine: &[bool], particles: Range<usize>) -> bool {
     let blocks = particles.start / BLOCK..(particles.end - 1) / BLOCK + 1;
     !pristine[blocks].contains(&false)
 }

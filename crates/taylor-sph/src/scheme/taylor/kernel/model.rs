@@ -24,8 +24,7 @@ pub(super) fn dense(rest: &[u8], range: &Range<usize>) -> bool {
 /// branch to backward Euler at those that are. Never where the horizon is 0,
 /// the explicit source. One model everywhere answers from the least and the
 /// largest κ of the range ([`Model::may_be_stiff`]); zones, point by point.
-/// Where `PRISTINE`, every κ of the range is +0 and `kappa`
-/// is not read.
+/// Where `PRISTINE`, every κ of the range is +0 and `kappa` is not read.
 #[inline(always)]
 pub(super) fn any_stiff<const D: usize, Z: Models, const PRISTINE: bool>(
     models: Local<'_, Z>,
@@ -404,6 +403,5 @@ mod tests {
             let largest = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             prop_assert_eq!(extremes(&values), (least, largest));
         }
-
     }
 }

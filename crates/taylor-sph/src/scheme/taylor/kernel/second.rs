@@ -17,6 +17,7 @@ use crate::scheme::observe::Observer;
 use crate::scheme::taylor::blocks::{hull, reading, Block};
 use crate::scheme::taylor::rest::{moving_range, moving_runs};
 use crate::scheme::taylor::scratch::Scratch;
+use crate::state::pristine as pristine_fields;
 use std::ops::Range;
 
 /// The second step, eq. 23 and 34: U^{n+1} at the block's real particles,
@@ -95,7 +96,7 @@ pub(super) fn second_step<const D: usize, const INELASTIC: bool, Z: Models, O: O
     // At rest everywhere, the model wrote nothing: κ, D and failed are the
     // quiet step's constants; else they are read while in cache.
     *out.pristine = quiet && pristine && Range::is_empty(out.active)
-        || crate::state::pristine(&out.kappa[..nr], &out.damage[..nr], &out.failed[..nr]);
+        || pristine_fields(&out.kappa[..nr], &out.damage[..nr], &out.failed[..nr]);
 }
 
 /// The second step of a block none of whose real points reads a half-step
@@ -600,9 +601,8 @@ fn settle_rest<const D: usize, Z: Models, const PRISTINE: bool>(
 /// Which points of `range` are at rest after the second step: not failed at
 /// t^n, and at rest for their model at (σ^{n+1}, κ^{n+1}, D^n), into `rest`;
 /// where `PRISTINE`, κ^{n+1} and D^n are +0, none has failed, and they are
-/// not read. A loop of its own over
-/// slices cut to the range, with no bounds checks, which the compiler
-/// vectorises.
+/// not read. A loop of its own over slices cut to the range, with no bounds
+/// checks, which the compiler vectorises.
 #[inline(always)]
 fn mark_rest<const D: usize, Z: Models, const PRISTINE: bool>(
     models: Local<'_, Z>,

@@ -331,13 +331,18 @@ mod tests {
                 assert_eq!(v2[k].to_bits(), a.to_bits());
                 assert_eq!(g[k].to_bits(), (b + sw * a).to_bits());
             }
-            // A part of the range, reading a field that starts at source 3.
-            let (mut v3, mut g3) = (vec![0.0; 20], vec![0.0; 20]);
-            let (lo, hi) = (10, 30);
-            let start = 3;
-            value_and_gradient(&s, lo..hi, start, &field[start..], &mut v3, [&mut g3]);
-            assert_eq!(v3, v[lo..hi]);
-            assert_eq!(g3, g[lo..hi]);
+            // Parts of the range: inside the run, reading a field that starts
+            // at source 3; at either end only; across both ends.
+            for (lo, hi, start) in [(10, 30, 3), (0, 3, 0), (nv - 4, nv, 0), (2, nv - 2, 0)] {
+                let n = hi - lo;
+                let (mut v3, mut g3, mut v4) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+                let part = &field[start..];
+                value_and_gradient(&s, lo..hi, start, part, &mut v3, [&mut g3]);
+                values(&s, lo..hi, start, [part], [&mut v4]);
+                assert_eq!(v3, v[lo..hi], "h/dx {h_over_dx}, targets {lo}..{hi}");
+                assert_eq!(g3, g[lo..hi]);
+                assert_eq!(v4, v[lo..hi]);
+            }
         }
     }
 }

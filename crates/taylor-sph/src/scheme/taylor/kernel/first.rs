@@ -47,7 +47,7 @@ where
         pristine: false,
     };
     if !INELASTIC {
-        elastic_half_step(cx, scratch, nv);
+        elastic_half_step(cx, scratch, nv, |_, _| true);
         return first;
     }
     // The sources that are not at rest at t^n, from the rates the state keeps.
@@ -97,22 +97,28 @@ fn gather_fields<const D: usize, Z, O>(
 }
 
 /// The first step (eq. 19) of an elastic body at the block's `nv` virtual
-/// particles, from the gathered fields.
+/// particles, from the gathered fields; returns whether `at_rest(k, σ)`
+/// holds at every point k, σ its half-step stress.
 #[inline(always)]
 fn elastic_half_step<const D: usize, Z, O>(
     cx: &StepContext<'_, D, Z, O>,
     scratch: &mut Scratch,
     nv: usize,
-) where
+    at_rest: impl Fn(usize, Tensor<D>) -> bool,
+) -> bool
+where
     Dim<D>: Dimension<D>,
 {
     let s = scratch;
     half_step_elastic(
         (cx.balance, 0.5 * cx.dt, nv),
         Gathered::new([&s.stress, &s.velocity, &s.grad_v, &s.grad_stress], nv),
-        parts_mut(&mut s.stress_half, 0..nv),
-        parts_mut(&mut s.velocity_half, 0..nv),
-    );
+        (
+            parts_mut(&mut s.stress_half, 0..nv),
+            parts_mut(&mut s.velocity_half, 0..nv),
+        ),
+        at_rest,
+    )
 }
 
 /// κ^n at the block's virtual particles (eq. 33).
@@ -138,9 +144,9 @@ fn gather_kappa<const D: usize, Z, O>(
 /// gathered at its virtual particles by [`gather_kappa`], or, where
 /// `PRISTINE`, +0 there and not read), if it leaves every virtual particle at
 /// rest: then it is the elastic step (at a quiet source D^n = 0 and the rates
-/// vanish, so the inelastic update gives the elastic bits), κ^{n+1/2} = κ^n, and the half-step damage and rates are
-/// zeros that no one reads, the second step's gathers of them stopping where
-/// no virtual particle moves. Returns whether it did; where it did not (a
+/// vanish, so the inelastic update gives the elastic bits), κ^{n+1/2} =
+/// κ^n, and the half-step damage and rates are zeros that no one reads, the
+/// second step's gathers of them stopping where no virtual particle moves. Returns whether it did; where it did not (a
 /// point starts to flow, or one is stiff), the caller takes the step again
 /// point by point from the same gathers.
 #[inline(always)]
@@ -157,21 +163,19 @@ where
     if any_stiff::<D, Z, PRISTINE>(models, &scratch.kappa[..nv], 0..nv, cx.horizon) {
         return false;
     }
-    elastic_half_step(cx, scratch, nv);
-    let stress: PerStress<D, &[f64]> = parts(&scratch.stress_half, 0..nv);
-    let kappa = &scratch.kappa[..nv];
-    // `&=`, not `all`: no early exit, no branch; and a loop, not a fold,
-    // which the compiler leaves out of line, compiled for the baseline
-    // processor rather than for the step's.
-    let mut quiet = true;
-    for k in 0..nv {
+    // The test in the update's loop, on the stress it has just computed.
+    // κ taken out of the scratch while the step borrows the rest of it.
+    let kappa = std::mem::take(&mut scratch.kappa);
+    let kappa_half = &kappa[..nv];
+    let quiet = elastic_half_step(cx, scratch, nv, |k, stress| {
         let point = Point {
-            stress: Tensor::<D>::from_fn(|c| stress[c][k]),
-            kappa: or_zero::<PRISTINE>(kappa, k),
+            stress,
+            kappa: or_zero::<PRISTINE>(kappa_half, k),
             damage: 0.0,
         };
-        quiet &= models.at(k).at_rest(&point);
-    }
+        models.at(k).at_rest(&point)
+    });
+    scratch.kappa = kappa;
     quiet
 }
 
@@ -308,17 +312,21 @@ where
     kappa_rate: &'a mut [f64],
 }
 
-/// The first step (eq. 19) of an elastic body at `n` points.
+/// The first step (eq. 19) of an elastic body at `n` points; returns whether
+/// `at_rest(k, σ)` holds at every point k, σ its half-step stress.
 #[inline(always)]
 fn half_step_elastic<const D: usize>(
     (balance, half_dt, n): (&Balance<D>, f64, usize),
     f: Gathered<'_, D>,
-    mut stress_half: PerStress<D, &mut [f64]>,
-    velocity_half: [&mut [f64]; D],
-) where
+    (mut stress_half, velocity_half): (PerStress<D, &mut [f64]>, [&mut [f64]; D]),
+    at_rest: impl Fn(usize, Tensor<D>) -> bool,
+) -> bool
+where
     Dim<D>: Dimension<D>,
 {
     let stiffness = balance.stiffness();
+    // `&=`, not `all`: no early exit, no branch.
+    let mut quiet = true;
     for k in 0..n {
         let s =
             Balance::<D>::half_step_stress(half_dt, &f.stress(k), None, stiffness, &f.grad_v(k));
@@ -329,7 +337,9 @@ fn half_step_elastic<const D: usize>(
         for (a, v) in v.iter().enumerate() {
             velocity_half[a][k] = *v;
         }
+        quiet &= at_rest(k, s);
     }
+    quiet
 }
 
 /// The first step (eq. 19) of an inelastic body at the points `range`, every

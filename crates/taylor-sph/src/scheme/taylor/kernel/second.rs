@@ -76,6 +76,7 @@ pub(super) fn second_step<const D: usize, const INELASTIC: bool, Z: Models, O: O
             &half.grad_v,
             parts(&state.stress, reals),
             reborrow::<D, _>(out.stress.as_mut()),
+            |_, _| {},
         );
         return;
     };
@@ -126,14 +127,9 @@ where
     if any_stiff::<D, Z, PRISTINE>(models, kappa_now, 0..nr, cx.horizon) {
         return false;
     }
-    full_step_elastic(
-        (cx.balance, dt, nr),
-        &grid::<D>(&scratch.at_real.grad_v, 0..nr),
-        parts(&state.stress, reals.clone()),
-        reborrow::<D, _>(out.stress.as_mut()),
-    );
     // At a pristine block κ^{n+1} = +0 + dt 0 = +0 and D^{n+1} = max(0, +0)
-    // = +0: arrays that hold them already are left as they are.
+    // = +0, and none has failed: arrays that hold them already are left as
+    // they are.
     let write = !(PRISTINE && kept && (dt * 0.0).to_bits() == 0);
     if write {
         let (kappa, damage) = (&mut out.kappa[..nr], &mut out.damage[..nr]);
@@ -141,10 +137,25 @@ where
             kappa[m] = or_zero::<PRISTINE>(kappa_now, m) + dt * 0.0;
             damage[m] = 0.0f64.max(or_zero::<PRISTINE>(damage_now, m));
         }
+        out.failed[..nr].fill(false);
     }
-    let out = FullOut::of(out, &mut scratch.rest[..nr]);
-    let now = (damage_now, &state.failed[reals]);
-    settle_rest::<D, Z, PRISTINE>(models, 0..nr, now, write, out);
+    // Which points are at rest after the step (as `mark_rest` finds), in the
+    // update's loop, on the stress it has just computed.
+    let (kappa, failed_now) = (&out.kappa[..nr], &state.failed[reals.clone()]);
+    let rest = &mut scratch.rest[..nr];
+    full_step_elastic(
+        (cx.balance, dt, nr),
+        &grid::<D>(&scratch.at_real.grad_v, 0..nr),
+        parts(&state.stress, reals),
+        reborrow::<D, _>(out.stress.as_mut()),
+        |m, stress| {
+            let now = (
+                or_zero::<PRISTINE>(damage_now, m),
+                !PRISTINE && failed_now[m],
+            );
+            rest[m] = rest_flag(models.at(m), stress, or_zero::<PRISTINE>(kappa, m), now);
+        },
+    );
     true
 }
 
@@ -452,13 +463,15 @@ fn full_step_kinematics<const D: usize>(
     }
 }
 
-/// σ^{n+1} (eq. 23) of an elastic body at `n` points.
+/// σ^{n+1} (eq. 23) of an elastic body at `n` points; `then(m, σ)` is
+/// called in the same loop with each point's new stress.
 #[inline(always)]
 fn full_step_elastic<const D: usize>(
     (balance, dt, n): (&Balance<D>, f64, usize),
     grad_v_half: &[[&[f64]; D]; D],
     stress_now: PerStress<D, &[f64]>,
     mut stress: PerStress<D, &mut [f64]>,
+    mut then: impl FnMut(usize, Tensor<D>),
 ) where
     Dim<D>: Dimension<D>,
 {
@@ -469,6 +482,7 @@ fn full_step_elastic<const D: usize>(
         for (c, s) in s.as_ref().iter().enumerate() {
             stress[c][m] = *s;
         }
+        then(m, s);
     }
 }
 
@@ -568,28 +582,24 @@ fn full_step_inelastic<const D: usize, Z: Models, const NEAR: bool, const STIFF:
         out.kappa[m] = kappa;
         out.damage[m] = 0.0f64.max(damage_now[m]);
     }
-    settle_rest::<D, Z, false>(models, range, (damage_now, failed_now), true, out);
+    settle_rest(models, range, (damage_now, failed_now), out);
 }
 
 /// The end of a second step at the points `range`, their stress and κ
-/// written (+0 where `PRISTINE`): none has failed in it (the model decides
-/// that after it; written where `write`, else `out.failed` holds it already),
-/// and `out.rest` says which are at rest.
+/// written: none has failed in it (the model decides that after it), and
+/// `out.rest` says which are at rest.
 #[inline(always)]
-fn settle_rest<const D: usize, Z: Models, const PRISTINE: bool>(
+fn settle_rest<const D: usize, Z: Models>(
     models: Local<'_, Z>,
     range: Range<usize>,
     (damage_now, failed_now): (&[f64], &[bool]),
-    write: bool,
     out: FullOut<'_, D>,
 ) where
     Dim<D>: Dimension<D>,
 {
-    if write {
-        out.failed[range.clone()].fill(false);
-    }
+    out.failed[range.clone()].fill(false);
     let stress = PerStress::<D, &[f64]>::from_fn(|c| &*out.stress[c]);
-    mark_rest::<D, Z, PRISTINE>(
+    mark_rest(
         models,
         range,
         (stress, out.kappa),
@@ -598,13 +608,11 @@ fn settle_rest<const D: usize, Z: Models, const PRISTINE: bool>(
     );
 }
 
-/// Which points of `range` are at rest after the second step: not failed at
-/// t^n, and at rest for their model at (σ^{n+1}, κ^{n+1}, D^n), into `rest`;
-/// where `PRISTINE`, κ^{n+1} and D^n are +0, none has failed, and they are
-/// not read. A loop of its own over slices cut to the range, with no bounds
-/// checks, which the compiler vectorises.
+/// Which points of `range` are at rest after the second step, into `rest`
+/// ([`rest_flag`]). A loop of its own over slices cut to the range, with no
+/// bounds checks, which the compiler vectorises.
 #[inline(always)]
-fn mark_rest<const D: usize, Z: Models, const PRISTINE: bool>(
+fn mark_rest<const D: usize, Z: Models>(
     models: Local<'_, Z>,
     range: Range<usize>,
     (stress, kappa): (PerStress<D, &[f64]>, &[f64]),
@@ -619,12 +627,29 @@ fn mark_rest<const D: usize, Z: Models, const PRISTINE: bool>(
     let (kappa, damage) = (&kappa[range.clone()][..n], &damage[range.clone()][..n]);
     let (failed, rest) = (&failed[range.clone()][..n], &mut rest[range][..n]);
     for k in 0..n {
-        let point = Point {
-            stress: Tensor::<D>::from_fn(|c| stress[c][k]),
-            kappa: or_zero::<PRISTINE>(kappa, k),
-            damage: or_zero::<PRISTINE>(damage, k),
-        };
-        let failed = !PRISTINE && failed[k];
-        rest[k] = u8::from(!failed & models.at(k).at_rest(&point));
+        let stress = Tensor::<D>::from_fn(|c| stress[c][k]);
+        rest[k] = rest_flag(models.at(k), stress, kappa[k], (damage[k], failed[k]));
     }
+}
+
+/// Whether a point is at rest after the second step, as a flag of
+/// `Scratch::rest`: not failed at t^n, and at rest for its model at
+/// (σ^{n+1}, κ^{n+1}, D^n).
+#[inline(always)]
+fn rest_flag<const D: usize, M: Model>(
+    model: &M,
+    stress: Tensor<D>,
+    kappa: f64,
+    (damage, failed): (f64, bool),
+) -> u8
+where
+    Dim<D>: Dimension<D>,
+{
+    let point = Point {
+        stress,
+        kappa,
+        damage,
+    };
+    // `&`, not `&&`: no branch, so that a loop over points vectorises.
+    u8::from(!failed & model.at_rest(&point))
 }

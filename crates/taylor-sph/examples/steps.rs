@@ -7,13 +7,16 @@
 //!     target/release/examples/steps elastic 1000 0.6 3000
 //! ```
 //!
-//! Arguments: the body (`elastic`, the smooth pulse bar at C = 1; `plane` or
-//! `plane-damage`, the plane-strain square of `tsph bench`, at rest in the
-//! damage model), its particles (a bar's, or a square's side), h/dx (bars
-//! only) and the steps timed, after a tenth as many untimed. Prints real
-//! particle-steps per second.
+//! Arguments: the body (`elastic`, the smooth pulse bar at C = 1;
+//! `bar-damage`, that bar of section 4.3's damage model with the bar's
+//! elastic constants, its stress at most a twelfth of the yield stress, at
+//! rest; `plane` or `plane-damage`, the plane-strain square of `tsph bench`,
+//! at rest in the damage model), its particles (a bar's, or a square's
+//! side), h/dx (bars only) and the steps timed, after a tenth as many
+//! untimed. Prints real particle-steps per second.
 
-use taylor_sph::problems::{damage_plate, plane_p_wave, smooth_pulse_bar};
+use taylor_sph::material::Material;
+use taylor_sph::problems::{damage_plate, plane_p_wave, section_4_3_material, smooth_pulse_bar};
 use taylor_sph::Simulation;
 
 #[inline(never)]
@@ -39,13 +42,23 @@ where
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let [case, particles, h_over_dx, steps] = &args[..] else {
-        return Err("usage: steps elastic|plane|plane-damage PARTICLES H_OVER_DX STEPS".into());
+        return Err(
+            "usage: steps elastic|bar-damage|plane|plane-damage PARTICLES H_OVER_DX STEPS".into(),
+        );
     };
     let (particles, steps): (usize, usize) = (particles.parse()?, steps.parse()?);
     let per_second = match case.as_str() {
-        "elastic" => {
+        "elastic" | "bar-damage" => {
             let mut s = smooth_pulse_bar(particles, h_over_dx.parse()?, 1.0);
             s.output = Default::default();
+            if case == "bar-damage" {
+                let Material::Elastic(elastic) = s.material else {
+                    return Err("the smooth pulse bar is elastic".into());
+                };
+                let mut m = section_4_3_material();
+                m.viscoplastic.elastic = elastic;
+                s.material = Material::ViscoplasticDamage(m);
+            }
             rate(Simulation::try_from(&s)?, steps)
         }
         "plane" | "plane-damage" => {

@@ -269,26 +269,29 @@ fn window_value_and_gradient<const W: usize>(
 ) {
     let n = value.len().min(gradient.len());
     let source = &source[..n + W - 1];
-    for t in 0..n {
+    for ((value, gradient), x) in value
+        .iter_mut()
+        .zip(gradient.iter_mut())
+        .zip(source.windows(W))
+    {
         let (mut a, mut b) = (0.0, 0.0);
         for m in 0..W {
-            a += w[m] * source[t + m];
-            b += g[m] * source[t + m];
+            a += w[m] * x[m];
+            b += g[m] * x[m];
         }
-        value[t] = a;
-        gradient[t] = b + s * a;
+        *value = a;
+        *gradient = b + s * a;
     }
 }
 
 /// The interior: target t reads `source[t..t + W]`.
 #[inline(always)]
 fn window_value<const W: usize>(w: &[f64; W], source: &[f64], value: &mut [f64]) {
-    let n = value.len();
-    let source = &source[..n + W - 1];
-    for (t, out) in value.iter_mut().enumerate() {
+    let source = &source[..value.len() + W - 1];
+    for (out, x) in value.iter_mut().zip(source.windows(W)) {
         let mut a = 0.0;
         for m in 0..W {
-            a += w[m] * source[t + m];
+            a += w[m] * x[m];
         }
         *out = a;
     }

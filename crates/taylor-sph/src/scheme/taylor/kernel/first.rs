@@ -146,9 +146,10 @@ fn gather_kappa<const D: usize, Z, O>(
 /// rest: then it is the elastic step (at a quiet source D^n = 0 and the rates
 /// vanish, so the inelastic update gives the elastic bits), κ^{n+1/2} =
 /// κ^n, and the half-step damage and rates are zeros that no one reads, the
-/// second step's gathers of them stopping where no virtual particle moves. Returns whether it did; where it did not (a
-/// point starts to flow, or one is stiff), the caller takes the step again
-/// point by point from the same gathers.
+/// second step's gathers of them stopping where no virtual particle moves.
+/// Returns whether it did; where it did not (a point starts to flow, or one
+/// is stiff), the caller takes the step again point by point from the same
+/// gathers.
 #[inline(always)]
 fn quiet_half_step<const D: usize, Z: Models, O, const PRISTINE: bool>(
     cx: &StepContext<'_, D, Z, O>,

@@ -69,6 +69,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             s.output = Default::default();
             if case == "plane-damage" {
                 s.material = damage_plate().material;
+                // As `tsph bench` raises it: no point ever yields.
+                if let Material::ViscoplasticDamage(m) = &mut s.material {
+                    m.viscoplastic.yield_stress = 1.0e8;
+                }
             }
             rate(Simulation::try_from(&s)?, steps)
         }

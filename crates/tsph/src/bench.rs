@@ -178,12 +178,21 @@ fn scenario(case: &str, particles: usize, h_over_dx: f64) -> Scenario {
 /// particles (side² for the side nearest sqrt(particles)) in plane strain at
 /// C = 0.9 and h/dx = 0.6: `plane`, the elastic body pushed on its left edge,
 /// rollers below and above, free on the right; `plane-damage`, the same body
-/// of the damaging plate's material (`problems::damage_plate`), whose wave
-/// (von Mises stress 7.35 MPa) leaves every point below the yield stress of
-/// 10 MPa, at rest; `plane-flowing`, that body with κ0 = 0, σxx = -15 MPa
-/// everywhere, past the yield stress, and a roller for its right edge, so
-/// that the model runs at every point.
+/// of the damaging plate's material (`problems::damage_plate`) with the yield
+/// stress raised to [`RESTING_YIELD_STRESS`], at rest; `plane-flowing`, that
+/// body with the plate's material, κ0 = 0, σxx = -15 MPa everywhere, past
+/// the yield stress, and a roller for its right edge, so that the model runs
+/// at every point.
 const PLANE_CASES: [&str; 3] = ["plane", "plane-damage", "plane-flowing"];
+
+/// The yield stress of the `plane-damage` body (Pa). The pulse of 1 m/s
+/// sends in σxx = ρ c_p v = 9.80 MPa (von Mises stress 7.35 MPa), below the
+/// plate's 10 MPa, but the body keeps its waves: where one meets its
+/// reflection from the left edge, held still after the pulse, σxx doubles
+/// and the plate's material yields (in the 664th step at N = 1e4, whose row
+/// takes about 10 000). At ten times the plate's, every point stays at rest
+/// for as long as a row runs.
+const RESTING_YIELD_STRESS: f64 = 1.0e8;
 
 fn plane_scenario(case: &str, particles: usize) -> PlaneScenario {
     let side = ((particles as f64).sqrt().round() as usize).max(2);
@@ -194,6 +203,11 @@ fn plane_scenario(case: &str, particles: usize) -> PlaneScenario {
     s.output = Default::default();
     if case != "plane" {
         s.material = damage_plate().material;
+    }
+    if case == "plane-damage" {
+        if let Material::ViscoplasticDamage(m) = &mut s.material {
+            m.viscoplastic.yield_stress = RESTING_YIELD_STRESS;
+        }
     }
     if case == "plane-flowing" {
         if let Material::ViscoplasticDamage(m) = &mut s.material {
@@ -459,16 +473,28 @@ mod tests {
         assert!(state.failed().iter().all(|&f| !f));
     }
 
-    /// The damaging body stays at rest, and the flowing one flows and damages
-    /// at every real particle, edges included.
+    /// The damaging body stays at rest through as many steps as its row takes
+    /// at N = 1e4, the row of the most steps: a warm-up and three repetitions
+    /// of 3000 steps, 12000 in all with a warm-up as long as a repetition
+    /// (0.5 s takes fewer here). κ never decreases, so κ = 0 at the end says
+    /// that no point ever flowed. With the plate's yield stress it fails: the
+    /// body yields within the first 3000 steps.
     #[test]
-    fn the_flowing_body_flows_and_damages_at_every_particle() {
+    fn the_resting_body_stays_at_rest_for_as_long_as_a_row_runs() {
         let mut resting = Simulation::try_from(&plane_scenario("plane-damage", 10_000)).unwrap();
-        for _ in 0..40 {
+        for _ in 0..4 * 3000 {
             resting.step().unwrap();
         }
-        assert!(resting.state().kappa().iter().all(|&k| k == 0.0));
-        assert!(resting.state().velocity()[0].iter().any(|&v| v != 0.0));
+        let state = resting.state();
+        assert!(state.kappa().iter().all(|&k| k == 0.0));
+        assert!(state.damage().iter().all(|&d| d == 0.0));
+        assert!(state.velocity()[0].iter().any(|&v| v != 0.0));
+    }
+
+    /// The flowing body flows and damages at every real particle, edges
+    /// included.
+    #[test]
+    fn the_flowing_body_flows_and_damages_at_every_particle() {
         let mut sim = Simulation::try_from(&plane_scenario("plane-flowing", 10_000)).unwrap();
         sim.step().unwrap();
         let state = sim.state();

@@ -162,6 +162,11 @@ pub(super) fn values<const D: usize, const F: usize>(
     fields: [&[f64]; F],
     mut values: [&mut [f64]; F],
 ) {
+    // No targets: nothing to find the runs of (a quiet block gathers the
+    // rates of no point).
+    if targets.is_empty() {
+        return;
+    }
     let t0 = targets.start;
     let explicit = |i: usize, values: &mut [&mut [f64]; F]| {
         let mut a = [0.0; F];

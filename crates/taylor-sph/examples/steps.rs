@@ -16,7 +16,9 @@
 //! untimed. Prints real particle-steps per second.
 
 use taylor_sph::material::Material;
-use taylor_sph::problems::{damage_plate, plane_p_wave, section_4_3_material, smooth_pulse_bar};
+use taylor_sph::problems::{
+    plane_square, resting_plate_material, section_4_3_material, smooth_pulse_bar,
+};
 use taylor_sph::Simulation;
 
 #[inline(never)]
@@ -62,17 +64,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             rate(Simulation::try_from(&s)?, steps)
         }
         "plane" | "plane-damage" => {
-            let mut s = plane_p_wave();
-            s.body.size = [1.0, 1.0];
-            s.body.particles = [particles, particles];
-            s.time.courant = Some(0.9);
-            s.output = Default::default();
+            let mut s = plane_square(particles);
             if case == "plane-damage" {
-                s.material = damage_plate().material;
-                // As `tsph bench` raises it: no point ever yields.
-                if let Material::ViscoplasticDamage(m) = &mut s.material {
-                    m.viscoplastic.yield_stress = 1.0e8;
-                }
+                s.material = resting_plate_material();
             }
             rate(Simulation::try_from(&s)?, steps)
         }

@@ -481,6 +481,38 @@ pub fn damage_plate() -> crate::scenario::PlaneScenario {
     }
 }
 
+/// The plane-strain square of `tsph bench`'s plane rows: the load and edges of
+/// [`plane_p_wave`] on a 1 m square of `side` by `side` particles, C = 0.9,
+/// h/dx = 0.6, no outputs.
+pub fn plane_square(side: usize) -> crate::scenario::PlaneScenario {
+    let mut s = plane_p_wave();
+    s.body.size = [1.0, 1.0];
+    s.body.particles = [side, side];
+    s.time.courant = Some(0.9);
+    s.output = Default::default();
+    s
+}
+
+/// The yield stress at which [`plane_square`] stays at rest in the material
+/// of [`damage_plate`] (Pa). The pulse of 1 m/s sends in σxx = ρ c_p v =
+/// 9.80 MPa (von Mises stress 7.35 MPa), below the plate's 10 MPa, but the
+/// body keeps its waves: where one meets its reflection from the left edge,
+/// held still after the pulse, σxx doubles and the plate's material yields
+/// (in the 664th step at 100 by 100 particles). At ten times the plate's,
+/// every point stays at rest for as long as a row of `tsph bench` runs.
+pub const RESTING_YIELD_STRESS: f64 = 1.0e8;
+
+/// The material of [`damage_plate`] with its yield stress raised to
+/// [`RESTING_YIELD_STRESS`]: a damage model whose points stay at rest in
+/// [`plane_square`].
+pub fn resting_plate_material() -> Material {
+    let mut material = damage_plate().material;
+    if let Material::ViscoplasticDamage(m) = &mut material {
+        m.viscoplastic.yield_stress = RESTING_YIELD_STRESS;
+    }
+    material
+}
+
 /// The plane-strain compression specimen of `scenarios/compression_band.toml`:
 /// 0.1 m by 0.2 m of a softening Perzyna material (ρ = 2400 kg/m³, E = 36 GPa,
 /// ν = 0.2, f0 = 10 MPa, H = -E/100 down to a residual 2 MPa, γ = 50 1/s,

@@ -12,7 +12,9 @@ use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::initial::Interval;
 use taylor_sph::material::Material;
 use taylor_sph::parallel::with_workers_awake_if;
-use taylor_sph::problems::{damage_bar, damage_plate, plane_p_wave, smooth_pulse_bar};
+use taylor_sph::problems::{
+    damage_bar, damage_plate, plane_square, resting_plate_material, smooth_pulse_bar,
+};
 use taylor_sph::scenario::PlaneScenario;
 use taylor_sph::{Scenario, Simulation};
 
@@ -177,37 +179,22 @@ fn scenario(case: &str, particles: usize, h_over_dx: f64) -> Scenario {
 /// The bodies of the plane rows, each a square of about `particles` real
 /// particles (side² for the side nearest sqrt(particles)) in plane strain at
 /// C = 0.9 and h/dx = 0.6: `plane`, the elastic body pushed on its left edge,
-/// rollers below and above, free on the right; `plane-damage`, the same body
-/// of the damaging plate's material (`problems::damage_plate`) with the yield
-/// stress raised to [`RESTING_YIELD_STRESS`], at rest; `plane-flowing`, that
-/// body with the plate's material, κ0 = 0, σxx = -15 MPa everywhere, past
-/// the yield stress, and a roller for its right edge, so that the model runs
-/// at every point.
+/// rollers below and above, free on the right (`problems::plane_square`);
+/// `plane-damage`, the same body of the damaging plate's material with its
+/// yield stress raised so that no point yields
+/// (`problems::resting_plate_material`), at rest; `plane-flowing`, that body
+/// with the plate's material (`problems::damage_plate`), κ0 = 0, σxx = -15
+/// MPa everywhere, past the yield stress, and a roller for its right edge, so
+/// that the model runs at every point.
 const PLANE_CASES: [&str; 3] = ["plane", "plane-damage", "plane-flowing"];
-
-/// The yield stress of the `plane-damage` body (Pa). The pulse of 1 m/s
-/// sends in σxx = ρ c_p v = 9.80 MPa (von Mises stress 7.35 MPa), below the
-/// plate's 10 MPa, but the body keeps its waves: where one meets its
-/// reflection from the left edge, held still after the pulse, σxx doubles
-/// and the plate's material yields (in the 664th step at N = 1e4, whose row
-/// takes about 10 000). At ten times the plate's, every point stays at rest
-/// for as long as a row runs.
-const RESTING_YIELD_STRESS: f64 = 1.0e8;
 
 fn plane_scenario(case: &str, particles: usize) -> PlaneScenario {
     let side = ((particles as f64).sqrt().round() as usize).max(2);
-    let mut s = plane_p_wave();
-    s.body.size = [1.0, 1.0];
-    s.body.particles = [side, side];
-    s.time.courant = Some(0.9);
-    s.output = Default::default();
-    if case != "plane" {
-        s.material = damage_plate().material;
-    }
-    if case == "plane-damage" {
-        if let Material::ViscoplasticDamage(m) = &mut s.material {
-            m.viscoplastic.yield_stress = RESTING_YIELD_STRESS;
-        }
+    let mut s = plane_square(side);
+    match case {
+        "plane" => {}
+        "plane-damage" => s.material = resting_plate_material(),
+        _ => s.material = damage_plate().material,
     }
     if case == "plane-flowing" {
         if let Material::ViscoplasticDamage(m) = &mut s.material {

@@ -21,7 +21,7 @@
 use crate::boundary::Region;
 use crate::dimension::{Components, Dim, Dimension, Tensor};
 use crate::material::{Material, Model, Zones};
-use crate::scheme::{BlockView, Failed, Observer, BLOCK, PARALLEL_MIN};
+use crate::scheme::{block_len, BlockView, Failed, Observer, PARALLEL_MIN};
 use crate::state::State;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -310,11 +310,6 @@ where
     }
 }
 
-/// Particles per partial sum: fixed, so that the sums do not depend on the
-/// number of threads, and those of the step's blocks, so that a step can take
-/// the sums of its blocks while their values are in cache, with the same bits.
-const CHUNK: usize = BLOCK;
-
 /// The totals of `state` with the quadrature `weights`, in fixed chunks of the
 /// body combined in order (deterministic), the chunks in parallel for large
 /// bodies; the dissipation from the material's rates, called where a point is
@@ -353,8 +348,13 @@ where
     };
     let moduli = (measure.e, measure.nu);
     let n = state.len();
+    // Particles per partial sum: fixed, so that the sums do not depend on the
+    // number of threads, and those of the step's blocks, so that a step can
+    // take the sums of its blocks while their values are in cache, with the
+    // same bits.
+    let len = block_len::<D>();
     let chunk = |c: usize| {
-        let range = c * CHUNK..((c + 1) * CHUNK).min(n);
+        let range = c * len..((c + 1) * len).min(n);
         let flowing = if dissipating { range.clone() } else { 0..0 };
         let dissipation: Vec<f64> = flowing
             .clone()
@@ -385,7 +385,7 @@ where
         };
         part_totals(&measure, &view)
     };
-    let chunks = n.div_ceil(CHUNK);
+    let chunks = n.div_ceil(len);
     let combine = |a: Totals, b: Totals| a.then(b);
     if n >= PARALLEL_MIN {
         let partial: Vec<Totals> = (0..chunks).into_par_iter().map(chunk).collect();

@@ -16,8 +16,7 @@ pub use reference::reference_step;
 pub use source::SourceIntegration;
 pub(crate) use step::PARALLEL_MIN;
 pub use step::{fails_within, Failed, Problem, SchemeError, StepInfo};
-pub use taylor::TaylorScheme;
-pub(crate) use taylor::BLOCK;
+pub use taylor::{block_len, TaylorScheme};
 
 use crate::dimension::{Dim, Dimension};
 use crate::operators::Stencils;

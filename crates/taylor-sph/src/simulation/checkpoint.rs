@@ -22,15 +22,16 @@ use super::Simulation;
 use crate::dimension::{Components, Dim, Dimension, Strain, Tensor};
 use crate::energy::{EnergyAccount, Totals};
 use crate::records::{EdgeLoads, Errors, Event, Recorder, Records, Sample, Snapshot};
-use crate::scheme::BLOCK;
+use crate::scheme::block_len;
 use crate::state::{MaterialRates, State};
 use serde::{Deserialize, Serialize};
 
 /// The name of the format, first in every checkpoint.
 pub const FORMAT: &str = "taylor-sph checkpoint";
 
-/// The version of the format that this code writes and reads.
-pub const VERSION: u32 = 1;
+/// The version of the format that this code writes and reads: 2, whose
+/// material rates name the block length their active ranges are cut by.
+pub const VERSION: u32 = 2;
 
 /// Why a checkpoint cannot be read or restored.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -98,12 +99,14 @@ struct Saved {
     recorder: Option<SavedRecorder>,
 }
 
-/// [`MaterialRates`], with the active ranges as pairs.
+/// [`MaterialRates`], with the active ranges as pairs, each within its block
+/// of `block` real particles.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 struct SavedRates {
     known: bool,
     source: Vec<Vec<f64>>,
     kappa: Vec<f64>,
+    block: u64,
     active: Vec<(u64, u64)>,
 }
 
@@ -334,6 +337,7 @@ where
                 known: rates.known,
                 source: rates.source.clone(),
                 kappa: rates.kappa.clone(),
+                block: block_len::<D>() as u64,
                 active: rates
                     .active
                     .iter()
@@ -398,12 +402,19 @@ where
             return Err(mismatch("fields of other sizes than the body's"));
         }
         let r = &c.rates;
-        let blocks = n.div_ceil(BLOCK);
+        let len = block_len::<D>();
+        let blocks = n.div_ceil(len);
         let ranges = r.active.len() <= blocks
             && r.active.iter().enumerate().all(|(b, &(start, end))| {
-                start <= end && end <= BLOCK as u64 && (b * BLOCK) as u64 + end <= n as u64
+                start <= end && end <= len as u64 && (b * len) as u64 + end <= n as u64
             });
         let rates = if r.known {
+            if r.block != len as u64 {
+                return Err(mismatch(format!(
+                    "material rates kept over blocks of {} particles; this build steps blocks of {len}",
+                    r.block
+                )));
+            }
             if !(shaped(&r.source, stresses, n) && r.kappa.len() == n && ranges) {
                 return Err(mismatch("material rates of other sizes than the body's"));
             }
@@ -438,7 +449,7 @@ where
         if state.rates.known {
             // The pristine blocks, as the step that wrote the state found them.
             state.rates.pristine = (0..blocks)
-                .map(|b| state.is_pristine(b * BLOCK..((b + 1) * BLOCK).min(n)))
+                .map(|b| state.is_pristine(b * len..((b + 1) * len).min(n)))
                 .collect();
         }
         Ok(state)
@@ -638,6 +649,27 @@ mod tests {
             let c = Checkpoint::from_bytes(&sealed(body)).unwrap();
             assert_eq!(c.step(), 40);
             sim.clone().restore(&c).unwrap();
+        });
+    }
+
+    /// Active ranges cut by blocks of another length than this build's would
+    /// say which points move in other particles than they name: refused, the
+    /// simulation unchanged.
+    #[test]
+    fn rates_over_blocks_of_another_length_are_refused() {
+        GOOD.with(|(sim, body)| {
+            let mut c = Checkpoint::from_bytes(&sealed(body)).unwrap();
+            assert!(c.saved.rates.known);
+            c.saved.rates.block *= 4;
+            let mut restored = sim.clone();
+            let Err(CheckpointError::Mismatch(m)) = restored.restore(&c) else {
+                panic!("rates over blocks of 4096 restored into a bar of blocks of 1024");
+            };
+            assert!(m.contains("blocks of 4096 particles; this build steps blocks of 1024"));
+            assert_eq!(
+                format!("{:?}", restored.state()),
+                format!("{:?}", sim.state())
+            );
         });
     }
 

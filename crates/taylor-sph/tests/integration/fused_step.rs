@@ -10,7 +10,7 @@ use taylor_sph::material::{Material, Model, Point, ViscoplasticDamage};
 use taylor_sph::operators::{Interpolation, Stencils};
 use taylor_sph::particles::{Body, ParticleSet};
 use taylor_sph::problems::section_4_3_material;
-use taylor_sph::scheme::{reference_step, Problem, SourceIntegration, TaylorScheme};
+use taylor_sph::scheme::{block_len, reference_step, Problem, SourceIntegration, TaylorScheme};
 use taylor_sph::state::State;
 
 /// The first field and particle where `a` and `b` differ, with both values.
@@ -318,12 +318,14 @@ fn fixed_left(nx: usize, ny: usize) -> Region<2> {
     }
 }
 
-/// The same kernel in two dimensions: a plane-strain lattice of two blocks, a
-/// band that flows and damages, its edges free of conditions (the corrected
-/// one-sided stencils) and its left edge fixed.
+/// The same kernel in two dimensions: a plane-strain lattice of two blocks
+/// (the second a quarter of the first), a band that flows and damages, its
+/// edges free of conditions (the corrected one-sided stencils) and its left
+/// edge fixed.
 #[test]
 fn in_two_dimensions_the_fused_step_equals_the_reference_step() {
-    let (nx, ny) = (48usize, 30usize);
+    let (nx, ny) = (80usize, block_len::<2>() * 5 / 4 / 80);
+    assert_eq!(nx * ny, block_len::<2>() * 5 / 4, "a block and a quarter");
     let (body, fixed) = (lattice(nx, ny), fixed_left(nx, ny));
     for (fluidity, source) in [
         (500.0, SourceIntegration::Explicit),
@@ -384,13 +386,13 @@ fn plane_body_takes_the_reference_steps(
 /// Blocks whose κ is +0 wherever they read (pristine) take their quiet steps
 /// with κ the constant 0, and, where a point of one starts to flow at the half
 /// step, the general passes from the gathered κ, not the κ another block left
-/// in the scratch. A lattice of three blocks (32 rows of 32 each): in the
-/// first a damaged band that flows, in the second, 0.5 MPa below the yield
-/// stress, a band moving at 1 m/s, the third at rest: step after step the
-/// reference step's bits.
+/// in the scratch. A lattice of three blocks (32 rows each): in the first a
+/// damaged band that flows, in the second, 0.5 MPa below the yield stress, a
+/// band moving at 1 m/s, the third at rest: step after step the reference
+/// step's bits.
 #[test]
 fn in_two_dimensions_a_pristine_block_that_starts_to_flow_takes_the_reference_steps() {
-    let (nx, ny) = (32usize, 96usize);
+    let (nx, ny) = (block_len::<2>() / 32, 96usize);
     let (body, fixed) = (lattice(nx, ny), fixed_left(nx, ny));
     let mut m: ViscoplasticDamage = section_4_3_material();
     m.viscoplastic.fluidity = 500.0;
@@ -398,7 +400,7 @@ fn in_two_dimensions_a_pristine_block_that_starts_to_flow_takes_the_reference_st
     let material = Material::ViscoplasticDamage(m);
     let mut setup = setup(material, &body, std::slice::from_ref(&fixed), (1.0, 0.5));
     let mut state = State::<2>::zeros(nx * ny);
-    let middle = 1024..2048;
+    let middle = block_len::<2>()..2 * block_len::<2>();
     let f = state.fields_mut();
     for i in 10 * nx..14 * nx {
         f.stress[0][i] = 1.2e7;
@@ -423,7 +425,7 @@ fn in_two_dimensions_a_pristine_block_that_starts_to_flow_takes_the_reference_st
         flowing(middle) > 10,
         "the middle block's points start to flow"
     );
-    assert_eq!(flowing(2560..nx * ny), 0, "far from it none does");
+    assert_eq!(flowing(80 * nx..nx * ny), 0, "far from it none does");
 }
 
 /// A pristine block leaves its κ, D and failed unwritten where the arrays of
@@ -433,13 +435,13 @@ fn in_two_dimensions_a_pristine_block_that_starts_to_flow_takes_the_reference_st
 /// next step must write the +0s over the κ its arrays held two steps back.
 #[test]
 fn a_block_made_pristine_by_an_edit_takes_the_reference_steps() {
-    let (nx, ny) = (32usize, 96usize);
+    let (nx, ny) = (block_len::<2>() / 32, 96usize);
     let body = lattice(nx, ny);
     let mut m: ViscoplasticDamage = section_4_3_material();
     m.viscoplastic.elastic.poisson_ratio = Some(0.25);
     let mut setup = setup(Material::ViscoplasticDamage(m), &body, &[], (1.0, 0.5));
     let mut state = State::<2>::zeros(nx * ny);
-    let middle = 1024..2048;
+    let middle = block_len::<2>()..2 * block_len::<2>();
     let f = state.fields_mut();
     for i in middle.clone() {
         f.kappa[i] = 1e-5;

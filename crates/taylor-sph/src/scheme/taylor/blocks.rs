@@ -5,12 +5,29 @@
 use crate::operators::Stencils;
 use std::ops::Range;
 
-/// Real particles per block of the fused step: a block's fields at its virtual
-/// particles (up to 13 arrays of about BLOCK values in 1D) stay in the core's
-/// cache.
-pub(crate) const BLOCK: usize = 1024;
+/// Real particles per block of the fused step in `D` dimensions.
+///
+/// In 1D, 1024: a block's fields at its virtual particles (up to 13 arrays of
+/// about 1024 values) stay in the core's cache. In 2D, 4096: a block of a
+/// lattice is rows of it, and its steps reach a row of virtual and of real
+/// particles beyond each side, which the next block computes again; and each
+/// block runs through the step's code anew, about 50 KB, more than the
+/// first-level instruction cache holds. Blocks of 1024 stepped a body 1000
+/// particles wide as one row each, with two virtual particles per real one at
+/// the half step. Blocks of 4096 take 11 % fewer instructions per
+/// particle-step than those of 1024 on a body 300 wide, 25 % fewer on one 1000
+/// wide, and run `tsph bench`'s 2D rows at 1e6 particles 1.16-1.41 times as
+/// fast (`docs/performance.md`, "The plane-strain body").
+pub const fn block_len<const D: usize>() -> usize {
+    if D == 1 {
+        1024
+    } else {
+        4096
+    }
+}
 
-/// its second step reads and the real particles their first step reads.
+/// A block: its real particles, the virtual particles its second step reads
+/// and the real particles their first step reads.
 #[derive(Debug, Clone, PartialEq)]
 pub(super) struct Block {
     pub(super) reals: Range<usize>,
@@ -73,10 +90,11 @@ pub(super) fn blocks<const D: usize>(
     real_to_virtual: &Stencils<D>,
     virtual_to_real: &Stencils<D>,
 ) -> Vec<Block> {
+    let len = block_len::<D>();
     (0..nr)
-        .step_by(BLOCK)
+        .step_by(len)
         .map(|a| {
-            let reals = a..(a + BLOCK).min(nr);
+            let reals = a..(a + len).min(nr);
             let (virtuals, second) = extent(virtual_to_real, reals.clone());
             let (sources, first) = extent(real_to_virtual, virtuals.clone());
             Block {

@@ -28,7 +28,7 @@ mod kernel;
 mod rest;
 mod scratch;
 
-pub(crate) use blocks::BLOCK;
+pub use blocks::block_len;
 
 use super::observe::{Observer, Unobserved};
 use super::step::{end_step, field_value, Failed, Problem, SchemeError, StepInfo, PARALLEL_MIN};
@@ -43,11 +43,22 @@ use rest::moving_range;
 use scratch::Scratch;
 use std::sync::{Mutex, PoisonError};
 
-/// Blocks per parallel task of a step: a step is cut into many tasks, so that
-/// a worker that is done takes over blocks of one that is behind; with a few
-/// large tasks a worker slowed by the machine held up every step
-/// (`docs/performance.md`).
-const BLOCKS_PER_TASK: usize = 4;
+/// Real particles per parallel task of a step (four blocks in 1D, one in 2D):
+/// a step is cut into many tasks, so that a worker that is done takes over
+/// blocks of one that is behind; with a few large tasks a worker slowed by
+/// the machine held up every step (`docs/performance.md`).
+const TASK_LEN: usize = 4096;
+
+/// Blocks per parallel task in `D` dimensions: [`TASK_LEN`] particles, or one
+/// block where a block holds more.
+const fn blocks_per_task<const D: usize>() -> usize {
+    let blocks = TASK_LEN / block_len::<D>();
+    if blocks > 1 {
+        blocks
+    } else {
+        1
+    }
+}
 
 /// The scheme for one body: its problem, operators and work arrays. It holds
 /// no state of the body between steps.
@@ -275,10 +286,11 @@ where
             // lock is never contended, it only proves that to the compiler.
             let slots: Vec<Mutex<&mut Scratch>> = scratch.iter_mut().map(Mutex::new).collect();
             let (context, slots) = (&context, &slots);
+            let per_task = blocks_per_task::<D>();
             run_tasks(
-                outs.chunks_mut(BLOCKS_PER_TASK)
-                    .zip(blocks.chunks(BLOCKS_PER_TASK))
-                    .zip(outcomes.chunks_mut(BLOCKS_PER_TASK))
+                outs.chunks_mut(per_task)
+                    .zip(blocks.chunks(per_task))
+                    .zip(outcomes.chunks_mut(per_task))
                     .map(|((outs, blocks), outcomes)| {
                         move || {
                             let worker = rayon::current_thread_index().unwrap_or(0) % slots.len();
@@ -389,28 +401,29 @@ where
         rates,
         ..
     } = next;
-    let blocks = kappa.len().div_ceil(BLOCK);
+    let len = block_len::<D>();
+    let blocks = kappa.len().div_ceil(len);
     let mut v: [_; D] = {
         let mut arrays = velocity.iter_mut();
-        std::array::from_fn(|_| arrays.next().expect("D components").chunks_mut(BLOCK))
+        std::array::from_fn(|_| arrays.next().expect("D components").chunks_mut(len))
     };
     let mut s = {
         let mut arrays = stress.iter_mut();
-        PerStress::<D, _>::from_fn(|_| arrays.next().expect("a component").chunks_mut(BLOCK))
+        PerStress::<D, _>::from_fn(|_| arrays.next().expect("a component").chunks_mut(len))
     };
     let mut e = {
         let mut arrays = strain.iter_mut();
-        PerStrain::<D, _>::from_fn(|_| arrays.next().expect("a component").chunks_mut(BLOCK))
+        PerStrain::<D, _>::from_fn(|_| arrays.next().expect("a component").chunks_mut(len))
     };
     // The kept rates of an elastic body are empty.
     let mut source = {
         let mut arrays = rates.source.iter_mut();
-        PerStress::<D, _>::from_fn(|_| arrays.next().map(|a| a.chunks_mut(BLOCK)))
+        PerStress::<D, _>::from_fn(|_| arrays.next().map(|a| a.chunks_mut(len)))
     };
-    let mut kappa = kappa.chunks_mut(BLOCK);
-    let mut damage = damage.chunks_mut(BLOCK);
-    let mut failed = failed.chunks_mut(BLOCK);
-    let mut kappa_rate = rates.kappa.chunks_mut(BLOCK);
+    let mut kappa = kappa.chunks_mut(len);
+    let mut damage = damage.chunks_mut(len);
+    let mut failed = failed.chunks_mut(len);
+    let mut kappa_rate = rates.kappa.chunks_mut(len);
     let mut active = rates.active.iter_mut();
     let mut pristine = rates.pristine.iter_mut();
     (0..blocks).map(move |_| Out {

@@ -9,10 +9,10 @@ use crate::dimension::{Components, Dim, Dimension, Tensor};
 use crate::material::{Model, Models, Point};
 use crate::scheme::gather::values;
 use crate::scheme::observe::Observer;
+use crate::scheme::taylor::block_len;
 use crate::scheme::taylor::blocks::{hull, reading, Block};
 use crate::scheme::taylor::rest::{moving_range, moving_runs};
 use crate::scheme::taylor::scratch::Scratch;
-use crate::scheme::taylor::BLOCK;
 use std::ops::Range;
 
 /// What a first step tells the second.
@@ -51,9 +51,9 @@ where
         return first;
     }
     // The sources that are not at rest at t^n, from the rates the state keeps.
-    first.active = kept_active(&cx.state.rates.active, block.sources.clone());
+    first.active = kept_active::<D>(&cx.state.rates.active, block.sources.clone());
     let read = hull(block.sources.clone(), block.reals.clone());
-    first.pristine = first.active.is_empty() && all_pristine(&cx.state.rates.pristine, read);
+    first.pristine = first.active.is_empty() && all_pristine::<D>(&cx.state.rates.pristine, read);
     // A pristine block needs no κ at its virtual particles (they are +0, a
     // gather of +0s) unless a point there flows or is stiff.
     if first.pristine && quiet_half_step::<D, Z, O, true>(cx, block, scratch) {
@@ -422,23 +422,25 @@ fn half_step_inelastic<const D: usize, Z: Models, const NEAR: bool, const STIFF:
 
 /// Whether every block that holds a particle of `particles` (not empty) is
 /// pristine by the flags `pristine` of a state's blocks.
-fn all_pristine(pristine: &[bool], particles: Range<usize>) -> bool {
-    let blocks = particles.start / BLOCK..(particles.end - 1) / BLOCK + 1;
+fn all_pristine<const D: usize>(pristine: &[bool], particles: Range<usize>) -> bool {
+    let len = block_len::<D>();
+    let blocks = particles.start / len..(particles.end - 1) / len + 1;
     !pristine[blocks].contains(&false)
 }
 
 /// The particles of `sources` that the kept rates say are not at rest: the
 /// hull of the blocks' active ranges that meet them, clipped to them (empty
 /// if none).
-fn kept_active(active: &[Range<usize>], sources: Range<usize>) -> Range<usize> {
+fn kept_active<const D: usize>(active: &[Range<usize>], sources: Range<usize>) -> Range<usize> {
     if sources.is_empty() {
         return 0..0;
     }
-    let first = sources.start / BLOCK;
-    let last = (sources.end - 1) / BLOCK;
+    let len = block_len::<D>();
+    let first = sources.start / len;
+    let last = (sources.end - 1) / len;
     let mut hulled = 0..0;
     for (b, range) in active.iter().enumerate().take(last + 1).skip(first) {
-        let global = b * BLOCK + range.start..b * BLOCK + range.end;
+        let global = b * len + range.start..b * len + range.end;
         let clipped = global.start.max(sources.start)..global.end.min(sources.end);
         if !clipped.is_empty() {
             hulled = hull(hulled, clipped);

@@ -1,7 +1,14 @@
 //! Results are bit-identical between thread counts and between runs: each pass
 //! writes only its own particle, and sums are taken in fixed chunks.
 
-use taylor_sph::problems::{damage_bar, smooth_pulse_bar};
+use taylor_sph::boundary::{Edge, EdgeBoundary, EdgeCondition};
+use taylor_sph::dimension::{Dim, Dimension};
+use taylor_sph::formula::Value;
+use taylor_sph::initial::{InitialRegion, Rectangle};
+use taylor_sph::material::Material;
+use taylor_sph::problems::{damage_bar, damage_plate, plane_square, smooth_pulse_bar};
+use taylor_sph::scenario::PlaneScenario;
+use taylor_sph::state::State;
 use taylor_sph::{Records, Scenario, Simulation};
 
 /// A bar long enough for the passes to run in parallel (>= 2^14 particles).
@@ -14,16 +21,50 @@ fn long(mut s: Scenario, steps: f64) -> Scenario {
     s
 }
 
-fn run_on(threads: usize, s: &Scenario) -> (Records<1>, taylor_sph::state::State<1>) {
+/// The records and last state of the simulation `build` makes, run on a pool
+/// of `threads`.
+fn run_built_on<const D: usize>(
+    threads: usize,
+    build: impl Fn() -> Simulation<D> + Send + Sync,
+) -> (Records<D>, State<D>)
+where
+    Dim<D>: Dimension<D>,
+{
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
     pool.install(|| {
-        let mut sim = Simulation::try_from(s).unwrap();
+        let mut sim = build();
         let r = sim.run(|_, _| {}).unwrap();
         (r, sim.state().clone())
     })
+}
+
+/// Runs the simulation `build` makes on one thread, on two, and on two
+/// again: the states and the records are the same bits. The state of the
+/// first run.
+fn same_bits_on_one_and_two_threads<const D: usize>(
+    name: &str,
+    build: impl Fn() -> Simulation<D> + Send + Sync + Copy,
+) -> State<D>
+where
+    Dim<D>: Dimension<D>,
+{
+    let (r1, s1) = run_built_on(1, build);
+    let (r2, s2) = run_built_on(2, build);
+    assert_eq!(s1, s2, "{name}: states differ");
+    assert_eq!(r1.probes, r2.probes, "{name}");
+    assert_eq!(r1.snapshots, r2.snapshots, "{name}");
+    assert_eq!(r1.energy, r2.energy, "{name}");
+    assert_eq!(r1.peak_damage, r2.peak_damage, "{name}");
+    let (r3, s3) = run_built_on(2, build);
+    assert_eq!(
+        (&s2, r2.energy),
+        (&s3, r3.energy),
+        "{name}: two runs on 2 threads differ"
+    );
+    s1
 }
 
 #[test]
@@ -55,19 +96,8 @@ fn one_and_two_threads_give_the_same_bits() {
         .to_vec();
     bands.name = Some("bands".into());
     for s in [long(smooth_pulse_bar(101, 1.0, 0.5), 150.0), damage, bands] {
-        let (r1, s1) = run_on(1, &s);
-        let (r2, s2) = run_on(2, &s);
-        assert_eq!(s1, s2, "{:?}: states differ", s.name);
-        assert_eq!(r1.probes, r2.probes);
-        assert_eq!(r1.snapshots, r2.snapshots);
-        assert_eq!(r1.energy, r2.energy);
-        assert_eq!(r1.peak_damage, r2.peak_damage);
-        let (r3, s3) = run_on(2, &s);
-        assert_eq!(
-            (s2, r2.energy),
-            (s3, r3.energy),
-            "two runs on 2 threads differ"
-        );
+        let name = format!("{:?}", s.name);
+        let s1 = same_bits_on_one_and_two_threads(&name, || Simulation::try_from(&s).unwrap());
         if s.name.as_deref() == Some("damage-bar") {
             assert!(s1.damage().iter().all(|&d| d > 0.1), "damage everywhere");
         }
@@ -76,4 +106,48 @@ fn one_and_two_threads_give_the_same_bits() {
             assert!(damaged > 100 && damaged < 10_000, "{damaged} damaged");
         }
     }
+}
+
+/// The same in plane strain: `tsph bench`'s square of 136 by 136 particles
+/// (more than 2^14, so that its steps run in parallel tasks of a block each)
+/// of the damaging plate's material, past its yield stress everywhere from
+/// t = 0 (σxx = -15 MPa, κ0 = 0, its right edge on rollers) so that every
+/// point flows and damages; and the same body past it in two strips only, one
+/// across the edge of the first block (its 31st row), the rest at rest.
+#[test]
+fn in_two_dimensions_one_and_two_threads_give_the_same_bits() {
+    let strip = |y: [f64; 2]| InitialRegion {
+        region: Some(Rectangle { x: [0.0, 1.0], y }),
+        sxx: Value::Number(-1.5e7),
+        ..Default::default()
+    };
+    let body = |initial: Vec<InitialRegion>| -> PlaneScenario {
+        let mut s = plane_square(136);
+        s.material = damage_plate().material;
+        if let Material::ViscoplasticDamage(m) = &mut s.material {
+            m.damage_threshold = 0.0;
+        }
+        s.initial = initial;
+        // A roller for the free right edge, whose σxx = 0 would not flow.
+        s.boundary.push(EdgeBoundary {
+            edge: Edge::Right,
+            segment: None,
+            condition: EdgeCondition::Roller {},
+        });
+        s.time.end = 2.0e-4;
+        s.output.probes = vec![[0.5, 0.5], [1.0, 0.22]];
+        s.output.snapshots = vec![1.0e-4, 2.0e-4];
+        s
+    };
+    let everywhere = body(vec![strip([0.0, 1.0])]);
+    let strips = body(vec![strip([0.19, 0.25]), strip([0.70, 0.72])]);
+    let n = 136 * 136;
+    let state = same_bits_on_one_and_two_threads("flowing everywhere", || {
+        Simulation::try_from(&everywhere).unwrap()
+    });
+    assert!(state.damage().iter().all(|&d| d > 0.0), "damage everywhere");
+    let state =
+        same_bits_on_one_and_two_threads("two strips", || Simulation::try_from(&strips).unwrap());
+    let damaged = state.damage().iter().filter(|&&d| d > 0.0).count();
+    assert!(damaged > 1000 && damaged < n / 2, "{damaged} damaged");
 }

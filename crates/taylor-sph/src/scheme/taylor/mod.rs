@@ -49,17 +49,6 @@ use std::sync::{Mutex, PoisonError};
 /// the machine held up every step (`docs/performance.md`).
 const TASK_LEN: usize = 4096;
 
-/// Blocks per parallel task in `D` dimensions: [`TASK_LEN`] particles, or one
-/// block where a block holds more.
-const fn blocks_per_task<const D: usize>() -> usize {
-    let blocks = TASK_LEN / block_len::<D>();
-    if blocks > 1 {
-        blocks
-    } else {
-        1
-    }
-}
-
 /// The scheme for one body: its problem, operators and work arrays. It holds
 /// no state of the body between steps.
 #[derive(Debug, Clone)]
@@ -286,7 +275,7 @@ where
             // lock is never contended, it only proves that to the compiler.
             let slots: Vec<Mutex<&mut Scratch>> = scratch.iter_mut().map(Mutex::new).collect();
             let (context, slots) = (&context, &slots);
-            let per_task = blocks_per_task::<D>();
+            let per_task = (TASK_LEN / block_len::<D>()).max(1);
             run_tasks(
                 outs.chunks_mut(per_task)
                     .zip(blocks.chunks(per_task))

@@ -513,6 +513,29 @@ pub fn resting_plate_material() -> Material {
     material
 }
 
+/// [`plane_square`] of the material of [`damage_plate`] with κ0 = 0, at σxx =
+/// -15 MPa everywhere from t = 0, past the yield stress, and its right edge
+/// on rollers (free, its σxx = 0 would not flow): the model runs at every
+/// point, which flows and damages from the first step.
+pub fn flowing_plane_square(side: usize) -> crate::scenario::PlaneScenario {
+    use crate::boundary::{Edge, EdgeBoundary, EdgeCondition};
+    let mut s = plane_square(side);
+    s.material = damage_plate().material;
+    if let Material::ViscoplasticDamage(m) = &mut s.material {
+        m.damage_threshold = 0.0;
+    }
+    s.initial = vec![crate::initial::InitialRegion {
+        sxx: crate::formula::Value::Number(-1.5e7),
+        ..Default::default()
+    }];
+    s.boundary.push(EdgeBoundary {
+        edge: Edge::Right,
+        segment: None,
+        condition: EdgeCondition::Roller {},
+    });
+    s
+}
+
 /// The plane-strain compression specimen of `scenarios/compression_band.toml`:
 /// 0.1 m by 0.2 m of a softening Perzyna material (ρ = 2400 kg/m³, E = 36 GPa,
 /// ν = 0.2, f0 = 10 MPa, H = -E/100 down to a residual 2 MPa, γ = 50 1/s,

@@ -13,7 +13,7 @@ use taylor_sph::initial::Interval;
 use taylor_sph::material::Material;
 use taylor_sph::parallel::with_workers_awake_if;
 use taylor_sph::problems::{
-    damage_bar, damage_plate, plane_square, resting_plate_material, smooth_pulse_bar,
+    damage_bar, flowing_plane_square, plane_square, resting_plate_material, smooth_pulse_bar,
 };
 use taylor_sph::scenario::PlaneScenario;
 use taylor_sph::{Scenario, Simulation};
@@ -183,34 +183,22 @@ fn scenario(case: &str, particles: usize, h_over_dx: f64) -> Scenario {
 /// `plane-damage`, the same body of the damaging plate's material with its
 /// yield stress raised so that no point yields
 /// (`problems::resting_plate_material`), at rest; `plane-flowing`, that body
-/// with the plate's material (`problems::damage_plate`), κ0 = 0, σxx = -15
-/// MPa everywhere, past the yield stress, and a roller for its right edge, so
-/// that the model runs at every point.
+/// with the plate's material, κ0 = 0, σxx = -15 MPa everywhere, past the
+/// yield stress, and a roller for its right edge, so that the model runs at
+/// every point (`problems::flowing_plane_square`).
 const PLANE_CASES: [&str; 3] = ["plane", "plane-damage", "plane-flowing"];
 
 fn plane_scenario(case: &str, particles: usize) -> PlaneScenario {
     let side = ((particles as f64).sqrt().round() as usize).max(2);
-    let mut s = plane_square(side);
     match case {
-        "plane" => {}
-        "plane-damage" => s.material = resting_plate_material(),
-        _ => s.material = damage_plate().material,
-    }
-    if case == "plane-flowing" {
-        if let Material::ViscoplasticDamage(m) = &mut s.material {
-            m.damage_threshold = 0.0;
+        "plane" => plane_square(side),
+        "plane-damage" => {
+            let mut s = plane_square(side);
+            s.material = resting_plate_material();
+            s
         }
-        s.initial = vec![taylor_sph::initial::InitialRegion {
-            sxx: taylor_sph::formula::Value::Number(-1.5e7),
-            ..Default::default()
-        }];
-        s.boundary.push(taylor_sph::boundary::EdgeBoundary {
-            edge: taylor_sph::boundary::Edge::Right,
-            segment: None,
-            condition: taylor_sph::boundary::EdgeCondition::Roller {},
-        });
+        _ => flowing_plane_square(side),
     }
-    s
 }
 
 /// One body: built, warmed up, then `repeat` timed repetitions of `steps`

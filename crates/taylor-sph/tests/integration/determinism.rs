@@ -1,13 +1,9 @@
 //! Results are bit-identical between thread counts and between runs: each pass
 //! writes only its own particle, and sums are taken in fixed chunks.
 
-use taylor_sph::boundary::{Edge, EdgeBoundary, EdgeCondition};
 use taylor_sph::dimension::{Dim, Dimension};
-use taylor_sph::formula::Value;
 use taylor_sph::initial::{InitialRegion, Rectangle};
-use taylor_sph::material::Material;
-use taylor_sph::problems::{damage_bar, damage_plate, plane_square, smooth_pulse_bar};
-use taylor_sph::scenario::PlaneScenario;
+use taylor_sph::problems::{damage_bar, flowing_plane_square, smooth_pulse_bar};
 use taylor_sph::state::State;
 use taylor_sph::{Records, Scenario, Simulation};
 
@@ -108,39 +104,25 @@ fn one_and_two_threads_give_the_same_bits() {
     }
 }
 
-/// The same in plane strain: `tsph bench`'s square of 136 by 136 particles
-/// (more than 2^14, so that its steps run in parallel tasks of a block each)
-/// of the damaging plate's material, past its yield stress everywhere from
-/// t = 0 (σxx = -15 MPa, κ0 = 0, its right edge on rollers) so that every
-/// point flows and damages; and the same body past it in two strips only, one
-/// across the edge of the first block (its 31st row), the rest at rest.
+/// The same in plane strain: the flowing square of `tsph bench`
+/// (`problems::flowing_plane_square`) at 136 by 136 particles (more than 2^14,
+/// so that its steps run in parallel tasks of a block each), which flows and
+/// damages at every point; and the same body past its yield stress in two
+/// strips only, one across the edge of the first block (its 31st row), the
+/// rest at rest.
 #[test]
 fn in_two_dimensions_one_and_two_threads_give_the_same_bits() {
-    let strip = |y: [f64; 2]| InitialRegion {
-        region: Some(Rectangle { x: [0.0, 1.0], y }),
-        sxx: Value::Number(-1.5e7),
-        ..Default::default()
-    };
-    let body = |initial: Vec<InitialRegion>| -> PlaneScenario {
-        let mut s = plane_square(136);
-        s.material = damage_plate().material;
-        if let Material::ViscoplasticDamage(m) = &mut s.material {
-            m.damage_threshold = 0.0;
-        }
-        s.initial = initial;
-        // A roller for the free right edge, whose σxx = 0 would not flow.
-        s.boundary.push(EdgeBoundary {
-            edge: Edge::Right,
-            segment: None,
-            condition: EdgeCondition::Roller {},
-        });
-        s.time.end = 2.0e-4;
-        s.output.probes = vec![[0.5, 0.5], [1.0, 0.22]];
-        s.output.snapshots = vec![1.0e-4, 2.0e-4];
-        s
-    };
-    let everywhere = body(vec![strip([0.0, 1.0])]);
-    let strips = body(vec![strip([0.19, 0.25]), strip([0.70, 0.72])]);
+    let mut everywhere = flowing_plane_square(136);
+    everywhere.time.end = 2.0e-4;
+    everywhere.output.probes = vec![[0.5, 0.5], [1.0, 0.22]];
+    everywhere.output.snapshots = vec![1.0e-4, 2.0e-4];
+    let mut strips = everywhere.clone();
+    strips.initial = [[0.19, 0.25], [0.70, 0.72]]
+        .map(|y| InitialRegion {
+            region: Some(Rectangle { x: [0.0, 1.0], y }),
+            ..everywhere.initial[0].clone()
+        })
+        .to_vec();
     let n = 136 * 136;
     let state = same_bits_on_one_and_two_threads("flowing everywhere", || {
         Simulation::try_from(&everywhere).unwrap()

@@ -22,15 +22,10 @@ use sha2::{Digest, Sha256};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// The recorded hashes.
-fn golden_path() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/cli/golden/1d.sha256")
-}
-
 /// A run's files, hashed, under `case/`.
-type Hashes = BTreeMap<String, String>;
+pub(crate) type Hashes = BTreeMap<String, String>;
 
-fn hash(bytes: &[u8]) -> String {
+pub(crate) fn hash(bytes: &[u8]) -> String {
     Sha256::digest(bytes)
         .iter()
         .map(|b| format!("{b:02x}"))
@@ -38,7 +33,7 @@ fn hash(bytes: &[u8]) -> String {
 }
 
 /// `summary.json` without its wall time.
-fn without_wall_line(text: &str) -> String {
+pub(crate) fn without_wall_line(text: &str) -> String {
     text.lines()
         .filter(|l| !l.trim_start().starts_with("\"wall_seconds\""))
         .map(|l| format!("{l}\n"))
@@ -46,7 +41,7 @@ fn without_wall_line(text: &str) -> String {
 }
 
 /// A CSV file with the cells of its `wall_seconds` column emptied.
-fn without_wall_column(bytes: &[u8]) -> Vec<u8> {
+pub(crate) fn without_wall_column(bytes: &[u8]) -> Vec<u8> {
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(false)
         .from_reader(bytes);
@@ -68,7 +63,7 @@ fn without_wall_column(bytes: &[u8]) -> Vec<u8> {
 }
 
 /// `compare.md` without the cells of its wall column.
-fn without_wall_cells(text: &str) -> String {
+pub(crate) fn without_wall_cells(text: &str) -> String {
     let mut wall = None;
     let mut out = String::new();
     for line in text.lines() {
@@ -89,7 +84,7 @@ fn without_wall_cells(text: &str) -> String {
 }
 
 /// `text` with the checkout's own path replaced by `<checkout>`.
-fn without_checkout(text: &str) -> String {
+pub(crate) fn without_checkout(text: &str) -> String {
     text.replace(env!("CARGO_MANIFEST_DIR"), "<checkout>/crates/tsph")
 }
 
@@ -140,7 +135,7 @@ fn case(name: &str, args: &[&str], threads: usize, code: i32, root: &Path, hashe
 }
 
 /// A shipped scenario with lines replaced, written into `dir`.
-fn variant(dir: &Path, name: &str, from: &str, edits: &[(&str, &str)]) -> String {
+pub(crate) fn variant(dir: &Path, name: &str, from: &str, edits: &[(&str, &str)]) -> String {
     let mut text = std::fs::read_to_string(scenario(from)).unwrap();
     for (find, replace) in edits {
         assert!(text.contains(find), "{find} is not in {from}");
@@ -332,7 +327,16 @@ fn compute(root: &Path) -> Hashes {
 
 #[test]
 fn every_1d_result_is_unchanged_to_the_bit() {
-    // TSPH_GOLDEN_DIR keeps the outputs there, to compare two trees by hand.
+    check_recorded("1d", compute);
+}
+
+/// Computes the hashes with `compute` into a temporary directory (or
+/// `TSPH_GOLDEN_DIR`, to compare two trees by hand) and compares them with
+/// `golden/{name}.sha256`, or records them there with `TSPH_GOLDEN=record`.
+pub(crate) fn check_recorded(name: &str, compute: fn(&Path) -> Hashes) {
+    let golden = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/cli/golden")
+        .join(format!("{name}.sha256"));
     let dir = tempfile::tempdir().unwrap();
     let root = std::env::var_os("TSPH_GOLDEN_DIR").map_or(dir.path().to_path_buf(), PathBuf::from);
     let hashes = compute(&root);
@@ -341,10 +345,10 @@ fn every_1d_result_is_unchanged_to_the_bit() {
         .map(|(file, h)| format!("{h}  {file}\n"))
         .collect();
     if std::env::var("TSPH_GOLDEN").as_deref() == Ok("record") {
-        std::fs::write(golden_path(), &text).unwrap();
+        std::fs::write(&golden, &text).unwrap();
         return;
     }
-    let recorded = std::fs::read_to_string(golden_path()).expect("the recorded hashes");
+    let recorded = std::fs::read_to_string(&golden).expect("the recorded hashes");
     let recorded: Hashes = recorded
         .lines()
         .filter_map(|l| l.split_once("  "))
@@ -364,7 +368,7 @@ fn every_1d_result_is_unchanged_to_the_bit() {
         .collect();
     assert!(
         differ.is_empty(),
-        "{} of {} files differ from the recorded 1D results:\n{}",
+        "{} of {} files differ from the recorded {name} results:\n{}",
         differ.len(),
         recorded.len(),
         differ.join("\n")

@@ -3,6 +3,7 @@
 mod commands;
 mod errors;
 mod golden;
+mod golden_2d;
 mod plane;
 mod plane_studies;
 mod resume;

@@ -3,7 +3,7 @@
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use tsph::cli::BadInput;
+use taylor_sph_io::BadInput;
 
 /// An instance of the exception class `name` of `taylor_sph._errors`, made
 /// with `args`; if that fails, the error that made it fail.

@@ -2,28 +2,69 @@
 //! fields, records and summary as NumPy arrays and dicts.
 
 use crate::buffers::Buffers;
-use crate::columns::{self, Bar, Columns, Plane};
+use crate::columns;
 use crate::errors::{checkpoint_error, run_error, scenario_error};
-use crate::scenario::{Kind, PyScenario};
+use crate::scenario::PyScenario;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::borrow::Cow;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::time::{Duration, Instant};
-use taylor_sph::dimension::{Dim, Dimension};
-use taylor_sph::{Checkpoint, Records, RunError, Simulation};
-use tsph::checkpoints::Note;
-use tsph::progress::Progress;
-use tsph::runner::{checks, stability};
+use taylor_sph::dimension::{ByDimension, Dim, Dimension};
+use taylor_sph::{with_dimension, Checkpoint, Records, RunError, Simulation};
+use taylor_sph_io::checkpoints::Note;
+use taylor_sph_io::output::OutputDir;
+use taylor_sph_io::records::Summary;
+use taylor_sph_io::runner::{checks, stability};
+use taylor_sph_io::scenario_file::ScenarioFile;
 
 /// How often a run started from the main thread looks for Ctrl-C. Each look
 /// wakes the calling thread, which takes a core from the solver's workers for
 /// a moment: every 50 ms cost a run on two threads about 5 % (docs/python.md,
 /// "Speed").
 const SIGNALS: Duration = Duration::from_millis(200);
+
+/// A progress line on stderr, for runs started with `progress=True`: from a
+/// second into the run, redrawn at each look for Ctrl-C, only on a terminal.
+struct Line {
+    total: u64,
+    start: Instant,
+    drawn: bool,
+}
+
+impl Line {
+    fn new(total: u64) -> Self {
+        Self {
+            total,
+            start: Instant::now(),
+            drawn: false,
+        }
+    }
+
+    /// Shows `step` of the total, once the run has lasted a second.
+    fn show(&mut self, step: u64) {
+        use std::io::{IsTerminal, Write};
+        let mut err = std::io::stderr().lock();
+        if self.start.elapsed() < Duration::from_secs(1) || !err.is_terminal() {
+            return;
+        }
+        let elapsed = self.start.elapsed().as_secs_f64();
+        let _ = write!(err, "\r{step}/{} steps ({elapsed:.0} s)", self.total);
+        let _ = err.flush();
+        self.drawn = true;
+    }
+
+    /// Removes the line.
+    fn clear(self) {
+        use std::io::Write;
+        if self.drawn {
+            let _ = write!(std::io::stderr(), "\r\x1b[2K");
+        }
+    }
+}
 
 /// A simulation of `D` dimensions and what its run has come to.
 struct Run<const D: usize>
@@ -41,27 +82,8 @@ where
     buffers: Buffers,
 }
 
-/// A bar or a body.
-enum Runs {
-    Bar(Run<1>),
-    Plane(Run<2>),
-}
-
-/// `$body` with `$r` the run of `$runs` and `$C` its [`Columns`].
-macro_rules! each {
-    ($runs:expr, $r:ident, $C:ident => $body:expr) => {
-        match $runs {
-            Runs::Bar($r) => {
-                type $C = Bar;
-                $body
-            }
-            Runs::Plane($r) => {
-                type $C = Plane;
-                $body
-            }
-        }
-    };
-}
+/// A run of a bar or of a body.
+type Runs = ByDimension<Run<1>, Run<2>>;
 
 impl<const D: usize> Run<D>
 where
@@ -97,7 +119,7 @@ where
     /// Ctrl-C: a KeyboardInterrupt stops the run after a whole step. A run
     /// that diverges raises `RunError` with its last good state, which the
     /// simulation keeps.
-    fn advance<C: Columns<D>>(
+    fn advance(
         &mut self,
         py: Python<'_>,
         path: &str,
@@ -110,26 +132,22 @@ where
         let until = steps.map(|n| self.sim.state().step.saturating_add(n));
         let total = self.sim.plan().steps;
         let (stop, done) = (AtomicBool::new(false), AtomicBool::new(false));
+        let shown = AtomicU64::new(0);
         let started = Instant::now();
         let sim = &mut self.sim;
         let (result, interrupt) = std::thread::scope(|scope| {
             let caller = std::thread::current();
             let (stop, done) = (&stop, &done);
+            let reached = &shown;
             let worker = scope.spawn(move || {
-                let mut bar = progress.then(|| Progress::new(total, "steps", false));
                 let result = sim.run_until(|step, _| {
-                    if let Some(bar) = &mut bar {
-                        bar.set(step);
-                    }
+                    reached.store(step, Ordering::Relaxed);
                     if stop.load(Ordering::Relaxed) || until.is_some_and(|u| step >= u) {
                         ControlFlow::Break(())
                     } else {
                         ControlFlow::Continue(())
                     }
                 });
-                if let Some(bar) = bar {
-                    bar.finish();
-                }
                 done.store(true, Ordering::Release);
                 caller.unpark();
                 result
@@ -139,8 +157,12 @@ where
             // wake-up preempts it), and would then sleep a whole `SIGNALS`
             // more. `is_finished` ends the wait if the worker panicked.
             let mut interrupt = None;
+            let mut line = progress.then(|| Line::new(total));
             while !(done.load(Ordering::Acquire) || worker.is_finished()) {
                 py.detach(|| std::thread::park_timeout(SIGNALS));
+                if let Some(line) = &mut line {
+                    line.show(shown.load(Ordering::Relaxed));
+                }
                 if interrupt.is_none() {
                     if let Err(e) = py.check_signals() {
                         stop.store(true, Ordering::Relaxed);
@@ -151,6 +173,9 @@ where
             let result = worker
                 .join()
                 .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
+            if let Some(line) = line {
+                line.clear();
+            }
             (result, interrupt)
         });
         self.wall_seconds += started.elapsed().as_secs_f64();
@@ -173,26 +198,30 @@ where
                 self.failure = Some(e.to_string());
                 let state = self.sim.state();
                 let message = format!("{path}: {e}; the last good state is in the error's `state`");
-                let fields = C::state(py, &self.sim, &self.buffers)?;
+                let fields = columns::state(py, &self.sim, &self.buffers)?;
                 Err(run_error(py, message, fields, state.step, state.time))
             }
         }
     }
 
     /// The exact solution at the real particles now, if the problem has one.
-    fn exact<'py, C: Columns<D>>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    fn exact<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let exact = self.sim.exact().ok_or_else(|| {
             PyValueError::new_err(
                 "this scenario has no exact solution: it has one for a linear elastic bar, \
                  or a body in uniaxial strain, with no damage",
             )
         })?;
-        let t = self.sim.state().time;
-        let rows = self.sim.body().real.positions.iter().map(|&p| {
-            let (v, s) = exact.fields(&p, t);
-            std::iter::once(t).chain(C::exact_row(p, v, s))
-        });
-        columns::rows(py, &C::NAMES[..=C::EXACT], rows)
+        columns::exact(py, &self.sim, exact.as_ref(), self.sim.state().time)
+    }
+
+    /// The bytes of `summary.json` of the run of `s` so far.
+    fn summary(&self, s: &taylor_sph::Scenario<D>) -> anyhow::Result<Vec<u8>> {
+        let records = self.records();
+        let mut summary = Summary::new(s, &self.sim, &records, &[]);
+        summary.wall_seconds = self.wall_seconds;
+        summary.error = self.failure.clone();
+        summary.to_json()
     }
 
     /// The loads of the `[[boundary]]` entries, one row per step: `t`, then
@@ -213,14 +242,14 @@ where
             }
             row
         });
-        columns::rows(py, &names, rows)
+        columns::rows_of(py, &names, rows)
     }
 }
 
 /// A scenario built into particles, operators and a state, ready to run.
 #[pyclass(name = "Simulation", module = "taylor_sph")]
 pub struct PySimulation {
-    scenario: Kind,
+    scenario: ScenarioFile,
     allow_unstable: bool,
     runs: Runs,
 }
@@ -228,15 +257,17 @@ pub struct PySimulation {
 impl PySimulation {
     /// Builds `scenario` with every check of `tsph run`; errors are
     /// `ScenarioError`s placed at their keys.
-    fn build(scenario: Kind, allow_unstable: bool) -> PyResult<Self> {
+    fn build(scenario: ScenarioFile, allow_unstable: bool) -> PyResult<Self> {
         let checks = checks(stability(allow_unstable), 1);
-        let build = || match &scenario {
-            Kind::Bar(f) => Simulation::build(&f.scenario, &checks)
-                .map(|sim| Runs::Bar(Run::new(sim)))
-                .map_err(|e| f.place(&e)),
-            Kind::Plane(f) => Simulation::build_plane(&f.scenario, &checks)
-                .map(|sim| Runs::Plane(Run::new(sim)))
-                .map_err(|e| f.place(&e)),
+        let build = || -> Result<Runs, taylor_sph_io::BadInput> {
+            Ok(match &scenario.scenario {
+                ByDimension::One(s) => ByDimension::One(Run::new(
+                    Simulation::build(s, &checks).map_err(|e| scenario.place(&e))?,
+                )),
+                ByDimension::Two(s) => ByDimension::Two(Run::new(
+                    Simulation::build(s, &checks).map_err(|e| scenario.place(&e))?,
+                )),
+            })
         };
         // Built on a thread of its own: the allocator then serves the
         // solver's work arrays from a heap that Python's objects have not
@@ -255,27 +286,10 @@ impl PySimulation {
 
     /// The JSON of `summary.json` for the run so far.
     fn summary_json(&self) -> anyhow::Result<Vec<u8>> {
-        match (&self.runs, &self.scenario) {
-            (Runs::Bar(r), Kind::Bar(f)) => {
-                let records = r.records();
-                let summary = tsph::export::Summary::of_run(
-                    &f.scenario,
-                    &r.sim,
-                    &records,
-                    r.wall_seconds,
-                    r.failure.clone(),
-                );
-                summary.to_json()
-            }
-            (Runs::Plane(r), Kind::Plane(f)) => tsph::plane::summary_json(
-                &f.scenario,
-                &r.sim,
-                &r.records(),
-                &[],
-                r.wall_seconds,
-                r.failure.clone(),
-            ),
-            _ => anyhow::bail!("a simulation of another kind than its scenario"),
+        match (&self.runs, &self.scenario.scenario) {
+            (ByDimension::One(r), ByDimension::One(s)) => r.summary(s),
+            (ByDimension::Two(r), ByDimension::Two(s)) => r.summary(s),
+            _ => anyhow::bail!("a simulation of another dimension than its scenario"),
         }
     }
 }
@@ -287,7 +301,7 @@ impl PySimulation {
     #[new]
     #[pyo3(signature = (scenario, *, allow_unstable = false))]
     fn new(scenario: &PyScenario, allow_unstable: bool) -> PyResult<Self> {
-        Self::build(scenario.kind.clone(), allow_unstable)
+        Self::build(scenario.file.clone(), allow_unstable)
     }
 
     /// Runs to the end time, with a progress bar on stderr if `progress` (on
@@ -296,57 +310,57 @@ impl PySimulation {
     /// on from there. A diverged run raises `RunError`.
     #[pyo3(signature = (*, progress = false))]
     fn run(&mut self, py: Python<'_>, progress: bool) -> PyResult<()> {
-        let path = self.scenario.path().to_string();
-        each!(&mut self.runs, r, C => r.advance::<C>(py, &path, None, progress))
+        let path = self.scenario.path.clone();
+        with_dimension!(&mut self.runs, r => r.advance(py, &path, None, progress))
     }
 
     /// Advances `steps` steps (fewer at the end time), as `run()` does.
     fn advance(&mut self, py: Python<'_>, steps: u64) -> PyResult<()> {
-        let path = self.scenario.path().to_string();
-        each!(&mut self.runs, r, C => r.advance::<C>(py, &path, Some(steps), false))
+        let path = self.scenario.path.clone();
+        with_dimension!(&mut self.runs, r => r.advance(py, &path, Some(steps), false))
     }
 
     /// The time of the current state (s).
     #[getter]
     fn t(&self) -> f64 {
-        each!(&self.runs, r, _C => r.sim.state().time)
+        with_dimension!(&self.runs, r => r.sim.state().time)
     }
 
     /// The steps taken.
     #[getter]
     fn steps(&self) -> u64 {
-        each!(&self.runs, r, _C => r.sim.state().step)
+        with_dimension!(&self.runs, r => r.sim.state().step)
     }
 
     /// The steps of the whole run, to the end time.
     #[getter]
     fn total_steps(&self) -> u64 {
-        each!(&self.runs, r, _C => r.sim.plan().steps)
+        with_dimension!(&self.runs, r => r.sim.plan().steps)
     }
 
     /// Whether the run has reached its end time.
     #[getter]
     fn done(&self) -> bool {
-        each!(&self.runs, r, _C => r.records.is_some())
+        with_dimension!(&self.runs, r => r.records.is_some())
     }
 
     /// The time step (s).
     #[getter]
     fn dt(&self) -> f64 {
-        each!(&self.runs, r, _C => r.sim.plan().dt)
+        with_dimension!(&self.runs, r => r.sim.plan().dt)
     }
 
     /// The real particles.
     #[getter]
     fn particles(&self) -> usize {
-        each!(&self.runs, r, _C => r.sim.state().len())
+        with_dimension!(&self.runs, r => r.sim.state().len())
     }
 
     /// The scenario it was built from.
     #[getter]
     fn scenario(&self) -> PyScenario {
         PyScenario {
-            kind: self.scenario.clone(),
+            file: self.scenario.clone(),
         }
     }
 
@@ -356,21 +370,21 @@ impl PySimulation {
     /// for a body). Each array is a copy of its own, which later steps do not
     /// change.
     fn fields<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        each!(&self.runs, r, C => C::state(py, &r.sim, &r.buffers))
+        with_dimension!(&self.runs, r => columns::state(py, &r.sim, &r.buffers))
     }
 
     /// The probe histories: the columns of `probes.csv`, one row per probe
     /// per recorded step, the probes of a step in the order of the scenario.
     fn probes<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        each!(&self.runs, r, C => columns::samples::<C, _>(py, &r.records().probes))
+        with_dimension!(&self.runs, r => columns::samples(py, &r.records().probes))
     }
 
     /// The snapshots taken so far: the columns of `snapshots.csv`, every real
     /// particle at each snapshot time.
     fn snapshots<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        each!(&self.runs, r, C => {
+        with_dimension!(&self.runs, r => {
             let records = r.records();
-            columns::samples::<C, _>(py, records.snapshots.iter().flat_map(|s| &s.samples))
+            columns::samples(py, records.snapshots.iter().flat_map(|s| &s.samples))
         })
     }
 
@@ -378,13 +392,13 @@ impl PySimulation {
     /// velocity and the stress under the names of `fields()`. Raises
     /// ValueError where the problem has none.
     fn exact_fields<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        each!(&self.runs, r, C => r.exact::<C>(py))
+        with_dimension!(&self.runs, r => r.exact(py))
     }
 
     /// The loads of the body's `[[boundary]]` entries at every step: the
     /// columns of `edges.csv` (only `t` for a bar).
     fn edges<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        each!(&self.runs, r, _C => r.edges(py))
+        with_dimension!(&self.runs, r => r.edges(py))
     }
 
     /// What `summary.json` says of the run so far: its status ("completed",
@@ -402,7 +416,7 @@ impl PySimulation {
     /// run --checkpoint-every`): `Simulation.load(path)` goes on from it to
     /// the same bits. The file is written whole or not at all.
     fn save(&self, path: PathBuf) -> PyResult<()> {
-        let (step, checkpoint) = each!(&self.runs, r, _C => {
+        let (step, checkpoint) = with_dimension!(&self.runs, r => {
             if r.records.is_some() {
                 return Err(PyValueError::new_err(
                     "the run is complete: there is nothing to continue; its results are in \
@@ -410,8 +424,8 @@ impl PySimulation {
                 ));
             }
             let note = Note {
-                scenario_path: self.scenario.path().to_string(),
-                scenario: self.scenario.text().to_string(),
+                scenario_path: self.scenario.path.clone(),
+                scenario: self.scenario.text.clone(),
                 allow_unstable: self.allow_unstable,
                 every: None,
                 wall_seconds: r.wall_seconds,
@@ -435,13 +449,11 @@ impl PySimulation {
         } else {
             dir
         };
-        tsph::output::OutputDir::existing(dir)
-            .write(&name, &bytes)
-            .map_err(|e| {
-                pyo3::exceptions::PyOSError::new_err(format!(
-                    "{shown}: cannot write the checkpoint of step {step}: {e:#}"
-                ))
-            })
+        OutputDir::existing(dir).write(&name, &bytes).map_err(|e| {
+            pyo3::exceptions::PyOSError::new_err(format!(
+                "{shown}: cannot write the checkpoint of step {step}: {e:#}"
+            ))
+        })
     }
 
     /// The simulation of a checkpoint written by `save()` or by `tsph run
@@ -459,9 +471,10 @@ impl PySimulation {
                 "{shown}: not a checkpoint of tsph or taylor_sph (its note: {e})"
             ))
         })?;
-        let scenario = Kind::parse(note.scenario_path, note.scenario)?;
+        let scenario =
+            ScenarioFile::parse(note.scenario_path, note.scenario).map_err(scenario_error)?;
         let mut me = Self::build(scenario, note.allow_unstable)?;
-        let restored = each!(&mut me.runs, r, _C => {
+        let restored = with_dimension!(&mut me.runs, r => {
             r.wall_seconds = note.wall_seconds;
             r.sim.restore(&checkpoint)
         });
@@ -472,7 +485,7 @@ impl PySimulation {
     fn __repr__(&self) -> String {
         format!(
             "Simulation({:?}, step {} of {}, t = {:e} s)",
-            self.scenario.path(),
+            self.scenario.path,
             self.steps(),
             self.total_steps(),
             self.t()

@@ -1,9 +1,10 @@
 //! One run of a sweep, for `taylor_sph.sweep`: the row that `tsph sweep`
 //! writes for it, computed by the same code.
 
-use crate::scenario::{Kind, PyScenario};
+use crate::scenario::PyScenario;
 use pyo3::prelude::*;
-use tsph::sweep::{numeric_columns, run_one, STEPS_COLUMN};
+use taylor_sph::with_dimension;
+use taylor_sph_io::sweep::{numeric_columns, run_one, STEPS_COLUMN};
 
 /// The columns of a sweep's table after the varied keys and `status`, for a
 /// scenario of `dimension` dimensions whose snapshot times are `snapshots`.
@@ -24,9 +25,10 @@ pub fn sweep_row<'py>(
     snapshots: Vec<f64>,
     allow_unstable: bool,
 ) -> (String, Vec<Bound<'py, PyAny>>) {
-    let row = py.detach(|| match &scenario.kind {
-        Kind::Bar(f) => run_one(f, Vec::new(), allow_unstable, &snapshots),
-        Kind::Plane(f) => run_one(f, Vec::new(), allow_unstable, &snapshots),
+    let row = py.detach(|| {
+        with_dimension!(&scenario.file.scenario, s => {
+            run_one(s, Vec::new(), allow_unstable, &snapshots)
+        })
     });
     let numbers = row
         .numbers

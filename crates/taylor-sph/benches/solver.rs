@@ -10,8 +10,8 @@ use taylor_sph::problems::{damage_bar, smooth_pulse_bar};
 use taylor_sph::{Scenario, Simulation};
 
 /// A bar of `n` real particles with h/dx = 1 and no records.
-fn bar(mut s: Scenario, n: usize) -> Scenario {
-    s.bar.particles = n;
+fn bar(mut s: Scenario<1>, n: usize) -> Scenario<1> {
+    s.body.particles = [n];
     s.kernel.h_over_dx = 1.0;
     s.output = Default::default();
     s
@@ -68,7 +68,7 @@ fn runs(c: &mut Criterion) {
     // A long bar: the records of every step (energy account, peak damage, a
     // probe) against the steps themselves ("step damage", 100 001).
     let mut long = bar(damage_bar(), 100_001);
-    long.output.probes = vec![0.5 * long.bar.length];
+    long.output.probes = vec![[0.5 * long.body.size[0]]];
     let dt = Simulation::try_from(&long).unwrap().plan().dt;
     long.time.end = 100.0 * dt;
     let sim = Simulation::try_from(&long).unwrap();

@@ -24,6 +24,32 @@ use std::ops::{Index, IndexMut};
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct Dim<const D: usize>;
 
+/// One of a thing of each dimension a body can have (a scenario, a
+/// simulation): what a file of a dimension found only once it is read holds.
+/// [`with_dimension!`](crate::with_dimension) is the one dispatch on it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ByDimension<One, Two> {
+    /// The bar's (D = 1).
+    One(One),
+    /// Plane strain's (D = 2).
+    Two(Two),
+}
+
+/// `$body` with `$x` bound to the content of `$any` (a
+/// [`ByDimension`](crate::dimension::ByDimension), or a reference to one),
+/// whatever its dimension, and `$D` (if given) the dimension as a const:
+/// the one dispatch on the dimension, for every command and the Python
+/// package.
+#[macro_export]
+macro_rules! with_dimension {
+    ($any:expr, $x:ident => $body:expr) => {
+        match $any {
+            $crate::dimension::ByDimension::One($x) => $body,
+            $crate::dimension::ByDimension::Two($x) => $body,
+        }
+    };
+}
+
 /// A fixed number of values, one per component of a tensor: `[T; N]`.
 pub trait Components<T>:
     Index<usize, Output = T> + IndexMut<usize> + AsRef<[T]> + AsMut<[T]> + IntoIterator<Item = T>
@@ -69,6 +95,14 @@ pub trait Dimension<const D: usize>: 'static {
     const STRESS: &'static [&'static str];
     /// The names of the strain components (`eps`; `exx`, `eyy`, `exy`).
     const STRAIN: &'static [&'static str];
+    /// The scenario keys of the stress components, in the order of
+    /// [`Dimension::STRESS`]: `sxx` in 1D (the bar's σ), `sxx`, `syy`, `sxy`,
+    /// `szz` in plane strain.
+    const STRESS_KEYS: &'static [&'static str];
+
+    /// The normal stress components: σxx in 1D; σxx, σyy and σzz in plane
+    /// strain.
+    const NORMALS: &'static [usize];
 
     /// The stress component of a shear that the stiffness checks of the
     /// models probe: σ in uniaxial stress, σxy in plane strain.
@@ -94,6 +128,12 @@ pub trait Dimension<const D: usize>: 'static {
     /// λ + 2μ in plane strain.
     fn p_wave_modulus(stiffness: &Self::Stiffness) -> f64;
 
+    /// The impedance ρ c = sqrt(ρ m) of a wave of modulus `modulus` (Pa) in a
+    /// material of `density` (kg/m³), as each dimension's builder and exact
+    /// solutions have always rounded it: sqrt(ρ m) in the bar, ρ sqrt(m / ρ)
+    /// in plane strain (the same number to the last bit or two).
+    fn impedance(density: f64, modulus: f64) -> f64;
+
     /// The modulus of a radial return, n : C : n with n = ∂q/∂σ the flow
     /// direction: a flow dκ along n lowers the von Mises stress by this times
     /// dκ. E in uniaxial stress, 3μ in plane strain.
@@ -107,6 +147,15 @@ pub trait Dimension<const D: usize>: 'static {
 
     /// sym(∇v), the strain rate, in the strain layout.
     fn strain_rate(grad_v: &[[f64; D]; D]) -> Self::Strain;
+
+    /// The elastic strain C⁻¹ : σ of a stress, for Young's modulus E and
+    /// Poisson's ratio ν: σ / E in the bar; in plane strain ε = ((1 + ν) /
+    /// E) (σ - ν (σxx + σyy) I) in the plane.
+    fn elastic_strain(
+        young_modulus: f64,
+        poisson_ratio: f64,
+        stress: &Self::Tensor,
+    ) -> Self::Strain;
 
     /// The velocity gradient at a point of a traction boundary with its
     /// normal derivatives taken from the rates of the prescribed tractions
@@ -170,6 +219,8 @@ impl Dimension<1> for Dim<1> {
 
     const STRESS: &'static [&'static str] = &["sigma"];
     const STRAIN: &'static [&'static str] = &["eps"];
+    const STRESS_KEYS: &'static [&'static str] = &["sxx"];
+    const NORMALS: &'static [usize] = &[0];
     const SHEAR: usize = 0;
     const SHEAR_TO_MISES: f64 = 1.0;
 
@@ -203,6 +254,10 @@ impl Dimension<1> for Dim<1> {
         *stiffness
     }
 
+    fn impedance(density: f64, modulus: f64) -> f64 {
+        (modulus * density).sqrt()
+    }
+
     #[inline(always)]
     fn stress_rate(stiffness: &f64, grad_v: &[[f64; 1]; 1]) -> [f64; 1] {
         [stiffness * grad_v[0][0]]
@@ -216,6 +271,10 @@ impl Dimension<1> for Dim<1> {
     #[inline(always)]
     fn strain_rate(grad_v: &[[f64; 1]; 1]) -> [f64; 1] {
         [grad_v[0][0]]
+    }
+
+    fn elastic_strain(young_modulus: f64, _poisson_ratio: f64, stress: &[f64; 1]) -> [f64; 1] {
+        [stress[0] / young_modulus]
     }
 
     /// σ̇ = E ∂v/∂x.
@@ -304,6 +363,8 @@ impl Dimension<2> for Dim<2> {
 
     const STRESS: &'static [&'static str] = &["sxx", "syy", "sxy", "szz"];
     const STRAIN: &'static [&'static str] = &["exx", "eyy", "exy"];
+    const STRESS_KEYS: &'static [&'static str] = Self::STRESS;
+    const NORMALS: &'static [usize] = &[XX, YY, ZZ];
     const SHEAR: usize = XY;
     const SHEAR_TO_MISES: f64 = 1.732_050_807_568_877_2;
 
@@ -350,6 +411,10 @@ impl Dimension<2> for Dim<2> {
         3.0 * stiffness.mu
     }
 
+    fn impedance(density: f64, modulus: f64) -> f64 {
+        density * (modulus / density).sqrt()
+    }
+
     #[inline(always)]
     fn stress_rate(k: &Lame, g: &[[f64; 2]; 2]) -> [f64; 4] {
         let strain = [g[0][0], g[1][1], 0.5 * (g[0][1] + g[1][0]), 0.0];
@@ -371,6 +436,15 @@ impl Dimension<2> for Dim<2> {
     #[inline(always)]
     fn strain_rate(g: &[[f64; 2]; 2]) -> [f64; 3] {
         [g[0][0], g[1][1], 0.5 * (g[0][1] + g[1][0])]
+    }
+
+    fn elastic_strain(e: f64, nu: f64, s: &[f64; 4]) -> [f64; 3] {
+        let trace = nu * (s[XX] + s[YY]);
+        [
+            (1.0 + nu) / e * (s[XX] - trace),
+            (1.0 + nu) / e * (s[YY] - trace),
+            (1.0 + nu) / e * s[XY],
+        ]
     }
 
     /// σ̇xy = μ (∂vx/∂y + ∂vy/∂x) gives the derivative normal to the edge (at

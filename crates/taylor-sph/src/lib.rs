@@ -17,6 +17,7 @@ pub mod dimension;
 pub mod energy;
 pub mod exact;
 pub mod formula;
+pub mod geometry;
 pub mod initial;
 pub mod kernel;
 pub mod material;
@@ -33,9 +34,10 @@ pub mod stability;
 pub mod state;
 
 pub use records::{EdgeLoads, Errors, Event, Records, Sample, Snapshot};
-pub use scenario::{InputError, MemoryNeed, Plan, Scenario};
+pub use scenario::{AnyScenario, InputError, MemoryNeed, Plan, Scenario};
 pub use simulation::{
-    Checkpoint, CheckpointError, Checks, MemoryLimit, RunError, RunFailure, Setup, Simulation,
+    AnySimulation, Checkpoint, CheckpointError, Checks, MemoryLimit, RunError, RunFailure,
+    Simulation,
 };
 
 /// The README's library example, compiled and run by `cargo test`.

@@ -1,54 +1,129 @@
 //! Test problems of the paper that carry exact solutions, shared by the tests,
 //! the benchmarks, the examples and the shipped scenario files.
 
-use crate::boundary::{Boundary, History};
-use crate::initial::Interval;
+use crate::boundary::{FaceBoundary, FaceCondition, History};
+use crate::formula::{Formula, Value};
+use crate::geometry::{Face, Shape};
+use crate::initial::{Faces, InitialRegion};
 use crate::material::{
-    Elastic, Material, Model, Perzyna, ViscoplasticDamage, DEFAULT_CRITICAL_DAMAGE,
+    Elastic, Material, Model, Perzyna, ViscoplasticDamage, ZoneSpec, ZoneValues,
+    DEFAULT_CRITICAL_DAMAGE,
 };
 use crate::operators::Interpolation;
-use crate::scenario::{BarSpec, KernelSpec, OutputSpec, Scenario, TimeSpec};
+use crate::scenario::{BodySpec, KernelSpec, OutputSpec, Scenario, TimeSpec};
 use crate::scheme::SchemeKind;
+
+/// A box of `size` with `particles` along each axis and nothing removed.
+fn body<const D: usize>(size: [f64; D], particles: [usize; D]) -> BodySpec<D> {
+    BodySpec {
+        size,
+        particles,
+        remove: Vec::new(),
+    }
+}
+
+/// The cubic B-spline kernel of `h_over_dx` with Shepard's interpolation.
+fn kernel(h_over_dx: f64) -> KernelSpec {
+    KernelSpec {
+        h_over_dx,
+        interpolation: Interpolation::Shepard,
+    }
+}
+
+/// The time step of Courant number `courant`, to `end` (s).
+fn courant(courant: f64, end: f64) -> TimeSpec {
+    TimeSpec {
+        courant: Some(courant),
+        dt: None,
+        end,
+        source: Default::default(),
+    }
+}
+
+/// The condition `condition` on the whole face `name`.
+fn face<const D: usize>(name: &str, condition: FaceCondition<D>) -> FaceBoundary<D> {
+    FaceBoundary::whole(Face::named(name, D).expect("a face of the body"), condition)
+}
+
+/// The velocity along x prescribed as `history` on the face `name`, the
+/// other components free of traction.
+fn pushed<const D: usize>(name: &str, history: History) -> FaceBoundary<D> {
+    face(
+        name,
+        FaceCondition::Velocity(std::array::from_fn(|d| (d == 0).then(|| history.clone()))),
+    )
+}
+
+/// A bar's interval: velocity and stress on [from, to], the mean of both
+/// sides at its ends inside the bar (`NOTES.md`, point 6).
+pub fn interval(from: f64, to: f64, velocity: f64, stress: f64) -> InitialRegion<1> {
+    InitialRegion {
+        region: Some([[from, to]]),
+        faces: Faces::Mean,
+        velocity: [Value::Number(velocity)],
+        stress: vec![Value::Number(stress)],
+    }
+}
+
+/// The bar of `length` with `particles` real particles, the kernel of
+/// `h_over_dx`, `material`, `time`, the ends `left` and `right`, probes at
+/// `probes` and snapshots at `snapshots`.
+#[allow(clippy::too_many_arguments)]
+fn bar(
+    name: &str,
+    (length, particles, h_over_dx): (f64, usize, f64),
+    material: Material,
+    time: TimeSpec,
+    (left, right): (FaceCondition<1>, FaceCondition<1>),
+    initial: Vec<InitialRegion<1>>,
+    (probes, snapshots): (Vec<f64>, Vec<f64>),
+) -> Scenario<1> {
+    Scenario {
+        name: Some(name.into()),
+        scheme: SchemeKind::Taylor,
+        body: body([length], [particles]),
+        kernel: kernel(h_over_dx),
+        material,
+        zone: Vec::new(),
+        time,
+        initial,
+        boundary: vec![face("left", left), face("right", right)],
+        output: OutputSpec {
+            probes: probes.into_iter().map(|x| [x]).collect(),
+            snapshots,
+        },
+        spelling: Default::default(),
+    }
+}
+
+/// A bar's end moved at the velocity `history`.
+fn moved(history: History) -> FaceCondition<1> {
+    FaceCondition::Velocity([Some(history)])
+}
 
 /// Section 4.2: a 1 m bar (rho = 2000 kg/m^3, E = 8e7 Pa, c = 200 m/s) loaded at
 /// x = 0 by a 1 m/s velocity pulse of 2.5 ms and fixed at x = L; 51 real
 /// particles, dt = 1e-4 s (C = 1), h/dx = 1.5.
-pub fn stability_bar() -> Scenario {
-    Scenario {
-        name: Some("stability-bar".into()),
-        scheme: SchemeKind::Taylor,
-        bar: BarSpec {
-            length: 1.0,
-            particles: 51,
-        },
-        kernel: KernelSpec {
-            h_over_dx: 1.5,
-            interpolation: Interpolation::Shepard,
-        },
-        material: Material::Elastic(Elastic {
+pub fn stability_bar() -> Scenario<1> {
+    bar(
+        "stability-bar",
+        (1.0, 51, 1.5),
+        Material::Elastic(Elastic {
             density: 2000.0,
             young_modulus: 8.0e7,
             poisson_ratio: None,
         }),
-        time: TimeSpec {
-            courant: Some(1.0),
-            dt: None,
-            end: 7.5e-3,
-            source: Default::default(),
-        },
-        initial: vec![],
-        left: Boundary::Velocity {
-            history: History::Pulse {
+        courant(1.0, 7.5e-3),
+        (
+            moved(History::Pulse {
                 amplitude: 1.0,
                 duration: 2.5e-3,
-            },
-        },
-        right: Boundary::Fixed {},
-        output: OutputSpec {
-            probes: vec![0.5, 1.0],
-            snapshots: vec![2.0e-3, 4.0e-3, 6.0e-3, 7.5e-3],
-        },
-    }
+            }),
+            FaceCondition::Fixed,
+        ),
+        vec![],
+        (vec![0.5, 1.0], vec![2.0e-3, 4.0e-3, 6.0e-3, 7.5e-3]),
+    )
 }
 
 /// Section 4.1, Dyka's bar, with `NOTES.md` point 5: a steel bar of 0.1333 m
@@ -56,44 +131,22 @@ pub fn stability_bar() -> Scenario {
 /// tension pulse, v = -5 m/s and sigma = |v| sqrt(rho E) = 1.979e8 Pa on
 /// x <= 0.033325 m, free at x = 0 and fixed at x = L; 41 real particles, C = 1,
 /// h/dx = 0.6 (nearest-neighbour stencils).
-pub fn dyka_bar() -> Scenario {
+pub fn dyka_bar() -> Scenario<1> {
     let (density, young_modulus) = (7833.0, 2.0e11);
     let amplitude = 5.0 * f64::sqrt(density * young_modulus);
-    Scenario {
-        name: Some("dyka-bar".into()),
-        scheme: SchemeKind::Taylor,
-        bar: BarSpec {
-            length: 0.1333,
-            particles: 41,
-        },
-        kernel: KernelSpec {
-            h_over_dx: 0.6,
-            interpolation: Interpolation::Shepard,
-        },
-        material: Material::Elastic(Elastic {
+    bar(
+        "dyka-bar",
+        (0.1333, 41, 0.6),
+        Material::Elastic(Elastic {
             density,
             young_modulus,
             poisson_ratio: None,
         }),
-        time: TimeSpec {
-            courant: Some(1.0),
-            dt: None,
-            end: 1.0e-4,
-            source: Default::default(),
-        },
-        initial: vec![Interval {
-            from: 0.0,
-            to: 0.033325,
-            velocity: -5.0,
-            stress: amplitude,
-        }],
-        left: Boundary::Free {},
-        right: Boundary::Fixed {},
-        output: OutputSpec {
-            probes: vec![1.6662e-2],
-            snapshots: vec![1.0e-5, 3.0e-5, 6.0e-5, 1.0e-4],
-        },
-    }
+        courant(1.0, 1.0e-4),
+        (FaceCondition::Free, FaceCondition::Fixed),
+        vec![interval(0.0, 0.033325, -5.0, amplitude)],
+        (vec![1.6662e-2], vec![1.0e-5, 3.0e-5, 6.0e-5, 1.0e-4]),
+    )
 }
 
 /// A smooth velocity pulse, `sin^4(pi t / 4 ms)` m/s, entering the section 4.2
@@ -101,42 +154,26 @@ pub fn dyka_bar() -> Scenario {
 /// reflection; it reflects at the fixed end x = L (from 5 ms) and at x = 0, fixed
 /// once the pulse is over (from 10 ms), and lies on [0.1, 0.9] m again at 14.5 ms,
 /// moving right. For convergence studies: the solution is C3.
-pub fn smooth_pulse_bar(particles: usize, h_over_dx: f64, courant: f64) -> Scenario {
-    Scenario {
-        name: Some("smooth-pulse-bar".into()),
-        scheme: SchemeKind::Taylor,
-        bar: BarSpec {
-            length: 1.0,
-            particles,
-        },
-        kernel: KernelSpec {
-            h_over_dx,
-            interpolation: Interpolation::Shepard,
-        },
-        material: Material::Elastic(Elastic {
+pub fn smooth_pulse_bar(particles: usize, h_over_dx: f64, c: f64) -> Scenario<1> {
+    bar(
+        "smooth-pulse-bar",
+        (1.0, particles, h_over_dx),
+        Material::Elastic(Elastic {
             density: 2000.0,
             young_modulus: 8.0e7,
             poisson_ratio: None,
         }),
-        time: TimeSpec {
-            courant: Some(courant),
-            dt: None,
-            end: 14.5e-3,
-            source: Default::default(),
-        },
-        initial: vec![],
-        left: Boundary::Velocity {
-            history: History::SmoothPulse {
+        courant(c, 14.5e-3),
+        (
+            moved(History::SmoothPulse {
                 amplitude: 1.0,
                 duration: 4.0e-3,
-            },
-        },
-        right: Boundary::Fixed {},
-        output: OutputSpec {
-            probes: vec![0.5],
-            snapshots: vec![4.5e-3, 14.5e-3],
-        },
-    }
+            }),
+            FaceCondition::Fixed,
+        ),
+        vec![],
+        (vec![0.5], vec![4.5e-3, 14.5e-3]),
+    )
 }
 
 /// The material of section 4.3: rho = 2400 kg/m^3, E = 36000 MPa, yield stress
@@ -164,44 +201,31 @@ pub fn section_4_3_material() -> ViscoplasticDamage {
 /// Section 4.3 exactly as the paper states it, with `NOTES.md` points 1-4: a 2 m
 /// bar hit at x = 0 by v = 1 m/s for t <= 0.5 ms, fixed at x = L; dx = 0.01 m
 /// (201 real particles), C = 1, h/dx = 0.6 (the paper does not state h), to 2 ms.
-pub fn damage_bar() -> Scenario {
-    Scenario {
-        name: Some("damage-bar".into()),
-        scheme: SchemeKind::Taylor,
-        bar: BarSpec {
-            length: 2.0,
-            particles: 201,
-        },
-        kernel: KernelSpec {
-            h_over_dx: 0.6,
-            interpolation: Interpolation::Shepard,
-        },
-        material: Material::ViscoplasticDamage(section_4_3_material()),
-        time: TimeSpec {
-            courant: Some(1.0),
-            dt: None,
-            end: 2.0e-3,
-            source: Default::default(),
-        },
-        initial: vec![],
-        left: Boundary::Velocity {
-            history: History::Pulse {
+pub fn damage_bar() -> Scenario<1> {
+    bar(
+        "damage-bar",
+        (2.0, 201, 0.6),
+        Material::ViscoplasticDamage(section_4_3_material()),
+        courant(1.0, 2.0e-3),
+        (
+            moved(History::Pulse {
                 amplitude: 1.0,
                 duration: 5.0e-4,
-            },
-        },
-        right: Boundary::Fixed {},
-        output: OutputSpec {
-            probes: vec![2.0, 1.9, 1.0],
-            snapshots: vec![
+            }),
+            FaceCondition::Fixed,
+        ),
+        vec![],
+        (
+            vec![2.0, 1.9, 1.0],
+            vec![
                 5.0e-4, 5.5e-4, 6.0e-4, 7.0e-4, 8.0e-4, 1.016e-3, 1.5e-3, 2.0e-3,
             ],
-        },
-    }
+        ),
+    )
 }
 
 /// The section 4.3 bar without damage: case (b) of Fig. 8.
-pub fn damage_bar_viscoplastic() -> Scenario {
+pub fn damage_bar_viscoplastic() -> Scenario<1> {
     let m = section_4_3_material().viscoplastic;
     Scenario {
         name: Some("damage-bar-viscoplastic".into()),
@@ -211,7 +235,7 @@ pub fn damage_bar_viscoplastic() -> Scenario {
 }
 
 /// The section 4.3 bar, elastic: case (a) of Fig. 8.
-pub fn damage_bar_elastic() -> Scenario {
+pub fn damage_bar_elastic() -> Scenario<1> {
     let m = section_4_3_material().viscoplastic;
     Scenario {
         name: Some("damage-bar-elastic".into()),
@@ -227,40 +251,29 @@ pub fn damage_bar_elastic() -> Scenario {
 /// 10 MPa. For convergence and energy studies: h/dx = 1.0 and
 /// dt = 2.5e-4 s / (N - 1) (C = 0.484 for every N), so that the snapshots at 0.6,
 /// 0.9 and 1.2 ms fall on step times at every resolution; to 1.2 ms.
-pub fn ramped_viscoplastic_bar(particles: usize) -> Scenario {
+pub fn ramped_viscoplastic_bar(particles: usize) -> Scenario<1> {
     let mut m = section_4_3_material().viscoplastic;
     m.hardening_modulus = 0.0;
-    Scenario {
-        name: Some("ramped-viscoplastic-bar".into()),
-        scheme: SchemeKind::Taylor,
-        bar: BarSpec {
-            length: 2.0,
-            particles,
-        },
-        kernel: KernelSpec {
-            h_over_dx: 1.0,
-            interpolation: Interpolation::Shepard,
-        },
-        material: Material::Viscoplastic(m),
-        time: TimeSpec {
+    bar(
+        "ramped-viscoplastic-bar",
+        (2.0, particles, 1.0),
+        Material::Viscoplastic(m),
+        TimeSpec {
             courant: None,
             dt: Some(2.5e-4 / (particles - 1) as f64),
             end: 1.2e-3,
             source: Default::default(),
         },
-        initial: vec![],
-        left: Boundary::Velocity {
-            history: History::Table {
+        (
+            moved(History::Table {
                 times: vec![0.0, 1.0e-4, 4.0e-4, 5.0e-4],
                 values: vec![0.0, 1.5, 1.5, 0.0],
-            },
-        },
-        right: Boundary::Fixed {},
-        output: OutputSpec {
-            probes: vec![2.0],
-            snapshots: vec![6.0e-4, 9.0e-4, 1.2e-3],
-        },
-    }
+            }),
+            FaceCondition::Fixed,
+        ),
+        vec![],
+        (vec![2.0], vec![6.0e-4, 9.0e-4, 1.2e-3]),
+    )
 }
 
 /// The plane P wave of `../shared/design/2d.md`, case 1: a 1 m by 0.1 m body
@@ -268,96 +281,70 @@ pub fn ramped_viscoplastic_bar(particles: usize) -> Scenario {
 /// with rollers on its long sides, pushed at x = 0 by a 1 m/s velocity pulse
 /// of 1 ms and free at x = Lx; 101 by 11 real particles, C = 1, h/dx = 0.6.
 /// Row by row it is the bar of [`plane_p_wave_bar`].
-pub fn plane_p_wave() -> crate::scenario::PlaneScenario {
-    use crate::boundary::{Edge, EdgeBoundary, EdgeCondition};
-    use crate::scenario::{BodySpec, PlaneOutputSpec, PlaneScenario};
-    let roller = |edge| EdgeBoundary {
-        edge,
-        segment: None,
-        condition: EdgeCondition::Roller {},
-    };
-    PlaneScenario {
+pub fn plane_p_wave() -> Scenario<2> {
+    Scenario {
         name: Some("plane-p-wave".into()),
         scheme: SchemeKind::Taylor,
-        body: BodySpec {
-            size: [1.0, 0.1],
-            particles: [101, 11],
-            remove: Vec::new(),
-        },
-        kernel: KernelSpec {
-            h_over_dx: 0.6,
-            interpolation: Interpolation::Shepard,
-        },
+        body: body([1.0, 0.1], [101, 11]),
+        kernel: kernel(0.6),
         material: Material::Elastic(Elastic {
             density: 2000.0,
             young_modulus: 8.0e7,
             poisson_ratio: Some(0.3),
         }),
         zone: Vec::new(),
-        time: TimeSpec {
-            courant: Some(1.0),
-            dt: None,
-            end: 6.0e-3,
-            source: Default::default(),
-        },
+        time: courant(1.0, 6.0e-3),
         initial: vec![],
         boundary: vec![
-            EdgeBoundary {
-                edge: Edge::Left,
-                segment: None,
-                condition: EdgeCondition::Velocity {
-                    vx: Some(History::Pulse {
-                        amplitude: 1.0,
-                        duration: 1.0e-3,
-                    }),
-                    vy: None,
+            pushed(
+                "left",
+                History::Pulse {
+                    amplitude: 1.0,
+                    duration: 1.0e-3,
                 },
-            },
-            roller(Edge::Bottom),
-            roller(Edge::Top),
+            ),
+            face("bottom", FaceCondition::Roller),
+            face("top", FaceCondition::Roller),
         ],
-        output: PlaneOutputSpec {
+        output: OutputSpec {
             probes: vec![[0.5, 0.05], [1.0, 0.0]],
             snapshots: vec![2.0e-3, 6.0e-3],
         },
+        spelling: Default::default(),
     }
 }
 
 /// The bar that [`plane_p_wave`] is row by row: its length, particles,
 /// kernel, time and loads, with E replaced by the P-wave modulus
 /// λ + 2μ = E (1 - ν) / ((1 + ν)(1 - 2ν)).
-pub fn plane_p_wave_bar() -> Scenario {
+pub fn plane_p_wave_bar() -> Scenario<1> {
     let plane = plane_p_wave();
     let elastic = *plane.material.elastic();
     let nu = elastic.poisson();
     let modulus = elastic.young_modulus * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu));
-    Scenario {
-        name: Some("plane-p-wave-bar".into()),
-        scheme: SchemeKind::Taylor,
-        bar: BarSpec {
-            length: plane.body.size[0],
-            particles: plane.body.particles[0],
-        },
-        kernel: plane.kernel,
-        material: Material::Elastic(Elastic {
+    bar(
+        "plane-p-wave-bar",
+        (
+            plane.body.size[0],
+            plane.body.particles[0],
+            plane.kernel.h_over_dx,
+        ),
+        Material::Elastic(Elastic {
             density: elastic.density,
             young_modulus: modulus,
             poisson_ratio: None,
         }),
-        time: plane.time,
-        initial: vec![],
-        left: Boundary::Velocity {
-            history: History::Pulse {
+        plane.time,
+        (
+            moved(History::Pulse {
                 amplitude: 1.0,
                 duration: 1.0e-3,
-            },
-        },
-        right: Boundary::Free {},
-        output: OutputSpec {
-            probes: vec![0.5, 1.0],
-            snapshots: plane.output.snapshots,
-        },
-    }
+            }),
+            FaceCondition::Free,
+        ),
+        vec![],
+        (vec![0.5, 1.0], plane.output.snapshots),
+    )
 }
 
 /// The cantilever plate of `scenarios/cantilever.toml` (design case 5; Gray,
@@ -366,50 +353,30 @@ pub fn plane_p_wave_bar() -> Scenario {
 /// started in the first bending mode of a clamped-free beam (kL = 1.8751)
 /// with a tip velocity of 0.01 m/s. Thin-plate theory gives the period
 /// [`cantilever_thin_plate_period`].
-pub fn cantilever() -> crate::scenario::PlaneScenario {
-    use crate::boundary::{Edge, EdgeBoundary, EdgeCondition};
-    use crate::formula::{Formula, Value};
-    use crate::initial::InitialRegion;
-    use crate::scenario::{BodySpec, PlaneOutputSpec, PlaneScenario};
+pub fn cantilever() -> Scenario<2> {
     let mode = "0.005 * (cosh(9.37552 * x) - cos(9.37552 * x) \
                 - 0.734096 * (sinh(9.37552 * x) - sin(9.37552 * x)))";
-    PlaneScenario {
+    let mut swing = InitialRegion::zero(4);
+    swing.velocity[1] = Value::Formula(Formula::parse(mode).expect("the mode shape parses"));
+    Scenario {
         name: Some("cantilever".into()),
         scheme: SchemeKind::Taylor,
-        body: BodySpec {
-            size: [0.2, 0.02],
-            particles: [101, 11],
-            remove: Vec::new(),
-        },
-        kernel: KernelSpec {
-            h_over_dx: 0.6,
-            interpolation: Interpolation::Shepard,
-        },
+        body: body([0.2, 0.02], [101, 11]),
+        kernel: kernel(0.6),
         material: Material::Elastic(Elastic {
             density: 1000.0,
             young_modulus: 2.0e6,
             poisson_ratio: Some(0.3975),
         }),
         zone: Vec::new(),
-        time: TimeSpec {
-            courant: Some(0.9),
-            dt: None,
-            end: 0.3,
-            source: Default::default(),
-        },
-        initial: vec![InitialRegion {
-            vy: Value::Formula(Formula::parse(mode).expect("the mode shape parses")),
-            ..InitialRegion::default()
-        }],
-        boundary: vec![EdgeBoundary {
-            edge: Edge::Left,
-            segment: None,
-            condition: EdgeCondition::Fixed {},
-        }],
-        output: PlaneOutputSpec {
+        time: courant(0.9, 0.3),
+        initial: vec![swing],
+        boundary: vec![face("left", FaceCondition::Fixed)],
+        output: OutputSpec {
             probes: vec![[0.2, 0.01], [0.1, 0.01]],
             snapshots: vec![0.0635, 0.127],
         },
+        spelling: Default::default(),
     }
 }
 
@@ -428,63 +395,42 @@ pub fn cantilever_thin_plate_period() -> f64 {
 /// rollers hold it in uniaxial strain, every row the same 1D problem; the
 /// reflection at the fixed end doubles σxx and the end yields, damages and
 /// fails.
-pub fn damage_plate() -> crate::scenario::PlaneScenario {
-    use crate::boundary::{Edge, EdgeBoundary, EdgeCondition};
-    use crate::scenario::{BodySpec, PlaneOutputSpec, PlaneScenario};
+pub fn damage_plate() -> Scenario<2> {
     let mut material = section_4_3_material();
     material.viscoplastic.elastic.poisson_ratio = Some(0.2);
-    let edge = |edge, condition| EdgeBoundary {
-        edge,
-        segment: None,
-        condition,
-    };
-    PlaneScenario {
+    Scenario {
         name: Some("damage-plate".into()),
         scheme: SchemeKind::Taylor,
-        body: BodySpec {
-            size: [2.0, 0.2],
-            particles: [201, 21],
-            remove: Vec::new(),
-        },
-        kernel: KernelSpec {
-            h_over_dx: 0.6,
-            interpolation: Interpolation::Shepard,
-        },
+        body: body([2.0, 0.2], [201, 21]),
+        kernel: kernel(0.6),
         material: Material::ViscoplasticDamage(material),
         zone: Vec::new(),
-        time: TimeSpec {
-            courant: Some(1.0),
-            dt: None,
-            end: 2.0e-3,
-            source: Default::default(),
-        },
+        time: courant(1.0, 2.0e-3),
         initial: vec![],
         boundary: vec![
-            edge(
-                Edge::Left,
-                EdgeCondition::Velocity {
-                    vx: Some(History::Pulse {
-                        amplitude: 1.0,
-                        duration: 5.0e-4,
-                    }),
-                    vy: None,
+            pushed(
+                "left",
+                History::Pulse {
+                    amplitude: 1.0,
+                    duration: 5.0e-4,
                 },
             ),
-            edge(Edge::Right, EdgeCondition::Fixed {}),
-            edge(Edge::Bottom, EdgeCondition::Roller {}),
-            edge(Edge::Top, EdgeCondition::Roller {}),
+            face("right", FaceCondition::Fixed),
+            face("bottom", FaceCondition::Roller),
+            face("top", FaceCondition::Roller),
         ],
-        output: PlaneOutputSpec {
+        output: OutputSpec {
             probes: vec![[2.0, 0.1], [1.9, 0.1], [1.0, 0.1]],
             snapshots: vec![5.0e-4, 6.0e-4, 8.0e-4, 1.0e-3, 1.5e-3, 2.0e-3],
         },
+        spelling: Default::default(),
     }
 }
 
 /// The plane-strain square of `tsph bench`'s plane rows: the load and edges of
 /// [`plane_p_wave`] on a 1 m square of `side` by `side` particles, C = 0.9,
 /// h/dx = 0.6, no outputs.
-pub fn plane_square(side: usize) -> crate::scenario::PlaneScenario {
+pub fn plane_square(side: usize) -> Scenario<2> {
     let mut s = plane_p_wave();
     s.body.size = [1.0, 1.0];
     s.body.particles = [side, side];
@@ -517,22 +463,16 @@ pub fn resting_plate_material() -> Material {
 /// -15 MPa everywhere from t = 0, past the yield stress, and its right edge
 /// on rollers (free, its σxx = 0 would not flow): the model runs at every
 /// point, which flows and damages from the first step.
-pub fn flowing_plane_square(side: usize) -> crate::scenario::PlaneScenario {
-    use crate::boundary::{Edge, EdgeBoundary, EdgeCondition};
+pub fn flowing_plane_square(side: usize) -> Scenario<2> {
     let mut s = plane_square(side);
     s.material = damage_plate().material;
     if let Material::ViscoplasticDamage(m) = &mut s.material {
         m.damage_threshold = 0.0;
     }
-    s.initial = vec![crate::initial::InitialRegion {
-        sxx: crate::formula::Value::Number(-1.5e7),
-        ..Default::default()
-    }];
-    s.boundary.push(EdgeBoundary {
-        edge: Edge::Right,
-        segment: None,
-        condition: EdgeCondition::Roller {},
-    });
+    let mut stressed = InitialRegion::zero(4);
+    stressed.stress[0] = Value::Number(-1.5e7);
+    s.initial = vec![stressed];
+    s.boundary.push(face("right", FaceCondition::Roller));
     s
 }
 
@@ -543,28 +483,12 @@ pub fn flowing_plane_square(side: usize) -> crate::scenario::PlaneScenario {
 /// free sides, a 10 mm by 10 mm weak zone with f0 = 9 MPa at mid-height of
 /// the left side; `nx` by 2 nx - 1 particles (41 ships: dx = 2.5 mm),
 /// h/dx = 0.6, C = 0.9, to 3 ms.
-pub fn compression_band(nx: usize) -> crate::scenario::PlaneScenario {
-    use crate::boundary::{Edge, EdgeBoundary, EdgeCondition};
-    use crate::initial::Rectangle;
-    use crate::material::{Perzyna, ZoneSpec};
-    use crate::scenario::{BodySpec, PlaneOutputSpec, PlaneScenario};
-    let edge = |edge, condition| EdgeBoundary {
-        edge,
-        segment: None,
-        condition,
-    };
-    PlaneScenario {
+pub fn compression_band(nx: usize) -> Scenario<2> {
+    Scenario {
         name: Some("compression-band".into()),
         scheme: SchemeKind::Taylor,
-        body: BodySpec {
-            size: [0.1, 0.2],
-            particles: [nx, 2 * nx - 1],
-            remove: Vec::new(),
-        },
-        kernel: KernelSpec {
-            h_over_dx: 0.6,
-            interpolation: Interpolation::Shepard,
-        },
+        body: body([0.1, 0.2], [nx, 2 * nx - 1]),
+        kernel: kernel(0.6),
         material: Material::Viscoplastic(Perzyna {
             elastic: Elastic {
                 density: 2400.0,
@@ -578,37 +502,32 @@ pub fn compression_band(nx: usize) -> crate::scenario::PlaneScenario {
             residual_yield_stress: 2.0e6,
         }),
         zone: vec![ZoneSpec {
-            rectangle: Some(Rectangle {
-                x: [0.0, 0.01],
-                y: [0.095, 0.105],
-            }),
-            yield_stress: Some(9.0e6),
-            ..Default::default()
+            shape: Shape::Box([[0.0, 0.01], [0.095, 0.105]]),
+            values: ZoneValues {
+                yield_stress: Some(9.0e6),
+                ..Default::default()
+            },
         }],
-        time: TimeSpec {
-            courant: Some(0.9),
-            dt: None,
-            end: 3.0e-3,
-            source: Default::default(),
-        },
+        time: courant(0.9, 3.0e-3),
         initial: vec![],
         boundary: vec![
-            edge(Edge::Bottom, EdgeCondition::Roller {}),
-            edge(
-                Edge::Top,
-                EdgeCondition::Velocity {
-                    vx: None,
-                    vy: Some(History::Table {
+            face("bottom", FaceCondition::Roller),
+            face(
+                "top",
+                FaceCondition::Velocity([
+                    None,
+                    Some(History::Table {
                         times: vec![0.0, 1.0e-4, 1.0],
                         values: vec![0.0, -0.5, -0.5],
                     }),
-                },
+                ]),
             ),
         ],
-        output: PlaneOutputSpec {
+        output: OutputSpec {
             probes: vec![[0.05, 0.2], [0.005, 0.1], [0.05, 0.1]],
             snapshots: vec![1.0e-3, 2.0e-3, 3.0e-3],
         },
+        spelling: Default::default(),
     }
 }
 
@@ -618,7 +537,7 @@ pub fn compression_band(nx: usize) -> crate::scenario::PlaneScenario {
 /// at most 1/100 of dt and `auto` integrates every flowing point by backward
 /// Euler (the overstress (q - f0)/f0 of steady flow at the specimen's rates is
 /// then below 1e-3).
-pub fn compression_band_rate_independent(nx: usize) -> crate::scenario::PlaneScenario {
+pub fn compression_band_rate_independent(nx: usize) -> Scenario<2> {
     let mut scenario = compression_band(nx);
     scenario.name = Some("compression-band-rate-independent".into());
     if let Material::Viscoplastic(m) = &mut scenario.material {

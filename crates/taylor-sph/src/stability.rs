@@ -23,10 +23,12 @@
 
 use crate::balance::Balance;
 use crate::dimension::{Components, Dim, Dimension};
+use crate::geometry::Lattice;
 use crate::kernel::CubicBSpline;
 use crate::operators::{Interpolation, Stencils};
 use crate::particles::Body;
 use nalgebra::{Complex, DMatrix};
+use std::collections::BTreeSet;
 
 type C64 = Complex<f64>;
 
@@ -182,96 +184,97 @@ fn stencils(
         .expect("interior stencils")
 }
 
-/// The largest amplification factor max_θ |eig G(θ)| of Taylor-SPH on the
-/// interior of a uniform bar, for `h_over_dx` and Courant number `courant`.
-pub fn taylor_amplification(h_over_dx: f64, courant: f64) -> f64 {
-    let bar = interior_bar();
-    let rv = stencils(&bar.virtual_, &bar.real, h_over_dx * bar.spacing);
-    let vr = stencils(&bar.real, &bar.virtual_, h_over_dx * bar.spacing);
-    let balance = unit_balance::<1>();
-    let (k, i) = (32usize, 32usize);
-    let mut worst: f64 = 0.0;
-    for m in 0..=MODES {
-        let theta = std::f64::consts::PI * m as f64 / MODES as f64;
-        // Real j -> virtual k = k + 1/2: offset j - k - 1/2; the virtual mode is
-        // taken at the virtual positions, so the offset is j - k relative to the
-        // mode's phase at k (both sets share exp(i k theta) up to a constant).
-        let (w, g) = symbols(&rv, k, |j| j as f64 - k as f64, theta);
-        let (_, gp) = symbols(&vr, i, |j| j as f64 - i as f64, theta);
-        for e in eigenvalues(&taylor_step(&balance, (w, [g], [gp]), courant)) {
-            worst = worst.max(e.norm());
-        }
-    }
-    worst
-}
-
-/// The Fourier symbols (value, gradient along x and y) of the stencil of
+/// The Fourier symbols (value, gradient along each axis) of the stencil of
 /// target `i` of a lattice of unit spacing, for the mode exp(i θ·x): the
 /// phase of each neighbour is taken at its offset from the target.
-fn symbols_2d(
-    st: &Stencils<2>,
-    (targets, sources): (&[[f64; 2]], &[[f64; 2]]),
+fn lattice_symbols<const D: usize>(
+    st: &Stencils<D>,
+    (targets, sources): (&[[f64; D]], &[[f64; D]]),
     i: usize,
-    theta: [f64; 2],
-) -> (C64, [C64; 2]) {
+    theta: [f64; D],
+) -> (C64, [C64; D]) {
     let mut w = C64::new(0.0, 0.0);
-    let mut g = [C64::new(0.0, 0.0); 2];
+    let mut g = [C64::new(0.0, 0.0); D];
     let x = targets[i];
     let (stencil, self_weight) = st.stencil(i);
     for (j, wv, gv) in stencil {
         let y = sources[j];
-        let phase = C64::from_polar(1.0, theta[0] * (y[0] - x[0]) + theta[1] * (y[1] - x[1]));
+        let phase = C64::from_polar(1.0, (0..D).map(|a| theta[a] * (y[a] - x[a])).sum());
         w += phase * wv;
-        for b in 0..2 {
+        for b in 0..D {
             g[b] += phase * gv[b];
         }
     }
     // The self term of the gradient takes the interpolated value.
-    for b in 0..2 {
+    for b in 0..D {
         g[b] += w * self_weight[b];
     }
     (w, g)
 }
 
-/// The modes per half axis of the plane analysis: θ_x in [0, π] and θ_y in
-/// [-π, π] on a grid of spacing π / `PLANE_MODES` (G(-θ) is the conjugate of
-/// G(θ), with the same moduli).
-const PLANE_MODES: usize = 24;
+/// The modes per half axis of the analysis in D dimensions: θ_x in [0, π]
+/// and the others in [-π, π] on a grid of spacing π / this (G(-θ) is the
+/// conjugate of G(θ), with the same moduli).
+fn modes(d: usize) -> usize {
+    match d {
+        1 => MODES,
+        2 => 24,
+        _ => 8,
+    }
+}
 
 /// The largest amplification factor max_θ |eig G(θ)| of Taylor-SPH on the
-/// interior of a uniform square lattice in plane strain (dx = dy = 1, ρ = 1,
-/// λ + 2μ = 1, so c_p = 1 and dt = C), at Poisson's ratio `nu`, for
-/// `h_over_dx` and Courant number `courant`: the 1D analysis with the 6 x 6
-/// matrix of (vx, vy, σxx, σyy, σxy, σzz) and the 2D symbols of the stencils.
-pub fn plane_taylor_amplification(h_over_dx: f64, courant: f64, nu: f64) -> f64 {
-    // Wide enough that the stencils of the middle reach no edge up to
-    // h/dx = 3 (support 2h = 6).
-    let body = Body::rectangle([16.0, 16.0], [17, 17]);
+/// interior of a uniform lattice of D dimensions (unit spacings, ρ = 1 and a
+/// P-wave modulus of 1, so c_p = 1 and dt = C) at Poisson's ratio `nu` (not
+/// read in 1D), for `h_over_dx` and Courant number `courant`: the matrix of
+/// the D velocity and the stress components with the D-dimensional symbols
+/// of the stencils.
+pub fn taylor_amplification<const D: usize>(h_over_dx: f64, courant: f64, nu: f64) -> f64
+where
+    Dim<D>: Dimension<D>,
+{
+    // Wide enough that the stencils of the middle reach no face up to
+    // h/dx = 3 in 2D and 3D (support 2h = 6), h/dx = 10 in 1D.
+    let side = if D == 1 { 64.0 } else { 16.0 };
+    let body = Body::<D>::block([side; D], [side as usize + 1; D]);
     let h = h_over_dx * body.spacing;
-    let build = |targets: &crate::particles::ParticleSet<2>, sources| {
+    let build = |targets: &crate::particles::ParticleSet<D>, sources| {
         Stencils::build(targets, sources, CubicBSpline, h, Interpolation::Shepard)
             .expect("interior stencils")
     };
     let (real, virtual_) = (&body.real.positions, &body.virtual_.positions);
     let rv = build(&body.virtual_, &body.real);
     let vr = build(&body.real, &body.virtual_);
+    let middle = 0.5 * side;
     let (k, i) = (
-        body.virtual_.nearest([8.5, 8.5]),
-        body.real.nearest([8.0, 8.0]),
+        body.virtual_.nearest([middle + 0.5; D]),
+        body.real.nearest([middle; D]),
     );
-    let young = (1.0 + nu) * (1.0 - 2.0 * nu) / (1.0 - nu);
-    let balance = Balance::new(1.0, Dim::<2>::stiffness(young, nu));
-    let mut worst: f64 = 0.0;
+    let unit = Dim::<D>::p_wave_modulus(&Dim::<D>::stiffness(1.0, nu));
+    let balance = Balance::new(1.0, Dim::<D>::stiffness(1.0 / unit, nu));
+    let n = modes(D) as isize;
     let pi = std::f64::consts::PI;
-    let n = PLANE_MODES as isize;
-    for mx in 0..=n {
-        for my in -n..=n {
-            let theta = [pi * mx as f64 / n as f64, pi * my as f64 / n as f64];
-            let (w, g) = symbols_2d(&rv, (virtual_, real), k, theta);
-            let (_, gp) = symbols_2d(&vr, (real, virtual_), i, theta);
-            for e in eigenvalues(&taylor_step(&balance, (w, g, gp), courant)) {
-                worst = worst.max(e.norm());
-            }
+    let per_axis: Vec<isize> = (-n..=n).collect();
+    let count = (n as usize + 1) * per_axis.len().pow(D as u32 - 1);
+    let mut worst: f64 = 0.0;
+    for m in 0..count {
+        let mut rest = m;
+        let theta: [f64; D] = std::array::from_fn(|a| {
+            let index = if a == 0 {
+                let first = (rest % (n as usize + 1)) as isize;
+                rest /= n as usize + 1;
+                first
+            } else {
+                let other = per_axis[rest % per_axis.len()];
+                rest /= per_axis.len();
+                other
+            };
+            pi * index as f64 / n as f64
+        });
+        let (w, g) = lattice_symbols(&rv, (virtual_, real), k, theta);
+        let (_, gp) = lattice_symbols(&vr, (real, virtual_), i, theta);
+        for e in eigenvalues(&taylor_step(&balance, (w, g, gp), courant)) {
+            worst = worst.max(e.norm());
         }
     }
     worst
@@ -430,6 +433,50 @@ impl SlowGrowth {
     }
 }
 
+/// The largest h/dx whose stencils on a square lattice are the nearest
+/// neighbours (a virtual particle reads its 2^D corners; docs/plane-strain.md).
+const NEAREST_NEIGHBOURS: f64 = 0.8;
+
+/// What the boundaries of a body say of its time step.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Cautions {
+    /// A boundary mode that grows at every Courant number, if the body has one.
+    pub slow_growth: Option<SlowGrowth>,
+    /// The first free corner, if any: a real particle with one cell of the
+    /// 2^D around it (a convex corner of the box or of a hole's staircase)
+    /// where no velocity component is prescribed; it lowers the limit to
+    /// [`free_corner_limit`].
+    pub free_corner: Option<usize>,
+}
+
+/// The cautions of a body of D >= 2 dimensions on `lattice` with the velocity
+/// prescribed at `moved`, `cut` by cut-outs, read by stencils of `h_over_dx`
+/// (none for a bar, whose ends are exact at C = 1 and carry no slow mode).
+/// Slow growth: a cut-out, or a boundary particle with no velocity prescribed
+/// read by stencils wider than the nearest neighbours.
+pub fn boundary_cautions<const D: usize>(
+    lattice: &Lattice<D>,
+    moved: &BTreeSet<usize>,
+    cut: bool,
+    h_over_dx: f64,
+) -> Cautions {
+    if D < 2 {
+        return Cautions::default();
+    }
+    let free = |i: &usize| !moved.contains(i);
+    let free_edge = (0..lattice.around.len()).any(|i| lattice.on_boundary(i) && free(&i));
+    let slow_growth = if cut {
+        Some(SlowGrowth::Cutout)
+    } else {
+        (free_edge && h_over_dx > NEAREST_NEIGHBOURS)
+            .then_some(SlowGrowth::FreeEdgeWithWideStencils)
+    };
+    Cautions {
+        slow_growth,
+        free_corner: lattice.corners().find(free),
+    }
+}
+
 /// The largest Courant number for which `amplification(C) <= 1 + 1e-12`, by
 /// bisection on [0, `upper`]; `upper` itself if stable there.
 pub fn stability_limit(amplification: impl Fn(f64) -> f64, upper: f64) -> f64 {
@@ -477,27 +524,26 @@ mod tests {
 
     #[test]
     fn nearest_neighbour_taylor_sph_is_lax_wendroff_stable_up_to_courant_one() {
-        assert!((taylor_amplification(0.6, 1.0) - 1.0).abs() < 1e-12);
-        assert!(taylor_amplification(0.6, 0.5) <= 1.0 + 1e-12);
-        assert!(taylor_amplification(0.6, 1.05) > 1.0);
-        let limit = stability_limit(|c| taylor_amplification(0.6, c), 4.0);
+        assert!((taylor_amplification::<1>(0.6, 1.0, 0.0) - 1.0).abs() < 1e-12);
+        assert!(taylor_amplification::<1>(0.6, 0.5, 0.0) <= 1.0 + 1e-12);
+        assert!(taylor_amplification::<1>(0.6, 1.05, 0.0) > 1.0);
+        let limit = stability_limit(|c| taylor_amplification::<1>(0.6, c, 0.0), 4.0);
         assert!((limit - 1.0).abs() < 1e-6, "{limit}");
     }
 
     #[test]
     fn the_plane_interior_limit_is_one_with_nearest_neighbours_and_grows_with_wider_stencils() {
-        let limit =
-            |h: f64, nu: f64| stability_limit(|c| plane_taylor_amplification(h, c, nu), 4.0);
+        let limit = |h: f64, nu: f64| stability_limit(|c| taylor_amplification::<2>(h, c, nu), 4.0);
         // Nearest neighbours: two-step Lax-Wendroff on the staggered lattice,
         // c_p dt <= dx (design page), whatever the Poisson ratio.
         for nu in [0.0, 0.45] {
             assert!((limit(0.6, nu) - 1.0).abs() < 1e-6, "{nu}");
-            assert!(plane_taylor_amplification(0.6, 1.02, nu) > 1.0 + 1e-6);
+            assert!(taylor_amplification::<2>(0.6, 1.02, nu) > 1.0 + 1e-6);
         }
         // Wider: above 1 and below the bar's limit at the same h/dx (1.727).
         let wide = limit(1.5, 0.3);
         assert!((wide - 1.6886).abs() < 1e-3, "{wide}");
-        assert!(wide < stability_limit(|c| taylor_amplification(1.5, c), 4.0));
+        assert!(wide < stability_limit(|c| taylor_amplification::<1>(1.5, c, 0.0), 4.0));
     }
 
     #[test]
@@ -548,7 +594,7 @@ mod limits {
                 .iter()
                 .map(|&nu| {
                     let t = std::time::Instant::now();
-                    let l = stability_limit(|c| plane_taylor_amplification(h, c, nu), 4.0);
+                    let l = stability_limit(|c| taylor_amplification::<2>(h, c, nu), 4.0);
                     format!("nu {nu}: {l:.4} ({:.2} s)", t.elapsed().as_secs_f64())
                 })
                 .collect();
@@ -562,7 +608,7 @@ mod limits {
         for h in [0.6, 0.75, 0.8, 1.0, 1.5, 2.0, 2.5] {
             println!(
                 "h/dx {h}: taylor {:.4}, rk4 {:.4}",
-                stability_limit(|c| taylor_amplification(h, c), 6.0),
+                stability_limit(|c| taylor_amplification::<1>(h, c, 0.0), 6.0),
                 stability_limit(|c| collocated_amplification(h, c, 4), 6.0)
             );
         }

@@ -3,20 +3,51 @@
 //! the elastic and the damage bar over a range of sizes, smoothing lengths and
 //! thread counts, with the resident memory per real particle.
 
-use crate::cli::{BadInput, BenchArgs};
-use crate::plot::{Figure, Panel, Series, Stroke};
+use crate::args::at_least;
+use crate::figures::plot::{Figure, Panel, Series, Stroke};
+use clap::Args;
 use rayon::prelude::*;
 use serde::Serialize;
+use std::path::PathBuf;
 use std::time::{Duration, Instant};
 use taylor_sph::dimension::{Dim, Dimension};
-use taylor_sph::initial::Interval;
 use taylor_sph::material::Material;
 use taylor_sph::parallel::with_workers_awake_if;
 use taylor_sph::problems::{
-    damage_bar, flowing_plane_square, plane_square, resting_plate_material, smooth_pulse_bar,
+    damage_bar, flowing_plane_square, interval, plane_square, resting_plate_material,
+    smooth_pulse_bar,
 };
-use taylor_sph::scenario::PlaneScenario;
 use taylor_sph::{Scenario, Simulation};
+use taylor_sph_io::BadInput;
+
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// The largest bar measured (real particles; at least 1000, the smallest bar).
+    #[arg(long, default_value_t = 10_000_000, value_parser = at_least(1000))]
+    pub max_particles: usize,
+    /// Steps per timed repetition (default: about 3e7 particle-steps, at least 5).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub steps: Option<u64>,
+    /// Timed repetitions per bar; the median is reported (section 4.3 and the
+    /// triad take five times as many).
+    #[arg(long, default_value_t = 3, value_parser = at_least(1))]
+    pub repeat: usize,
+    /// Elements per array of the triad (three arrays of doubles).
+    #[arg(long, default_value_t = 1 << 25, value_parser = at_least(1))]
+    pub triad_elements: usize,
+    /// Also draw the time per particle-step against N into this directory
+    /// (bench_scaling.svg and .png).
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    /// Print the measurements as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Measure only these rows (repeatable; default all): the elastic, damage
+    /// and flowing bars, and the elastic, damaging (at rest) and flowing
+    /// plane-strain bodies.
+    #[arg(long = "case", value_parser = ["elastic", "damage", "flowing", "plane", "plane-damage", "plane-flowing"])]
+    pub cases: Vec<String>,
+}
 
 /// The least time of a bar's warm-up steps before its timed repetitions.
 const WARM_UP: Duration = Duration::from_millis(500);
@@ -139,7 +170,7 @@ fn section_4_3(repeat: usize) -> anyhow::Result<Section43> {
             run.push(start.elapsed().as_secs_f64());
         }
         Ok(Section43 {
-            particles: s.bar.particles,
+            particles: s.body.particles[0],
             steps,
             solver_seconds: median(solver),
             run_seconds: median(run),
@@ -153,7 +184,7 @@ fn section_4_3(repeat: usize) -> anyhow::Result<Section43> {
 /// everywhere, past the yield stress of 10 MPa: the model at every point).
 const CASES: [&str; 3] = ["elastic", "damage", "flowing"];
 
-fn scenario(case: &str, particles: usize, h_over_dx: f64) -> Scenario {
+fn scenario(case: &str, particles: usize, h_over_dx: f64) -> Scenario<1> {
     let mut s = if case == "elastic" {
         smooth_pulse_bar(particles, h_over_dx, 1.0)
     } else {
@@ -163,14 +194,9 @@ fn scenario(case: &str, particles: usize, h_over_dx: f64) -> Scenario {
         if let Material::ViscoplasticDamage(m) = &mut s.material {
             m.damage_threshold = 0.0;
         }
-        s.initial = vec![Interval {
-            from: 0.0,
-            to: s.bar.length,
-            velocity: 0.0,
-            stress: -1.5e7,
-        }];
+        s.initial = vec![interval(0.0, s.body.size[0], 0.0, -1.5e7)];
     }
-    s.bar.particles = particles;
+    s.body.particles = [particles];
     s.kernel.h_over_dx = h_over_dx;
     s.output = Default::default();
     s
@@ -188,7 +214,7 @@ fn scenario(case: &str, particles: usize, h_over_dx: f64) -> Scenario {
 /// every point (`problems::flowing_plane_square`).
 const PLANE_CASES: [&str; 3] = ["plane", "plane-damage", "plane-flowing"];
 
-fn plane_scenario(case: &str, particles: usize) -> PlaneScenario {
+fn plane_scenario(case: &str, particles: usize) -> Scenario<2> {
     let side = ((particles as f64).sqrt().round() as usize).max(2);
     match case {
         "plane" => plane_square(side),
@@ -344,7 +370,7 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
     }
     // The largest bar must fit in memory, before anything is measured.
     if let Some(&largest) = sizes.last() {
-        crate::runner::checks(Default::default(), 1)
+        taylor_sph_io::runner::checks(Default::default(), 1)
             .plan(&scenario("damage", largest, 1.0))
             .map_err(|e| BadInput::new(format!("--max-particles {}: {e}", args.max_particles)))?;
     }

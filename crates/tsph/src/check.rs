@@ -1,14 +1,24 @@
 //! `tsph check`: what a run would be, without running it.
 
-use crate::cli::CheckArgs;
-use crate::scenario_file::ScenarioFile;
+use crate::args::ScenarioArgs;
+use clap::Args;
 use taylor_sph::boundary::Field;
 use taylor_sph::dimension::{Dim, Dimension};
-use taylor_sph::material::{Material, Model};
+use taylor_sph::geometry::AXES;
+use taylor_sph::material::{Material, Model, SourceIntegration};
 use taylor_sph::operators::Interpolation;
 use taylor_sph::scenario::TimeSpec;
-use taylor_sph::scheme::{SchemeKind, SourceIntegration};
-use taylor_sph::stability::{plane_taylor_amplification, stability_limit};
+use taylor_sph::scheme::SchemeKind;
+use taylor_sph::stability::{stability_limit, taylor_amplification};
+use taylor_sph::{with_dimension, Scenario, Simulation};
+use taylor_sph_io::runner::{checks, stability};
+use taylor_sph_io::scenario_file::ScenarioFile;
+
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+}
 
 /// The model's name as `tsph check` prints it.
 fn model_name(m: &Material) -> &'static str {
@@ -73,45 +83,42 @@ fn say_relaxation(
 }
 
 pub fn check(args: CheckArgs) -> anyhow::Result<()> {
-    if crate::scenario_file::is_plane(&args.scenario.scenario) {
-        return check_plane(args);
-    }
-    let (file, sim) = ScenarioFile::load(&args.scenario)?;
-    let s = &file.scenario;
+    let a = &args.scenario;
+    let file = ScenarioFile::read(&a.scenario)?.with_overrides(&a.overrides)?;
+    let checks = checks(stability(a.allow_unstable), 1);
+    with_dimension!(&file.scenario, s => {
+        let sim = Simulation::build(s, &checks).map_err(|e| file.place(&e))?;
+        say_plan(&file.path, s, &sim)
+    })
+}
+
+/// The lines of `tsph check` for the scenario `s` at `path` and its
+/// simulation `sim`.
+fn say_plan<const D: usize>(path: &str, s: &Scenario<D>, sim: &Simulation<D>) -> anyhow::Result<()>
+where
+    Dim<D>: Dimension<D>,
+{
     let plan = sim.plan();
-    let m = &s.material;
-    let (model, z) = (model_name(m), m.impedance());
-    let stencils = sim.scheme().stencils();
-    let interpolation = match s.kernel.interpolation {
-        Interpolation::Shepard => "Shepard (eq. 27)",
-        Interpolation::Linear => "linear",
-    };
-    let h = s.kernel.h_over_dx;
-    let probes = s.output.probes.len();
-    let need = s.memory_needed(plan);
-    let record_bytes = (need.probes + need.snapshots) as usize;
     let label = s
         .name
         .as_deref()
         .map(|n| format!(" ({n})"))
         .unwrap_or_default();
-    say!("scenario   {}{label}", file.path);
+    say!("scenario   {path}{label}");
+    say_material(s, plan)?;
+    say_body(s, sim)?;
+    let h = s.kernel.h_over_dx;
+    let interpolation = match s.kernel.interpolation {
+        Interpolation::Shepard => "Shepard (eq. 27)",
+        Interpolation::Linear => "linear",
+    };
     say!(
-        "material   {model}: rho = {} kg/m^3, E = {:e} Pa, c = {:.4} m/s, Z = {:.4e} Pa s/m",
-        m.density(),
-        m.young_modulus(),
-        plan.wave_speed,
-        z
+        "kernel     cubic B-spline, h/dx = {h} (h = {:.6e} m, support 2h = {:.3} dx), {interpolation} interpolation",
+        h * plan.dx,
+        2.0 * h
     );
-    say!(
-        "bar        L = {} m, {} real + {} virtual particles, dx = {:.6e} m",
-        s.bar.length,
-        s.bar.particles,
-        s.bar.particles - 1,
-        plan.dx
-    );
-    say!("kernel     cubic B-spline, h/dx = {h} (h = {:.6e} m, support 2h = {:.3} dx), {interpolation} interpolation",
-        h * plan.dx, 2.0 * h);
+    say!("scheme     {}", s.scheme.name());
+    let stencils = sim.scheme().stencils();
     let counts: Vec<String> = stencils
         .iter()
         .map(|(name, st)| {
@@ -122,8 +129,9 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
             )
         })
         .collect();
-    say!("scheme     {}", s.scheme.name());
     say!("stencils   {}", counts.join("; "));
+    say_zones(s, sim)?;
+    say_regions(sim)?;
     say!(
         "time       dt = {:.6e} s, C = {:.4}, {} steps to t = {:.6e} s",
         plan.dt,
@@ -132,6 +140,8 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
         plan.t_end
     );
     say_relaxation(plan, &s.time, s.scheme)?;
+    let need = s.memory_needed(plan);
+    let record_bytes = (need.probes + need.snapshots) as usize;
     say!(
         "memory     about {} (solver {}, records {})",
         bytes(sim.solver_bytes() + record_bytes),
@@ -139,99 +149,130 @@ pub fn check(args: CheckArgs) -> anyhow::Result<()> {
         bytes(record_bytes)
     );
     say!(
-        "output     {probes} probes at every step, {} snapshots",
+        "output     {} probes at every step, {} snapshots",
+        s.output.probes.len(),
         s.output.snapshots.len()
     );
-    let nearest = s.scheme == taylor_sph::scheme::SchemeKind::Taylor
-        && stencils.iter().all(|(_, st)| st.max_neighbours() <= 2);
-    let verdict = if plan.courant > 1.0 + 1e-12 {
-        "UNSTABLE: C > 1 diverges (paper, section 4.2); accepted only because of --allow-unstable"
-            .to_string()
-    } else if (plan.courant - 1.0).abs() < 1e-12 && nearest && matches!(m, Material::Elastic(_)) {
-        "stable: C = 1 with nearest-neighbour stencils, exact for the elastic bar (docs/theory.md 9.1)".to_string()
-    } else {
-        format!(
-            "stable: C = {:.4} <= 1 (Taylor-SPH diverges for C > 1, paper section 4.2)",
-            plan.courant
-        )
-    };
-    say!("stability  {verdict}");
+    say!("stability  {}", verdict(s, sim));
+    if let Some(growth) = plan.slow_growth {
+        say!(
+            "caution    {} (docs/plane-strain.md, Stability)",
+            growth.describe()
+        );
+    }
     Ok(())
 }
 
-/// `tsph check` of a body in plane strain.
-fn check_plane(args: CheckArgs) -> anyhow::Result<()> {
-    let (file, sim) = ScenarioFile::load_plane(&args.scenario)?;
-    let s = &file.scenario;
-    let plan = sim.plan();
-    let elastic = s.material.elastic();
-    let stiffness = elastic.stiffness::<2>();
-    let label = s
-        .name
-        .as_deref()
-        .map(|n| format!(" ({n})"))
-        .unwrap_or_default();
-    let ([nx, ny], [dx, dy]) = (s.body.particles, s.spacing());
-    say!("scenario   {}{label}", file.path);
-    say!(
-        "material   {}, plane strain: rho = {} kg/m^3, E = {:e} Pa, nu = {}, c_p = {:.4} m/s, c_s = {:.4} m/s",
-        model_name(&s.material),
-        elastic.density,
-        elastic.young_modulus,
-        elastic.poisson(),
-        plan.wave_speed,
-        (stiffness.mu / elastic.density).sqrt()
-    );
+/// The material line: the model, ρ, E (and ν), the wave speeds and the
+/// P-wave impedance.
+fn say_material<const D: usize>(s: &Scenario<D>, plan: &taylor_sph::Plan) -> anyhow::Result<()>
+where
+    Dim<D>: Dimension<D>,
+{
+    let m = &s.material;
+    let elastic = m.elastic();
+    let z = m.density() * plan.wave_speed;
+    if D == 1 {
+        say!(
+            "material   {}: rho = {} kg/m^3, E = {:e} Pa, c = {:.4} m/s, Z = {:.4e} Pa s/m",
+            model_name(m),
+            m.density(),
+            m.young_modulus(),
+            plan.wave_speed,
+            z
+        );
+    } else {
+        let mu = elastic.young_modulus / (2.0 * (1.0 + elastic.poisson()));
+        say!(
+            "material   {}, plane strain: rho = {} kg/m^3, E = {:e} Pa, nu = {}, c_p = {:.4} m/s, c_s = {:.4} m/s",
+            model_name(m),
+            elastic.density,
+            elastic.young_modulus,
+            elastic.poisson(),
+            plan.wave_speed,
+            (mu / elastic.density).sqrt()
+        );
+    }
+    Ok(())
+}
+
+/// The body line: its size, sites, cut-outs, particles and spacings.
+fn say_body<const D: usize>(s: &Scenario<D>, sim: &Simulation<D>) -> anyhow::Result<()>
+where
+    Dim<D>: Dimension<D>,
+{
+    let (real, virtuals) = (sim.body().real.len(), sim.body().virtual_.len());
+    let spacing = s.body.spacing();
+    if D == 1 {
+        say!(
+            "bar        L = {} m, {real} real + {virtuals} virtual particles, dx = {:.6e} m",
+            s.body.size[0],
+            spacing[0]
+        );
+        return Ok(());
+    }
     let removed = match s.body.remove.len() {
         0 => String::new(),
         1 => ", less 1 cut-out".to_string(),
         n => format!(", less {n} cut-outs"),
     };
-    say!(
-        "body       {} m x {} m, {nx} x {ny} sites{removed}: {} real + {} virtual particles, dx = {dx:.6e} m, dy = {dy:.6e} m",
-        s.body.size[0],
-        s.body.size[1],
-        sim.body().real.len(),
-        sim.body().virtual_.len()
+    let join = |parts: Vec<String>, by: &str| parts.join(by);
+    let size = join(
+        s.body.size.iter().map(|l| format!("{l} m")).collect(),
+        " x ",
     );
-    let h = s.kernel.h_over_dx;
-    say!(
-        "kernel     cubic B-spline, h = {h} min(dx, dy) = {:.6e} m",
-        h * plan.dx
+    let sites = join(
+        s.body.particles.iter().map(|n| n.to_string()).collect(),
+        " x ",
     );
-    let counts: Vec<String> = sim
-        .scheme()
-        .stencils()
-        .iter()
-        .map(|(name, st)| {
-            format!(
-                "{name}: {} to {} neighbours",
-                st.min_neighbours(),
-                st.max_neighbours()
-            )
-        })
-        .collect();
-    say!("stencils   {}", counts.join("; "));
-    if let Some(zones) = &sim.scheme().problem().zones {
-        for (k, zone) in s.zone.iter().enumerate() {
-            let of = |held: &[u8]| held.iter().filter(|&&z| usize::from(z) == k + 1).count();
-            say!(
-                "zone       zone[{k}]: {} real + {} virtual particles, {}",
-                of(&zones.real),
-                of(&zones.virtuals),
-                zone.keys()
-                    .map(|(key, v)| format!("{key} = {v:e}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            );
-        }
+    let spacings = join(
+        (0..D)
+            .map(|a| format!("d{} = {:.6e} m", AXES[a], spacing[a]))
+            .collect(),
+        ", ",
+    );
+    say!("body       {size}, {sites} sites{removed}: {real} real + {virtuals} virtual particles, {spacings}");
+    Ok(())
+}
+
+/// A line per zone of material: its particles and keys.
+fn say_zones<const D: usize>(s: &Scenario<D>, sim: &Simulation<D>) -> anyhow::Result<()>
+where
+    Dim<D>: Dimension<D>,
+{
+    let Some(zones) = &sim.scheme().problem().zones else {
+        return Ok(());
+    };
+    for (k, zone) in s.zone.iter().enumerate() {
+        let of = |held: &[u8]| held.iter().filter(|&&z| usize::from(z) == k + 1).count();
+        say!(
+            "zone       zone[{k}]: {} real + {} virtual particles, {}",
+            of(&zones.real),
+            of(&zones.virtuals),
+            zone.values
+                .keys()
+                .map(|(key, v)| format!("{key} = {v:e}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    Ok(())
+}
+
+/// A line per boundary region of a body with particles: what it prescribes.
+fn say_regions<const D: usize>(sim: &Simulation<D>) -> anyhow::Result<()>
+where
+    Dim<D>: Dimension<D>,
+{
+    if D == 1 {
+        return Ok(());
     }
     for region in sim.regions().iter().filter(|r| !r.particles.is_empty()) {
         let fields: Vec<String> = region
             .prescribed()
             .map(|p| match p.field {
-                Field::Velocity(d) => format!("v{}", ["x", "y"][d]),
-                Field::Stress(c) => <Dim<2> as Dimension<2>>::STRESS[c].to_string(),
+                Field::Velocity(d) => format!("v{}", AXES[d]),
+                Field::Stress(c) => Dim::<D>::STRESS[c].to_string(),
             })
             .collect();
         say!(
@@ -241,56 +282,56 @@ fn check_plane(args: CheckArgs) -> anyhow::Result<()> {
             fields.join(", ")
         );
     }
-    say!(
-        "time       dt = {:.6e} s, C = c_p dt / min(dx, dy) = {:.4}, {} steps to t = {:.6e} s",
-        plan.dt,
-        plan.courant,
-        plan.steps,
-        plan.t_end
-    );
-    say_relaxation(plan, &s.time, s.scheme)?;
-    say!("memory     about {} (solver)", bytes(sim.solver_bytes()));
+    Ok(())
+}
+
+/// The stability verdict: the limit that applies and where it comes from.
+fn verdict<const D: usize>(s: &Scenario<D>, sim: &Simulation<D>) -> String
+where
+    Dim<D>: Dimension<D>,
+{
+    let plan = sim.plan();
     let limit = plan.courant_limit;
-    let which = if limit < 1.0 {
+    let nearest = s.scheme == SchemeKind::Taylor
+        && sim
+            .scheme()
+            .stencils()
+            .iter()
+            .all(|(_, st)| st.max_neighbours() <= 1 << D);
+    let exact = nearest
+        && (plan.courant - 1.0).abs() < 1e-12
+        && matches!(s.material, Material::Elastic(_))
+        && D == 1;
+    let nu = s.material.elastic().poisson();
+    let which = if exact {
+        return "stable: C = 1 with nearest-neighbour stencils, exact for the elastic bar (docs/theory.md 9.1)".to_string();
+    } else if limit < 1.0 {
         format!(
-            "the limit of a body with free corners at nu = {} and {} particles across \
+            "the limit of a body with free corners at nu = {nu} and {} particles across \
              (docs/plane-strain.md)",
-            elastic.poisson(),
             s.body.shorter_side()
         )
     } else {
-        // The von Neumann limit of the interior (about a second).
         let h = s.kernel.h_over_dx;
-        let nu = elastic.poisson();
-        let interior = stability_limit(|c| plane_taylor_amplification(h, c, nu), 4.0);
+        let interior = stability_limit(|c| taylor_amplification::<D>(h, c, nu), 4.0);
         if interior < 1.0 + 1e-6 {
-            "the interior's von Neumann limit at this h/dx; no free corner lowers it \
-             (docs/plane-strain.md)"
-                .to_string()
+            "the interior's von Neumann limit at this h/dx; no free corner lowers it".to_string()
         } else {
             format!(
                 "the guard's limit, below the interior's von Neumann limit {interior:.4} at \
-                 h/dx = {h} (as in 1D, C > 1 is refused); no free corner lowers it \
-                 (docs/plane-strain.md)"
+                 h/dx = {h} (C > 1 is refused, paper section 4.2); no free corner lowers it"
             )
         }
     };
-    let verdict = if plan.courant > limit + 1e-12 {
+    if plan.courant > limit + 1e-12 {
         format!(
-            "UNSTABLE: C = {:.4} > {limit:.4}, {which}; accepted only because of --allow-unstable",
+            "UNSTABLE: C > {limit} diverges (C = {:.4}; {which}); accepted only because of \
+             --allow-unstable",
             plan.courant
         )
     } else {
-        format!("C = {:.4} <= {limit:.4}, {which}", plan.courant)
-    };
-    say!("stability  {verdict}");
-    if let Some(growth) = plan.slow_growth {
-        say!(
-            "caution    {} (docs/plane-strain.md, Stability)",
-            growth.describe()
-        );
+        format!("stable: C = {:.4} <= {limit:.4}, {which}", plan.courant)
     }
-    Ok(())
 }
 
 /// A byte count for people.

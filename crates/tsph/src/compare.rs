@@ -1,21 +1,27 @@
 //! `tsph compare`: one scenario under every scheme, Taylor-SPH and the classical
 //! collocated SPH baselines, with the same particles, kernel and end conditions.
 
-use crate::cli::CompareArgs;
-use crate::export::{cell, table_csv};
-use crate::output::OutputDir;
-use crate::plot::{Figure, Panel, Series, Stroke};
-use crate::runner::End;
-use crate::scenario_file::ScenarioFile;
-use serde::de::DeserializeOwned;
-use serde::Serialize;
+use crate::args::{OutputArgs, ScenarioArgs};
+use crate::figures::plot::{Figure, Panel, Series, Stroke};
+use clap::Args;
 use std::fmt::Write as _;
 use std::sync::Arc;
 use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::exact::Exact;
-use taylor_sph::scenario::PlaneScenario;
 use taylor_sph::scheme::SchemeKind;
-use taylor_sph::{Records, Sample, Scenario, Setup};
+use taylor_sph::{with_dimension, Records, Sample, Scenario, Simulation};
+use taylor_sph_io::output::OutputDir;
+use taylor_sph_io::records::{cell, table_csv};
+use taylor_sph_io::runner::{checks, run, stability, End};
+use taylor_sph_io::scenario_file::ScenarioFile;
+
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
 
 /// What one scheme gave.
 pub struct Outcome<const D: usize = 1>
@@ -105,8 +111,8 @@ where
 }
 
 /// Runs `base` under `scheme`, measuring the stress component `component`.
-pub fn run_scheme<S: Setup<D>, const D: usize>(
-    base: &S,
+pub fn run_scheme<const D: usize>(
+    base: &Scenario<D>,
     scheme: SchemeKind,
     allow_unstable: bool,
     component: usize,
@@ -126,15 +132,15 @@ where
         records: Records::default(),
         exact: None,
     };
-    let checks = crate::runner::checks(crate::runner::stability(allow_unstable), 1);
-    let sim = match s.build(&checks) {
+    let checks = checks(stability(allow_unstable), 1);
+    let sim = match Simulation::build(&s, &checks) {
         Ok(sim) => sim,
         Err(e) => {
             outcome.status = format!("refused: {e}");
             return outcome;
         }
     };
-    let run = crate::runner::run(sim, |_, _| std::ops::ControlFlow::Continue(()));
+    let run = run(sim, |_, _| std::ops::ControlFlow::Continue(()));
     let (sim, records) = (run.sim, run.records);
     if run.end != End::Completed {
         outcome.status = format!("diverged at step {}", sim.state().step + 1);
@@ -160,12 +166,12 @@ where
 
 /// Sets the front width and the overshoot of `outcome`, a run of `s`, for
 /// the stress component `component` at the first probe.
-pub fn measure<S: Setup<D>, const D: usize>(outcome: &mut Outcome<D>, s: &S, component: usize)
+pub fn measure<const D: usize>(outcome: &mut Outcome<D>, s: &Scenario<D>, component: usize)
 where
     Dim<D>: Dimension<D>,
 {
-    let probe = first_probe(&outcome.records, &s.probes());
-    outcome.front_width = front_width(&probe, s.wave_speed(), component);
+    let probe = first_probe(&outcome.records, &s.output.probes);
+    outcome.front_width = front_width(&probe, s.p_wave_speed(), component);
     outcome.overshoot = None;
     if let (Some(exact), false) = (&outcome.exact, probe.is_empty()) {
         let stress = |p: &Sample<D>| p.stress.as_ref()[component].abs();
@@ -196,8 +202,8 @@ where
 
 /// Overlaid figures: the compared stress component at the first probe, and
 /// along x (through the first probe on a body) at the last snapshot.
-pub fn figures<S: Setup<D>, const D: usize>(
-    base: &S,
+pub fn figures<const D: usize>(
+    base: &Scenario<D>,
     outcomes: &[Outcome<D>],
     exact: Option<&dyn Exact<D>>,
     component: usize,
@@ -205,12 +211,12 @@ pub fn figures<S: Setup<D>, const D: usize>(
 where
     Dim<D>: Dimension<D>,
 {
-    let probes = base.probes();
+    let probes = &base.output.probes;
     let stress = |p: &Sample<D>| p.stress.as_ref()[component];
     let mut probe_series = Vec::new();
     let mut snap_series = Vec::new();
     for (k, o) in outcomes.iter().enumerate() {
-        let probe = first_probe(&o.records, &probes);
+        let probe = first_probe(&o.records, probes);
         let through = probe.first().map(|p| p.position);
         probe_series.push(Series {
             label: o.scheme.name().into(),
@@ -231,7 +237,7 @@ where
         }
     }
     if let (Some(e), Some(o)) = (exact, outcomes.first()) {
-        let probe = first_probe(&o.records, &probes);
+        let probe = first_probe(&o.records, probes);
         let through = probe.first().map(|p| p.position);
         probe_series.push(Series {
             label: "exact".into(),
@@ -257,7 +263,7 @@ where
             });
         }
     }
-    let name = base.name().unwrap_or("scenario").to_string();
+    let name = base.name.as_deref().unwrap_or("scenario").to_string();
     let (place, along, symbol) = if D == 1 {
         let x = probes.first().map_or(0.0, |p| p[0]);
         (
@@ -383,38 +389,35 @@ where
 }
 
 pub fn compare(args: CompareArgs) -> anyhow::Result<()> {
-    if crate::scenario_file::is_plane(&args.scenario.scenario) {
-        compare_of::<PlaneScenario, 2>(args)
-    } else {
-        compare_of::<Scenario, 1>(args)
-    }
+    let file =
+        ScenarioFile::read(&args.scenario.scenario)?.with_overrides(&args.scenario.overrides)?;
+    with_dimension!(&file.scenario, s => compare_of(&args, &file, s))
 }
 
-/// [`compare`] of a bar (`D` = 1) or a body (`D` = 2).
-fn compare_of<S, const D: usize>(args: CompareArgs) -> anyhow::Result<()>
+/// [`compare`] of the scenario `s` of `file`.
+fn compare_of<const D: usize>(
+    args: &CompareArgs,
+    file: &ScenarioFile,
+    s: &Scenario<D>,
+) -> anyhow::Result<()>
 where
-    S: Setup<D> + DeserializeOwned + Serialize,
     Dim<D>: Dimension<D>,
 {
-    let file = ScenarioFile::<S>::read(&args.scenario.scenario)?
-        .with_overrides(&args.scenario.overrides)?;
     // The scenario must be valid for Taylor-SPH; a baseline may still refuse.
-    let stability = crate::runner::stability(args.scenario.allow_unstable);
-    let taylor = file.scenario.with_scheme(SchemeKind::Taylor);
-    let sim = taylor
-        .build(&crate::runner::checks(stability, 1))
-        .map_err(|e| file.place(&e))?;
+    let taylor = s.with_scheme(SchemeKind::Taylor);
+    let checks = checks(stability(args.scenario.allow_unstable), 1);
+    let sim = Simulation::build(&taylor, &checks).map_err(|e| file.place(&e))?;
     let exact = sim.exact();
     drop(sim);
     let out = OutputDir::prepare(&args.output.out, args.output.force)?;
     let mut outcomes: Vec<Outcome<D>> = SchemeKind::ALL
         .iter()
-        .map(|&k| run_scheme(&file.scenario, k, args.scenario.allow_unstable, 0))
+        .map(|&k| run_scheme(s, k, args.scenario.allow_unstable, 0))
         .collect();
-    let component = compared_component(&outcomes[0].records, &file.scenario.probes());
+    let component = compared_component(&outcomes[0].records, &s.output.probes);
     if component != 0 {
         for o in &mut outcomes {
-            measure(o, &file.scenario, component);
+            measure(o, s, component);
         }
     }
     let header = [
@@ -458,7 +461,7 @@ where
     );
     out.write("compare.md", md.as_bytes())?;
     out.write("scenario.toml", file.text.as_bytes())?;
-    let (probe, snapshot) = figures(&file.scenario, &outcomes, exact.as_deref(), component);
+    let (probe, snapshot) = figures(s, &outcomes, exact.as_deref(), component);
     probe.write(out.path(), "compare_probe")?;
     snapshot.write(out.path(), "compare_snapshot")?;
     say!("{}", table(&outcomes, true, component).trim_end());

@@ -7,17 +7,38 @@
 //! monotone or merely continuous response; where the response jumps (a point
 //! failing, say) it converges to the jump and says that the target lies in it.
 
-use crate::cli::{BadInput, FitArgs, RunFailed};
-use crate::output::OutputDir;
-use crate::runner::End;
-use crate::scenario_file::ScenarioFile;
+use crate::args::ScenarioArgs;
+use clap::Args;
 use rayon::prelude::*;
-use serde::de::DeserializeOwned;
 use serde::Serialize;
 use std::ops::ControlFlow;
+use std::path::PathBuf;
 use taylor_sph::dimension::{Dim, Dimension};
-use taylor_sph::scenario::{first_step_at_or_after, PlaneScenario};
-use taylor_sph::{InputError, Sample, Scenario, Setup};
+use taylor_sph::scenario::first_step_at_or_after;
+use taylor_sph::{with_dimension, Checks, InputError, Sample, Scenario, Simulation};
+use taylor_sph_io::output::OutputDir;
+use taylor_sph_io::records::columns;
+use taylor_sph_io::runner::{checks, run, End};
+use taylor_sph_io::scenario_file::ScenarioFile;
+use taylor_sph_io::{BadInput, RunFailed};
+
+#[derive(Debug, Args)]
+pub struct FitArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// FIELD@X:T=VALUE, e.g. damage@2.0:1.5e-3=0.94.
+    #[arg(long)]
+    pub target: String,
+    /// KEY=LO:HI, the key to vary and its bracket, e.g. material.fluidity=0.3:1.5.
+    #[arg(long)]
+    pub free: String,
+    /// Write the fitted scenario.toml and fit.json into this directory.
+    #[arg(long, short)]
+    pub out: Option<PathBuf>,
+    /// Replace the results in a non-empty output directory.
+    #[arg(long)]
+    pub force: bool,
+}
 
 /// What to hit: a probe field at a position and time.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -50,26 +71,15 @@ pub const BAR_FIELDS: [&str; 5] = ["sigma", "v", "eps", "kappa", "damage"];
 /// The fields a target may name on a body (the columns of its `probes.csv`).
 pub const BODY_FIELDS: [&str; 6] = ["vx", "vy", "sxx", "syy", "sxy", "szz"];
 
-/// The value of `field` (one of [`BAR_FIELDS`] for D = 1, [`BODY_FIELDS`]
-/// for D = 2) in `s`.
+/// The value of `field`, a column of the sample files, in `s`.
 fn field_value<const D: usize>(s: &Sample<D>, field: &str) -> Option<f64>
 where
     Dim<D>: Dimension<D>,
 {
-    let (velocity, stress): (&[&str], &[&str]) = if D == 1 {
-        (&["v"], &["sigma"])
-    } else {
-        (&BODY_FIELDS[..2], &BODY_FIELDS[2..])
-    };
-    let at = |names: &[&str]| names.iter().position(|n| *n == field);
-    match field {
-        "kappa" if D == 1 => Some(s.kappa),
-        "damage" if D == 1 => Some(s.damage),
-        "eps" if D == 1 => Some(s.strain.as_ref()[0]),
-        _ => at(velocity)
-            .map(|a| s.velocity[a])
-            .or_else(|| at(stress).map(|c| s.stress.as_ref()[c])),
-    }
+    columns::<D>()
+        .iter()
+        .find(|(name, _)| name == field)
+        .map(|(_, c)| c.of(s))
 }
 
 /// Parses `FIELD@X:T=VALUE` (a bar), e.g. `damage@2.0:1.5e-3=0.94`, or
@@ -165,44 +175,33 @@ impl Target {
 }
 
 /// The quantity of `target` for the scenario with `key = value`.
-pub fn evaluate<S, const D: usize>(
-    base: &ScenarioFile<S>,
+pub fn evaluate(
+    base: &ScenarioFile,
     free: &Free,
     value: f64,
     target: &Target,
-) -> anyhow::Result<f64>
-where
-    Dim<D>: Dimension<D>,
-    S: Setup<D> + DeserializeOwned + Serialize,
-{
+) -> anyhow::Result<f64> {
     let file = base.clone_with_overrides(&[format!("{}={value:?}", free.key)])?;
-    let scenario = file.scenario.probing(target.at(), target.t);
-    let sim = scenario
-        .build(&Default::default())
-        .map_err(|e| file.place(&e))?;
-    let step = first_step_at_or_after(target.t, sim.plan().dt) as usize;
-    let outcome = crate::runner::run(sim, |_, _| ControlFlow::Continue(()));
-    if let End::Diverged(e) = outcome.end {
-        return Err(RunFailed(format!("{} = {value}: {e}", free.key)).into());
-    }
-    let s = &outcome.records.probes[step];
-    field_value(s, &target.field)
-        .ok_or_else(|| BadInput::new(format!("--target: no field `{}` here", target.field)).into())
+    with_dimension!(&file.scenario, s => {
+        let sim = Simulation::build(&s.probing(target.at(), target.t), &Checks::default())
+            .map_err(|e| file.place(&e))?;
+        let step = first_step_at_or_after(target.t, sim.plan().dt) as usize;
+        let outcome = run(sim, |_, _| ControlFlow::Continue(()));
+        if let End::Diverged(e) = outcome.end {
+            return Err(RunFailed(format!("{} = {value}: {e}", free.key)).into());
+        }
+        let sample = &outcome.records.probes[step];
+        field_value(sample, &target.field).ok_or_else(|| {
+            BadInput::new(format!("--target: no field `{}` here", target.field)).into()
+        })
+    })
 }
 
 /// The coarse samples of the bracket, run in parallel before the bisection.
 const SAMPLES: usize = 9;
 
 /// Fits `free` so that `target` is reached.
-pub fn fit<S, const D: usize>(
-    base: &ScenarioFile<S>,
-    target: &Target,
-    free: &Free,
-) -> anyhow::Result<FitResult>
-where
-    Dim<D>: Dimension<D>,
-    S: Setup<D> + DeserializeOwned + Serialize,
-{
+pub fn fit(base: &ScenarioFile, target: &Target, free: &Free) -> anyhow::Result<FitResult> {
     let n = SAMPLES;
     let grid: Vec<f64> = (0..n)
         .map(|k| free.lo + (free.hi - free.lo) * k as f64 / (n - 1) as f64)
@@ -267,9 +266,11 @@ where
 pub fn fit_command(args: FitArgs) -> anyhow::Result<()> {
     let target = parse_target(&args.target)?;
     let free = parse_free(&args.free)?;
-    let plane = crate::scenario_file::is_plane(&args.scenario.scenario);
-    if plane != target.y.is_some() {
-        let (kind, form) = if plane {
+    let base =
+        ScenarioFile::read(&args.scenario.scenario)?.with_overrides(&args.scenario.overrides)?;
+    let body = base.scenario.dimension() > 1;
+    if body != target.y.is_some() {
+        let (kind, form) = if body {
             ("a body", "FIELD@X,Y:T=VALUE")
         } else {
             ("a bar", "FIELD@X:T=VALUE")
@@ -278,7 +279,7 @@ pub fn fit_command(args: FitArgs) -> anyhow::Result<()> {
             "--target {}: {} describes {kind}: write {form} (fields {})",
             args.target,
             args.scenario.scenario.display(),
-            if plane {
+            if body {
                 BODY_FIELDS.join(", ")
             } else {
                 BAR_FIELDS.join(", ")
@@ -286,55 +287,29 @@ pub fn fit_command(args: FitArgs) -> anyhow::Result<()> {
         ))
         .into());
     }
-    if plane {
-        let base = ScenarioFile::<PlaneScenario>::read(&args.scenario.scenario)?
-            .with_overrides(&args.scenario.overrides)?;
-        let [lx, ly] = base.scenario.body.size;
-        let inside =
-            (0.0..=lx).contains(&target.x) && target.y.is_some_and(|y| (0.0..=ly).contains(&y));
-        fit_of(
-            &args,
-            base,
-            &target,
-            &free,
-            inside,
-            &format!("[0, {lx}] x [0, {ly}] m"),
-        )
-    } else {
-        let base = ScenarioFile::<Scenario>::read(&args.scenario.scenario)?
-            .with_overrides(&args.scenario.overrides)?;
-        let length = base.scenario.bar.length;
-        let inside = (0.0..=length).contains(&target.x);
-        fit_of(
-            &args,
-            base,
-            &target,
-            &free,
-            inside,
-            &format!("[0, {length}] m"),
-        )
-    }
+    with_dimension!(&base.scenario, s => fit_of(&args, &base, s, &target, &free))
 }
 
-/// [`fit_command`] on the scenario `base`; `inside` says whether the
-/// target's place lies in the scenario's `domain`.
-fn fit_of<S, const D: usize>(
+/// [`fit_command`] on the scenario `s` of `base`.
+fn fit_of<const D: usize>(
     args: &FitArgs,
-    base: ScenarioFile<S>,
+    base: &ScenarioFile,
+    s: &Scenario<D>,
     target: &Target,
     free: &Free,
-    inside: bool,
-    domain: &str,
 ) -> anyhow::Result<()>
 where
     Dim<D>: Dimension<D>,
-    S: Setup<D> + DeserializeOwned + Serialize,
 {
+    let at = target.at::<D>();
+    let inside = (0..D).all(|a| (0.0..=s.body.size[a]).contains(&at[a]));
+    let domain: Vec<String> = s.body.size.iter().map(|l| format!("[0, {l}]")).collect();
+    let domain = format!("{} m", domain.join(" x "));
     // The base scenario must be valid before any run, and its coarse samples
     // (run in parallel on the global pool) must fit in memory together.
     let at_once = rayon::current_num_threads().min(SAMPLES);
-    let checks = crate::runner::checks(Default::default(), at_once);
-    base.scenario.build(&checks).map_err(|e| base.place(&e))?;
+    let checks = checks(Default::default(), at_once);
+    Simulation::build(s, &checks).map_err(|e| base.place(&e))?;
     // Checked here, where it can be blamed on --target, not on the file's
     // probes: the place must be in the scenario's domain, the time >= 0.
     if !inside || target.t < 0.0 {
@@ -352,7 +327,7 @@ where
     }
     // And on a body, not in a hole.
     if let Err(InputError::Invalid { key, message }) =
-        base.scenario.probing(target.at(), target.t).build(&checks)
+        Simulation::build(&s.probing(at, target.t), &checks)
     {
         if key == "output.probes[0]" {
             return Err(BadInput::new(format!("--target {}: {message}", args.target)).into());
@@ -363,7 +338,7 @@ where
         .as_ref()
         .map(|d| OutputDir::prepare(d, args.force))
         .transpose()?;
-    let result = fit(&base, target, free)?;
+    let result = fit(base, target, free)?;
     let place = target
         .y
         .map_or(format!("{}", target.x), |y| format!("{},{y}", target.x));

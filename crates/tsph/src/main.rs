@@ -9,7 +9,7 @@ fn main() -> ExitCode {
         Err(err) if broken_pipe(&err) => ExitCode::SUCCESS,
         Err(err) => {
             eprintln!("error: {err:#}");
-            ExitCode::from(cli::exit_code(&err))
+            ExitCode::from(taylor_sph_io::exit_code(&err))
         }
     }
 }

@@ -2,13 +2,30 @@
 //! in its directory, its results completed as the run would have written
 //! them.
 
-use crate::checkpoints;
-use crate::cli::{BadInput, ResumeArgs};
-use crate::output::OutputDir;
-use crate::runner::{checks, stability};
-use crate::scenario_file::{is_plane_text, ScenarioFile};
-use taylor_sph::scenario::PlaneScenario;
-use taylor_sph::{Scenario, Simulation};
+use clap::Args;
+use std::path::PathBuf;
+use taylor_sph::{with_dimension, Simulation};
+use taylor_sph_io::checkpoints::{self, Cadence};
+use taylor_sph_io::output::OutputDir;
+use taylor_sph_io::results::RESULT_FILES;
+use taylor_sph_io::runner::{checks, stability};
+use taylor_sph_io::scenario_file::ScenarioFile;
+use taylor_sph_io::BadInput;
+
+#[derive(Debug, Args)]
+pub struct ResumeArgs {
+    /// The output directory of a `tsph run` that was stopped.
+    pub dir: PathBuf,
+    /// Also draw the figures of `tsph plot` into the directory.
+    #[arg(long)]
+    pub plot: bool,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Write checkpoints this often from now on (default: as the run did).
+    #[arg(long, value_name = "N|DURATION", value_parser = checkpoints::parse_cadence)]
+    pub checkpoint_every: Option<Cadence>,
+}
 
 pub fn resume(args: ResumeArgs) -> anyhow::Result<()> {
     let dir = &args.dir;
@@ -56,25 +73,15 @@ pub fn resume(args: ResumeArgs) -> anyhow::Result<()> {
     let out = OutputDir::existing(dir);
     // What a run killed while it wrote a checkpoint or its results left,
     // removed once the run is known to resume.
-    let results = [&crate::run::RESULT_FILES[..], &crate::plane::RESULT_FILES];
-    let strays = [&[checkpoints::LATEST][..], &results.concat()].concat();
+    let strays = [&[checkpoints::LATEST][..], &RESULT_FILES].concat();
     let checks = checks(stability(note.allow_unstable), 1);
     let restore =
         |e: taylor_sph::CheckpointError| BadInput::new(format!("{}: {e}", from.display()));
-    let options = (args.quiet, args.plot);
-    let shown = shown.to_string();
-    if is_plane_text(&text) {
-        let file = ScenarioFile::<PlaneScenario>::parse(shown, text)?;
-        let mut sim =
-            Simulation::build_plane(&file.scenario, &checks).map_err(|e| file.place(&e))?;
+    let file = ScenarioFile::parse(shown.to_string(), text)?;
+    with_dimension!(&file.scenario, s => {
+        let mut sim = Simulation::build(s, &checks).map_err(|e| file.place(&e))?;
         sim.restore(&checkpoint).map_err(restore)?;
         out.remove_temporaries(&strays)?;
-        crate::plane::complete(file, sim, &out, note, options)
-    } else {
-        let file = ScenarioFile::<Scenario>::parse(shown, text)?;
-        let mut sim = crate::runner::build(&file, &checks)?;
-        sim.restore(&checkpoint).map_err(restore)?;
-        out.remove_temporaries(&strays)?;
-        crate::run::complete(file, sim, &out, note, options)
-    }
+        crate::run::complete(&file, s, sim, &out, note, (args.quiet, args.plot))
+    })
 }

@@ -1,52 +1,61 @@
 //! `tsph run`: one scenario, its results written whole into a directory,
 //! with checkpoints on the way.
 
-use crate::checkpoints::{self, Checkpointer, Note};
-use crate::cli::{Interrupted, RunArgs, RunFailed};
-use crate::export::{samples_csv, snapshots_csv, Summary};
-use crate::output::OutputDir;
+use crate::args::{OutputArgs, ScenarioArgs};
 use crate::progress::{catch_interrupts, interrupted, Progress};
-use crate::runner::{End, Outcome};
-use crate::scenario_file::ScenarioFile;
+use clap::Args;
 use std::ops::ControlFlow;
 use std::time::Instant;
 use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::scheme::SchemeError;
-use taylor_sph::{RunError, Simulation};
+use taylor_sph::{with_dimension, RunError, Scenario, Simulation};
+use taylor_sph_io::checkpoints::{self, Cadence, Checkpointer, Note};
+use taylor_sph_io::output::OutputDir;
+use taylor_sph_io::results::{write_results, Ending, RESULT_FILES};
+use taylor_sph_io::runner::{checks, stability, End, Outcome};
+use taylor_sph_io::scenario_file::ScenarioFile;
+use taylor_sph_io::{Interrupted, RunFailed};
 
-/// The files a run writes; a failed run writes `last_state.csv` too.
-pub const RESULT_FILES: [&str; 5] = [
-    "probes.csv",
-    "snapshots.csv",
-    "summary.json",
-    "scenario.toml",
-    "last_state.csv",
-];
-
-pub fn run(args: RunArgs) -> anyhow::Result<()> {
-    if crate::scenario_file::is_plane(&args.scenario.scenario) {
-        return crate::plane::run(args);
-    }
-    let (file, sim) = ScenarioFile::load(&args.scenario)?;
-    let out = OutputDir::prepare(&args.output.out, args.output.force)?;
-    let note = start(&out, &file, &args, &RESULT_FILES)?;
-    complete(file, sim, &out, note, (args.quiet, args.plot))
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    #[command(flatten)]
+    pub output: OutputArgs,
+    /// Also draw the figures of `tsph plot` into the output directory.
+    #[arg(long)]
+    pub plot: bool,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Write a checkpoint every N steps (500) or every so long (30s, 10m,
+    /// 2h) into the output directory, the last two kept; `tsph resume`
+    /// continues from the last. Ctrl-C writes one whatever this says.
+    #[arg(long, value_name = "N|DURATION", value_parser = checkpoints::parse_cadence)]
+    pub checkpoint_every: Option<Cadence>,
 }
 
-/// Starts a run of `file` in `out`: removes the `results` and checkpoints
-/// of an earlier run (and their temporary files), writes `scenario.toml`; returns the note of the run's
-/// checkpoints.
-pub fn start<S>(
-    out: &OutputDir,
-    file: &ScenarioFile<S>,
-    args: &RunArgs,
-    results: &[&str],
-) -> anyhow::Result<Note> {
+pub fn run(args: RunArgs) -> anyhow::Result<()> {
+    let file =
+        ScenarioFile::read(&args.scenario.scenario)?.with_overrides(&args.scenario.overrides)?;
+    let checks = checks(stability(args.scenario.allow_unstable), 1);
+    with_dimension!(&file.scenario, s => {
+        let sim = Simulation::build(s, &checks).map_err(|e| file.place(&e))?;
+        let out = OutputDir::prepare(&args.output.out, args.output.force)?;
+        let note = start(&out, &file, &args)?;
+        complete(&file, s, sim, &out, note, (args.quiet, args.plot))
+    })
+}
+
+/// Starts a run of `file` in `out`: removes the results and checkpoints of
+/// an earlier run (and their temporary files), writes `scenario.toml`;
+/// returns the note of the run's checkpoints.
+pub fn start(out: &OutputDir, file: &ScenarioFile, args: &RunArgs) -> anyhow::Result<Note> {
     let checkpoints = [checkpoints::LATEST, checkpoints::PREVIOUS];
-    for name in results.iter().chain(&checkpoints) {
+    for name in RESULT_FILES.iter().chain(&checkpoints) {
         out.remove_stale(name)?;
     }
-    out.remove_temporaries(&[results, &checkpoints].concat())?;
+    out.remove_temporaries(&[&RESULT_FILES[..], &checkpoints].concat())?;
     out.write("scenario.toml", file.text.as_bytes())?;
     Ok(Note {
         scenario_path: file.path.clone(),
@@ -57,36 +66,33 @@ pub fn start<S>(
     })
 }
 
-/// Runs the bar `sim` of `file` to its end, with the checkpoints of `note`,
-/// and writes its results into `out` (with the figures if `plot`, no
-/// progress bar if `quiet`); the checkpoints are removed once the results
-/// are whole.
-pub fn complete(
-    file: ScenarioFile,
-    sim: Simulation<1>,
+/// Runs the simulation `sim` of the scenario `s` of `file` to its end, with
+/// the checkpoints of `note`, and writes its results into `out` (with the
+/// figures if `plot`, no progress bar if `quiet`); the checkpoints are
+/// removed once the results are whole.
+pub fn complete<const D: usize>(
+    file: &ScenarioFile,
+    s: &Scenario<D>,
+    sim: Simulation<D>,
     out: &OutputDir,
     note: Note,
     (quiet, plot): (bool, bool),
-) -> anyhow::Result<()> {
+) -> anyhow::Result<()>
+where
+    Dim<D>: Dimension<D>,
+{
     let mut checkpoints = Checkpointer::new(out, note);
     let outcome = run_with_progress(sim, quiet, &mut checkpoints, &file.path)?;
     let (sim, records) = (&outcome.sim, &outcome.records);
     let failure = failure(&outcome);
-    let error = failure.map(ToString::to_string);
-    let summary = Summary::of_run(&file.scenario, sim, records, outcome.wall_seconds, error);
-    out.write("probes.csv", &samples_csv(&records.probes)?)?;
-    out.write("snapshots.csv", &snapshots_csv(&records.snapshots)?)?;
-    if failure.is_some() {
-        let state = sim.state();
-        out.write(
-            "last_state.csv",
-            &samples_csv(&sim.samples(0..state.len()))?,
-        )?;
-    }
-    out.write("summary.json", &summary.to_json()?)?;
+    let ending = Ending {
+        wall_seconds: outcome.wall_seconds,
+        failure: failure.map(ToString::to_string),
+    };
+    write_results(out, s, sim, records, &ending)?;
     checkpoints.remove()?;
     if plot {
-        crate::figures::plot_run(out.path())?;
+        crate::figures::plot_run(out.path(), &Default::default())?;
     }
     match failure {
         None => Ok(()),

@@ -1,138 +1,50 @@
 //! `tsph sweep`: the cartesian product of varied keys, run in parallel, tabulated.
 
-use crate::cli::{BadInput, Interrupted, SweepArgs};
-use crate::export::table_csv;
-use crate::output::OutputDir;
+use crate::args::{at_least, OutputArgs, ScenarioArgs};
 use crate::progress::{catch_interrupts, interrupted, Progress};
-use crate::runner::{End, Outcome};
-use crate::scenario_file::ScenarioFile;
+use clap::Args;
 use rayon::prelude::*;
-use serde::de::DeserializeOwned;
-use serde::Serialize;
-use std::ops::ControlFlow;
 use std::sync::Mutex;
-use taylor_sph::dimension::{Dim, Dimension};
-use taylor_sph::scenario::PlaneScenario;
-use taylor_sph::{Scenario, Setup};
+use taylor_sph::with_dimension;
+use taylor_sph_io::output::OutputDir;
+use taylor_sph_io::records::{cell, table_csv};
+use taylor_sph_io::scenario_file::ScenarioFile;
+use taylor_sph_io::sweep::{
+    cartesian, numeric_columns, parse_vary, run_one, Row, Vary, STEPS_COLUMN,
+};
+use taylor_sph_io::Interrupted;
 
-/// One varied key and its values, as TOML text.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Vary {
-    pub key: String,
-    pub values: Vec<String>,
-}
-
-/// Parses `key=v1,v2,...` or `key=start:stop:step` (stop included).
-pub fn parse_vary(text: &str) -> Result<Vary, BadInput> {
-    let usage = || {
-        BadInput::new(format!(
-            "--vary {text}: write key=v1,v2,... or key=start:stop:step, e.g. --vary time.courant=0.1,0.6,1 \
-             or --vary kernel.h_over_dx=0.3:1.25:0.05"
-        ))
-    };
-    let (key, values) = text.split_once('=').ok_or_else(usage)?;
-    let key = key.trim();
-    if key.is_empty() {
-        return Err(usage());
-    }
-    let values = values.trim();
-    let parts: Vec<&str> = values.split(':').collect();
-    let values: Vec<String> = if parts.len() == 3 {
-        let num = |s: &str| s.trim().parse::<f64>().map_err(|_| usage());
-        let (start, stop, step) = (num(parts[0])?, num(parts[1])?, num(parts[2])?);
-        if !(step > 0.0 && stop >= start && start.is_finite() && stop.is_finite()) {
-            return Err(BadInput::new(format!(
-                "--vary {text}: the range needs start <= stop and a step > 0"
-            )));
-        }
-        let count = ((stop - start) / step * (1.0 + 1e-9) + 1e-9).floor() as usize + 1;
-        if count > 100_000 {
-            return Err(BadInput::new(format!(
-                "--vary {text}: {count} values; at most 100000"
-            )));
-        }
-        (0..count)
-            .map(|k| {
-                // 12 significant digits: 0.1 + 2 * 0.05 prints as 0.2.
-                let v: f64 = format!("{:.11e}", start + k as f64 * step)
-                    .parse()
-                    .unwrap_or(f64::NAN);
-                format!("{v:?}")
-            })
-            .collect()
-    } else if parts.len() == 1 {
-        values
-            .split(',')
-            .map(|v| v.trim().to_string())
-            .filter(|v| !v.is_empty())
-            .collect()
-    } else {
-        return Err(usage());
-    };
-    if values.is_empty() {
-        return Err(usage());
-    }
-    Ok(Vary {
-        key: key.to_string(),
-        values,
-    })
-}
-
-/// The result of one run of a sweep.
-pub struct Row {
-    /// The varied values, as given.
-    pub values: Vec<String>,
-    /// `completed`, `diverged: ...`, `refused: ...` or `interrupted`.
-    pub status: String,
-    /// The numbers of [`numeric_columns`], `None` where missing.
-    pub numbers: Vec<Option<f64>>,
-}
-
-/// The position of `steps` among the numeric columns.
-pub const STEPS_COLUMN: usize = 3;
-
-/// The numeric columns after the varied keys and `status`, for scenarios of
-/// `d` dimensions (a body's first failure has a `y` too).
-pub fn numeric_columns(snapshots: &[f64], d: usize) -> Vec<String> {
-    let mut columns: Vec<String> = ["dx", "dt", "courant", "steps", "wall_seconds"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-    for t in snapshots {
-        columns.push(format!("l2_velocity_error@{t}"));
-        columns.push(format!("energy_error@{t}"));
-    }
-    columns.extend(["peak_damage", "first_failure_t"].map(String::from));
-    columns.extend(["x", "y"][..d].iter().map(|c| format!("first_failure_{c}")));
-    columns.push("energy_imbalance".into());
-    columns
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// A key and its values: key=v1,v2,... or key=start:stop:step (stop included).
+    /// Repeat for a cartesian product, e.g. --vary kernel.h_over_dx=0.6,1.0
+    /// --vary time.courant=0.5:1:0.25
+    #[arg(long, required = true, value_name = "KEY=VALUES")]
+    pub vary: Vec<String>,
+    #[command(flatten)]
+    pub output: OutputArgs,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+    /// Number of runs at once, at least 1 (default: one per core).
+    #[arg(long, short, value_parser = at_least(1))]
+    pub jobs: Option<usize>,
 }
 
 pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
-    if crate::scenario_file::is_plane(&args.scenario.scenario) {
-        sweep_of::<PlaneScenario, 2>(args)
-    } else {
-        sweep_of::<Scenario, 1>(args)
-    }
-}
-
-/// [`sweep`] of a bar (`D` = 1) or a body (`D` = 2).
-fn sweep_of<S, const D: usize>(args: SweepArgs) -> anyhow::Result<()>
-where
-    S: Setup<D> + DeserializeOwned + Serialize,
-    Dim<D>: Dimension<D>,
-{
     let varies: Vec<Vary> = args
         .vary
         .iter()
         .map(|v| parse_vary(v))
         .collect::<Result<_, _>>()?;
-    let base = ScenarioFile::<S>::read(&args.scenario.scenario)?
-        .with_overrides(&args.scenario.overrides)?;
+    let base =
+        ScenarioFile::read(&args.scenario.scenario)?.with_overrides(&args.scenario.overrides)?;
     // Every combination must parse: a misspelt key is bad input for the whole
     // sweep, while a value the physics refuses (C > 1) is one refused run.
     let combos = cartesian(&varies);
-    let files: Vec<ScenarioFile<S>> = combos
+    let files: Vec<ScenarioFile> = combos
         .iter()
         .map(|values| {
             let overrides: Vec<String> = varies
@@ -147,6 +59,7 @@ where
     catch_interrupts();
     let progress = Mutex::new(Progress::new(files.len() as u64, "runs", args.quiet));
     let snapshots = base.scenario.snapshot_times().to_vec();
+    let dimension = base.scenario.dimension();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()?;
@@ -159,7 +72,9 @@ where
                 if interrupted() {
                     return None;
                 }
-                let row = run_one(file, values.clone(), allow_unstable, &snapshots);
+                let row = with_dimension!(&file.scenario, s => {
+                    run_one(s, values.clone(), allow_unstable, &snapshots)
+                });
                 if let Ok(mut p) = progress.lock() {
                     p.inc();
                 }
@@ -175,7 +90,7 @@ where
     }
     let mut header: Vec<String> = varies.iter().map(|v| v.key.clone()).collect();
     header.push("status".into());
-    header.extend(numeric_columns(&snapshots, D));
+    header.extend(numeric_columns(&snapshots, dimension));
     let records: Vec<Vec<String>> = rows
         .into_iter()
         .flatten()
@@ -185,7 +100,7 @@ where
             record.extend(row.numbers.iter().enumerate().map(|(j, n)| match n {
                 // The step count is a whole number.
                 Some(v) if j == STEPS_COLUMN => format!("{}", *v as u64),
-                v => crate::export::cell(*v),
+                v => cell(*v),
             }));
             record
         })
@@ -203,121 +118,4 @@ where
     out.write("sweep.json", &serde_json::to_vec_pretty(&meta)?)?;
     out.write("sweep.csv", &table_csv(&header, &records)?)?;
     crate::figures::plot_sweep(out.path())
-}
-
-/// Runs the scenario of `file`, one of a sweep with the varied `values`, and
-/// reports it under the columns of the base scenario's `snapshots`.
-pub fn run_one<S: Setup<D>, const D: usize>(
-    file: &ScenarioFile<S>,
-    values: Vec<String>,
-    allow_unstable: bool,
-    snapshots: &[f64],
-) -> Row
-where
-    Dim<D>: Dimension<D>,
-{
-    let columns = numeric_columns(snapshots, D).len();
-    // A run that cannot fit in memory alone is refused like one the physics refuses.
-    let checks = crate::runner::checks(crate::runner::stability(allow_unstable), 1);
-    let sim = match file.scenario.build(&checks) {
-        Ok(sim) => sim,
-        Err(e) => {
-            return Row {
-                values,
-                status: format!("refused: {e}"),
-                numbers: vec![None; columns],
-            }
-        }
-    };
-    let Outcome {
-        sim,
-        records,
-        end,
-        wall_seconds,
-    } = crate::runner::run(sim, |_, _| ControlFlow::Continue(()));
-    let plan = *sim.plan();
-    let status = match end {
-        End::Completed => "completed".to_string(),
-        End::Diverged(e) => format!("diverged: {e}"),
-        End::Interrupted => "interrupted".to_string(),
-    };
-    let mut numbers = vec![
-        Some(plan.dx),
-        Some(plan.dt),
-        Some(plan.courant),
-        Some(sim.state().step as f64),
-        Some(wall_seconds),
-    ];
-    for &t in snapshots {
-        let snap = records.snapshots.iter().find(|s| s.requested == t);
-        let errors = snap.and_then(|s| s.errors);
-        numbers.push(errors.and_then(|e| e.l2_velocity));
-        numbers.push(errors.and_then(|e| e.energy));
-    }
-    numbers.push(records.peak_damage.map(|p| p.value));
-    numbers.push(records.first_failure.map(|f| f.t));
-    for c in 0..D {
-        numbers.push(records.first_failure.map(|f| f.position[c]));
-    }
-    numbers.push(Some(records.energy.relative_imbalance));
-    Row {
-        values,
-        status,
-        numbers,
-    }
-}
-
-/// Every combination of the varied values, the last key varying fastest.
-fn cartesian(varies: &[Vary]) -> Vec<Vec<String>> {
-    let mut combos = vec![Vec::new()];
-    for v in varies {
-        combos = combos
-            .into_iter()
-            .flat_map(|c| {
-                v.values.iter().map(move |value| {
-                    let mut next = c.clone();
-                    next.push(value.clone());
-                    next
-                })
-            })
-            .collect();
-    }
-    combos
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn ranges_include_their_stop_and_print_round_numbers() {
-        let v = parse_vary("kernel.h_over_dx=0.3:0.5:0.05").unwrap();
-        assert_eq!(v.key, "kernel.h_over_dx");
-        assert_eq!(v.values, ["0.3", "0.35", "0.4", "0.45", "0.5"]);
-        let v = parse_vary("time.courant = 0.1, 0.6,1").unwrap();
-        assert_eq!(v.values, ["0.1", "0.6", "1"]);
-    }
-
-    #[test]
-    fn malformed_variations_are_bad_input() {
-        for bad in ["courant", "=1,2", "a=1:2", "a=2:1:0.5", "a=0:1:0", "a="] {
-            assert!(parse_vary(bad).is_err(), "{bad}");
-        }
-    }
-
-    #[test]
-    fn the_product_varies_the_last_key_fastest() {
-        let a = Vary {
-            key: "a".into(),
-            values: vec!["1".into(), "2".into()],
-        };
-        let b = Vary {
-            key: "b".into(),
-            values: vec!["x".into(), "y".into(), "z".into()],
-        };
-        let c = cartesian(&[a, b]);
-        assert_eq!(c.len(), 6);
-        assert_eq!(c[1], ["1", "y"]);
-        assert_eq!(c[3], ["2", "x"]);
-    }
 }

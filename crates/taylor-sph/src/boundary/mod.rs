@@ -8,15 +8,14 @@
 //! stress for d = a, the shear stress otherwise. A [`Region`] gives them for a
 //! set of particles: the two ends of a bar are two regions of one particle.
 
-mod edges;
+mod faces;
 mod history;
 
-pub use edges::{Edge, EdgeBoundary, EdgeCondition, EdgeParticles, EdgeRegions, Overlap};
+pub use faces::{FaceBoundary, FaceCondition, FaceRegions, Overlap};
 pub use history::History;
 
 use crate::dimension::{Dim, Dimension};
 use crate::state::State;
-use serde::{Deserialize, Serialize};
 
 /// What a boundary prescribes in one direction.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,7 +45,7 @@ pub struct Region<const D: usize> {
     pub particles: Vec<usize>,
     /// The measure of the boundary each particle represents, for the power
     /// through it: 1 at the end of a bar, a length (m) on an edge in plane
-    /// strain.
+    /// strain, an area (m²) on a face in 3D.
     pub weights: Vec<f64>,
     /// The axis of its outward normal.
     pub axis: usize,
@@ -117,77 +116,9 @@ where
     }
 }
 
-/// The condition at one end of a bar (scenario keys `[left]` and `[right]`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
-pub enum Boundary {
-    /// A free end: stress 0. (Braced, so that `deny_unknown_fields` refuses
-    /// a key that only a loaded end has, as it would be silently ignored.)
-    Free {},
-    /// A fixed end: velocity 0.
-    Fixed {},
-    /// Prescribed velocity (m/s).
-    Velocity {
-        /// The velocity as a function of time.
-        history: History,
-    },
-    /// Prescribed stress (Pa, tension positive).
-    Stress {
-        /// The stress as a function of time.
-        history: History,
-    },
-}
-
-impl Boundary {
-    /// What this end prescribes along the bar.
-    pub fn condition(&self) -> Condition {
-        match self {
-            Boundary::Free {} => Condition::Stress(History::zero()),
-            Boundary::Fixed {} => Condition::Velocity(History::zero()),
-            Boundary::Velocity { history } => Condition::Velocity(history.clone()),
-            Boundary::Stress { history } => Condition::Stress(history.clone()),
-        }
-    }
-
-    /// The history of a loaded end; `None` for free and fixed ends.
-    pub fn history(&self) -> Option<&History> {
-        match self {
-            Boundary::Free {} | Boundary::Fixed {} => None,
-            Boundary::Velocity { history } | Boundary::Stress { history } => Some(history),
-        }
-    }
-
-    /// The prescribed value at time t (the mean of both sides at a jump).
-    pub fn value(&self, t: f64) -> f64 {
-        self.history().map_or(0.0, |h| h.value(t))
-    }
-
-    /// The prescribed value just after time t.
-    pub fn value_after(&self, t: f64) -> f64 {
-        self.history().map_or(0.0, |h| h.value_after(t))
-    }
-
-    /// Whether this end prescribes the velocity (else the stress).
-    pub fn prescribes_velocity(&self) -> bool {
-        matches!(self, Boundary::Fixed {} | Boundary::Velocity { .. })
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn free_and_fixed_ends_prescribe_zero_stress_and_zero_velocity() {
-        let Condition::Stress(free) = Boundary::Free {}.condition() else {
-            panic!("a free end prescribes the stress");
-        };
-        let Condition::Velocity(fixed) = Boundary::Fixed {}.condition() else {
-            panic!("a fixed end prescribes the velocity");
-        };
-        assert_eq!(free.value(1.0), 0.0);
-        assert_eq!(fixed.value_after(0.0), 0.0);
-    }
 
     #[test]
     fn a_region_prescribes_one_field_per_direction() {

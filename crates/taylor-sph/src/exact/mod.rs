@@ -1,5 +1,6 @@
 //! Exact solutions: the linear elastic bar by characteristics (here), and a
-//! body in uniaxial strain, row by row such a bar (`uniaxial.rs`).
+//! body in uniaxial strain, row by row such a bar, of which the bar itself is
+//! the case D = 1 (`uniaxial.rs`).
 //!
 //! With Z = rho c, the Riemann invariants z = sigma - Z v and w = sigma + Z v
 //! travel to the right and to the left at speed c (eq. 7 with S = 0). Each is
@@ -18,9 +19,10 @@ mod uniaxial;
 
 pub use uniaxial::UniaxialStrainExact;
 
-use crate::boundary::Boundary;
+use crate::boundary::Condition;
 use crate::dimension::{Dim, Dimension, Tensor};
-use crate::initial::{initial_state, Interval};
+use crate::scenario::Scenario;
+use std::sync::Arc;
 
 /// Relative tolerance (of the bar length) within which a characteristic counts as
 /// leaving a corner of the space-time domain.
@@ -35,11 +37,51 @@ where
     fn fields(&self, x: &[f64; D], t: f64) -> ([f64; D], Tensor<D>);
 }
 
-impl Exact<1> for ElasticBarExact {
-    fn fields(&self, x: &[f64; 1], t: f64) -> ([f64; 1], [f64; 1]) {
-        let (sigma, v) = self.state(x[0], t);
-        ([v], [sigma])
+/// The exact solution of `s`, where it has one: a linear elastic body in
+/// uniaxial strain along x ([`UniaxialStrainExact`]), the bar among them.
+pub fn of<const D: usize>(s: &Scenario<D>) -> Option<Arc<dyn Exact<D>>>
+where
+    Dim<D>: Dimension<D>,
+{
+    UniaxialStrainExact::of(s).map(|e| Arc::new(e) as Arc<dyn Exact<D>>)
+}
+
+/// Relative tolerance (of the bar length) within which a point counts as on
+/// the end of an interval.
+const ON_END_TOLERANCE: f64 = 1e-9;
+
+/// Stress and velocity on [`from`, `to`] of a bar; zero elsewhere.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Interval {
+    /// Start of the interval (m).
+    pub from: f64,
+    /// End of the interval (m).
+    pub to: f64,
+    /// Velocity on the interval (m/s).
+    pub velocity: f64,
+    /// Stress on the interval (Pa, tension positive).
+    pub stress: f64,
+}
+
+/// The (stress, velocity) at x on a bar of `length`, from intervals that do
+/// not overlap. A point on an interval end inside the bar takes the mean of
+/// both sides (`NOTES.md`, point 6); the ends of the bar have a single side.
+pub fn initial_state(intervals: &[Interval], length: f64, x: f64) -> (f64, f64) {
+    let tol = ON_END_TOLERANCE * length;
+    let on = |a: f64| (x - a).abs() <= tol;
+    let mut state = (0.0, 0.0);
+    for iv in intervals {
+        let weight = if (on(iv.from) && iv.from > tol) || (on(iv.to) && iv.to < length - tol) {
+            0.5
+        } else if x >= iv.from - tol && x <= iv.to + tol {
+            1.0
+        } else {
+            0.0
+        };
+        state.0 += weight * iv.stress;
+        state.1 += weight * iv.velocity;
     }
+    state
 }
 
 /// The exact solution of the linear elastic bar of section 4 of the paper.
@@ -49,8 +91,8 @@ pub struct ElasticBarExact {
     wave_speed: f64,
     impedance: f64,
     initial: Vec<Interval>,
-    left: Boundary,
-    right: Boundary,
+    left: Condition,
+    right: Condition,
 }
 
 /// Which invariant is being traced.
@@ -64,14 +106,15 @@ enum Invariant {
 
 impl ElasticBarExact {
     /// The exact solution for a bar of `length` with wave speed c and impedance
-    /// Z = rho c, initial intervals and end conditions.
+    /// Z = rho c, initial intervals and end conditions (the velocity or the
+    /// stress along the bar).
     pub fn new(
         length: f64,
         wave_speed: f64,
         impedance: f64,
         initial: Vec<Interval>,
-        left: Boundary,
-        right: Boundary,
+        left: Condition,
+        right: Condition,
     ) -> Self {
         Self {
             length,
@@ -97,9 +140,9 @@ impl ElasticBarExact {
 
     /// The invariant leaving an end, from the one arriving there and the end's
     /// prescribed value g: leaving = sign * arriving + offset.
-    fn reflect(&self, end: &Boundary, at_left: bool, g: f64) -> (f64, f64) {
+    fn reflect(&self, end: &Condition, at_left: bool, g: f64) -> (f64, f64) {
         let zg = 2.0 * self.impedance * g;
-        match (end.prescribes_velocity(), at_left) {
+        match (matches!(end, Condition::Velocity(_)), at_left) {
             (true, true) => (1.0, -zg),
             (true, false) => (1.0, zg),
             (false, _) => (-1.0, 2.0 * g),
@@ -128,11 +171,11 @@ impl ElasticBarExact {
                 // condition applied just after t = 0 to the initial data there.
                 let (z0, w0) = self.initial_invariants(wall);
                 let (arriving, from_initial) = if at_left { (w0, z0) } else { (z0, w0) };
-                let (s, o) = self.reflect(end, at_left, end.value_after(0.0));
+                let (s, o) = self.reflect(end, at_left, end.history().value_after(0.0));
                 return offset + scale * 0.5 * (from_initial + s * arriving + o);
             }
             let tau = t - (x - wall).abs() / c;
-            let (s, o) = self.reflect(end, at_left, end.value(tau));
+            let (s, o) = self.reflect(end, at_left, end.history().value(tau));
             offset += scale * o;
             scale *= s;
             kind = match kind {
@@ -158,13 +201,11 @@ mod tests {
             200.0,
             4e5,
             vec![],
-            Boundary::Velocity {
-                history: History::Pulse {
-                    amplitude: 1.0,
-                    duration: 2.5e-3,
-                },
-            },
-            Boundary::Fixed {},
+            Condition::Velocity(History::Pulse {
+                amplitude: 1.0,
+                duration: 2.5e-3,
+            }),
+            Condition::Velocity(History::zero()),
         )
     }
 
@@ -203,8 +244,8 @@ mod tests {
                 velocity: -1.0,
                 stress: 1.0,
             }],
-            Boundary::Free {},
-            Boundary::Free {},
+            Condition::Stress(History::zero()),
+            Condition::Stress(History::zero()),
         );
         for k in 0..50 {
             let t = 2.0 * k as f64;

@@ -1,156 +1,198 @@
 //! The exact solution of a body in uniaxial strain: a plane P wave along x.
 //!
-//! A rectangle with rollers on its whole bottom and top edges, each of its
-//! left and right edges under one condition that moves it along x only, and
-//! initial fields that depend on x alone (vy = σxy = 0), never moves along y:
-//! ε_yy = ε_xy = 0 everywhere. Row by row it is the bar of the P-wave modulus
+//! A box with rollers on its whole faces across y (and z), each of its left
+//! and right faces under one condition that moves it along x only, and
+//! initial fields that depend on x alone (no velocity across x, no shear
+//! stress), never moves across x: ε_yy = ε_xy = 0 everywhere. A bar (D = 1)
+//! is the case with no lateral faces. Row by row it is the bar of the P-wave modulus
 //! M = λ + 2μ (the elastic balance laws with ∂/∂y = 0, design page, case 1),
 //! solved exactly by [`ElasticBarExact`] with c_p = sqrt(M/ρ) and Z = ρ c_p.
 //! The lateral stresses follow from σ̇yy = σ̇zz = λ ε̇xx = (λ/M) σ̇xx:
 //!
 //! σyy(x, t) = σyy(x, 0) + λ/M (σxx(x, t) - σxx(x, 0)), and σzz alike.
 
-use super::{ElasticBarExact, Exact};
-use crate::boundary::{Boundary, Condition, Edge, EdgeBoundary, EdgeCondition, History};
-use crate::dimension::{Dim, Dimension};
+use super::{initial_state, ElasticBarExact, Exact, Interval};
+use crate::boundary::{Condition, FaceBoundary, FaceCondition, History};
+use crate::dimension::{Components, Dim, Dimension, Tensor};
 use crate::formula::Value;
-use crate::initial::{initial_state, InitialRegion, Interval};
+use crate::geometry::Face;
+use crate::initial::InitialRegion;
 use crate::material::Material;
-use crate::scenario::PlaneScenario;
+use crate::scenario::Scenario;
 
 /// Relative tolerance (of the body's size) within which a range counts as
-/// reaching an edge.
+/// reaching a face.
 const REACH_TOLERANCE: f64 = 1e-9;
 
 /// [`ElasticBarExact`] along x, with the lateral stresses of uniaxial strain.
 #[derive(Debug, Clone, PartialEq)]
-pub struct UniaxialStrainExact {
+pub struct UniaxialStrainExact<const D: usize> {
     bar: ElasticBarExact,
     length: f64,
-    /// λ / (λ + 2μ).
-    lateral: f64,
-    /// σxx, σyy and σzz at t = 0 as intervals of x (their `stress`).
-    initial_stress: [Vec<Interval>; 3],
+    /// σ̇_c / σ̇xx of each stress component c under a uniaxial strain rate
+    /// along x: λ / (λ + 2μ) for the lateral normal stresses (the others'
+    /// not read).
+    lateral: Vec<f64>,
+    /// Each stress component at t = 0 as intervals of x (their `stress`).
+    initial_stress: Vec<Vec<Interval>>,
 }
 
-impl UniaxialStrainExact {
+impl<const D: usize> UniaxialStrainExact<D>
+where
+    Dim<D>: Dimension<D>,
+{
     /// The exact solution of `s`, if it is a body in uniaxial strain of an
     /// elastic material (the conditions of the module's docs; no cut-out, no
-    /// formula in the initial fields), else `None`.
-    pub fn of(s: &PlaneScenario) -> Option<Self> {
+    /// formula in the initial fields), else `None`. A bar (D = 1) always is,
+    /// if elastic.
+    pub fn of(s: &Scenario<D>) -> Option<Self> {
         let Material::Elastic(elastic) = &s.material else {
             return None;
         };
-        let [lx, ly] = s.body.size;
         if !s.body.remove.is_empty() {
             return None;
         }
-        let on = |edge: Edge| -> Vec<&EdgeBoundary> {
-            s.boundary.iter().filter(|b| b.edge == edge).collect()
+        let size = s.body.size;
+        let on = |face: Face| -> Vec<&FaceBoundary<D>> {
+            s.boundary.iter().filter(|b| b.face == face).collect()
         };
-        let whole = |b: &EdgeBoundary, length: f64| {
-            let tol = REACH_TOLERANCE * length;
-            b.segment.is_none_or(|[a, z]| a <= tol && z >= length - tol)
+        let whole = |b: &FaceBoundary<D>| {
+            b.patch.is_none_or(|p| {
+                (0..D).filter(|&a| a != b.face.axis).all(|a| {
+                    let tol = REACH_TOLERANCE * size[a];
+                    p[a][0] <= tol && p[a][1] >= size[a] - tol
+                })
+            })
         };
-        for edge in [Edge::Bottom, Edge::Top] {
-            match on(edge)[..] {
-                [b] if b.condition == EdgeCondition::Roller {} && whole(b, lx) => {}
+        for face in Face::all(D).filter(|f| f.axis > 0) {
+            match on(face)[..] {
+                [b] if b.condition == FaceCondition::Roller && whole(b) => {}
                 _ => return None,
             }
         }
-        let mut ends = [Boundary::Free {}, Boundary::Free {}];
-        for (end, edge) in ends.iter_mut().zip([Edge::Left, Edge::Right]) {
-            match on(edge)[..] {
+        let free = || Condition::Stress(History::zero());
+        let mut ends = [free(), free()];
+        for (end, face) in ends.iter_mut().zip(Face::all(D)) {
+            match on(face)[..] {
                 [] => {}
-                [b] if whole(b, ly) => *end = along_x(&b.condition)?,
+                [b] if whole(b) => *end = along_x(&b.condition)?,
                 _ => return None,
             }
         }
-        let (bar_initial, stresses) = intervals(&s.initial, [lx, ly])?;
-        let stiffness = elastic.stiffness::<2>();
-        let m = Dim::<2>::p_wave_modulus(&stiffness);
-        let rate = Dim::<2>::stress_rate(&stiffness, &[[1.0, 0.0], [0.0, 0.0]]);
+        let stiffness = elastic.stiffness::<D>();
+        let uniaxial: [[f64; D]; D] = std::array::from_fn(|a| {
+            std::array::from_fn(|b| if a == 0 && b == 0 { 1.0 } else { 0.0 })
+        });
+        let rate = Dim::<D>::stress_rate(&stiffness, &uniaxial);
+        let (bar_initial, stresses) = intervals::<D>(&s.initial, size)?;
+        let m = Dim::<D>::p_wave_modulus(&stiffness);
         let c = (m / s.material.density()).sqrt();
-        let z = s.material.density() * c;
+        let z = Dim::<D>::impedance(s.material.density(), m);
         let [left, right] = ends;
         Some(Self {
-            bar: ElasticBarExact::new(lx, c, z, bar_initial, left, right),
-            length: lx,
-            lateral: rate[1] / rate[0],
+            bar: ElasticBarExact::new(size[0], c, z, bar_initial, left, right),
+            length: size[0],
+            lateral: rate.as_ref().iter().map(|r| r / rate[0]).collect(),
             initial_stress: stresses,
         })
     }
 }
 
-impl Exact<2> for UniaxialStrainExact {
-    fn fields(&self, p: &[f64; 2], t: f64) -> ([f64; 2], [f64; 4]) {
+impl<const D: usize> Exact<D> for UniaxialStrainExact<D>
+where
+    Dim<D>: Dimension<D>,
+{
+    fn fields(&self, p: &[f64; D], t: f64) -> ([f64; D], Tensor<D>) {
         let (sxx, v) = self.bar.state(p[0], t);
-        let [sxx0, syy0, szz0] = self
-            .initial_stress
-            .each_ref()
-            .map(|iv| initial_state(iv, self.length, p[0]).0);
-        let change = self.lateral * (sxx - sxx0);
-        ([v, 0.0], [sxx, syy0 + change, 0.0, szz0 + change])
+        let initial = |c: usize| initial_state(&self.initial_stress[c], self.length, p[0]).0;
+        let xx = Dim::<D>::component(0, 0);
+        let change = sxx - initial(xx);
+        let stress = Tensor::<D>::from_fn(|c| {
+            if c == xx {
+                sxx
+            } else if !Dim::<D>::NORMALS.contains(&c) {
+                0.0
+            } else {
+                initial(c) + self.lateral[c] * change
+            }
+        });
+        (
+            std::array::from_fn(|a| if a == 0 { v } else { 0.0 }),
+            stress,
+        )
     }
 }
 
-/// The bar's end of an edge condition that moves the edge along x only, or
-/// `None` if it prescribes v_y other than 0 or a shear traction.
-fn along_x(condition: &EdgeCondition) -> Option<Boundary> {
+/// The bar's end of a face condition that moves the face along x only, or
+/// `None` if it prescribes a velocity across x other than 0 or a shear
+/// traction.
+fn along_x<const D: usize>(condition: &FaceCondition<D>) -> Option<Condition> {
     let zero = History::zero();
-    let [x, y] = condition.conditions(0);
-    match y {
-        Condition::Velocity(h) | Condition::Stress(h) if h == zero => {}
-        _ => return None,
+    let conditions = condition.conditions(0);
+    for c in &conditions[1..] {
+        match c {
+            Condition::Velocity(h) | Condition::Stress(h) if *h == zero => {}
+            _ => return None,
+        }
     }
-    Some(match x {
-        Condition::Velocity(h) if h == zero => Boundary::Fixed {},
-        Condition::Stress(h) if h == zero => Boundary::Free {},
-        Condition::Velocity(history) => Boundary::Velocity { history },
-        Condition::Stress(history) => Boundary::Stress { history },
-    })
+    Some(conditions[0].clone())
 }
 
 /// The initial fields as intervals of x: those of the bar (vx and σxx), and
-/// σxx, σyy, σzz each as the `stress` of its own; `None` unless every
-/// entry spans the body's height, gives numbers only, and leaves vy and σxy 0.
+/// each stress component as the `stress` of its own; `None` unless every
+/// entry spans the body across x, gives numbers only, and leaves the
+/// velocity across x and the shear stresses 0.
 ///
 /// Later entries override earlier ones: each piece between two ends of
 /// entries takes the last entry that holds it.
-fn intervals(
-    entries: &[InitialRegion],
-    [lx, ly]: [f64; 2],
-) -> Option<(Vec<Interval>, [Vec<Interval>; 3])> {
-    let tol = REACH_TOLERANCE * lx.max(ly);
+fn intervals<const D: usize>(
+    entries: &[InitialRegion<D>],
+    size: [f64; D],
+) -> Option<(Vec<Interval>, Vec<Vec<Interval>>)>
+where
+    Dim<D>: Dimension<D>,
+{
+    let tol = REACH_TOLERANCE * size.iter().fold(0.0f64, |m, &l| m.max(l));
+    let lx = size[0];
     let number = |v: &Value| match v {
         Value::Number(x) => Some(*x),
         Value::Formula(_) => None,
     };
+    let xx = Dim::<D>::component(0, 0);
     let mut spans = Vec::new();
     for e in entries {
-        let [x0, x1] = match e.region {
+        let [x0, x1] = match &e.region {
             None => [0.0, lx],
-            Some(r) if r.y[0] <= tol && r.y[1] >= ly - tol => [r.x[0].max(0.0), r.x[1].min(lx)],
+            Some(r) if (1..D).all(|a| r[a][0] <= tol && r[a][1] >= size[a] - tol) => {
+                [r[0][0].max(0.0), r[0][1].min(lx)]
+            }
             Some(_) => return None,
         };
-        if number(&e.vy)? != 0.0 || number(&e.sxy)? != 0.0 {
+        for v in &e.velocity[1..] {
+            if number(v)? != 0.0 {
+                return None;
+            }
+        }
+        let stress: Vec<f64> = e.stress.iter().map(number).collect::<Option<_>>()?;
+        let shear = |c: usize| !Dim::<D>::NORMALS.contains(&c);
+        if (0..stress.len()).any(|c| shear(c) && stress[c] != 0.0) {
             return None;
         }
-        let [vx, sxx, syy, szz] = [&e.vx, &e.sxx, &e.syy, &e.szz].map(number);
-        spans.push(([x0, x1], [vx?, sxx?, syy?, szz?]));
+        spans.push(([x0, x1], number(&e.velocity[0])?, stress));
     }
-    let mut ends: Vec<f64> = spans.iter().flat_map(|(x, _)| *x).collect();
+    let mut ends: Vec<f64> = spans.iter().flat_map(|(x, _, _)| *x).collect();
     ends.extend([0.0, lx]);
     ends.sort_by(f64::total_cmp);
     ends.dedup_by(|a, b| (*a - *b).abs() <= tol);
-    let (mut bar, mut stresses) = (Vec::new(), [Vec::new(), Vec::new(), Vec::new()]);
+    let components = Dim::<D>::STRESS.len();
+    let (mut bar, mut stresses) = (Vec::new(), vec![Vec::new(); components]);
     for w in ends.windows(2) {
         let (from, to) = (w[0], w[1]);
         let mid = 0.5 * (from + to);
-        let Some((_, [vx, sxx, syy, szz])) = spans
+        let Some((_, vx, stress)) = spans
             .iter()
             .rev()
-            .find(|([a, b], _)| mid >= *a && mid <= *b)
+            .find(|([a, b], _, _)| mid >= *a && mid <= *b)
         else {
             continue;
         };
@@ -160,8 +202,8 @@ fn intervals(
             velocity,
             stress,
         };
-        bar.push(piece(*vx, *sxx));
-        for (list, value) in stresses.iter_mut().zip([sxx, syy, szz]) {
+        bar.push(piece(*vx, stress[xx]));
+        for (list, value) in stresses.iter_mut().zip(stress) {
             list.push(piece(0.0, *value));
         }
     }
@@ -171,51 +213,40 @@ fn intervals(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::initial::Rectangle;
+
+    fn entry(region: Option<[[f64; 2]; 2]>, vx: f64, stress: [f64; 4]) -> InitialRegion<2> {
+        let mut e = InitialRegion::zero(4);
+        e.region = region;
+        e.velocity[0] = Value::Number(vx);
+        e.stress = stress.map(Value::Number).to_vec();
+        e
+    }
 
     #[test]
     fn later_entries_override_earlier_ones_piece_by_piece() {
         let entries = [
-            InitialRegion {
-                vx: Value::Number(1.0),
-                ..Default::default()
-            },
-            InitialRegion {
-                region: Some(Rectangle {
-                    x: [0.25, 0.5],
-                    y: [0.0, 0.1],
-                }),
-                sxx: Value::Number(-3.0),
-                syy: Value::Number(2.0),
-                ..Default::default()
-            },
+            entry(None, 1.0, [0.0; 4]),
+            entry(Some([[0.25, 0.5], [0.0, 0.1]]), 0.0, [-3.0, 2.0, 0.0, 0.0]),
         ];
-        let (bar, [sxx, syy, szz]) = intervals(&entries, [1.0, 0.1]).unwrap();
+        let (bar, stresses) = intervals(&entries, [1.0, 0.1]).unwrap();
         let at = |iv: &[Interval], x| initial_state(iv, 1.0, x);
         assert_eq!(at(&bar, 0.1), (0.0, 1.0));
         assert_eq!(at(&bar, 0.3), (-3.0, 0.0));
         assert_eq!(at(&bar, 0.7), (0.0, 1.0));
-        assert_eq!(at(&sxx, 0.3).0, -3.0);
-        assert_eq!(at(&syy, 0.3).0, 2.0);
-        assert_eq!(at(&szz, 0.3).0, 0.0);
-        assert_eq!(at(&sxx, 0.7).0, 0.0);
+        assert_eq!(at(&stresses[0], 0.3).0, -3.0);
+        assert_eq!(at(&stresses[1], 0.3).0, 2.0);
+        assert_eq!(at(&stresses[3], 0.3).0, 0.0);
+        assert_eq!(at(&stresses[0], 0.7).0, 0.0);
     }
 
     #[test]
     fn entries_that_vary_along_y_or_move_it_have_no_exact_solution() {
-        let part = InitialRegion {
-            region: Some(Rectangle {
-                x: [0.0, 1.0],
-                y: [0.0, 0.05],
-            }),
-            vx: Value::Number(1.0),
-            ..Default::default()
-        };
+        let part = entry(Some([[0.0, 1.0], [0.0, 0.05]]), 1.0, [0.0; 4]);
         assert!(intervals(&[part], [1.0, 0.1]).is_none());
-        let lateral = InitialRegion {
-            vy: Value::Number(1.0),
-            ..Default::default()
-        };
+        let mut lateral = entry(None, 0.0, [0.0; 4]);
+        lateral.velocity[1] = Value::Number(1.0);
         assert!(intervals(&[lateral], [1.0, 0.1]).is_none());
+        let sheared = entry(None, 0.0, [0.0, 0.0, 1.0, 0.0]);
+        assert!(intervals(&[sheared], [1.0, 0.1]).is_none());
     }
 }

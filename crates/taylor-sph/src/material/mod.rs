@@ -14,15 +14,20 @@
 mod damage;
 mod elastic;
 mod exp_m1;
+mod failure;
 mod implicit;
 mod perzyna;
 pub mod point;
+mod source;
 mod zones;
 
 pub use damage::{ViscoplasticDamage, DEFAULT_CRITICAL_DAMAGE};
 pub use elastic::Elastic;
+pub(crate) use failure::fails_at_rate;
+pub use failure::fails_within;
 pub use perzyna::Perzyna;
-pub use zones::{Circle, Models, ZoneSpec, Zones};
+pub use source::SourceIntegration;
+pub use zones::{Models, ZoneSpec, ZoneValues, Zones};
 
 use crate::dimension::{Components, Dim, Dimension, Tensor};
 use serde::{Deserialize, Serialize};

@@ -6,7 +6,7 @@
 use super::{Material, Model, Point};
 use crate::balance::{Balance, HalfStepTerms};
 use crate::dimension::{Dim, Dimension, Strain, Tensor};
-use crate::scheme::SourceIntegration;
+use crate::material::SourceIntegration;
 
 /// The state of one material point in D dimensions.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -147,7 +147,7 @@ where
         kappa: state.kappa,
         damage: state.damage,
     };
-    if crate::scheme::fails_within(material, &after, &material.rates(&after), dt) {
+    if crate::material::fails_within(material, &after, &material.rates(&after), dt) {
         state.failed = true;
         state.stress = Tensor::<D>::default();
         state.damage = 1.0;

@@ -3,8 +3,7 @@
 //! [`Models`] a scheme reads a point's model from.
 
 use super::{Material, Model};
-use crate::initial::Rectangle;
-use crate::particles::Cutout;
+use crate::geometry::Shape;
 use serde::{Deserialize, Serialize};
 
 /// The models of a body's points, as a scheme reads them: one model for every
@@ -95,20 +94,24 @@ impl Zones {
     }
 }
 
-/// One `[[zone]]` of a body: a rectangle or a circle of it, and the inelastic
-/// keys of the material that take other values there. The elastic keys
-/// (density, Young's modulus, Poisson's ratio) are the body's everywhere: they
-/// make the balance laws, which the scheme writes once for the body. A later
-/// zone overrides an earlier one where they overlap.
+/// One `[[zone]]` of a body: a shape of it, and the inelastic keys of the
+/// material that take other values there. The elastic keys (density, Young's
+/// modulus, Poisson's ratio) are the body's everywhere: they make the balance
+/// laws, which the scheme writes once for the body. A later zone overrides an
+/// earlier one where they overlap.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ZoneSpec<const D: usize> {
+    /// Where.
+    pub shape: Shape<D>,
+    /// The keys that take other values.
+    pub values: ZoneValues,
+}
+
+/// The inelastic keys of a zone's material, each left out where the body's
+/// holds.
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct ZoneSpec {
-    /// The rectangle [x0, x1] x [y0, y1] (m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rectangle: Option<Rectangle>,
-    /// The disc of `radius` about `centre` (m).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub circle: Option<Circle>,
+pub struct ZoneValues {
     /// f0 (Pa).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub yield_stress: Option<f64>,
@@ -135,26 +138,7 @@ pub struct ZoneSpec {
     pub critical_damage: Option<f64>,
 }
 
-/// A disc (m).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Circle {
-    /// Its centre (m).
-    pub centre: [f64; 2],
-    /// Its radius (m).
-    pub radius: f64,
-}
-
-impl ZoneSpec {
-    /// The zone's shape, if it has exactly one.
-    pub fn shape(&self) -> Option<Cutout> {
-        match (self.rectangle, self.circle) {
-            (Some(Rectangle { x, y }), None) => Some(Cutout::Rectangle { x, y }),
-            (None, Some(Circle { centre, radius })) => Some(Cutout::Circle { centre, radius }),
-            _ => None,
-        }
-    }
-
+impl ZoneValues {
     /// The body's `material` with the zone's keys, or the first key the model
     /// of the body has not (with the model's name).
     pub fn material(&self, material: &Material) -> Result<Material, (&'static str, &'static str)> {

@@ -1,10 +1,6 @@
 //! Particle sets and the bodies made of them: positions and volumes (the
-//! m_J / ρ_J of eq. 26), two interleaved sets per body.
-
-mod bar;
-mod lattice;
-
-pub use lattice::{Cutout, HoleFaces, Lattice, Pinch};
+//! m_J / ρ_J of eq. 26), two interleaved sets per body, laid out by
+//! [`crate::geometry::Lattice`].
 
 /// A set of particles in `D` dimensions: positions and the volumes
 /// Ω_J = m_J / ρ_J that weight each particle in the SPH sums (eq. 26).

@@ -1,15 +1,14 @@
 //! A lower bound on the memory of a run, so that a run that cannot fit is
 //! refused before it allocates anything.
 
-use super::{InputError, Plan, PlaneScenario, Scenario};
+use super::{InputError, Plan, Scenario};
+use crate::dimension::{Dim, Dimension};
 use crate::state::State;
 
-/// What a run holds at least, in bytes ([`Scenario::memory_needed`],
-/// [`PlaneScenario::memory_needed`]).
+/// What a run holds at least, in bytes ([`Scenario::memory_needed`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MemoryNeed {
-    /// The particles: [`BAR_BYTES_PER_PARTICLE`] per real particle of a bar,
-    /// [`body_bytes_per_particle`] of a body.
+    /// The particles: [`bytes_per_particle`] per site of the lattice.
     pub particles: f64,
     /// The probe histories: one sample per probe and step, from step 0.
     pub probes: f64,
@@ -24,19 +23,15 @@ impl MemoryNeed {
     }
 }
 
-/// The bytes per real particle that any bar holds at least: the state at t^n
-/// and the one being built for t^{n+1}, each five f64 fields and one flag per
-/// particle, and the particle's position. (The stencils, the virtual particles
-/// and the scratch come on top: `tsph bench` measures 88-122 bytes in all.)
-pub const BAR_BYTES_PER_PARTICLE: f64 = {
-    use std::mem::size_of;
-    (2 * (5 * size_of::<f64>() + size_of::<bool>()) + size_of::<f64>()) as f64
-};
-
-/// The bytes per real particle that any body in plane strain holds at least:
-/// two states (at t^n and the one being built for t^{n+1}) and the position.
-pub fn body_bytes_per_particle() -> f64 {
-    (2 * State::<2>::zeros(1).heap_bytes() + std::mem::size_of::<[f64; 2]>()) as f64
+/// The bytes per real particle that any body of D dimensions holds at
+/// least: two states (at t^n and the one being built for t^{n+1}) and the
+/// position: 90 in a bar, 194 in plane strain. (The stencils, the virtual
+/// particles and the scratch come on top: `tsph bench` measures them.)
+pub fn bytes_per_particle<const D: usize>() -> f64
+where
+    Dim<D>: Dimension<D>,
+{
+    (2 * State::<D>::zeros(1).heap_bytes() + std::mem::size_of::<[f64; D]>()) as f64
 }
 
 /// What the run needs of a scenario whose particles are `particles` (the
@@ -102,15 +97,24 @@ fn refuse_beyond(
     })
 }
 
-impl Scenario {
-    /// A lower bound on the memory a run of this scenario with `plan` holds at
-    /// once, by part: a caller can refuse a run that cannot fit before it
-    /// allocates anything.
+impl<const D: usize> Scenario<D>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// A lower bound on the memory a run of this scenario with `plan` holds
+    /// at once, by part, counting every site of the lattice (cut-outs are not
+    /// subtracted: a bound that needs no lattice built), so that a caller can
+    /// refuse a run that cannot fit before it allocates anything.
     pub fn memory_needed(&self, plan: &Plan) -> MemoryNeed {
-        let sample = std::mem::size_of::<crate::records::Sample<1>>() as f64;
-        let n = self.bar.particles as f64;
+        let sample = std::mem::size_of::<crate::records::Sample<D>>() as f64;
+        let n = self
+            .body
+            .particles
+            .iter()
+            .map(|&n| n as f64)
+            .product::<f64>();
         MemoryNeed {
-            particles: n * BAR_BYTES_PER_PARTICLE,
+            particles: n * bytes_per_particle::<D>(),
             probes: (plan.steps + 1) as f64 * self.output.probes.len() as f64 * sample,
             snapshots: self.output.snapshots.len() as f64 * n * sample,
         }
@@ -119,36 +123,24 @@ impl Scenario {
     /// Refuses the run if `runs` runs of it at once need more than
     /// `available` bytes, naming the key of the largest part of the need.
     pub fn check_memory(&self, plan: &Plan, available: f64, runs: usize) -> Result<(), InputError> {
-        let parts = Parts {
-            particles: ("bar.particles", self.bar.particles.to_string(), "the bar"),
-            probes: self.output.probes.len(),
-            snapshots: self.output.snapshots.len(),
+        self.refuse_beyond_memory(plan, available, runs)
+            .map_err(|e| e.spelled(&self.spelling))
+    }
+
+    /// [`Scenario::check_memory`], its errors naming the canonical keys.
+    pub(crate) fn refuse_beyond_memory(
+        &self,
+        plan: &Plan,
+        available: f64,
+        runs: usize,
+    ) -> Result<(), InputError> {
+        let counts = self.body.particles;
+        let (value, noun) = match counts[..] {
+            [n] => (n.to_string(), "the bar"),
+            _ => (format!("{counts:?}"), "the body"),
         };
-        refuse_beyond(self.memory_needed(plan), parts, plan, available, runs)
-    }
-}
-
-impl PlaneScenario {
-    /// A lower bound on the memory a run of this body with `plan` holds at
-    /// once, by part, counting every site of the lattice (cut-outs are not
-    /// subtracted: a bound that needs no lattice built).
-    pub fn memory_needed(&self, plan: &Plan) -> MemoryNeed {
-        let sample = std::mem::size_of::<crate::records::Sample<2>>() as f64;
-        let [nx, ny] = self.body.particles;
-        let n = nx as f64 * ny as f64;
-        MemoryNeed {
-            particles: n * body_bytes_per_particle(),
-            probes: (plan.steps + 1) as f64 * self.output.probes.len() as f64 * sample,
-            snapshots: self.output.snapshots.len() as f64 * n * sample,
-        }
-    }
-
-    /// Refuses the run if `runs` runs of it at once need more than
-    /// `available` bytes, naming the key of the largest part of the need.
-    pub fn check_memory(&self, plan: &Plan, available: f64, runs: usize) -> Result<(), InputError> {
-        let [nx, ny] = self.body.particles;
         let parts = Parts {
-            particles: ("body.particles", format!("[{nx}, {ny}]"), "the body"),
+            particles: ("body.particles", value, noun),
             probes: self.output.probes.len(),
             snapshots: self.output.snapshots.len(),
         };
@@ -161,16 +153,16 @@ mod tests {
     use super::*;
     use crate::problems::damage_bar;
 
-    fn bar(particles: usize) -> Scenario {
+    fn bar(particles: usize) -> Scenario<1> {
         let mut s = damage_bar();
-        s.bar.particles = particles;
+        s.body.particles = [particles];
         s.time.end = 1e-9;
         s.output = Default::default();
         s
     }
 
     /// The memory check of a bar's plan.
-    fn check(s: &Scenario, runs: usize, available: f64) -> Result<(), InputError> {
+    fn check(s: &Scenario<1>, runs: usize, available: f64) -> Result<(), InputError> {
         let plan = s.plan(Default::default()).unwrap();
         s.check_memory(&plan, available, runs)
     }
@@ -178,10 +170,11 @@ mod tests {
     #[test]
     fn a_bar_beyond_the_available_memory_is_refused_naming_its_particles() {
         // 2e9 particles of at least 90 bytes: 180 GB.
+        assert_eq!(bytes_per_particle::<1>(), 90.0);
         let err = check(&bar(2_000_000_000), 1, 64e9).unwrap_err();
-        assert_eq!(err.key(), "bar.particles");
+        assert_eq!(err.key(), "body.particles");
         let text = err.to_string();
-        assert!(text.starts_with("`bar.particles`: 2000000000: "), "{text}");
+        assert!(text.starts_with("`body.particles`: 2000000000: "), "{text}");
         assert!(text.contains("at least 180.0 GB"), "{text}");
         assert!(text.contains("more than the 64.0 GB available"), "{text}");
         assert!(check(&bar(2_000_000_000), 1, 200e9).is_ok());
@@ -205,7 +198,7 @@ mod tests {
         let plan = s.plan(Default::default()).unwrap();
         // Two states of 2 + 4 + 3 + 2 f64 and a flag (an elastic state holds
         // no material rates), and a position: 2 * 89 + 16 bytes, at 3.6e9 sites.
-        assert_eq!(body_bytes_per_particle(), 194.0);
+        assert_eq!(bytes_per_particle::<2>(), 194.0);
         let err = s.check_memory(&plan, 5e11, 1).unwrap_err();
         assert_eq!(err.key(), "body.particles");
         let text = err.to_string();
@@ -225,7 +218,7 @@ mod tests {
         assert_eq!(check(&s, 1, 20e9).unwrap_err().key(), "output.snapshots");
         let mut s = bar(1001);
         s.time.end = 1.0;
-        s.output.probes = vec![0.0; 100];
+        s.output.probes = vec![[0.0]; 100];
         // 1.9e6 steps of 100 probes: 10.9 GB.
         assert_eq!(check(&s, 1, 1e9).unwrap_err().key(), "output.probes");
         assert!(check(&s, 1, 20e9).is_ok());

@@ -1,65 +1,142 @@
 //! The description of a run: the body, kernel, material, time, initial and
-//! boundary conditions, and what to record. These types mirror the scenario
-//! file key for key (`docs/scenario.md`); they carry no file format of their
-//! own. [`Scenario::plan`] checks every value (`validate.rs`) and
-//! [`Scenario::memory_needed`] bounds the memory of a run (`memory.rs`); the
-//! builder of [`crate::Simulation`] calls both.
+//! boundary conditions, and what to record, for a body of D dimensions (a
+//! bar is D = 1). [`Scenario`] is the typed form; a scenario file's keys read
+//! into it through [`ScenarioDoc`] (`file.rs`), which accepts the bar's
+//! spellings (`[bar]`, `[left]`, `[right]`, intervals) and the body's, and
+//! finds the dimension once ([`AnyScenario`]). [`Scenario::plan`] checks every
+//! value (`validate.rs`) and [`Scenario::memory_needed`] bounds the memory of
+//! a run (`memory.rs`); the builder of [`crate::Simulation`] calls both.
 
+mod file;
 mod memory;
-mod plane;
+mod spelling;
 mod validate;
 
-pub use memory::{body_bytes_per_particle, MemoryNeed, BAR_BYTES_PER_PARTICLE};
-pub use plane::{BodySpec, PlaneOutputSpec, PlaneScenario};
+pub use file::{BarEnd, ScenarioDoc};
+pub use memory::{bytes_per_particle, MemoryNeed};
+pub use spelling::Spelling;
 pub(crate) use validate::check_relaxation;
 pub use validate::{Stability, MAX_H_OVER_DX, MIN_H_OVER_DX};
 
-use crate::boundary::Boundary;
-use crate::initial::Interval;
-use crate::material::Material;
+use crate::boundary::FaceBoundary;
+use crate::dimension::ByDimension;
+use crate::geometry::Shape;
+use crate::initial::InitialRegion;
+use crate::material::{Material, SourceIntegration, ZoneSpec};
 use crate::operators::Interpolation;
-use crate::scheme::{SchemeKind, SourceIntegration};
+use crate::scheme::SchemeKind;
+use crate::with_dimension;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-/// Everything that defines a run.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Scenario {
+/// Everything that defines a run of a body of D dimensions.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scenario<const D: usize> {
     /// Optional label.
-    #[serde(default)]
     pub name: Option<String>,
-    /// The scheme: Taylor-SPH (default) or a classical collocated SPH baseline.
-    #[serde(default)]
+    /// The scheme: Taylor-SPH (default) or a classical collocated SPH baseline
+    /// on the real particles.
     pub scheme: SchemeKind,
-    /// The bar and its particles.
-    pub bar: BarSpec,
-    /// The smoothing kernel.
+    /// The box and its particles.
+    pub body: BodySpec<D>,
+    /// The smoothing kernel; h = `h_over_dx` times the smallest spacing.
     pub kernel: KernelSpec,
-    /// The material.
+    /// The material (with `poisson_ratio` for D >= 2).
     pub material: Material,
-    /// The time step and the end time.
+    /// Zones of the body with other inelastic keys of the material (a weak
+    /// zone); a later zone overrides an earlier one where they overlap.
+    pub zone: Vec<ZoneSpec<D>>,
+    /// The time step (C = c_p dt / min spacing) and the end time.
     pub time: TimeSpec,
-    /// Piecewise-constant initial stress and velocity; zero elsewhere.
-    #[serde(default)]
-    pub initial: Vec<Interval>,
-    /// The end at x = 0.
-    pub left: Boundary,
-    /// The end at x = L.
-    pub right: Boundary,
+    /// Initial fields; zero where no entry holds.
+    pub initial: Vec<InitialRegion<D>>,
+    /// Conditions on faces and patches of faces; a face without one is free.
+    pub boundary: Vec<FaceBoundary<D>>,
     /// What the run records.
-    #[serde(default)]
-    pub output: OutputSpec,
+    pub output: OutputSpec<D>,
+    /// How the file it was read from spells its keys, for messages (the
+    /// canonical keys for a scenario built in code).
+    pub spelling: Spelling,
 }
 
-/// The bar and its real particles.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BarSpec {
-    /// Length L (m).
-    pub length: f64,
-    /// Number of real particles N >= 3; there are N - 1 virtual particles.
-    pub particles: usize,
+/// A scenario of one of the dimensions a body can have: the dimension of a
+/// scenario file, found once where it is read.
+pub type AnyScenario = ByDimension<Scenario<1>, Scenario<2>>;
+
+impl AnyScenario {
+    /// The number of dimensions.
+    pub fn dimension(&self) -> usize {
+        with_dimension!(self, s => s.body.size.len())
+    }
+
+    /// Its label, if any.
+    pub fn name(&self) -> Option<&str> {
+        with_dimension!(self, s => s.name.as_deref())
+    }
+
+    /// Its snapshot times (s).
+    pub fn snapshot_times(&self) -> &[f64] {
+        with_dimension!(self, s => &s.output.snapshots)
+    }
+}
+
+impl<const D: usize> Scenario<D> {
+    /// The same scenario under `scheme`.
+    pub fn with_scheme(&self, scheme: SchemeKind) -> Self {
+        Self {
+            scheme,
+            ..self.clone()
+        }
+    }
+
+    /// The same scenario recording one probe at `at` and no snapshot, run to
+    /// `until` at least.
+    pub fn probing(&self, at: [f64; D], until: f64) -> Self {
+        let mut s = self.clone();
+        s.output.probes = vec![at];
+        s.output.snapshots.clear();
+        s.time.end = s.time.end.max(until);
+        s
+    }
+}
+
+/// A box [0, L_1] x ... x [0, L_D], its real particles, and the shapes
+/// removed from it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodySpec<const D: usize> {
+    /// The size L along each axis (m).
+    pub size: [f64; D],
+    /// Real particles along each axis, at least 2 (3 in all): the spacing
+    /// along axis a is L_a / (n_a - 1).
+    pub particles: [usize; D],
+    /// Holes and notches: the cells whose centres they hold are removed
+    /// ([`crate::particles::Body::lattice`]).
+    pub remove: Vec<Shape<D>>,
+}
+
+impl<const D: usize> BodySpec<D> {
+    /// The spacing along each axis (m).
+    pub fn spacing(&self) -> [f64; D] {
+        std::array::from_fn(|a| self.size[a] / (self.particles[a] - 1) as f64)
+    }
+
+    /// The real particles along the body's shortest side, on which the limit
+    /// of a body with free corners depends
+    /// ([`crate::stability::free_corner_limit`]).
+    pub fn shorter_side(&self) -> usize {
+        self.particles.iter().copied().min().unwrap_or(0)
+    }
+}
+
+/// What a run records.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct OutputSpec<const D: usize> {
+    /// Points (m) whose history is recorded at every step, each snapped to the
+    /// nearest real particle.
+    pub probes: Vec<[f64; D]>,
+    /// Times (s) at which all real particles are recorded, at the first step
+    /// at or after each.
+    pub snapshots: Vec<f64>,
 }
 
 /// The smoothing kernel (cubic B-spline, eq. 25).
@@ -89,20 +166,6 @@ pub struct TimeSpec {
     /// (the default), `explicit` or `implicit`.
     #[serde(default, skip_serializing_if = "SourceIntegration::is_auto")]
     pub source: SourceIntegration,
-}
-
-/// What the run records.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct OutputSpec {
-    /// Positions (m) whose history is recorded at every step, each snapped to the
-    /// nearest real particle.
-    #[serde(default)]
-    pub probes: Vec<f64>,
-    /// Times (s) at which all real particles are recorded, at the first step at or
-    /// after each.
-    #[serde(default)]
-    pub snapshots: Vec<f64>,
 }
 
 /// A scenario value that cannot be run, with the key it belongs to.
@@ -229,25 +292,4 @@ pub fn first_step_at_or_after(t: f64, dt: f64) -> u64 {
     } else {
         r.ceil() as u64
     }
-}
-
-/// The largest stress the loads can produce, Z |v| or |sigma|, at least 1 Pa.
-pub fn load_scale(s: &Scenario, impedance: f64) -> f64 {
-    let mut scale: f64 = 1.0;
-    for iv in &s.initial {
-        scale = scale
-            .max(iv.stress.abs())
-            .max(impedance * iv.velocity.abs());
-    }
-    for end in [&s.left, &s.right] {
-        if let Some(h) = end.history() {
-            let factor = if end.prescribes_velocity() {
-                impedance
-            } else {
-                1.0
-            };
-            scale = scale.max(factor * h.max_abs(s.time.end));
-        }
-    }
-    scale
 }

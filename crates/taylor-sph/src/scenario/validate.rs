@@ -1,9 +1,14 @@
 //! The checks of a scenario's values, each error naming its dotted key.
 
-use super::{first_step_at_or_after, load_scale, InputError, Plan, Scenario, TimeSpec};
-use crate::boundary::History;
-use crate::material::{Material, Model};
-use crate::scheme::{SchemeKind, SourceIntegration};
+use super::file::traction_key;
+use super::{first_step_at_or_after, InputError, Plan, Scenario, TimeSpec};
+use crate::boundary::{FaceCondition, History};
+use crate::dimension::{Dim, Dimension};
+use crate::formula::Value;
+use crate::geometry::{Lattice, Pinch, Shape, AXES};
+use crate::material::{Material, Model, SourceIntegration};
+use crate::particles::Body;
+use crate::scheme::SchemeKind;
 
 /// Whether a Courant number beyond the stability limit is refused.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -15,7 +20,7 @@ pub enum Stability {
     AllowUnstable,
 }
 
-pub(super) fn out_of_range(key: &str, value: f64, accepted: &str) -> InputError {
+pub(crate) fn out_of_range(key: &str, value: f64, accepted: &str) -> InputError {
     InputError::OutOfRange {
         key: key.to_string(),
         value,
@@ -23,7 +28,7 @@ pub(super) fn out_of_range(key: &str, value: f64, accepted: &str) -> InputError 
     }
 }
 
-pub(super) fn positive(key: &str, value: f64) -> Result<(), InputError> {
+pub(crate) fn positive(key: &str, value: f64) -> Result<(), InputError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
@@ -31,7 +36,7 @@ pub(super) fn positive(key: &str, value: f64) -> Result<(), InputError> {
     }
 }
 
-pub(super) fn finite(key: &str, value: f64) -> Result<(), InputError> {
+pub(crate) fn finite(key: &str, value: f64) -> Result<(), InputError> {
     if value.is_finite() {
         Ok(())
     } else {
@@ -126,53 +131,121 @@ impl TimeSpec {
     }
 }
 
-impl Scenario {
-    /// Checks every value and derives dx, dt, C and the number of steps. A
-    /// Courant number above 1 is refused unless `allow_unstable`.
+impl<const D: usize> Scenario<D>
+where
+    Dim<D>: Dimension<D>,
+{
+    /// The spacing along each axis (m).
+    pub fn spacing(&self) -> [f64; D] {
+        self.body.spacing()
+    }
+
+    /// The P-wave speed c_p = sqrt(M / ρ) (m/s), M the P-wave modulus: E in
+    /// a bar, λ + 2μ in plane strain.
+    pub fn p_wave_speed(&self) -> f64 {
+        let stiffness = self.material.elastic().stiffness::<D>();
+        (Dim::<D>::p_wave_modulus(&stiffness) / self.material.density()).sqrt()
+    }
+
+    /// Checks every value and derives dx (the smallest spacing), dt, C and
+    /// the number of steps. A Courant number above 1 is refused unless
+    /// `stability` allows it. Errors name their keys as the scenario's file
+    /// spelled them.
     pub fn plan(&self, stability: Stability) -> Result<Plan, InputError> {
-        self.check_bar_and_kernel()?;
+        self.checked_plan(stability)
+            .map_err(|e| e.spelled(&self.spelling))
+    }
+
+    /// [`Scenario::plan`], its errors naming the canonical keys.
+    pub(crate) fn checked_plan(&self, stability: Stability) -> Result<Plan, InputError> {
+        self.check_body_and_kernel()?;
         self.check_material()?;
-        let dx = self.bar.length / (self.bar.particles - 1) as f64;
-        let (dt, courant, relaxation_rate) = self.time_step(dx, stability)?;
+        self.check_zones()?;
+        let spacing = self.spacing().iter().fold(f64::INFINITY, |m, &d| m.min(d));
+        let c = self.p_wave_speed();
+        let (dt, courant) = self.time.step(spacing, c, stability)?;
         let steps = self.time.steps(dt)?;
         self.check_initial()?;
-        for (key, end) in [("left", &self.left), ("right", &self.right)] {
-            if let Some(history) = end.history() {
-                check_history(&format!("{key}.history"), history)?;
-            }
-        }
+        self.check_boundary()?;
         self.check_output()?;
         Ok(Plan {
-            dx,
+            dx: spacing,
             dt,
             courant,
-            wave_speed: self.material.wave_speed(),
+            wave_speed: c,
             steps,
             t_end: steps as f64 * dt,
             courant_limit: 1.0,
             slow_growth: None,
-            relaxation_rate,
-            residual_relaxation_rate: self.material.at_residual().map_or(0.0, |m| {
-                m.relaxation_rate::<1>(2.0 * load_scale(self, self.material.impedance()))
-            }),
+            relaxation_rate: 0.0,
+            residual_relaxation_rate: 0.0,
         })
     }
 
-    fn check_bar_and_kernel(&self) -> Result<(), InputError> {
-        positive("bar.length", self.bar.length)?;
-        if self.bar.particles < 3 {
+    /// The body's particles and its lattice; refused where the cut-outs
+    /// leave a particle joined by an edge or a corner only, or no cell.
+    pub fn lattice(&self) -> Result<(Body<D>, Lattice<D>), InputError> {
+        let b = &self.body;
+        let (body, lattice) =
+            Body::lattice(b.size, b.particles, &b.remove).map_err(|Pinch(p)| {
+                let at: Vec<String> = p.iter().map(|x| x.to_string()).collect();
+                InputError::Invalid {
+                    key: "body.remove".into(),
+                    message: format!(
+                        "leaves the particle at ({}) m joined to the body by cells that meet at \
+                         an edge or a corner only, where no gradient can be taken; move or \
+                         resize the cut-outs",
+                        at.join(", ")
+                    ),
+                }
+            })?;
+        if body.virtual_.is_empty() {
+            return Err(InputError::Invalid {
+                key: "body.remove".into(),
+                message: "removes every cell of the body".into(),
+            });
+        }
+        Ok((body, lattice))
+    }
+
+    /// The body [0, Lx] x [0, Ly] m, for messages.
+    fn extent(&self) -> String {
+        let sides: Vec<String> = self.body.size.iter().map(|l| format!("[0, {l}]")).collect();
+        format!("{} m", sides.join(" x "))
+    }
+
+    fn check_body_and_kernel(&self) -> Result<(), InputError> {
+        for (a, (&size, &count)) in self.body.size.iter().zip(&self.body.particles).enumerate() {
+            positive(&format!("body.size[{a}]"), size)?;
+            if count < 2 {
+                return Err(out_of_range(
+                    &format!("body.particles[{a}]"),
+                    count as f64,
+                    &format!("must be at least 2 real particles along {}", AXES[a]),
+                ));
+            }
+        }
+        let total = self
+            .body
+            .particles
+            .iter()
+            .fold(1usize, |t, &n| t.saturating_mul(n));
+        if total < 3 {
             return Err(out_of_range(
-                "bar.particles",
-                self.bar.particles as f64,
+                "body.particles",
+                total as f64,
                 "must be at least 3 real particles",
             ));
         }
-        if self.bar.particles > u32::MAX as usize {
+        if total > MAX_PARTICLES {
             return Err(out_of_range(
-                "bar.particles",
-                self.bar.particles as f64,
-                "must be below 2^32",
+                "body.particles",
+                total as f64,
+                "must be below 2^32 real particles",
             ));
+        }
+        for (k, cut) in self.body.remove.iter().enumerate() {
+            self.check_shape(&format!("body.remove[{k}]"), cut)?;
         }
         let h = self.kernel.h_over_dx;
         if !(h > MIN_H_OVER_DX && h <= MAX_H_OVER_DX) {
@@ -188,77 +261,195 @@ impl Scenario {
         Ok(())
     }
 
-    /// The time step, the Courant number at spacing `dx` and the fastest
-    /// relaxation rate of the source: the step given as one or the other,
-    /// within the stability limit unless `stability` allows it, and resolving
-    /// the fastest viscoplastic relaxation.
-    fn time_step(&self, dx: f64, stability: Stability) -> Result<(f64, f64, f64), InputError> {
-        let (dt, courant) = self.time.step(dx, self.material.wave_speed(), stability)?;
-        let relaxation_rate = self
-            .material
-            .relaxation_rate::<1>(2.0 * load_scale(self, self.material.impedance()));
-        if self.time.explicit_source(self.scheme)? {
-            check_relaxation(self.time.key(), dt, relaxation_rate)?;
-        }
-        Ok((dt, courant, relaxation_rate))
-    }
-
-    fn check_output(&self) -> Result<(), InputError> {
-        let length = self.bar.length;
-        for (k, &x) in self.output.probes.iter().enumerate() {
-            if !(x >= 0.0 && x <= length) {
-                return Err(out_of_range(
-                    &format!("output.probes[{k}]"),
-                    x,
-                    &format!("must lie on the bar, in [0, {length}] m"),
-                ));
+    /// A shape `prefix` of the body: finite, increasing and meeting the body.
+    fn check_shape(&self, prefix: &str, shape: &Shape<D>) -> Result<(), InputError> {
+        let name = shape_key::<D>(shape);
+        let key = |f: &str| format!("{prefix}.{name}.{f}");
+        match shape {
+            Shape::Box(ranges) => {
+                for (a, range) in ranges.iter().enumerate() {
+                    finite(&key(&format!("{}[0]", AXES[a])), range[0])?;
+                    finite(&key(&format!("{}[1]", AXES[a])), range[1])?;
+                    if range[0] >= range[1] {
+                        return Err(InputError::Invalid {
+                            key: key(AXES[a]),
+                            message: format!("[{}, {}] must be increasing", range[0], range[1]),
+                        });
+                    }
+                }
+            }
+            Shape::Ball { centre, radius } | Shape::Cylinder { centre, radius, .. } => {
+                for (a, c) in centre.iter().enumerate() {
+                    finite(&key(&format!("centre[{a}]")), *c)?;
+                }
+                positive(&key("radius"), *radius)?;
             }
         }
-        check_snapshots(&self.output.snapshots, self.time.end)
+        let bounds = shape.bounds();
+        if (0..D).any(|a| bounds[a][1] <= 0.0 || bounds[a][0] >= self.body.size[a]) {
+            return Err(InputError::Invalid {
+                key: prefix.into(),
+                message: format!("lies outside the body {}", self.extent()),
+            });
+        }
+        Ok(())
+    }
+
+    /// Each zone: a shape in the body, keys of the body's inelastic model,
+    /// valid values; only the Taylor scheme reads zones.
+    fn check_zones(&self) -> Result<(), InputError> {
+        if self.zone.is_empty() {
+            return Ok(());
+        }
+        if self.scheme != SchemeKind::Taylor {
+            return Err(InputError::Invalid {
+                key: "scheme".into(),
+                message: "zones of material need the `taylor` scheme; the collocated baselines \
+                          read one material"
+                    .into(),
+            });
+        }
+        if self.zone.len() > usize::from(u8::MAX) {
+            return Err(out_of_range(
+                "zone",
+                self.zone.len() as f64,
+                "at most 255 zones",
+            ));
+        }
+        for (k, zone) in self.zone.iter().enumerate() {
+            let prefix = format!("zone[{k}]");
+            self.check_shape(&prefix, &zone.shape)?;
+            let material = zone
+                .values
+                .material(&self.material)
+                .map_err(|(name, model)| InputError::Invalid {
+                    key: format!("{prefix}.{name}"),
+                    message: format!(
+                        "is not a key of the body's `{model}` material: a zone gives other values \
+                         to the inelastic keys of the body's model (yield_stress, \
+                         hardening_modulus, fluidity, exponent, residual_yield_stress and, with \
+                         damage, damage_alpha, damage_threshold, critical_damage)"
+                    ),
+                })?;
+            if material == self.material {
+                return Err(InputError::Invalid {
+                    key: prefix,
+                    message: "gives the body's own material: set at least one inelastic key to \
+                              another value"
+                        .into(),
+                });
+            }
+            check_inelastic(&prefix, &material)?;
+        }
+        Ok(())
     }
 
     fn check_material(&self) -> Result<(), InputError> {
         let key = |k: &str| format!("material.{k}");
         positive(&key("density"), self.material.density())?;
         positive(&key("young_modulus"), self.material.young_modulus())?;
-        if let Some(nu) = self.material.elastic().poisson_ratio {
-            return Err(out_of_range(
-                &key("poisson_ratio"),
-                nu,
-                "a bar is in uniaxial stress, where Poisson's ratio has no effect: remove the key \
-                 (it is read for bodies in two dimensions)",
-            ));
+        let given = self.material.elastic().poisson_ratio;
+        match given {
+            Some(nu) if D == 1 => {
+                return Err(out_of_range(
+                    &key("poisson_ratio"),
+                    nu,
+                    "a bar is in uniaxial stress, where Poisson's ratio has no effect: remove the \
+                     key (it is read for bodies in two dimensions)",
+                ))
+            }
+            None if D > 1 => {
+                return Err(InputError::Invalid {
+                    key: "material".into(),
+                    message: "a body in plane strain needs `poisson_ratio`, in (-1, 0.5)".into(),
+                })
+            }
+            Some(nu) if !(nu > -1.0 && nu < 0.5) => {
+                return Err(out_of_range(
+                    &key("poisson_ratio"),
+                    nu,
+                    "must lie in (-1, 0.5): at 0.5 the material is incompressible and c_p \
+                     infinite",
+                ))
+            }
+            _ => {}
         }
         check_inelastic("material", &self.material)
     }
 
     fn check_initial(&self) -> Result<(), InputError> {
-        let length = self.bar.length;
-        for (k, iv) in self.initial.iter().enumerate() {
+        let velocity_keys = ["vx", "vy", "vz"];
+        for (k, entry) in self.initial.iter().enumerate() {
             let key = |f: &str| format!("initial[{k}].{f}");
-            finite(&key("velocity"), iv.velocity)?;
-            finite(&key("stress"), iv.stress)?;
-            if !(iv.from >= 0.0 && iv.from < length) {
-                return Err(out_of_range(
-                    &key("from"),
-                    iv.from,
-                    &format!("must lie in [0, {length}) m"),
-                ));
+            if let Some(r) = &entry.region {
+                for (a, &[from, to]) in r.iter().enumerate() {
+                    let length = self.body.size[a];
+                    finite(&key(&format!("region.{}[0]", AXES[a])), from)?;
+                    finite(&key(&format!("region.{}[1]", AXES[a])), to)?;
+                    if !(from < to && to > 0.0 && from < length) {
+                        return Err(InputError::Invalid {
+                            key: key(&format!("region.{}", AXES[a])),
+                            message: format!(
+                                "[{from}, {to}] must be increasing and overlap the body's [0, {length}] m"
+                            ),
+                        });
+                    }
+                }
             }
-            if !(iv.to > iv.from && iv.to <= length) {
-                return Err(out_of_range(
-                    &key("to"),
-                    iv.to,
-                    &format!("must lie in (from = {}, {length}] m", iv.from),
-                ));
+            let names = velocity_keys[..D].iter().chain(Dim::<D>::STRESS_KEYS);
+            let values = entry.velocity.iter().chain(&entry.stress);
+            for (name, value) in names.zip(values) {
+                match value {
+                    Value::Number(v) => finite(&key(name), *v)?,
+                    Value::Formula(f) => {
+                        f.check_variables(&AXES[..D])
+                            .map_err(|message| InputError::Invalid {
+                                key: key(name),
+                                message,
+                            })?
+                    }
+                }
             }
-            for (m, other) in self.initial.iter().enumerate().take(k) {
-                if iv.from < other.to && other.from < iv.to {
+        }
+        Ok(())
+    }
+
+    fn check_boundary(&self) -> Result<(), InputError> {
+        let velocity_keys = ["vx", "vy", "vz"];
+        for (k, b) in self.boundary.iter().enumerate() {
+            let face = b.face;
+            if let Some(patch) = &b.patch {
+                for a in (0..D).filter(|&a| a != face.axis) {
+                    let [from, to] = patch[a];
+                    let key = format!("boundary[{k}].patch.{}", AXES[a]);
+                    let length = self.body.size[a];
+                    finite(&format!("{key}[0]"), from)?;
+                    finite(&format!("{key}[1]"), to)?;
+                    if !(from >= 0.0 && from < to && to <= length) {
+                        return Err(InputError::Invalid {
+                            key,
+                            message: format!(
+                                "[{from}, {to}] must be increasing and lie on the {} face, in [0, {length}] m",
+                                face.name()
+                            ),
+                        });
+                    }
+                }
+            }
+            for (d, history) in b.condition.histories() {
+                let name = match b.condition {
+                    FaceCondition::Velocity(_) => velocity_keys[d].to_string(),
+                    _ => traction_key(d, face.axis, D),
+                };
+                check_history(&format!("boundary[{k}].{name}"), history)?;
+            }
+            if let FaceCondition::Velocity(v) = &b.condition {
+                if v.iter().all(Option::is_none) {
                     return Err(InputError::Invalid {
-                        key: key("from"),
+                        key: format!("boundary[{k}]"),
                         message: format!(
-                            "[{}, {}] overlaps initial[{m}] = [{}, {}]; intervals may touch but not overlap",
-                            iv.from, iv.to, other.from, other.to
+                            "a `velocity` boundary needs at least one of {}",
+                            velocity_keys[..D].join(", ")
                         ),
                     });
                 }
@@ -266,7 +457,38 @@ impl Scenario {
         }
         Ok(())
     }
+
+    fn check_output(&self) -> Result<(), InputError> {
+        for (k, p) in self.output.probes.iter().enumerate() {
+            for (a, (&x, &length)) in p.iter().zip(&self.body.size).enumerate() {
+                if !(x >= 0.0 && x <= length) {
+                    let within = if D == 1 { "on the bar" } else { "in the body" };
+                    return Err(out_of_range(
+                        &format!("output.probes[{k}][{a}]"),
+                        x,
+                        &format!("must lie {within}, in {}", self.extent()),
+                    ));
+                }
+            }
+        }
+        check_snapshots(&self.output.snapshots, self.time.end)
+    }
 }
+
+/// The scenario key of a shape: `rectangle` and `circle` in 2D, `box`,
+/// `sphere` and `cylinder` otherwise.
+fn shape_key<const D: usize>(shape: &Shape<D>) -> &'static str {
+    match shape {
+        Shape::Box(_) if D == 2 => "rectangle",
+        Shape::Box(_) => "box",
+        Shape::Ball { .. } if D == 2 => "circle",
+        Shape::Ball { .. } => "sphere",
+        Shape::Cylinder { .. } => "cylinder",
+    }
+}
+
+/// The most real particles a body may have.
+const MAX_PARTICLES: usize = u32::MAX as usize;
 
 /// Every snapshot time within [0, `end`].
 pub(super) fn check_snapshots(snapshots: &[f64], end: f64) -> Result<(), InputError> {

@@ -12,8 +12,9 @@
 //! introduction and of Idder, Mabssout & Herreros (2015), which compares
 //! against corrected SPH with RK4.
 
-use super::step::{end_step, fails_within, impose, Failed, Problem, SchemeError, StepInfo};
+use super::step::{end_step, impose, Failed, Problem, SchemeError, StepInfo};
 use crate::dimension::{Components, Dim, Dimension};
+use crate::material::fails_within;
 use crate::material::Model;
 use crate::operators::Stencils;
 use crate::state::State;

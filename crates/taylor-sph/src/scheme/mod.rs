@@ -6,16 +6,14 @@ mod collocated;
 mod gather;
 mod observe;
 mod reference;
-mod source;
 mod step;
 mod taylor;
 
 pub use collocated::{CollocatedScheme, RungeKutta};
 pub use observe::{BlockView, Observer, Unobserved};
 pub use reference::reference_step;
-pub use source::SourceIntegration;
 pub(crate) use step::PARALLEL_MIN;
-pub use step::{fails_within, Failed, Problem, SchemeError, StepInfo};
+pub use step::{Failed, Problem, SchemeError, StepInfo};
 pub use taylor::{block_len, TaylorScheme};
 
 use crate::dimension::{Dim, Dimension};

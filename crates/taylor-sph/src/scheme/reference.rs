@@ -4,10 +4,11 @@
 //! It is slow and plain on purpose: the fused block step of
 //! [`super::TaylorScheme`] must give its bits (`tests/integration/fused_step.rs`).
 
-use super::step::{fails_within, field_value, impose, Problem};
+use super::step::{field_value, impose, Problem};
 use crate::balance::{Balance, HalfStepTerms};
 use crate::boundary::Field;
 use crate::dimension::{Components, Dim, Dimension, Strain, Tensor};
+use crate::material::fails_within;
 use crate::material::{Model, Point, Rates};
 use crate::operators::Stencils;
 use crate::state::State;

@@ -29,9 +29,11 @@ use serde::{Deserialize, Serialize};
 /// The name of the format, first in every checkpoint.
 pub const FORMAT: &str = "taylor-sph checkpoint";
 
-/// The version of the format that this code writes and reads: 2, whose
-/// material rates name the block length their active ranges are cut by.
-pub const VERSION: u32 = 2;
+/// The version of the format that this code writes and reads: 3, whose
+/// scenario fingerprint is the one form of a body of every dimension.
+/// Versions 1 and 2 (the bar's and the plane body's separate scenario types)
+/// are refused by number.
+pub const VERSION: u32 = 3;
 
 /// Why a checkpoint cannot be read or restored.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

@@ -2,27 +2,38 @@
 //! and the loop that runs it and records what it does.
 
 mod build;
-mod build_plane;
 mod checkpoint;
-mod setup;
 
 pub use build::{Checks, MemoryLimit};
 pub use checkpoint::{Checkpoint, CheckpointError, FORMAT, VERSION};
-pub use setup::Setup;
 
 use crate::boundary::Region;
-use crate::dimension::{Dim, Dimension};
+use crate::dimension::{ByDimension, Dim, Dimension};
 use crate::energy::EnergyMeter;
 use crate::exact::Exact;
+use crate::geometry::Lattice;
 use crate::material::Material;
 use crate::norms::{relative_energy, relative_l2};
 use crate::particles::Body;
 use crate::records::{Errors, Recorder, Records, Sample};
-use crate::scenario::{first_step_at_or_after, Plan};
+use crate::scenario::{first_step_at_or_after, AnyScenario, InputError, Plan};
 use crate::scheme::{Failed, Scheme, SchemeError, PARALLEL_MIN};
 use crate::state::State;
 use std::ops::ControlFlow;
 use std::sync::Arc;
+
+/// A simulation of one of the dimensions a body can have.
+pub type AnySimulation = ByDimension<Simulation<1>, Simulation<2>>;
+
+impl AnySimulation {
+    /// The simulation of `scenario`, built with every check of `checks`.
+    pub fn build(scenario: &AnyScenario, checks: &Checks) -> Result<Self, InputError> {
+        Ok(match scenario {
+            ByDimension::One(s) => ByDimension::One(Simulation::build(s, checks)?),
+            ByDimension::Two(s) => ByDimension::Two(Simulation::build(s, checks)?),
+        })
+    }
+}
 
 /// Why a run stopped early.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -64,6 +75,7 @@ where
 {
     plan: Plan,
     body: Body<D>,
+    lattice: Lattice<D>,
     material: Material,
     regions: Vec<Region<D>>,
     scheme: Scheme<D>,
@@ -92,6 +104,11 @@ where
     /// The particle sets and their quadrature weights.
     pub fn body(&self) -> &Body<D> {
         &self.body
+    }
+
+    /// The lattice of the body: its sites, cells and cut-outs.
+    pub fn lattice(&self) -> &Lattice<D> {
+        &self.lattice
     }
 
     /// The material.

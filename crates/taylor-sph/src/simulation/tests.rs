@@ -1,6 +1,6 @@
 use super::*;
 use crate::energy::EnergyMeter;
-use crate::initial::Interval;
+use crate::problems::interval;
 
 /// Weights that are not the trapezoidal rule, which no bar of the crate has
 /// yet: the totals a step takes block by block are still those of the meter's
@@ -14,14 +14,9 @@ fn a_step_sums_explicit_weights_as_the_meter_does() {
     let mut s = crate::problems::damage_bar();
     // Three blocks and a part of one; a band that flows and damages across
     // the edge of the first two.
-    s.bar.particles = 3_301;
+    s.body.particles = [3_301];
     s.output = Default::default();
-    s.initial = vec![Interval {
-        from: 0.6,
-        to: 0.64,
-        velocity: 0.0,
-        stress: -3.0e7,
-    }];
+    s.initial = vec![interval(0.6, 0.64, 0.0, -3.0e7)];
     if let Material::ViscoplasticDamage(m) = &mut s.material {
         m.viscoplastic.fluidity = 100.0;
     }

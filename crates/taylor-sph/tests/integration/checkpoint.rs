@@ -89,7 +89,7 @@ fn a_restored_bar_on_other_threads_ends_with_the_same_bits() {
     // Long enough (2^14 particles or more) for its steps to run in parallel.
     let mut s = smooth_pulse_bar(20_001, 0.6, 0.8);
     s.time.end *= 0.02;
-    s.output.probes = vec![0.0, 0.5 * s.bar.length];
+    s.output.probes = vec![[0.0], [0.5 * s.body.size[0]]];
     s.output.snapshots = vec![0.5 * s.time.end, s.time.end];
     let build = || Simulation::try_from(&s).unwrap();
     assert!(build().steps_in_parallel());
@@ -123,7 +123,7 @@ fn a_restored_body_ends_with_the_bits_of_the_whole_run() {
     band.time.end = 1.2e-3;
     band.output.snapshots = vec![0.6e-3, 1.2e-3];
     for s in [plate, band] {
-        let build = || Simulation::build_plane(&s, &Default::default()).unwrap();
+        let build = || Simulation::build(&s, &Default::default()).unwrap();
         let steps = build().plan().steps;
         let expected = whole(build(), 2);
         assert_eq!(
@@ -186,7 +186,7 @@ fn bad_bytes_are_refused_saying_what_is_wrong() {
     // A good checkpoint of another scenario or another dimension.
     let checkpoint = Checkpoint::from_bytes(&bytes).unwrap();
     let mut other = damage_bar();
-    other.bar.particles += 2;
+    other.body.particles[0] += 2;
     let mut other = Simulation::try_from(&other).unwrap();
     let before = format!("{:?}", other.state());
     assert!(matches!(
@@ -194,7 +194,7 @@ fn bad_bytes_are_refused_saying_what_is_wrong() {
         Err(CheckpointError::Mismatch(m)) if m.contains("another scenario")
     ));
     assert_eq!(format!("{:?}", other.state()), before, "left as it was");
-    let mut plane = Simulation::build_plane(&damage_plate(), &Default::default()).unwrap();
+    let mut plane = Simulation::build(&damage_plate(), &Default::default()).unwrap();
     assert!(matches!(
         plane.restore(&checkpoint),
         Err(CheckpointError::Mismatch(m)) if m.contains("1 dimensions")

@@ -2,17 +2,18 @@
 //! writes only its own particle, and sums are taken in fixed chunks.
 
 use taylor_sph::dimension::{Dim, Dimension};
-use taylor_sph::initial::{InitialRegion, Rectangle};
+use taylor_sph::initial::InitialRegion;
+use taylor_sph::problems::interval;
 use taylor_sph::problems::{damage_bar, flowing_plane_square, smooth_pulse_bar};
 use taylor_sph::state::State;
 use taylor_sph::{Records, Scenario, Simulation};
 
 /// A bar long enough for the passes to run in parallel (>= 2^14 particles).
-fn long(mut s: Scenario, steps: f64) -> Scenario {
-    s.bar.particles = 70_001;
-    let dx = s.bar.length / 70_000.0;
+fn long(mut s: Scenario<1>, steps: f64) -> Scenario<1> {
+    s.body.particles[0] = 70_001;
+    let dx = s.body.size[0] / 70_000.0;
     s.time.end = steps * dx / s.material.wave_speed();
-    s.output.probes = vec![s.bar.length, 0.5 * s.bar.length];
+    s.output.probes = vec![s.body.size, [0.5 * s.body.size[0]]];
     s.output.snapshots = vec![s.time.end];
     s
 }
@@ -72,23 +73,13 @@ fn one_and_two_threads_give_the_same_bits() {
     if let taylor_sph::material::Material::ViscoplasticDamage(m) = &mut damage.material {
         m.viscoplastic.fluidity = 500.0;
     }
-    damage.initial = vec![taylor_sph::initial::Interval {
-        from: 0.0,
-        to: damage.bar.length,
-        velocity: 0.0,
-        stress: -2.0e7,
-    }];
+    damage.initial = vec![interval(0.0, damage.body.size[0], 0.0, -2.0e7)];
     // The same bar compressed beyond its yield stress in two bands only, one
     // across a block edge, the rest at rest: blocks of unequal work, whose
     // scratch comes from whichever worker takes them.
     let mut bands = damage.clone();
     bands.initial = [(0.2, 0.205), (1.5, 1.53)]
-        .map(|(from, to)| taylor_sph::initial::Interval {
-            from,
-            to,
-            velocity: 0.0,
-            stress: -2.0e7,
-        })
+        .map(|(from, to)| interval(from, to, 0.0, -2.0e7))
         .to_vec();
     bands.name = Some("bands".into());
     for s in [long(smooth_pulse_bar(101, 1.0, 0.5), 150.0), damage, bands] {
@@ -119,7 +110,7 @@ fn in_two_dimensions_one_and_two_threads_give_the_same_bits() {
     let mut strips = everywhere.clone();
     strips.initial = [[0.19, 0.25], [0.70, 0.72]]
         .map(|y| InitialRegion {
-            region: Some(Rectangle { x: [0.0, 1.0], y }),
+            region: Some([[0.0, 1.0], y]),
             ..everywhere.initial[0].clone()
         })
         .to_vec();

@@ -4,20 +4,20 @@
 
 use std::ops::ControlFlow;
 use taylor_sph::energy::EnergyMeter;
-use taylor_sph::initial::Interval;
+use taylor_sph::problems::interval;
 use taylor_sph::problems::{damage_bar, dyka_bar, ramped_viscoplastic_bar};
 use taylor_sph::scheme::SchemeKind;
 use taylor_sph::{Event, Scenario, Simulation};
 
 /// The account and the peak damage of `s`, step by step with the meter's own
 /// pass over each state.
-fn by_the_meter(s: &Scenario) -> (taylor_sph::energy::EnergyAccount, Option<Event<1>>) {
+fn by_the_meter(s: &Scenario<1>) -> (taylor_sph::energy::EnergyAccount, Option<Event<1>>) {
     by_the_meter_to(s, u64::MAX)
 }
 
 /// [`by_the_meter`] to step `stop` (or the end, if sooner).
 fn by_the_meter_to(
-    s: &Scenario,
+    s: &Scenario<1>,
     stop: u64,
 ) -> (taylor_sph::energy::EnergyAccount, Option<Event<1>>) {
     let mut sim = Simulation::try_from(s).unwrap();
@@ -55,18 +55,13 @@ fn the_account_a_run_takes_from_its_steps_is_the_meters_to_the_bit() {
     // A long damage bar (parallel steps and sums) compressed beyond its yield
     // stress in two bands, one across a block edge.
     let mut bands = damage_bar();
-    bands.bar.particles = 70_001;
-    let dx = bands.bar.length / 70_000.0;
+    bands.body.particles[0] = 70_001;
+    let dx = bands.body.size[0] / 70_000.0;
     bands.time.end = 150.0 * dx / bands.material.wave_speed();
     bands.output = Default::default();
     bands.name = Some("bands".into());
     bands.initial = [(0.2, 0.205), (1.5, 1.53)]
-        .map(|(from, to)| Interval {
-            from,
-            to,
-            velocity: 0.0,
-            stress: -2.0e7,
-        })
+        .map(|(from, to)| interval(from, to, 0.0, -2.0e7))
         .to_vec();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)

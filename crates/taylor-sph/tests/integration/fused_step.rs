@@ -4,13 +4,14 @@
 //! eq. 19, 23, 33 and 34 with the model called everywhere. In one dimension
 //! and, the same code, in two.
 
-use taylor_sph::boundary::{Boundary, Region};
+use taylor_sph::boundary::{Condition, History, Region};
 use taylor_sph::kernel::CubicBSpline;
+use taylor_sph::material::SourceIntegration;
 use taylor_sph::material::{Material, Model, Point, ViscoplasticDamage};
 use taylor_sph::operators::{Interpolation, Stencils};
 use taylor_sph::particles::{Body, ParticleSet};
 use taylor_sph::problems::section_4_3_material;
-use taylor_sph::scheme::{block_len, reference_step, Problem, SourceIntegration, TaylorScheme};
+use taylor_sph::scheme::{block_len, reference_step, Problem, TaylorScheme};
 use taylor_sph::state::State;
 
 /// The first field and particle where `a` and `b` differ, with both values.
@@ -107,8 +108,18 @@ where
     }
 }
 
+/// A fixed end: no velocity.
+fn fixed() -> Condition {
+    Condition::Velocity(History::zero())
+}
+
+/// A free end: no stress.
+fn free() -> Condition {
+    Condition::Stress(History::zero())
+}
+
 /// The two ends of a bar of `n` particles.
-fn ends(n: usize, (left, right): (Boundary, Boundary)) -> Vec<Region<1>> {
+fn ends(n: usize, (left, right): (Condition, Condition)) -> Vec<Region<1>> {
     [(left, 0, -1.0, "left"), (right, n - 1, 1.0, "right")]
         .map(|(b, i, outward, key)| Region {
             key: key.into(),
@@ -116,7 +127,7 @@ fn ends(n: usize, (left, right): (Boundary, Boundary)) -> Vec<Region<1>> {
             weights: vec![1.0],
             axis: 0,
             outward,
-            conditions: [b.condition()],
+            conditions: [b],
         })
         .to_vec()
 }
@@ -154,9 +165,9 @@ fn the_fused_step_equals_the_reference_step_over_blocks_and_on_irregular_bars() 
     let mut m = section_4_3_material();
     m.viscoplastic.fluidity = 500.0;
     let cases = [
-        (2601, false, 0.6, (Boundary::Fixed {}, Boundary::Fixed {})),
-        (2601, false, 1.3, (Boundary::Fixed {}, Boundary::Free {})),
-        (1501, true, 1.3, (Boundary::Free {}, Boundary::Fixed {})),
+        (2601, false, 0.6, (fixed(), fixed())),
+        (2601, false, 1.3, (fixed(), free())),
+        (1501, true, 1.3, (free(), fixed())),
     ];
     for (n, jitter, h_over_dx, ends_of) in cases {
         let body = bar(n, jitter);
@@ -201,7 +212,7 @@ fn the_fused_step_equals_the_reference_step_over_blocks_and_on_irregular_bars() 
 fn stiff_sources_take_the_reference_steps() {
     let n = 2601;
     let body = bar(n, false);
-    let regions = ends(n, (Boundary::Fixed {}, Boundary::Free {}));
+    let regions = ends(n, (fixed(), free()));
     for (fluidity, source) in [
         (2e3, SourceIntegration::Auto),
         (1e6, SourceIntegration::Auto),
@@ -249,7 +260,7 @@ fn a_point_that_starts_to_flow_reads_no_damage_left_by_another_block() {
     let n = 2601;
     for h_over_dx in [0.6, 1.3] {
         let body = bar(n, false);
-        let regions = ends(n, (Boundary::Fixed {}, Boundary::Fixed {}));
+        let regions = ends(n, (fixed(), fixed()));
         let mut setup = setup(
             Material::ViscoplasticDamage(m),
             &body,
@@ -311,10 +322,7 @@ fn fixed_left(nx: usize, ny: usize) -> Region<2> {
         particles: left,
         axis: 0,
         outward: -1.0,
-        conditions: [
-            Boundary::Fixed {}.condition(),
-            Boundary::Fixed {}.condition(),
-        ],
+        conditions: [fixed(), fixed()],
     }
 }
 
@@ -464,25 +472,23 @@ fn a_block_made_pristine_by_an_edit_takes_the_reference_steps() {
 /// step, give the reference step's bits.
 #[test]
 fn a_body_with_traction_edges_takes_the_reference_steps() {
-    use taylor_sph::particles::Cutout;
+    use taylor_sph::geometry::Shape;
     let cutouts = vec![
-        Cutout::Circle {
+        Shape::Ball {
             centre: [0.35, 0.22],
             radius: 0.06,
         },
-        Cutout::Rectangle {
-            x: [0.1, 0.14],
-            y: [0.0, 0.1],
-        },
+        Shape::Box([[0.1, 0.14], [0.0, 0.1]]),
     ];
     for remove in [Vec::new(), cutouts] {
         body_with_traction_edges_takes_the_reference_steps(remove);
     }
 }
 
-fn body_with_traction_edges_takes_the_reference_steps(remove: Vec<taylor_sph::particles::Cutout>) {
-    use taylor_sph::boundary::{Edge, EdgeBoundary, EdgeCondition, History};
+fn body_with_traction_edges_takes_the_reference_steps(remove: Vec<taylor_sph::geometry::Shape<2>>) {
+    use taylor_sph::boundary::{FaceBoundary, FaceCondition};
     use taylor_sph::formula::{Formula, Value};
+    use taylor_sph::geometry::Face;
     use taylor_sph::initial::InitialRegion;
     use taylor_sph::scheme::Scheme;
     use taylor_sph::Simulation;
@@ -493,37 +499,28 @@ fn body_with_traction_edges_takes_the_reference_steps(remove: Vec<taylor_sph::pa
     s.output.probes = vec![[0.3, 0.1]];
     s.time.courant = Some(0.9);
     s.boundary = vec![
-        EdgeBoundary {
-            edge: Edge::Top,
-            segment: Some([0.1, 0.3]),
-            condition: EdgeCondition::Traction {
-                normal: Some(History::Pulse {
+        FaceBoundary {
+            face: Face::TOP,
+            patch: Some([[0.1, 0.3], [0.0, 0.0]]),
+            condition: FaceCondition::Traction([
+                Some(History::Constant { value: 3.0e4 }),
+                Some(History::Pulse {
                     amplitude: -1.0e5,
                     duration: 2.0e-4,
                 }),
-                shear: Some(History::Constant { value: 3.0e4 }),
-            },
+            ]),
         },
-        EdgeBoundary {
-            edge: Edge::Left,
-            segment: None,
-            condition: EdgeCondition::Velocity {
-                vx: Some(History::Constant { value: 0.2 }),
-                vy: None,
-            },
-        },
-        EdgeBoundary {
-            edge: Edge::Bottom,
-            segment: None,
-            condition: EdgeCondition::Roller {},
-        },
+        FaceBoundary::whole(
+            Face::LEFT,
+            FaceCondition::Velocity([Some(History::Constant { value: 0.2 }), None]),
+        ),
+        FaceBoundary::whole(Face::BOTTOM, FaceCondition::Roller),
     ];
     let formula = |f: &str| Value::Formula(Formula::parse(f).unwrap());
-    s.initial = vec![InitialRegion {
-        vy: formula("0.1 * sin(9 * x) * cos(7 * y)"),
-        sxy: formula("2e4 * cos(11 * x + 3 * y)"),
-        ..InitialRegion::default()
-    }];
+    let mut swirl = InitialRegion::zero(4);
+    swirl.velocity[1] = formula("0.1 * sin(9 * x) * cos(7 * y)");
+    swirl.stress[2] = formula("2e4 * cos(11 * x + 3 * y)");
+    s.initial = vec![swirl];
     let mut sim = Simulation::try_from(&s).expect("a valid body");
     let Scheme::Taylor(scheme) = sim.scheme().clone() else {
         panic!("the Taylor scheme");

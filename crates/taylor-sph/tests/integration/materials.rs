@@ -189,7 +189,7 @@ proptest! {
         dt in 1e-8f64..1e-5,
     ) {
         use taylor_sph::material::Rates;
-        use taylor_sph::scheme::fails_within;
+        use taylor_sph::material::fails_within;
         let zero = |r: Rates<1>| {
             [r.source[0], r.kappa, r.plastic[0], r.damage].iter().all(|x| x.to_bits() == 0)
         };

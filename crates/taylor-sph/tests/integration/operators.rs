@@ -164,7 +164,7 @@ fn the_interior_of_a_uniform_bar_shares_one_stencil() {
 #[test]
 fn the_rows_of_a_rectangle_share_one_stencil() {
     for [nx, ny] in [[41usize, 21usize], [40, 20]] {
-        let body = Body::<2>::rectangle([0.4, 0.2], [nx, ny]);
+        let body = Body::<2>::block([0.4, 0.2], [nx, ny]);
         let h = 0.6 * body.spacing;
         let build = |t, s| Stencils::build(t, s, CubicBSpline, h, Interpolation::Shepard).unwrap();
         for (st, rows, row_len, what) in [

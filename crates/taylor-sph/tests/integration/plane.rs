@@ -98,9 +98,10 @@ impl Mode {
         }
     }
 
-    fn scenario(&self, nx: usize, h_over_dx: f64) -> taylor_sph::scenario::PlaneScenario {
-        use taylor_sph::boundary::{Edge, EdgeBoundary, EdgeCondition};
+    fn scenario(&self, nx: usize, h_over_dx: f64) -> taylor_sph::Scenario<2> {
+        use taylor_sph::boundary::{FaceBoundary, FaceCondition};
         use taylor_sph::formula::{Formula, Value};
+        use taylor_sph::geometry::Face;
         use taylor_sph::initial::InitialRegion;
         let mut s = plane_p_wave();
         let ((a, b), omega) = self.shape();
@@ -118,20 +119,15 @@ impl Mode {
         let f = |coefficient: f64, field: &str| {
             Value::Formula(Formula::parse(&format!("{coefficient:?} * {field}")).unwrap())
         };
-        s.initial = vec![InitialRegion {
-            sxx: f(lambda * (exx + eyy) + 2.0 * mu * exx, &cc),
-            syy: f(lambda * (exx + eyy) + 2.0 * mu * eyy, &cc),
-            sxy: f(2.0 * mu * exy, &ss),
-            szz: f(lambda * (exx + eyy), &cc),
-            ..Default::default()
-        }];
-        s.boundary = Edge::ALL
-            .map(|edge| EdgeBoundary {
-                edge,
-                segment: None,
-                condition: EdgeCondition::Roller {},
-            })
-            .to_vec();
+        s.initial = vec![InitialRegion::with(&[
+            ("sxx", f(lambda * (exx + eyy) + 2.0 * mu * exx, &cc)),
+            ("syy", f(lambda * (exx + eyy) + 2.0 * mu * eyy, &cc)),
+            ("sxy", f(2.0 * mu * exy, &ss)),
+            ("szz", f(lambda * (exx + eyy), &cc)),
+        ])];
+        s.boundary = Face::all(2)
+            .map(|face| FaceBoundary::whole(face, FaceCondition::Roller))
+            .collect();
         s.output = Default::default();
         s
     }
@@ -188,32 +184,23 @@ fn standing_modes_of_a_roller_bounded_rectangle_converge_at_second_order() {
 /// E = μ at the same dt (C = c_s / c_p in the bar's terms) to round-off.
 #[test]
 fn plane_s_wave_is_the_bar_of_the_shear_modulus_at_the_same_time_step() {
-    use taylor_sph::boundary::{Boundary, Edge, EdgeBoundary, EdgeCondition, History};
+    use taylor_sph::boundary::{FaceBoundary, FaceCondition, History};
+    use taylor_sph::geometry::Face;
     use taylor_sph::material::{Elastic, Material};
     let mut plane = plane_p_wave();
     let pulse = History::Pulse {
         amplitude: 1.0,
         duration: 1.0e-3,
     };
-    let sliding = |edge| EdgeBoundary {
-        edge,
-        segment: None,
-        condition: EdgeCondition::Velocity {
-            vx: Some(History::zero()),
-            vy: None,
-        },
-    };
+    let sliding =
+        |face| FaceBoundary::whole(face, FaceCondition::Velocity([Some(History::zero()), None]));
     plane.boundary = vec![
-        EdgeBoundary {
-            edge: Edge::Left,
-            segment: None,
-            condition: EdgeCondition::Velocity {
-                vx: None,
-                vy: Some(pulse.clone()),
-            },
-        },
-        sliding(Edge::Bottom),
-        sliding(Edge::Top),
+        FaceBoundary::whole(
+            Face::LEFT,
+            FaceCondition::Velocity([None, Some(pulse.clone())]),
+        ),
+        sliding(Face::BOTTOM),
+        sliding(Face::TOP),
     ];
     let mut sim = Simulation::try_from(&plane).expect("valid body");
     let elastic = *plane.material.elastic();
@@ -225,7 +212,7 @@ fn plane_s_wave_is_the_bar_of_the_shear_modulus_at_the_same_time_step() {
     });
     bar_scenario.time.courant = None;
     bar_scenario.time.dt = Some(sim.plan().dt);
-    bar_scenario.left = Boundary::Velocity { history: pulse };
+    bar_scenario.boundary[0].condition = FaceCondition::Velocity([Some(pulse)]);
     let mut bar = Simulation::try_from(&bar_scenario).expect("valid bar");
     let [nx, ny] = plane.body.particles;
     let mut worst = [0.0f64; 3];
@@ -266,8 +253,9 @@ fn plane_s_wave_is_the_bar_of_the_shear_modulus_at_the_same_time_step() {
 /// shrinks as the particles are refined, and it never gains energy.
 #[test]
 fn energy_of_a_body_with_fixed_free_and_roller_edges_only_decays() {
-    use taylor_sph::boundary::{Edge, EdgeBoundary, EdgeCondition};
+    use taylor_sph::boundary::{FaceBoundary, FaceCondition};
     use taylor_sph::formula::{Formula, Value};
+    use taylor_sph::geometry::Face;
     use taylor_sph::initial::InitialRegion;
     let kept = |nx: usize, mixed: bool| {
         let mut s = plane_p_wave();
@@ -275,26 +263,21 @@ fn energy_of_a_body_with_fixed_free_and_roller_edges_only_decays() {
         s.body.particles = [nx, (nx - 1) / 2 + 1];
         s.time.courant = Some(0.9);
         s.time.end = 1.0e-2;
-        s.initial = vec![InitialRegion {
-            sxx: Value::Formula(
+        s.initial = vec![InitialRegion::with(&[(
+            "sxx",
+            Value::Formula(
                 Formula::parse("-1e5 * exp(-((x - 0.5)^2 + (y - 0.25)^2) / 0.01)").unwrap(),
             ),
-            ..Default::default()
-        }];
-        let edge = |edge, condition| EdgeBoundary {
-            edge,
-            segment: None,
-            condition,
-        };
+        )])];
         s.boundary = if mixed {
             vec![
-                edge(Edge::Left, EdgeCondition::Fixed {}),
-                edge(Edge::Bottom, EdgeCondition::Roller {}),
+                FaceBoundary::whole(Face::LEFT, FaceCondition::Fixed),
+                FaceBoundary::whole(Face::BOTTOM, FaceCondition::Roller),
             ]
         } else {
-            Edge::ALL
-                .map(|e| edge(e, EdgeCondition::Roller {}))
-                .to_vec()
+            Face::all(2)
+                .map(|f| FaceBoundary::whole(f, FaceCondition::Roller))
+                .collect()
         };
         s.output = Default::default();
         let mut sim = Simulation::try_from(&s).expect("valid body");
@@ -374,16 +357,18 @@ fn free_square_grows(courant: f64) -> bool {
     s.time.courant = Some(courant);
     s.time.end = 0.69;
     let formula = |f: &str| Value::Formula(Formula::parse(f).unwrap());
-    s.initial = vec![InitialRegion {
-        vx: formula("1e-3 * cos(1790 * x - 830 * y)"),
-        vy: formula("1e-3 * sin(1370 * x + 2510 * y) * cos(3110 * x * y)"),
-        ..InitialRegion::default()
-    }];
+    s.initial = vec![InitialRegion::with(&[
+        ("vx", formula("1e-3 * cos(1790 * x - 830 * y)")),
+        (
+            "vy",
+            formula("1e-3 * sin(1370 * x + 2510 * y) * cos(3110 * x * y)"),
+        ),
+    ])];
     let checks = taylor_sph::Checks {
         stability: taylor_sph::scenario::Stability::AllowUnstable,
         memory: None,
     };
-    let mut sim = Simulation::build_plane(&s, &checks).unwrap();
+    let mut sim = Simulation::build(&s, &checks).unwrap();
     assert_eq!(
         sim.plan().courant_limit,
         taylor_sph::stability::free_corner_limit(0.45, 21)
@@ -462,15 +447,14 @@ fn oblique_wave(theta: f64, nx: usize) -> (f64, f64) {
     let f = |coefficient: f64| {
         Value::Formula(Formula::parse(&format!("{coefficient:?} * {pulse}")).unwrap())
     };
-    s.initial = vec![InitialRegion {
-        vx: f(-c * nx_),
-        vy: f(-c * ny_),
-        sxx: f(lambda + 2.0 * mu * nx_ * nx_),
-        syy: f(lambda + 2.0 * mu * ny_ * ny_),
-        sxy: f(2.0 * mu * nx_ * ny_),
-        szz: f(lambda),
-        ..Default::default()
-    }];
+    s.initial = vec![InitialRegion::with(&[
+        ("vx", f(-c * nx_)),
+        ("vy", f(-c * ny_)),
+        ("sxx", f(lambda + 2.0 * mu * nx_ * nx_)),
+        ("syy", f(lambda + 2.0 * mu * ny_ * ny_)),
+        ("sxy", f(2.0 * mu * nx_ * ny_)),
+        ("szz", f(lambda)),
+    ])];
     let mut sim = Simulation::try_from(&s).expect("valid body");
     sim.run(|_, _| {}).expect("stable");
     let t = sim.state().time;
@@ -537,31 +521,22 @@ fn an_oblique_plane_wave_converges_at_second_order_at_every_angle() {
 /// end and a traction step, under both schemes the exact solution serves.
 #[test]
 fn a_body_in_uniaxial_strain_equals_its_exact_solution_at_c_1() {
-    use taylor_sph::boundary::{Edge, EdgeBoundary, EdgeCondition, History};
+    use taylor_sph::boundary::{FaceBoundary, FaceCondition, History};
     use taylor_sph::exact::UniaxialStrainExact;
     use taylor_sph::formula::Value;
-    use taylor_sph::initial::{InitialRegion, Rectangle};
+    use taylor_sph::geometry::Face;
+    use taylor_sph::initial::InitialRegion;
     let shipped = plane_p_wave();
     let mut moving = plane_p_wave();
     // The jump at x = 0.305 m lies between particles (dx = 0.01 m).
-    moving.initial = vec![InitialRegion {
-        region: Some(Rectangle {
-            x: [0.0, 0.305],
-            y: [0.0, 0.1],
-        }),
-        vx: Value::Number(0.5),
-        syy: Value::Number(-1e4),
-        ..Default::default()
-    }];
-    moving.boundary[0].condition = EdgeCondition::Fixed {};
-    moving.boundary.push(EdgeBoundary {
-        edge: Edge::Right,
-        segment: None,
-        condition: EdgeCondition::Traction {
-            normal: Some(History::Constant { value: -2e5 }),
-            shear: None,
-        },
-    });
+    let mut part = InitialRegion::with(&[("vx", Value::Number(0.5)), ("syy", Value::Number(-1e4))]);
+    part.region = Some([[0.0, 0.305], [0.0, 0.1]]);
+    moving.initial = vec![part];
+    moving.boundary[0].condition = FaceCondition::Fixed;
+    moving.boundary.push(FaceBoundary::whole(
+        Face::RIGHT,
+        FaceCondition::Traction([Some(History::Constant { value: -2e5 }), None]),
+    ));
     for (name, s) in [("shipped", &shipped), ("moving", &moving)] {
         assert!(UniaxialStrainExact::of(s).is_some(), "{name}");
         let mut sim = Simulation::try_from(s).expect("valid body");
@@ -580,13 +555,10 @@ fn a_body_in_uniaxial_strain_equals_its_exact_solution_at_c_1() {
     }
     // Off the uniaxial strain the exact solution does not apply.
     let mut sheared = plane_p_wave();
-    sheared.boundary[2].condition = EdgeCondition::Fixed {};
+    sheared.boundary[2].condition = FaceCondition::Fixed;
     assert!(UniaxialStrainExact::of(&sheared).is_none());
     let mut lateral = plane_p_wave();
-    lateral.initial = vec![InitialRegion {
-        vy: Value::Number(1.0),
-        ..Default::default()
-    }];
+    lateral.initial = vec![InitialRegion::with(&[("vy", Value::Number(1.0))])];
     assert!(UniaxialStrainExact::of(&lateral).is_none());
 }
 

@@ -3,15 +3,16 @@
 //! integrated by the same two steps, and that point a fine integration of its
 //! equations to second order in dt.
 
-use taylor_sph::boundary::{Edge, EdgeBoundary, EdgeCondition, History};
+use taylor_sph::boundary::{FaceBoundary, FaceCondition, History};
 use taylor_sph::dimension::{Dim, Dimension, Tensor};
 use taylor_sph::formula::{Formula, Value};
+use taylor_sph::geometry::Face;
 use taylor_sph::initial::InitialRegion;
 use taylor_sph::material::point::{step, step_with, PointState};
+use taylor_sph::material::SourceIntegration;
 use taylor_sph::material::{Material, Model, Perzyna, Point};
 use taylor_sph::problems::section_4_3_material;
-use taylor_sph::scenario::{BodySpec, KernelSpec, PlaneOutputSpec, PlaneScenario, TimeSpec};
-use taylor_sph::scheme::SourceIntegration;
+use taylor_sph::scenario::{BodySpec, KernelSpec, OutputSpec, Scenario, TimeSpec};
 use taylor_sph::Simulation;
 
 /// Section 4.3's material (E = 36 GPa, f0 = 10 MPa, H = -E/10, γ = 5 1/s,
@@ -34,7 +35,7 @@ pub(crate) fn softening_material() -> Material {
 }
 
 /// The time step of `scenario`.
-fn scenario_dt(scenario: &PlaneScenario) -> f64 {
+fn scenario_dt(scenario: &Scenario<2>) -> f64 {
     Simulation::try_from(scenario)
         .expect("a valid body")
         .plan()
@@ -87,53 +88,40 @@ impl Path {
         }
     }
 
-    pub(crate) fn scenario(self, material: Material, courant: f64, end: f64) -> PlaneScenario {
+    pub(crate) fn scenario(self, material: Material, courant: f64, end: f64) -> Scenario<2> {
         let (lx, ly) = (0.1, 0.05);
-        let edge = |edge, condition| EdgeBoundary {
-            edge,
-            segment: None,
-            condition,
-        };
+        let edge = FaceBoundary::whole;
         let constant = |value| Some(History::Constant { value });
         let (vx, boundary) = match self {
             Path::UniaxialStrain => (
                 format!("-{RATE} * x"),
                 vec![
-                    edge(Edge::Left, EdgeCondition::Roller {}),
-                    edge(Edge::Bottom, EdgeCondition::Roller {}),
-                    edge(Edge::Top, EdgeCondition::Roller {}),
+                    edge(Face::LEFT, FaceCondition::Roller),
+                    edge(Face::BOTTOM, FaceCondition::Roller),
+                    edge(Face::TOP, FaceCondition::Roller),
                     edge(
-                        Edge::Right,
-                        EdgeCondition::Velocity {
-                            vx: constant(-RATE * lx),
-                            vy: None,
-                        },
+                        Face::RIGHT,
+                        FaceCondition::Velocity([constant(-RATE * lx), None]),
                     ),
                 ],
             ),
             Path::SimpleShear => {
-                let sides = EdgeCondition::Velocity {
-                    vx: None,
-                    vy: constant(0.0),
-                };
+                let sides = FaceCondition::Velocity([None, constant(0.0)]);
                 (
                     format!("{RATE} * y"),
                     vec![
-                        edge(Edge::Bottom, EdgeCondition::Fixed {}),
+                        edge(Face::BOTTOM, FaceCondition::Fixed),
                         edge(
-                            Edge::Top,
-                            EdgeCondition::Velocity {
-                                vx: constant(RATE * ly),
-                                vy: constant(0.0),
-                            },
+                            Face::TOP,
+                            FaceCondition::Velocity([constant(RATE * ly), constant(0.0)]),
                         ),
-                        edge(Edge::Left, sides.clone()),
-                        edge(Edge::Right, sides),
+                        edge(Face::LEFT, sides.clone()),
+                        edge(Face::RIGHT, sides),
                     ],
                 )
             }
         };
-        PlaneScenario {
+        Scenario {
             name: None,
             scheme: Default::default(),
             body: BodySpec {
@@ -152,13 +140,14 @@ impl Path {
                 end,
                 source: Default::default(),
             },
-            initial: vec![InitialRegion {
-                vx: Value::Formula(Formula::parse(&vx).expect("a formula")),
-                ..Default::default()
-            }],
+            initial: vec![InitialRegion::with(&[(
+                "vx",
+                Value::Formula(Formula::parse(&vx).expect("a formula")),
+            )])],
             boundary,
-            output: PlaneOutputSpec::default(),
+            output: OutputSpec::default(),
             zone: Vec::new(),
+            spelling: Default::default(),
         }
     }
 }
@@ -184,7 +173,7 @@ fn worst(sim: &Simulation<2>, point: &PointState<2>, scales: (f64, f64)) -> (f64
 /// steps (stress relative to f0 = 10 MPa, κ to the point's, at least 1e-6),
 /// the point at its largest κ, and the point at the end.
 fn follow(
-    scenario: &PlaneScenario,
+    scenario: &Scenario<2>,
     grad_v: [[f64; 2]; 2],
 ) -> ((f64, f64, f64, usize), PointState<2>, PointState<2>) {
     let mut sim = Simulation::try_from(scenario).expect("a valid body");
@@ -484,7 +473,7 @@ fn across_the_damage_threshold_the_point_is_first_order() {
 
 /// The energy account's relative imbalance of `scenario` at `particles`, with
 /// the run's last state.
-fn run_plate(scenario: &PlaneScenario, particles: [usize; 2]) -> (f64, Simulation<2>) {
+fn run_plate(scenario: &Scenario<2>, particles: [usize; 2]) -> (f64, Simulation<2>) {
     let mut s = scenario.clone();
     s.body.particles = particles;
     let mut sim = Simulation::try_from(&s).expect("a valid body");
@@ -605,10 +594,8 @@ fn a_traction_edge_that_flows_keeps_the_body_homogeneous() {
             times.push(n as f64 * dt);
             values.push(point.stress[1]);
         }
-        scenario.boundary[2].condition = EdgeCondition::Traction {
-            normal: Some(History::Table { times, values }),
-            shear: None,
-        };
+        scenario.boundary[2].condition =
+            FaceCondition::Traction([None, Some(History::Table { times, values })]);
         let (far, _, _) = follow(&scenario, grad_v);
         println!("{} at C = {courant}: {far:?}", material_name(&material));
         assert!(far.0 < 1e-2 && far.1 < 1e-3 && far.2 < 1e-3, "{far:?}");

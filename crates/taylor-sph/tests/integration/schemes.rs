@@ -5,14 +5,14 @@ use taylor_sph::problems::dyka_bar;
 use taylor_sph::scheme::SchemeKind;
 use taylor_sph::{Records, RunError, Scenario, Simulation};
 
-fn with_scheme(scheme: SchemeKind) -> Scenario {
+fn with_scheme(scheme: SchemeKind) -> Scenario<1> {
     Scenario {
         scheme,
         ..dyka_bar()
     }
 }
 
-fn run(s: &Scenario, allow_unstable: bool) -> (Simulation<1>, Result<Records<1>, RunError>) {
+fn run(s: &Scenario<1>, allow_unstable: bool) -> (Simulation<1>, Result<Records<1>, RunError>) {
     let checks = taylor_sph::Checks {
         stability: if allow_unstable {
             taylor_sph::scenario::Stability::AllowUnstable
@@ -65,19 +65,16 @@ fn on_dykas_bar_taylor_sph_is_exact_where_collocated_rk4_is_dispersive() {
 
 /// Dyka's bar at rest, fixed at both ends, with every odd particle moving at
 /// 1 m/s: a checkerboard, the shortest wave the particles carry.
-fn checkerboard(scheme: SchemeKind) -> Scenario {
+fn checkerboard(scheme: SchemeKind) -> Scenario<1> {
     let mut s = with_scheme(scheme);
-    let dx = s.bar.length / (s.bar.particles - 1) as f64;
-    s.initial = (1..s.bar.particles - 1)
+    let dx = s.body.size[0] / (s.body.particles[0] - 1) as f64;
+    s.initial = (1..s.body.particles[0] - 1)
         .step_by(2)
-        .map(|i| taylor_sph::initial::Interval {
-            from: (i as f64 - 0.5) * dx,
-            to: (i as f64 + 0.5) * dx,
-            velocity: 1.0,
-            stress: 0.0,
+        .map(|i| {
+            taylor_sph::problems::interval((i as f64 - 0.5) * dx, (i as f64 + 0.5) * dx, 1.0, 0.0)
         })
         .collect();
-    s.left = taylor_sph::boundary::Boundary::Fixed {};
+    s.boundary[0].condition = taylor_sph::boundary::FaceCondition::Fixed;
     s.time.end = 40.0 * dx / s.material.wave_speed();
     s.output = Default::default();
     s
@@ -123,15 +120,15 @@ fn measured_stability_limits_match_the_von_neumann_analysis() {
         let mut s = with_scheme(scheme);
         s.kernel.h_over_dx = h_over_dx;
         s.time.courant = Some(courant);
-        s.time.end = 3000.0 * courant * s.bar.length / 40.0 / s.material.wave_speed();
+        s.time.end = 3000.0 * courant * s.body.size[0] / 40.0 / s.material.wave_speed();
         s.output = Default::default();
         run(&s, true).1.is_ok()
     };
     // Taylor-SPH, h/dx = 0.6: limit 1 (analysis 1.0000).
-    assert!((stability_limit(|c| taylor_amplification(0.6, c), 6.0) - 1.0).abs() < 1e-6);
+    assert!((stability_limit(|c| taylor_amplification::<1>(0.6, c, 0.0), 6.0) - 1.0).abs() < 1e-6);
     assert!(long(SchemeKind::Taylor, 0.6, 1.0) && !long(SchemeKind::Taylor, 0.6, 1.05));
     // Taylor-SPH, h/dx = 1.5: limit 1.727.
-    let limit = stability_limit(|c| taylor_amplification(1.5, c), 6.0);
+    let limit = stability_limit(|c| taylor_amplification::<1>(1.5, c, 0.0), 6.0);
     assert!((limit - 1.7274).abs() < 1e-3, "{limit}");
     assert!(long(SchemeKind::Taylor, 1.5, 1.65) && !long(SchemeKind::Taylor, 1.5, 1.85));
     // Collocated RK4 with central differences (h/dx = 0.6): 2 sqrt 2.

@@ -4,7 +4,7 @@
 //! width of its own), with an energy account that closes as dx shrinks.
 
 use taylor_sph::problems::{compression_band, compression_band_rate_independent};
-use taylor_sph::scenario::PlaneScenario;
+use taylor_sph::Scenario;
 use taylor_sph::{Records, Simulation};
 
 /// The lower band across the rows y in [30, 80] mm, at a state.
@@ -103,7 +103,7 @@ fn top_force(records: &Records<2>, t: f64) -> (f64, f64) {
 type Row = (Band, f64, f64, f64, f64);
 
 /// The specimen `scenario(nx)` at dx = 5, 2.5 and 1.25 mm, each row printed.
-fn three_resolutions(scenario: fn(usize) -> PlaneScenario) -> Vec<Row> {
+fn three_resolutions(scenario: fn(usize) -> Scenario<2>) -> Vec<Row> {
     let mut rows = Vec::new();
     for nx in [21, 41, 81] {
         let scenario = scenario(nx);

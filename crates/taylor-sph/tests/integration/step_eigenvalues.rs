@@ -11,9 +11,10 @@
 //! checks).
 
 use faer::Mat;
-use taylor_sph::boundary::{Edge, EdgeBoundary, EdgeCondition};
+use taylor_sph::boundary::{FaceBoundary, FaceCondition};
+use taylor_sph::geometry::Face;
 use taylor_sph::problems::plane_p_wave;
-use taylor_sph::scenario::{PlaneScenario, Stability};
+use taylor_sph::scenario::{Scenario, Stability};
 use taylor_sph::{Checks, Simulation};
 
 /// The unknowns a step reads: the two velocity components and the three
@@ -24,7 +25,7 @@ const UNKNOWNS: usize = 5;
 /// plane P wave's material with Poisson's ratio `nu`, at Courant number
 /// `courant` and h/dx = `h_over_dx`, with the edges not named in `rollers`
 /// free.
-fn square(side: usize, nu: f64, courant: f64, h_over_dx: f64, rollers: &[Edge]) -> PlaneScenario {
+fn square(side: usize, nu: f64, courant: f64, h_over_dx: f64, rollers: &[Face]) -> Scenario<2> {
     let mut s = plane_p_wave();
     s.kernel.h_over_dx = h_over_dx;
     let length = 0.01 * (side - 1) as f64;
@@ -34,11 +35,7 @@ fn square(side: usize, nu: f64, courant: f64, h_over_dx: f64, rollers: &[Edge]) 
     s.output = Default::default();
     s.boundary = rollers
         .iter()
-        .map(|&edge| EdgeBoundary {
-            edge,
-            segment: None,
-            condition: EdgeCondition::Roller {},
-        })
+        .map(|&face| FaceBoundary::whole(face, FaceCondition::Roller))
         .collect();
     let taylor_sph::material::Material::Elastic(elastic) = &mut s.material else {
         panic!("the plane P wave is elastic");
@@ -54,12 +51,12 @@ fn square(side: usize, nu: f64, courant: f64, h_over_dx: f64, rollers: &[Edge]) 
 /// step is linear and powers of 2 scale without round-off), small so that the
 /// runaway check, whose bound the scenario's load sets, lets it pass. Rows and
 /// columns are ordered particle-major, `UNKNOWNS * particle + unknown`.
-fn step_matrix(scenario: &PlaneScenario) -> Mat<f64> {
+fn step_matrix(scenario: &Scenario<2>) -> Mat<f64> {
     let checks = Checks {
         stability: Stability::AllowUnstable,
         memory: None,
     };
-    let sim = Simulation::build_plane(scenario, &checks).expect("a valid body");
+    let sim = Simulation::build(scenario, &checks).expect("a valid body");
     let n = sim.state().len();
     let mut scheme = sim.scheme().clone();
     let stress_of = |unknown: usize| [0, 1, 2][unknown - 2];
@@ -94,7 +91,7 @@ fn step_matrix(scenario: &PlaneScenario) -> Mat<f64> {
 }
 
 /// The largest modulus of the eigenvalues of one step of `scenario`.
-fn spectral_radius(scenario: &PlaneScenario) -> f64 {
+fn spectral_radius(scenario: &Scenario<2>) -> f64 {
     step_matrix(scenario)
         .eigenvalues()
         .expect("the eigenvalues converge")
@@ -122,7 +119,7 @@ const ON_THE_CIRCLE: f64 = 1e-4;
 /// `h_over_dx` (edges other than `rollers` free) has no eigenvalue outside
 /// the unit disc; bisected (9 halvings of 0.5), so 1 when the body is stable
 /// at C = 1.
-fn eigenvalue_limit(side: usize, nu: f64, h_over_dx: f64, rollers: &[Edge]) -> f64 {
+fn eigenvalue_limit(side: usize, nu: f64, h_over_dx: f64, rollers: &[Face]) -> f64 {
     let stable =
         |c: f64| spectral_radius(&square(side, nu, c, h_over_dx, rollers)) <= 1.0 + ON_THE_CIRCLE;
     taylor_sph::stability::bisect_limit(stable, [0.5, 1.0], 9)
@@ -142,7 +139,7 @@ fn the_eigenvalues_of_the_step_of_a_free_square_stay_in_the_unit_disc_at_the_gua
     let above = free(0.45, 1.01 * guard);
     assert!(above > 1.0 + 1e-3, "spectral radius {above}");
     assert!(free(0.3, taylor_sph::stability::free_corner_limit(0.3, 11)) <= 1.0 + ON_THE_CIRCLE);
-    let rollers = [Edge::Left, Edge::Right, Edge::Bottom];
+    let rollers = [Face::LEFT, Face::RIGHT, Face::BOTTOM];
     assert!(spectral_radius(&square(11, 0.45, 1.0, 0.6, &rollers)) <= 1.0 + ON_THE_CIRCLE);
 }
 
@@ -155,15 +152,15 @@ fn the_eigenvalues_of_the_step_of_a_free_square_stay_in_the_unit_disc_at_the_gua
 /// neither is there with nearest-neighbour stencils and no cut-out.
 #[test]
 fn free_edges_with_wide_stencils_and_hole_faces_grow_slowly_at_every_courant_number() {
-    use taylor_sph::particles::Cutout;
+    use taylor_sph::geometry::Shape;
     use taylor_sph::stability::SlowGrowth;
-    let growth = |s: &PlaneScenario| spectral_radius(s) - 1.0;
-    let plan = |s: &PlaneScenario| {
+    let growth = |s: &Scenario<2>| spectral_radius(s) - 1.0;
+    let plan = |s: &Scenario<2>| {
         let checks = Checks {
             stability: Stability::AllowUnstable,
             memory: None,
         };
-        *Simulation::build_plane(s, &checks).unwrap().plan()
+        *Simulation::build(s, &checks).unwrap().plan()
     };
     let wide = |c: f64| square(11, 0.3, c, 1.0, &[]);
     let small = growth(&wide(0.1));
@@ -176,9 +173,9 @@ fn free_edges_with_wide_stencils_and_hole_faces_grow_slowly_at_every_courant_num
     );
     assert_eq!(plan(&square(11, 0.3, 0.9, 0.6, &[])).slow_growth, None);
 
-    let rollers = [Edge::Left, Edge::Right, Edge::Bottom, Edge::Top];
+    let rollers = [Face::LEFT, Face::RIGHT, Face::BOTTOM, Face::TOP];
     let mut holed = square(15, 0.3, 0.9, 0.6, &rollers);
-    holed.body.remove = vec![Cutout::Circle {
+    holed.body.remove = vec![Shape::Ball {
         centre: [0.07, 0.07],
         radius: 0.035,
     }];
@@ -196,7 +193,7 @@ fn free_edges_with_wide_stencils_and_hole_faces_grow_slowly_at_every_courant_num
 #[ignore = "prints the free-corner limits of docs/plane-strain.md (minutes)"]
 fn print_free_corner_limits() {
     let nus = [0.0, 0.1, 0.2, 0.25, 0.3, 0.35, 0.3975, 0.45, 0.49];
-    let row = |side: usize, rollers: &[Edge]| -> String {
+    let row = |side: usize, rollers: &[Face]| -> String {
         let limits: Vec<String> = nus
             .iter()
             .map(|&nu| format!("{:.4}", eigenvalue_limit(side, nu, 0.6, rollers)))
@@ -207,7 +204,7 @@ fn print_free_corner_limits() {
     for side in [2, 3, 4, 5, 7, 11, 15, 21] {
         println!("free square {side} by {side}: {}", row(side, &[]));
     }
-    let rollers = [Edge::Left, Edge::Right, Edge::Bottom];
+    let rollers = [Face::LEFT, Face::RIGHT, Face::BOTTOM];
     println!(
         "11 by 11, top free, rollers elsewhere: {}",
         row(11, &rollers)
@@ -222,18 +219,18 @@ fn print_free_corner_limits() {
 #[test]
 #[ignore = "prints the boundary growth rates of docs/plane-strain.md (minutes)"]
 fn print_boundary_growth() {
-    use taylor_sph::particles::Cutout;
-    let rollers = [Edge::Left, Edge::Right, Edge::Bottom, Edge::Top];
-    let with_hole = |side: usize, radius: f64, c: f64, outer: &[Edge]| {
+    use taylor_sph::geometry::Shape;
+    let rollers = [Face::LEFT, Face::RIGHT, Face::BOTTOM, Face::TOP];
+    let with_hole = |side: usize, radius: f64, c: f64, outer: &[Face]| {
         let mut s = square(side, 0.3, c, 0.6, outer);
         let centre = 0.005 * (side - 1) as f64;
-        s.body.remove = vec![Cutout::Circle {
+        s.body.remove = vec![Shape::Ball {
             centre: [centre, centre],
             radius,
         }];
         s
     };
-    type Case<'a> = (&'a str, Box<dyn Fn(f64) -> PlaneScenario + 'a>);
+    type Case<'a> = (&'a str, Box<dyn Fn(f64) -> Scenario<2> + 'a>);
     let cases: Vec<Case> = vec![
         (
             "free 11 by 11, h/dx 0.6",

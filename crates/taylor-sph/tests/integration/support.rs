@@ -3,13 +3,13 @@
 use taylor_sph::{Errors, Scenario, Simulation, Snapshot};
 
 /// Runs a scenario to its end and returns its snapshots.
-pub fn snapshots(scenario: &Scenario) -> Vec<Snapshot<1>> {
+pub fn snapshots(scenario: &Scenario<1>) -> Vec<Snapshot<1>> {
     let mut sim = Simulation::try_from(scenario).expect("valid scenario");
     sim.run(|_, _| {}).expect("stable run").snapshots
 }
 
 /// The errors of every snapshot (each defined: the exact fields are nonzero).
-pub fn errors(scenario: &Scenario) -> Vec<(f64, f64, f64)> {
+pub fn errors(scenario: &Scenario<1>) -> Vec<(f64, f64, f64)> {
     snapshots(scenario)
         .iter()
         .map(|s| {

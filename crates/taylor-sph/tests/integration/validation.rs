@@ -12,7 +12,7 @@ fn elastic(density: f64, young_modulus: f64) -> Material {
     })
 }
 
-fn refused(edit: impl FnOnce(&mut taylor_sph::Scenario)) -> InputError {
+fn refused(edit: impl FnOnce(&mut taylor_sph::Scenario<1>)) -> InputError {
     let mut s = stability_bar();
     edit(&mut s);
     Simulation::try_from(&s).expect_err("scenario must be refused")
@@ -41,12 +41,12 @@ fn a_support_too_small_to_reach_the_other_set_names_h_over_dx() {
 
 #[test]
 fn out_of_range_values_name_their_keys() {
-    let key = |edit: fn(&mut taylor_sph::Scenario)| refused(edit).key().to_string();
-    assert_eq!(key(|s| s.bar.length = -1.0), "bar.length");
-    assert_eq!(key(|s| s.bar.particles = 2), "bar.particles");
+    let key = |edit: fn(&mut taylor_sph::Scenario<1>)| refused(edit).key().to_string();
+    assert_eq!(key(|s| s.body.size[0] = -1.0), "body.size[0]");
+    assert_eq!(key(|s| s.body.particles[0] = 2), "body.particles");
     assert_eq!(key(|s| s.time.end = 0.0), "time.end");
     assert_eq!(key(|s| s.time.dt = Some(1e-5)), "time");
-    assert_eq!(key(|s| s.output.probes[1] = 1.5), "output.probes[1]");
+    assert_eq!(key(|s| s.output.probes[1] = [1.5]), "output.probes[1][0]");
     assert_eq!(key(|s| s.output.snapshots[0] = 1.0), "output.snapshots[0]");
     assert_eq!(
         key(|s| s.material = elastic(f64::NAN, 1.0)),
@@ -64,8 +64,9 @@ fn out_of_range_values_name_their_keys() {
 #[test]
 fn a_source_that_relaxes_faster_than_the_step_is_refused_with_the_largest_stable_step() {
     use taylor_sph::material::Material;
+    use taylor_sph::material::SourceIntegration;
     use taylor_sph::problems::{damage_bar, section_4_3_material};
-    use taylor_sph::scheme::{SchemeKind, SourceIntegration};
+    use taylor_sph::scheme::SchemeKind;
     let mut s = damage_bar();
     assert!(Simulation::try_from(&s).is_ok());
     let mut m = section_4_3_material();

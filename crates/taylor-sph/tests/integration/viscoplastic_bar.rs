@@ -7,7 +7,7 @@ use taylor_sph::problems::{
 };
 use taylor_sph::{Records, Scenario, Simulation};
 
-fn run(s: &Scenario) -> Records<1> {
+fn run(s: &Scenario<1>) -> Records<1> {
     Simulation::try_from(s)
         .expect("valid scenario")
         .run(|_, _| {})
@@ -17,7 +17,7 @@ fn run(s: &Scenario) -> Records<1> {
 #[test]
 fn below_the_yield_stress_the_inelastic_bars_are_bit_for_bit_elastic() {
     // Before the reflection at x = L (0.516 ms) the stress is Z v = 9.29 MPa < 10 MPa.
-    let before = |mut s: Scenario| {
+    let before = |mut s: Scenario<1>| {
         s.time.end = 5.0e-4;
         s.output.snapshots = vec![2.0e-4, 5.0e-4];
         run(&s)
@@ -157,7 +157,7 @@ fn complete_failure_stays_stable_and_energy_consistent_at_coarse_resolution() {
     // its failed particles: |v| of 280 m/s, a 99.9 % energy imbalance.
     for (particles, bound) in [(101, 0.01), (201, 0.03), (401, 0.015)] {
         let mut s = damage_bar();
-        s.bar.particles = particles;
+        s.body.particles[0] = particles;
         let r = run(&s);
         let imbalance = r.energy.relative_imbalance.abs();
         // Measured: 0.67 %, 2.45 %, 1.10 %.

@@ -1,19 +1,19 @@
 //! Zones of material: a part of a body with other inelastic keys.
 
 use super::plane_materials::{damage_material, softening_material, Path};
-use taylor_sph::initial::Rectangle;
-use taylor_sph::material::{Material, ZoneSpec};
+use taylor_sph::geometry::Shape;
+use taylor_sph::material::{Material, ZoneSpec, ZoneValues};
 use taylor_sph::Simulation;
 
 /// The zone's keys of `material`, and the body's: f0 and γ twice the zone's.
-fn zone_and_body(material: &Material) -> (ZoneSpec, Material) {
+fn zone_and_body(material: &Material) -> (ZoneValues, Material) {
     let mut body = material.clone();
     let viscoplastic = match &mut body {
         Material::Viscoplastic(m) => m,
         Material::ViscoplasticDamage(m) => &mut m.viscoplastic,
         Material::Elastic(_) => unreachable!("the materials here are inelastic"),
     };
-    let zone = ZoneSpec {
+    let zone = ZoneValues {
         yield_stress: Some(viscoplastic.yield_stress),
         fluidity: Some(viscoplastic.fluidity),
         ..Default::default()
@@ -31,11 +31,11 @@ fn zone_and_body(material: &Material) -> (ZoneSpec, Material) {
 fn a_zone_over_the_whole_body_gives_the_bits_of_its_material() {
     for (material, end) in [(damage_material(), 2.5e-4), (softening_material(), 2.5e-4)] {
         let plain = Path::UniaxialStrain.scenario(material.clone(), 1.0, end);
-        let (mut zone, body) = zone_and_body(&material);
-        zone.rectangle = Some(Rectangle {
-            x: [-1.0, 1.0],
-            y: [-1.0, 1.0],
-        });
+        let (values, body) = zone_and_body(&material);
+        let zone = ZoneSpec {
+            shape: Shape::Box([[-1.0, 1.0], [-1.0, 1.0]]),
+            values,
+        };
         let mut zoned = plain.clone();
         zoned.material = body.clone();
         zoned.zone = vec![zone];

@@ -11,11 +11,28 @@ mod section_4_1;
 mod section_4_2;
 mod section_4_3;
 
-use crate::cli::PaperArgs;
-use crate::output::OutputDir;
 use crate::progress::Progress;
+use clap::Args;
 use report::{markdown, Report, INTRO, OUTRO};
+use std::path::PathBuf;
 use std::time::Instant;
+use taylor_sph_io::output::OutputDir;
+
+#[derive(Debug, Args)]
+pub struct PaperArgs {
+    /// Output directory, created if missing; refused if not empty, unless --force.
+    #[arg(long, short, default_value = "results/paper")]
+    pub out: PathBuf,
+    /// Replace the results of an earlier reproduction in a non-empty directory.
+    #[arg(long)]
+    pub force: bool,
+    /// Also write DIR/paper-reproduction.md and DIR/img/paper/*.png (e.g. --docs docs).
+    #[arg(long, value_name = "DIR")]
+    pub docs: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
 
 /// Width of the figures in the documentation (pixels).
 const DOCS_WIDTH: u32 = 640;

@@ -2,22 +2,25 @@
 //! section uses to run its cases and print its numbers.
 
 use crate::bar::{exact_state, BarSample};
-use crate::plot::{Figure, Panel, Series, Stroke};
+use crate::figures::plot::{Figure, Panel, Series, Stroke};
 use std::fmt::Write as _;
 use taylor_sph::exact::Exact;
-use taylor_sph::{Sample, Scenario};
+use taylor_sph::{Sample, Scenario, Simulation};
 
 /// A run of a built-in scenario.
-pub(super) type Run = crate::runner::Outcome;
+pub(super) type Run = taylor_sph_io::runner::Outcome<1>;
 
 /// Runs a built-in scenario, refused above the stability limit unless `allow_unstable`.
-pub(super) fn run(s: &Scenario, allow_unstable: bool) -> anyhow::Result<Run> {
+pub(super) fn run(s: &Scenario<1>, allow_unstable: bool) -> anyhow::Result<Run> {
     let checks = taylor_sph::Checks {
-        stability: crate::runner::stability(allow_unstable),
+        stability: taylor_sph_io::runner::stability(allow_unstable),
         memory: None,
     };
-    crate::runner::run_scenario(s, &checks)
-        .map_err(|e| anyhow::anyhow!("built-in scenario {:?}: {e}", s.name))
+    let sim = Simulation::build(s, &checks)
+        .map_err(|e| anyhow::anyhow!("built-in scenario {:?}: {e}", s.name))?;
+    Ok(taylor_sph_io::runner::run(sim, |_, _| {
+        std::ops::ControlFlow::Continue(())
+    }))
 }
 
 /// The samples of the probe at x (the nearest particle).

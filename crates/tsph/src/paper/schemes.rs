@@ -15,7 +15,7 @@ pub(super) fn reproduce(report: &mut Report) -> anyhow::Result<()> {
     use taylor_sph::stability::{collocated_amplification, stability_limit, taylor_amplification};
     let s = {
         let mut s = dyka_bar();
-        s.output.probes = vec![DYKA_PROBE];
+        s.output.probes = vec![[DYKA_PROBE]];
         s
     };
     let outcomes: Vec<_> = SchemeKind::ALL
@@ -32,7 +32,7 @@ pub(super) fn reproduce(report: &mut Report) -> anyhow::Result<()> {
     let mut limits =
         String::from("| h/dx | Taylor-SPH: C limit | collocated RK4: C limit |\n|---|---|---|\n");
     for h in [0.6, 1.0, 1.5, 2.5] {
-        let t = stability_limit(|c| taylor_amplification(h, c), 6.0);
+        let t = stability_limit(|c| taylor_amplification::<1>(h, c, 0.0), 6.0);
         let r = stability_limit(|c| collocated_amplification(h, c, 4), 6.0);
         let r = if r >= 6.0 { "> 6".to_string() } else { num(r) };
         let _ = writeln!(limits, "| {} | {} | {r} |", num(h), num(t));

@@ -6,7 +6,7 @@ use super::report::{
     SnapshotErrors,
 };
 use crate::bar::{exact_state, BarSample};
-use crate::plot::Figure;
+use crate::figures::plot::Figure;
 use std::fmt::Write as _;
 use std::sync::Arc;
 use taylor_sph::exact::Exact;
@@ -48,7 +48,7 @@ pub(super) fn reproduce(report: &mut Report) -> anyhow::Result<()> {
 fn measure() -> anyhow::Result<Dyka> {
     let base = {
         let mut s = dyka_bar();
-        s.output.probes = vec![DYKA_PROBE, s.bar.length];
+        s.output.probes = vec![[DYKA_PROBE], s.body.size];
         s
     };
     let fig3 = {
@@ -65,7 +65,7 @@ fn measure() -> anyhow::Result<Dyka> {
     let sigma0 = 5.0 * z;
     let at_probe_3 = probe(&fig3, DYKA_PROBE);
     let at_probe_45 = probe(&fig45, DYKA_PROBE);
-    let at_end = probe(&fig45, base.bar.length);
+    let at_end = probe(&fig45, base.body.size[0]);
     let peak_end = at_end.iter().map(|s| s.sigma()).fold(f64::MIN, f64::max);
     let v_reflected = at_probe_45.iter().map(|s| s.v()).fold(f64::MIN, f64::max);
     let deviation = |samples: &[Sample<1>]| {

@@ -5,7 +5,7 @@ use super::report::{
     claim, line, num, panel, pct, probe, run, snapshot_errors, Claim, Fig, Report, Run, TableRow,
 };
 use crate::bar::BarSample;
-use crate::plot::{Figure, Stroke};
+use crate::figures::plot::{Figure, Stroke};
 use std::fmt::Write as _;
 use taylor_sph::problems::stability_bar;
 
@@ -167,7 +167,9 @@ fn beyond_one() -> anyhow::Result<(String, String, String)> {
         s.output = Default::default();
         let r = run(&s, true)?;
         Ok(match r.end {
-            crate::runner::End::Completed => format!("stable for {} steps", r.sim.state().step),
+            taylor_sph_io::runner::End::Completed => {
+                format!("stable for {} steps", r.sim.state().step)
+            }
             _ => format!("diverges at step {}", r.sim.state().step + 1),
         })
     };

@@ -4,13 +4,13 @@
 
 use super::report::{claim, line, num, panel, pct, probe, run, Claim, Fig, Report, Run};
 use crate::bar::BarSample;
+use crate::figures::plot::{Figure, Stroke};
 use crate::fit::{fit, FitResult, Free, Target};
-use crate::plot::{Figure, Stroke};
-use crate::scenario_file::ScenarioFile;
 use std::fmt::Write as _;
 use taylor_sph::material::Material;
 use taylor_sph::problems::{damage_bar, damage_bar_elastic, damage_bar_viscoplastic};
 use taylor_sph::{Event, Sample, Scenario};
+use taylor_sph_io::scenario_file::ScenarioFile;
 
 /// The times of Fig. 9.
 const FIG9_TIMES: [f64; 6] = [5.5e-4, 6.0e-4, 7.0e-4, 8.0e-4, 1.016e-3, 1.5e-3];
@@ -20,7 +20,7 @@ const L: f64 = 2.0;
 
 /// What section 4.3 measures of the bars as stated.
 struct Bars {
-    stated: Scenario,
+    stated: Scenario<1>,
     damage: Run,
     c: f64,
     z: f64,
@@ -76,8 +76,8 @@ fn d_at(p: &[Sample<1>], t: f64) -> f64 {
 /// The elastic, viscoplastic and damage bars as the paper states them.
 fn bars() -> anyhow::Result<Bars> {
     let l = L;
-    let with_output = |mut s: Scenario| {
-        s.output.probes = vec![l];
+    let with_output = |mut s: Scenario<1>| {
+        s.output.probes = vec![[l]];
         s.output.snapshots = FIG9_TIMES.to_vec();
         s
     };
@@ -87,7 +87,7 @@ fn bars() -> anyhow::Result<Bars> {
     let damage = run(&stated, false)?;
     let m = stated.material.clone();
     let (c, z) = (m.wave_speed(), m.impedance());
-    let dt = stated.bar.length / (stated.bar.particles - 1) as f64 / c;
+    let dt = stated.body.size[0] / (stated.body.particles[0] - 1) as f64 / c;
     let end = |r: &Run| probe(r, l);
     let (e_end, vp_end, d_end) = (end(&elastic), end(&viscoplastic), end(&damage));
     let arrival = l / c;
@@ -135,11 +135,14 @@ fn bars() -> anyhow::Result<Bars> {
 }
 
 /// The fluidity that gives the paper's damage curve, fitted two ways.
-fn fits(stated: &Scenario) -> anyhow::Result<Fits> {
+fn fits(stated: &Scenario<1>) -> anyhow::Result<Fits> {
     let l = L;
     let end = |r: &Run| probe(r, l);
     // Parameters that give the paper's damage curve: fit the fluidity.
-    let base = ScenarioFile::from_scenario("damage_bar (built in)", &damage_bar())?;
+    let base = ScenarioFile::from_scenario(
+        "damage_bar (built in)",
+        &taylor_sph::AnyScenario::One(damage_bar()),
+    )?;
     let free = Free {
         key: "material.fluidity".into(),
         lo: 0.3,
@@ -191,7 +194,7 @@ fn resolution(b: &Bars) -> anyhow::Result<Resolution> {
     let end = |r: &Run| probe(r, l);
     // Fig. 11: 100 and 200 real particles (dx = 0.02 and 0.01 m).
     let mut coarse = stated.clone();
-    coarse.bar.particles = 101;
+    coarse.body.particles = [101];
     let coarse = run(&coarse, false)?;
     let c_end = end(&coarse);
     // The coarse steps are every second fine step (C = 1 at both).
@@ -208,7 +211,7 @@ fn resolution(b: &Bars) -> anyhow::Result<Resolution> {
     let mut refinement = String::from("| real particles | dx (m) | first failure at x = L (ms) | energy imbalance at 2 ms |\n|---|---|---|---|\n");
     for n in [101, 201, 401, 801, 1601] {
         let mut s = stated.clone();
-        s.bar.particles = n;
+        s.body.particles = [n];
         s.output = Default::default();
         let r = run(&s, false)?;
         let t = r.records.first_failure.map_or(f64::NAN, |f| f.t);

@@ -504,7 +504,7 @@ fn a_bar_too_large_for_the_memory_is_refused_before_it_is_built() {
             .code(2)
             .stdout("")
             .stderr(contains(
-                "--max-particles 1000000000: `bar.particles`: 1000000001: the run needs at least 90.0 GB",
+                "--max-particles 1000000000: `body.particles`: 1000000001: the run needs at least 90.0 GB",
             ));
     }
 }

@@ -268,22 +268,32 @@ fn copy_dir(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).unwrap();
     for entry in std::fs::read_dir(from).unwrap() {
         let path = entry.unwrap().path();
-        std::fs::copy(&path, to.join(path.file_name().unwrap())).unwrap();
+        let target = to.join(path.file_name().unwrap());
+        if path.is_dir() {
+            copy_dir(&path, &target);
+        } else {
+            std::fs::copy(&path, target).unwrap();
+        }
     }
 }
 
-/// Every file of `dir` with its bytes, checkpoints included.
+/// Every file of `dir` and of its directories with its bytes, checkpoints
+/// included.
 fn everything(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
     let Ok(entries) = std::fs::read_dir(dir) else {
         return BTreeMap::new();
     };
-    entries
-        .map(|e| {
-            let path = e.unwrap().path();
+    let mut files = BTreeMap::new();
+    for e in entries {
+        let path = e.unwrap().path();
+        if path.is_dir() {
+            files.extend(everything(&path));
+        } else {
             let bytes = std::fs::read(&path).unwrap();
-            (path, bytes)
-        })
-        .collect()
+            files.insert(path, bytes);
+        }
+    }
+    files
 }
 
 #[test]

@@ -1,49 +1,46 @@
-//! The shipped scenario files are the library's test problems, key for key.
+//! The shipped scenario files are the library's test problems, key for key,
+//! whatever spelling the file uses.
 
 use crate::scenario;
 use taylor_sph::problems::{
-    damage_bar, damage_bar_elastic, damage_bar_viscoplastic, dyka_bar, smooth_pulse_bar,
-    stability_bar,
+    cantilever, compression_band, compression_band_rate_independent, damage_bar,
+    damage_bar_elastic, damage_bar_viscoplastic, damage_plate, dyka_bar, plane_p_wave,
+    smooth_pulse_bar, stability_bar,
 };
-use taylor_sph::Scenario;
+use taylor_sph::scenario::ScenarioDoc;
+use taylor_sph::AnyScenario;
 
-fn read(name: &str) -> Scenario {
-    toml::from_str(&std::fs::read_to_string(scenario(name)).unwrap()).unwrap()
+/// The shipped scenario `name`, its spelling forgotten.
+fn read(name: &str) -> AnyScenario {
+    let text = std::fs::read_to_string(scenario(name)).unwrap();
+    let doc: ScenarioDoc = toml::from_str(&text).unwrap();
+    let mut any = AnyScenario::try_from(doc).unwrap();
+    taylor_sph::with_dimension!(&mut any, s => s.spelling = Default::default());
+    any
 }
 
 #[test]
 fn shipped_scenarios_are_the_papers_problems() {
-    assert_eq!(read("stability_bar.toml"), stability_bar());
-    assert_eq!(read("dyka_bar.toml"), dyka_bar());
+    let one = AnyScenario::One;
+    assert_eq!(read("stability_bar.toml"), one(stability_bar()));
+    assert_eq!(read("dyka_bar.toml"), one(dyka_bar()));
     assert_eq!(
         read("smooth_pulse_bar.toml"),
-        smooth_pulse_bar(201, 1.0, 0.5)
+        one(smooth_pulse_bar(201, 1.0, 0.5))
     );
-    assert_eq!(read("damage_bar.toml"), damage_bar());
+    assert_eq!(read("damage_bar.toml"), one(damage_bar()));
     assert_eq!(
         read("damage_bar_viscoplastic.toml"),
-        damage_bar_viscoplastic()
+        one(damage_bar_viscoplastic())
     );
-    assert_eq!(read("damage_bar_elastic.toml"), damage_bar_elastic());
-    let plane: taylor_sph::scenario::PlaneScenario =
-        toml::from_str(&std::fs::read_to_string(scenario("plane_p_wave.toml")).unwrap()).unwrap();
-    assert_eq!(plane, taylor_sph::problems::plane_p_wave());
-    let plate: taylor_sph::scenario::PlaneScenario =
-        toml::from_str(&std::fs::read_to_string(scenario("cantilever.toml")).unwrap()).unwrap();
-    assert_eq!(plate, taylor_sph::problems::cantilever());
-    let impact: taylor_sph::scenario::PlaneScenario =
-        toml::from_str(&std::fs::read_to_string(scenario("damage_plate.toml")).unwrap()).unwrap();
-    assert_eq!(impact, taylor_sph::problems::damage_plate());
-    let specimen: taylor_sph::scenario::PlaneScenario =
-        toml::from_str(&std::fs::read_to_string(scenario("compression_band.toml")).unwrap())
-            .unwrap();
-    assert_eq!(specimen, taylor_sph::problems::compression_band(41));
-    let limit: taylor_sph::scenario::PlaneScenario = toml::from_str(
-        &std::fs::read_to_string(scenario("compression_band_rate_independent.toml")).unwrap(),
-    )
-    .unwrap();
+    assert_eq!(read("damage_bar_elastic.toml"), one(damage_bar_elastic()));
+    let two = AnyScenario::Two;
+    assert_eq!(read("plane_p_wave.toml"), two(plane_p_wave()));
+    assert_eq!(read("cantilever.toml"), two(cantilever()));
+    assert_eq!(read("damage_plate.toml"), two(damage_plate()));
+    assert_eq!(read("compression_band.toml"), two(compression_band(41)));
     assert_eq!(
-        limit,
-        taylor_sph::problems::compression_band_rate_independent(41)
+        read("compression_band_rate_independent.toml"),
+        two(compression_band_rate_independent(41))
     );
 }

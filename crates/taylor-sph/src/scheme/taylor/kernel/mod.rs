@@ -126,7 +126,7 @@ where
     pub(super) dt: f64,
     /// The horizon of [`crate::material::Model::stiff`]: where a point's
     /// relaxation time is shorter, its source is integrated by backward Euler
-    /// ([`crate::scheme::SourceIntegration::horizon`]).
+    /// ([`crate::material::SourceIntegration::horizon`]).
     pub(super) horizon: f64,
     /// The models of the points: one, or one per zone.
     pub(super) material: &'a Z,

@@ -4,8 +4,8 @@
 use super::slices::{cut, cut_mut, reborrow, shared};
 use super::{Local, PerStrain, PerStress};
 use crate::dimension::{Components, Dim, Dimension, Tensor};
+use crate::material::fails_at_rate;
 use crate::material::{Model, Models, Point};
-use crate::scheme::step::fails_at_rate;
 use std::ops::Range;
 
 /// Whether most points of `range` are not at rest: then the model runs at

@@ -7,7 +7,7 @@
 //! white to red, symmetric about zero, so that white is zero; any other field
 //! on viridis from its least to its largest value.
 
-use crate::plot::{register_font, tick, write_picture, Picture};
+use super::plot::{register_font, tick, write_picture, Picture};
 use anyhow::anyhow;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -250,7 +250,7 @@ mod tests {
             cell: [0.1, 0.1],
         };
         // Body 0.6 m by 0.3 m: drawn half as high as wide.
-        let (width, height) = map.size(crate::plot::WIDTH);
+        let (width, height) = map.size(crate::figures::plot::WIDTH);
         assert_eq!(height - FRAME.1, (width - BAR - FRAME.0) / 2);
         map.write(dir.path(), "map").unwrap();
         let svg = std::fs::read_to_string(dir.path().join("map.svg")).unwrap();

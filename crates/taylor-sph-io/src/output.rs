@@ -1,7 +1,7 @@
 //! The output directory: files appear whole or not at all, and existing results
 //! are not overwritten unless asked.
 
-use crate::cli::BadInput;
+use crate::BadInput;
 use anyhow::Context;
 use std::io::Write;
 use std::path::{Path, PathBuf};

@@ -1,28 +1,22 @@
-//! Reading a scenario file: TOML into the library's typed [`Scenario`], with
-//! every error placed at its file, line and key.
+//! Reading a scenario file: TOML into the library's typed scenario of its
+//! dimension ([`AnyScenario`]), with every error placed at its file, line
+//! and key.
 
-use crate::cli::{BadInput, ScenarioArgs};
-use serde::de::DeserializeOwned;
-use serde::Serialize;
+use crate::BadInput;
 use std::ops::Range;
 use std::path::Path;
-use taylor_sph::scenario::PlaneScenario;
-use taylor_sph::{InputError, Scenario, Simulation};
+use taylor_sph::scenario::ScenarioDoc;
+use taylor_sph::{AnyScenario, InputError};
 
-/// A scenario read from a file, with its text kept to place later errors: a
-/// bar ([`Scenario`]) or a body in plane strain ([`PlaneScenario`]).
-#[derive(Clone)]
-pub struct ScenarioFile<S = Scenario> {
+/// A scenario read from a file, with its text kept to place later errors.
+#[derive(Debug, Clone)]
+pub struct ScenarioFile {
+    /// The file as messages name it.
     pub path: String,
+    /// Its text (with any overrides).
     pub text: String,
-    pub scenario: S,
-}
-
-/// Whether the scenario file at `path` describes a body in plane strain (it
-/// has a `[body]` table); a file that cannot be read or parsed counts as a
-/// bar, whose reader then says what is wrong.
-pub fn is_plane(path: &Path) -> bool {
-    std::fs::read_to_string(path).is_ok_and(|text| is_plane_text(&text))
+    /// The scenario, of the dimension the file gives.
+    pub scenario: AnyScenario,
 }
 
 /// The name that messages show for the scenario file at `path`, and its text.
@@ -33,26 +27,16 @@ pub fn read_text(path: &Path) -> Result<(String, String), BadInput> {
     Ok((shown, text))
 }
 
-/// Whether the scenario `text` describes a body (a `[body]` table) rather
-/// than a bar.
-pub fn is_plane_text(text: &str) -> bool {
-    text.parse::<toml_edit::DocumentMut>()
-        .is_ok_and(|doc| doc.contains_key("body"))
+/// `text` read into the typed scenario of its dimension; a malformed file,
+/// an unknown, missing or mistyped key, or a key of another dimension is a
+/// [`BadInput`] naming the line, as in the file named `shown`.
+fn typed(shown: &str, text: &str) -> Result<AnyScenario, BadInput> {
+    let doc = toml::from_str::<ScenarioDoc>(text).map_err(|e| parse_error(shown, text, &e))?;
+    AnyScenario::try_from(doc).map_err(|e| place(shown, text, &e))
 }
 
-impl ScenarioFile<PlaneScenario> {
-    /// As [`ScenarioFile::load`], for a body in plane strain.
-    pub fn load_plane(args: &ScenarioArgs) -> Result<(Self, Simulation<2>), BadInput> {
-        let file = Self::read(&args.scenario)?.with_overrides(&args.overrides)?;
-        let checks = crate::runner::checks(crate::runner::stability(args.allow_unstable), 1);
-        let sim = Simulation::build_plane(&file.scenario, &checks).map_err(|e| file.place(&e))?;
-        Ok((file, sim))
-    }
-}
-
-impl<S: DeserializeOwned + Serialize + Clone> ScenarioFile<S> {
-    /// Reads and parses `path`; a malformed file, an unknown, missing or
-    /// mistyped key is a [`BadInput`] naming the line.
+impl ScenarioFile {
+    /// Reads and parses `path`.
     pub fn read(path: &Path) -> Result<Self, BadInput> {
         let (shown, text) = read_text(path)?;
         Self::parse(shown, text)
@@ -60,7 +44,7 @@ impl<S: DeserializeOwned + Serialize + Clone> ScenarioFile<S> {
 
     /// Parses the scenario `text`, its errors placed as in the file named `shown`.
     pub fn parse(shown: String, text: String) -> Result<Self, BadInput> {
-        let scenario = toml::from_str::<S>(&text).map_err(|e| parse_error(&shown, &text, &e))?;
+        let scenario = typed(&shown, &text)?;
         Ok(Self {
             path: shown,
             text,
@@ -68,9 +52,11 @@ impl<S: DeserializeOwned + Serialize + Clone> ScenarioFile<S> {
         })
     }
 
-    /// A scenario built in code, given a text (TOML) so that overrides apply.
-    pub fn from_scenario(path: &str, scenario: &S) -> Result<Self, BadInput> {
-        let text = toml::to_string(scenario).map_err(|e| {
+    /// A scenario built in code, given a text (TOML, in the one form of every
+    /// dimension) so that overrides apply.
+    pub fn from_scenario(path: &str, scenario: &AnyScenario) -> Result<Self, BadInput> {
+        let doc = taylor_sph::with_dimension!(scenario, s => ScenarioDoc::from(s));
+        let text = toml::to_string(&doc).map_err(|e| {
             BadInput::new(format!("{path}: cannot write the scenario as TOML: {e}"))
         })?;
         Ok(Self {
@@ -82,12 +68,7 @@ impl<S: DeserializeOwned + Serialize + Clone> ScenarioFile<S> {
 
     /// A copy with further overrides.
     pub fn clone_with_overrides(&self, overrides: &[String]) -> Result<Self, BadInput> {
-        Self {
-            path: self.path.clone(),
-            text: self.text.clone(),
-            scenario: self.scenario.clone(),
-        }
-        .with_overrides(overrides)
+        self.clone().with_overrides(overrides)
     }
 
     /// Applies `key=value` overrides (dotted keys) to the text and parses again.
@@ -100,45 +81,23 @@ impl<S: DeserializeOwned + Serialize + Clone> ScenarioFile<S> {
             .parse()
             .map_err(|e| BadInput::new(format!("{}: {e}", self.path)))?;
         for o in overrides {
-            let (key, value) = o.split_once('=').ok_or_else(|| {
-                BadInput::new(format!(
-                    "--set {o}: write key=value, e.g. --set kernel.h_over_dx=0.8"
-                ))
-            })?;
-            let value: toml_edit::Value = value.trim().parse().or_else(|_| {
-                // A bare word is taken as a string: --set left.type=free
-                Ok::<_, BadInput>(toml_edit::Value::from(value.trim()))
-            })?;
-            let parts: Vec<&str> = key.trim().split('.').collect();
-            let mut item = doc.as_item_mut();
-            for part in &parts[..parts.len() - 1] {
-                item = item
-                    .as_table_like_mut()
-                    .and_then(|t| {
-                        if t.get(part).is_none() {
-                            t.insert(part, toml_edit::table());
-                        }
-                        t.get_mut(part)
-                    })
-                    .ok_or_else(|| BadInput::new(format!("--set {o}: `{part}` is not a table")))?;
-            }
-            let last = parts[parts.len() - 1];
-            item.as_table_like_mut()
-                .ok_or_else(|| BadInput::new(format!("--set {o}: cannot set `{key}`")))?
-                .insert(last, toml_edit::Item::Value(value));
+            set(&mut doc, o)?;
         }
         let text = doc.to_string();
-        let scenario = toml::from_str::<S>(&text).map_err(|e| {
-            // The key, not the line: the text with the overrides is not the file.
-            let message = e.message().trim_end();
-            match e.span().and_then(|s| key_at(&text, s.start, message)) {
-                Some(key) => {
-                    let shown = format!("{} with --set: `{key}`: {message}", self.path);
-                    BadInput::at(key, shown)
+        let shown = format!("{} with --set", self.path);
+        let scenario = toml::from_str::<ScenarioDoc>(&text)
+            .map_err(|e| {
+                // The key, not the line: the text with the overrides is not the file.
+                let message = e.message().trim_end();
+                match e.span().and_then(|s| key_at(&text, s.start, message)) {
+                    Some(key) => BadInput::at(key.clone(), format!("{shown}: `{key}`: {message}")),
+                    None => BadInput::new(format!("{shown}: {message}")),
                 }
-                None => BadInput::new(format!("{} with --set: {message}", self.path)),
-            }
-        })?;
+            })
+            .and_then(|doc| {
+                AnyScenario::try_from(doc)
+                    .map_err(|e| BadInput::at(e.key(), format!("{shown}: {e}")))
+            })?;
         self.text = text;
         self.scenario = scenario;
         Ok(self)
@@ -146,22 +105,48 @@ impl<S: DeserializeOwned + Serialize + Clone> ScenarioFile<S> {
 
     /// A validation error of the library, placed at its key's line.
     pub fn place(&self, err: &InputError) -> BadInput {
-        let place = span_of_key(&self.text, err.key())
-            .map(|s| format!(":{}", line_col(&self.text, s.start)))
-            .unwrap_or_default();
-        BadInput::at(err.key(), format!("{}{place}: {err}", self.path))
+        place(&self.path, &self.text, err)
     }
 }
 
-impl ScenarioFile {
-    /// Reads the scenario of `args`, applies its overrides and builds the
-    /// simulation, with every check.
-    pub fn load(args: &ScenarioArgs) -> Result<(Self, Simulation<1>), BadInput> {
-        let file = Self::read(&args.scenario)?.with_overrides(&args.overrides)?;
-        let checks = crate::runner::checks(crate::runner::stability(args.allow_unstable), 1);
-        let sim = crate::runner::build(&file, &checks)?;
-        Ok((file, sim))
+/// Sets the dotted key of the override `o` (`key=value`; a bare word is a
+/// string) in `doc`.
+fn set(doc: &mut toml_edit::DocumentMut, o: &str) -> Result<(), BadInput> {
+    let (key, value) = o.split_once('=').ok_or_else(|| {
+        BadInput::new(format!(
+            "--set {o}: write key=value, e.g. --set kernel.h_over_dx=0.8"
+        ))
+    })?;
+    let value: toml_edit::Value = value.trim().parse().or_else(|_| {
+        // A bare word is taken as a string: --set left.type=free
+        Ok::<_, BadInput>(toml_edit::Value::from(value.trim()))
+    })?;
+    let parts: Vec<&str> = key.trim().split('.').collect();
+    let mut item = doc.as_item_mut();
+    for part in &parts[..parts.len() - 1] {
+        item = item
+            .as_table_like_mut()
+            .and_then(|t| {
+                if t.get(part).is_none() {
+                    t.insert(part, toml_edit::table());
+                }
+                t.get_mut(part)
+            })
+            .ok_or_else(|| BadInput::new(format!("--set {o}: `{part}` is not a table")))?;
     }
+    let last = parts[parts.len() - 1];
+    item.as_table_like_mut()
+        .ok_or_else(|| BadInput::new(format!("--set {o}: cannot set `{key}`")))?
+        .insert(last, toml_edit::Item::Value(value));
+    Ok(())
+}
+
+/// A validation error of the library, placed at its key's line of `text`.
+fn place(shown: &str, text: &str, err: &InputError) -> BadInput {
+    let place = span_of_key(text, err.key())
+        .map(|s| format!(":{}", line_col(text, s.start)))
+        .unwrap_or_default();
+    BadInput::at(err.key(), format!("{shown}{place}: {err}"))
 }
 
 /// A scenario that does not parse: the file, line and column, the dotted key
@@ -406,43 +391,17 @@ mod fuzz {
 
     /// `text` read as a command reads a scenario file: a message or a plan.
     fn read(text: &str) -> String {
-        let plane = text
-            .parse::<toml_edit::DocumentMut>()
-            .is_ok_and(|doc| doc.contains_key("body"));
         let memory = 24.0 * 2f64.powi(30);
-        if plane {
-            read_as(text, |s: &PlaneScenario| {
-                let plan = s.plan(Stability::Enforce)?;
-                s.check_memory(&plan, memory, 1).map(|_| plan)
-            })
-        } else {
-            read_as(text, |s: &Scenario| {
-                let plan = s.plan(Stability::Enforce)?;
-                s.check_memory(&plan, memory, 1).map(|_| plan)
-            })
-        }
-    }
-
-    /// `text` parsed as an `S` and planned by `plan`: the number of steps, or
-    /// the message of the error placed in the text.
-    fn read_as<S: DeserializeOwned + Serialize + Clone>(
-        text: &str,
-        plan: impl Fn(&S) -> Result<taylor_sph::Plan, InputError>,
-    ) -> String {
-        let scenario = match toml::from_str::<S>(text) {
-            Ok(s) => s,
-            Err(e) => return parse_error("fuzz.toml", text, &e).message,
+        let file = match ScenarioFile::parse("fuzz.toml".into(), text.to_string()) {
+            Ok(file) => file,
+            Err(e) => return e.message,
         };
-        match plan(&scenario) {
+        let planned = taylor_sph::with_dimension!(&file.scenario, s => s
+            .plan(Stability::Enforce)
+            .and_then(|plan| s.check_memory(&plan, memory, 1).map(|_| plan)));
+        match planned {
             Ok(plan) => format!("{} steps", plan.steps),
-            Err(e) => {
-                let file = ScenarioFile {
-                    path: "fuzz.toml".into(),
-                    text: text.to_string(),
-                    scenario,
-                };
-                file.place(&e).message
-            }
+            Err(e) => file.place(&e).message,
         }
     }
 

@@ -2,13 +2,13 @@
 //! maps of chosen fields at the snapshots, drawn from `probes.csv` and
 //! `snapshots.csv`.
 
-use crate::cli::BadInput;
-use crate::colour_map::ColourMap;
-use crate::figures::group_by;
-use crate::plot::{Figure, Panel, Series, Stroke};
+use super::colour_map::ColourMap;
+use super::group_by;
+use super::plot::{Figure, Panel, Series, Stroke};
 use anyhow::Context;
 use std::path::Path;
 use taylor_sph::dimension::{Dim, Dimension};
+use taylor_sph_io::BadInput;
 
 /// The fields mapped when none is chosen.
 pub const DEFAULT_FIELDS: [&str; 2] = ["speed", "mises"];
@@ -98,13 +98,6 @@ fn unit(field: &str) -> &'static str {
         // The strains, κ and D are dimensionless.
         _ => "-",
     }
-}
-
-/// Whether `dir` holds the results of a body: its probes have a y column.
-pub fn is_body(dir: &Path) -> bool {
-    csv::Reader::from_path(dir.join("probes.csv"))
-        .and_then(|mut r| r.headers().map(|h| h.iter().any(|c| c == "y")))
-        .unwrap_or(false)
 }
 
 /// The fields and snapshots a body's colour maps show: none given is

@@ -2,14 +2,12 @@
 //! every check (the stability limit, the machine's memory), run to its end or
 //! to where it stopped, with what it recorded and how it ended.
 
-use crate::cli::BadInput;
-use crate::scenario_file::ScenarioFile;
 use std::ops::ControlFlow;
 use std::time::Instant;
 use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::scenario::Stability;
 use taylor_sph::scheme::SchemeError;
-use taylor_sph::{Checks, InputError, MemoryLimit, Records, RunError, Scenario, Simulation};
+use taylor_sph::{Checks, MemoryLimit, Records, RunError, Simulation};
 
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq)]
@@ -22,8 +20,8 @@ pub enum End {
     Interrupted,
 }
 
-/// A run of a scenario (of a bar, D = 1, unless said).
-pub struct Outcome<const D: usize = 1>
+/// A run of a scenario.
+pub struct Outcome<const D: usize>
 where
     Dim<D>: Dimension<D>,
 {
@@ -55,11 +53,6 @@ pub fn stability(allow: bool) -> Stability {
     }
 }
 
-/// The simulation of a scenario file, its errors placed at their keys' lines.
-pub fn build(file: &ScenarioFile, checks: &Checks) -> Result<Simulation<1>, BadInput> {
-    Simulation::build(&file.scenario, checks).map_err(|e| file.place(&e))
-}
-
 /// Runs `sim` to its end; `progress(step, steps)` may stop it after any step.
 pub fn run<const D: usize>(
     mut sim: Simulation<D>,
@@ -84,10 +77,4 @@ where
         end,
         wall_seconds,
     }
-}
-
-/// Builds and runs a scenario made in code, to its end.
-pub fn run_scenario(scenario: &Scenario, checks: &Checks) -> Result<Outcome, InputError> {
-    let sim = Simulation::build(scenario, checks)?;
-    Ok(run(sim, |_, _| ControlFlow::Continue(())))
 }

@@ -1,14 +1,23 @@
-//! VTK XML files of a body in plane strain, for ParaView, meshio and pyvista:
-//! one unstructured grid per snapshot (`.vtu`: the real particles as points,
-//! the lattice's cells as quadrilaterals, every field as point data) and a
-//! collection (`.pvd`) that opens them as a time series.
+//! VTK XML files of a body, for ParaView, meshio and pyvista: one
+//! unstructured grid per snapshot (`.vtu`: the real particles as points, the
+//! lattice's cells as lines in 1D, quadrilaterals in 2D, hexahedra in 3D,
+//! every field as point data) and a collection (`.pvd`) that opens them as a
+//! time series.
 
 use std::fmt::Write as _;
 use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::Snapshot;
 
-/// VTK's cell type of a quadrilateral.
-const VTK_QUAD: u8 = 9;
+/// VTK's cell type of a cell of D dimensions, and the order of its corners
+/// (by the lattice's corner numbering, bit a: +1 along axis a): a line, a
+/// quadrilateral counter-clockwise, a hexahedron bottom then top.
+fn cell_type(d: usize) -> (u8, &'static [usize]) {
+    match d {
+        1 => (3, &[0, 1]),
+        2 => (9, &[0, 1, 3, 2]),
+        _ => (12, &[0, 1, 3, 2, 4, 5, 7, 6]),
+    }
+}
 
 /// One data array of `values`, `components` per point, in ASCII with every
 /// digit of each f64.
@@ -23,14 +32,20 @@ fn data_array(out: &mut String, name: &str, components: usize, values: impl Iter
     out.push_str("\n        </DataArray>\n");
 }
 
-/// The snapshot as a VTK unstructured grid on the quadrilaterals `cells`
-/// (real particles, counter-clockwise: `taylor_sph::particles::Lattice`): the point
-/// data `velocity` (m/s, with a zero z component), `sxx`, `syy`, `sxy`, `szz`
-/// (Pa), `exx`, `eyy`, `exy` (tensor strain), `kappa`, `damage`, `failed` (1
-/// for a failed particle, whose damage is set to 1, else 0), and the von Mises stress `mises` and the
-/// pressure `pressure` (Pa).
-pub fn vtu(snapshot: &Snapshot<2>, cells: &[[usize; 4]]) -> Vec<u8> {
+/// The snapshot as a VTK unstructured grid on the lattice's `cells` (each by
+/// its corners' real particles, in the lattice's order:
+/// `taylor_sph::geometry::Lattice::cells`): the point data `velocity` (m/s,
+/// three components, zero beyond D), the stress components (Pa) and the
+/// strain components (tensor strain) by their names, `kappa`, `damage`,
+/// `failed` (1 for a failed particle, whose damage is set to 1, else 0), and
+/// the von Mises stress `mises` and the pressure `pressure` (Pa).
+pub fn vtu<const D: usize>(snapshot: &Snapshot<D>, cells: &[Vec<usize>]) -> Vec<u8>
+where
+    Dim<D>: Dimension<D>,
+{
     let samples = &snapshot.samples;
+    let padded =
+        |v: &[f64; D]| std::array::from_fn::<f64, 3, _>(|a| if a < D { v[a] } else { 0.0 });
     let mut out = String::new();
     out.push_str("<?xml version=\"1.0\"?>\n");
     out.push_str(
@@ -52,33 +67,39 @@ pub fn vtu(snapshot: &Snapshot<2>, cells: &[[usize; 4]]) -> Vec<u8> {
         &mut out,
         "velocity",
         3,
-        samples
-            .iter()
-            .flat_map(|s| [s.velocity[0], s.velocity[1], 0.0]),
+        samples.iter().flat_map(|s| padded(&s.velocity)),
     );
-    for (c, name) in ["sxx", "syy", "sxy", "szz"].iter().enumerate() {
-        data_array(&mut out, name, 1, samples.iter().map(|s| s.stress[c]));
+    for (c, name) in Dim::<D>::STRESS.iter().enumerate() {
+        data_array(
+            &mut out,
+            name,
+            1,
+            samples.iter().map(|s| s.stress.as_ref()[c]),
+        );
     }
-    for (c, name) in ["exx", "eyy", "exy"].iter().enumerate() {
-        data_array(&mut out, name, 1, samples.iter().map(|s| s.strain[c]));
+    for (c, name) in Dim::<D>::STRAIN.iter().enumerate() {
+        data_array(
+            &mut out,
+            name,
+            1,
+            samples.iter().map(|s| s.strain.as_ref()[c]),
+        );
     }
     data_array(&mut out, "kappa", 1, samples.iter().map(|s| s.kappa));
     data_array(&mut out, "damage", 1, samples.iter().map(|s| s.damage));
     // A failed particle, and only it, has D = 1.
     let failed = samples.iter().map(|s| f64::from(u8::from(s.damage == 1.0)));
     data_array(&mut out, "failed", 1, failed);
-    let mises = samples.iter().map(|s| Dim::<2>::von_mises(&s.stress));
+    let mises = samples.iter().map(|s| Dim::<D>::von_mises(&s.stress));
     data_array(&mut out, "mises", 1, mises);
-    let pressure = samples.iter().map(|s| Dim::<2>::pressure(&s.stress));
+    let pressure = samples.iter().map(|s| Dim::<D>::pressure(&s.stress));
     data_array(&mut out, "pressure", 1, pressure);
     out.push_str("      </PointData>\n      <Points>\n");
     data_array(
         &mut out,
         "position",
         3,
-        samples
-            .iter()
-            .flat_map(|s| [s.position[0], s.position[1], 0.0]),
+        samples.iter().flat_map(|s| padded(&s.position)),
     );
     out.push_str("      </Points>\n      <Cells>\n");
     let ints =
@@ -92,23 +113,24 @@ pub fn vtu(snapshot: &Snapshot<2>, cells: &[[usize; 4]]) -> Vec<u8> {
             }
             out.push_str("\n        </DataArray>\n");
         };
+    let (kind, order) = cell_type(D);
     ints(
         &mut out,
         "connectivity",
         "Int64",
-        &mut cells.iter().flatten().copied(),
+        &mut cells.iter().flat_map(|c| order.iter().map(move |&k| c[k])),
     );
     ints(
         &mut out,
         "offsets",
         "Int64",
-        &mut (1..=cells.len()).map(|k| 4 * k),
+        &mut (1..=cells.len()).map(|k| order.len() * k),
     );
     ints(
         &mut out,
         "types",
         "UInt8",
-        &mut cells.iter().map(|_| usize::from(VTK_QUAD)),
+        &mut cells.iter().map(|_| usize::from(kind)),
     );
     out.push_str("      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
     out.into_bytes()

@@ -2,15 +2,15 @@
 //! labelled axes and units. PNG text uses a font built into the binary, so no
 //! system font is needed.
 
-use crate::export::{cell, table_csv};
 use anyhow::{anyhow, Context};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
+use taylor_sph_io::records::{cell, table_csv};
 
 /// DejaVu Sans (Bitstream Vera license, assets/DejaVuSans-LICENSE.txt).
-const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+const FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 static FONT_ONCE: Once = Once::new();
 
 pub(crate) fn register_font() {
@@ -81,7 +81,7 @@ pub(crate) trait Picture {
 /// Writes `dir/stem.svg` and `dir/stem.png` of `picture`, each whole
 /// (temporary file, then rename).
 pub(crate) fn write_picture(picture: &impl Picture, dir: &Path, stem: &str) -> anyhow::Result<()> {
-    let out = crate::output::OutputDir::existing(dir);
+    let out = taylor_sph_io::output::OutputDir::existing(dir);
     out.write(&format!("{stem}.svg"), svg(picture)?.as_bytes())?;
     out.write(&format!("{stem}.png"), &png(picture, WIDTH)?)
 }

@@ -6,8 +6,8 @@
 //! [`Note`] as JSON: the scenario's text as run and the run's options, so
 //! that `tsph resume DIR` needs nothing but the directory.
 
-use crate::cli::BadInput;
 use crate::output::OutputDir;
+use crate::BadInput;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};

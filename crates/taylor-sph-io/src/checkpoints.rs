@@ -20,6 +20,24 @@ pub const LATEST: &str = "checkpoint.tsph";
 /// The one before it, kept until the next is whole.
 pub const PREVIOUS: &str = "checkpoint.previous.tsph";
 
+/// The output directory of a run, as [`OutputDir::prepare`] makes it, but
+/// refused with what to do where it holds a stopped run (a checkpoint)
+/// unless `force`.
+pub fn prepare_run(path: &Path, force: bool) -> anyhow::Result<OutputDir> {
+    let stopped = [LATEST, PREVIOUS]
+        .iter()
+        .any(|name| path.join(name).exists());
+    if stopped && !force {
+        let shown = path.display();
+        return Err(BadInput::new(format!(
+            "{shown}: the output directory holds a stopped run; continue it with `tsph resume \
+             {shown}`, choose another directory, or pass --force to start again"
+        ))
+        .into());
+    }
+    OutputDir::prepare(path, force)
+}
+
 /// How often a run writes a checkpoint.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum Cadence {

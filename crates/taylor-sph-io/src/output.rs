@@ -27,15 +27,8 @@ impl OutputDir {
                 .next()
                 .is_some();
             if non_empty && !force {
-                let stopped = [crate::checkpoints::LATEST, crate::checkpoints::PREVIOUS]
-                    .iter()
-                    .any(|name| path.join(name).exists());
                 let shown = path.display();
-                return Err(BadInput::new(if stopped {
-                    format!("{shown}: the output directory holds a stopped run; continue it with `tsph resume {shown}`, choose another directory, or pass --force to start again")
-                } else {
-                    format!("{shown}: the output directory is not empty; choose another, or pass --force to replace its results")
-                })
+                return Err(BadInput::new(format!("{shown}: the output directory is not empty; choose another, or pass --force to replace its results"))
                 .into());
             }
         } else {

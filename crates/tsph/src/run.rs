@@ -41,7 +41,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let checks = checks(stability(args.scenario.allow_unstable), 1);
     with_dimension!(&file.scenario, s => {
         let sim = Simulation::build(s, &checks).map_err(|e| file.place(&e))?;
-        let out = OutputDir::prepare(&args.output.out, args.output.force)?;
+        let out = checkpoints::prepare_run(&args.output.out, args.output.force)?;
         let note = start(&out, &file, &args)?;
         complete(&file, s, sim, &out, note, (args.quiet, args.plot))
     })

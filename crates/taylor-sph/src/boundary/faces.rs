@@ -12,7 +12,7 @@
 
 use super::{Condition, Field, History, Prescribed, Region};
 use crate::dimension::{Dim, Dimension};
-use crate::geometry::{Face, FaceParticles, Opening};
+use crate::geometry::{Face, FaceParticles, Opening, AXES};
 use std::collections::BTreeMap;
 
 /// What a face, or a patch of it, prescribes.
@@ -65,6 +65,16 @@ impl<const D: usize> FaceCondition<D> {
         self.conditions(0)
             .iter()
             .any(|c| matches!(c, Condition::Velocity(_)))
+    }
+}
+
+/// The name of the traction component along direction `d` of a face whose
+/// normal is along `axis`: `normal`, the 2D `shear`, or `shear_x`.
+pub fn traction_key(d: usize, axis: usize, dimensions: usize) -> String {
+    match d {
+        _ if d == axis => "normal".into(),
+        _ if dimensions == 2 => "shear".into(),
+        _ => format!("shear_{}", AXES[d]),
     }
 }
 

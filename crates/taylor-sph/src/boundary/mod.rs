@@ -11,7 +11,7 @@
 mod faces;
 mod history;
 
-pub use faces::{FaceBoundary, FaceCondition, FaceRegions, Overlap};
+pub use faces::{traction_key, FaceBoundary, FaceCondition, FaceRegions, Overlap};
 pub use history::History;
 
 use crate::dimension::{Dim, Dimension};

@@ -9,7 +9,7 @@
 use super::spelling::Spelling;
 use super::validate::{finite, out_of_range};
 use super::{AnyScenario, BodySpec, InputError, KernelSpec, OutputSpec, Scenario, TimeSpec};
-use crate::boundary::{FaceBoundary, FaceCondition, History};
+use crate::boundary::{traction_key, FaceBoundary, FaceCondition, History};
 use crate::dimension::{Dim, Dimension};
 use crate::formula::Value;
 use crate::geometry::{Face, Shape, AXES};
@@ -781,16 +781,6 @@ where
     region.velocity[0] = Value::Number(velocity);
     region.stress[0] = Value::Number(stress);
     Ok(region)
-}
-
-/// The name of the traction component along direction `d` of a face whose
-/// normal is along `axis`: `normal`, the 2D `shear`, or `shear_x`.
-pub(crate) fn traction_key(d: usize, axis: usize, dimensions: usize) -> String {
-    match d {
-        _ if d == axis => "normal".into(),
-        _ if dimensions == 2 => "shear".into(),
-        _ => format!("shear_{}", AXES[d]),
-    }
 }
 
 /// The boundary entries: a bar's `left` and `right` first, then the

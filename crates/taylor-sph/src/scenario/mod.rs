@@ -5,7 +5,7 @@
 //! spellings (`[bar]`, `[left]`, `[right]`, intervals) and the body's, and
 //! finds the dimension once ([`AnyScenario`]). [`Scenario::plan`] checks every
 //! value (`validate.rs`) and [`Scenario::memory_needed`] bounds the memory of
-//! a run (`memory.rs`); the builder of [`crate::Simulation`] calls both.
+//! a run (`memory.rs`); the builder of [`crate::simulation::Simulation`] calls both.
 
 mod file;
 mod memory;
@@ -25,7 +25,6 @@ use crate::initial::InitialRegion;
 use crate::material::{Material, SourceIntegration, ZoneSpec};
 use crate::operators::Interpolation;
 use crate::scheme::SchemeKind;
-use crate::with_dimension;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -66,17 +65,26 @@ pub type AnyScenario = ByDimension<Scenario<1>, Scenario<2>>;
 impl AnyScenario {
     /// The number of dimensions.
     pub fn dimension(&self) -> usize {
-        with_dimension!(self, s => s.body.size.len())
+        match self {
+            ByDimension::One(_) => 1,
+            ByDimension::Two(_) => 2,
+        }
     }
 
     /// Its label, if any.
     pub fn name(&self) -> Option<&str> {
-        with_dimension!(self, s => s.name.as_deref())
+        match self {
+            ByDimension::One(s) => s.name.as_deref(),
+            ByDimension::Two(s) => s.name.as_deref(),
+        }
     }
 
     /// Its snapshot times (s).
     pub fn snapshot_times(&self) -> &[f64] {
-        with_dimension!(self, s => &s.output.snapshots)
+        match self {
+            ByDimension::One(s) => &s.output.snapshots,
+            ByDimension::Two(s) => &s.output.snapshots,
+        }
     }
 }
 

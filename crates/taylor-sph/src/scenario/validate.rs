@@ -1,8 +1,7 @@
 //! The checks of a scenario's values, each error naming its dotted key.
 
-use super::file::traction_key;
 use super::{first_step_at_or_after, InputError, Plan, Scenario, TimeSpec};
-use crate::boundary::{FaceCondition, History};
+use crate::boundary::{traction_key, FaceCondition, History};
 use crate::dimension::{Dim, Dimension};
 use crate::formula::Value;
 use crate::geometry::{Lattice, Pinch, Shape, AXES};

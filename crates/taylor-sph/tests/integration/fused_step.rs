@@ -538,3 +538,115 @@ fn body_with_traction_edges_takes_the_reference_steps(remove: Vec<taylor_sph::ge
         );
     }
 }
+
+/// Steps the simulation of `s` `steps` times, each step against the
+/// reference step from the same state; returns the particles that failed
+/// and the largest κ reached.
+fn compare_built<const D: usize>(s: &taylor_sph::Scenario<D>, steps: usize) -> (usize, f64)
+where
+    taylor_sph::dimension::Dim<D>: taylor_sph::dimension::Dimension<D>,
+{
+    use taylor_sph::scheme::Scheme;
+    let mut sim = taylor_sph::Simulation::try_from(s).expect("a valid body");
+    let Scheme::Taylor(scheme) = sim.scheme().clone() else {
+        panic!("the Taylor scheme");
+    };
+    let stencils = (scheme.real_to_virtual(), scheme.virtual_to_real());
+    let mut failed = 0;
+    for step in 0..steps {
+        let expected = reference_step(scheme.problem(), stencils, sim.state());
+        failed += sim.step().expect("stable").len();
+        assert_eq!(
+            first_difference(sim.state(), &expected),
+            None,
+            "{:?}: step {step}",
+            s.name
+        );
+    }
+    let kappa = sim.state().kappa().iter().fold(0.0, |m: f64, &k| m.max(k));
+    (failed, kappa)
+}
+
+/// The whole scheme in one body of each dimension, built as a scenario is:
+/// a damaging material past its yield stress in a band, a weak zone of other
+/// inelastic keys, traction boundaries (a stress end of a bar; a traction
+/// pulse with shear on a patch of a plate's top, whose normal gradients take
+/// the rates less the source and the change of stiffness, over 1 - D), free
+/// faces and a moving one, past yield, softening and failure: the fused step
+/// gives the reference step's bits at every step.
+#[test]
+fn an_inelastic_body_with_traction_faces_and_a_weak_zone_takes_the_reference_steps() {
+    use taylor_sph::boundary::{FaceBoundary, FaceCondition};
+    use taylor_sph::formula::Value;
+    use taylor_sph::geometry::{Face, Shape};
+    use taylor_sph::initial::InitialRegion;
+    use taylor_sph::material::{ZoneSpec, ZoneValues};
+    let mut m = section_4_3_material();
+    m.viscoplastic.fluidity = 400.0;
+    fn weak<const D: usize>(shape: Shape<D>) -> ZoneSpec<D> {
+        ZoneSpec {
+            shape,
+            values: ZoneValues {
+                yield_stress: Some(6.0e6),
+                damage_alpha: Some(8000.0),
+                ..Default::default()
+            },
+        }
+    }
+    // A bar of three blocks: a band at 25 MPa across the first block edge,
+    // a weak zone within it, pulled at its right end.
+    let mut bar = taylor_sph::problems::damage_bar();
+    bar.material = Material::ViscoplasticDamage(m);
+    bar.body.particles = [2601];
+    bar.initial = vec![taylor_sph::problems::interval(0.7, 0.9, 0.0, 2.5e7)];
+    bar.zone = vec![weak(Shape::Box([[0.8, 0.85]]))];
+    bar.boundary[1].condition = FaceCondition::Traction([Some(History::Pulse {
+        amplitude: 9.0e6,
+        duration: 1.0e-4,
+    })]);
+    bar.output = Default::default();
+    let (failed, kappa) = compare_built(&bar, 80);
+    assert!(
+        failed > 0 && kappa > 1e-3,
+        "the bar fails: {failed}, κ {kappa}"
+    );
+    // A plate of two blocks (81 by 61), ν = 0.25.
+    m.viscoplastic.elastic.poisson_ratio = Some(0.25);
+    let mut plate = taylor_sph::problems::plane_p_wave();
+    plate.name = Some("plate".into());
+    plate.material = Material::ViscoplasticDamage(m);
+    plate.body.size = [0.8, 0.6];
+    plate.body.particles = [81, 61];
+    plate.time.courant = Some(0.9);
+    plate.output = Default::default();
+    let mut band = InitialRegion::with(&[("sxx", Value::Number(-2.4e7))]);
+    band.region = Some([[0.2, 0.6], [0.35, 0.45]]);
+    plate.initial = vec![band];
+    plate.zone = vec![weak(Shape::Ball {
+        centre: [0.4, 0.4],
+        radius: 0.03,
+    })];
+    plate.boundary = vec![
+        FaceBoundary {
+            face: Face::TOP,
+            patch: Some([[0.3, 0.5], [0.0, 0.0]]),
+            condition: FaceCondition::Traction([
+                Some(History::Constant { value: 3.0e6 }),
+                Some(History::Pulse {
+                    amplitude: -1.5e7,
+                    duration: 2.0e-4,
+                }),
+            ]),
+        },
+        FaceBoundary::whole(
+            Face::LEFT,
+            FaceCondition::Velocity([Some(History::Constant { value: 0.5 }), None]),
+        ),
+        FaceBoundary::whole(Face::BOTTOM, FaceCondition::Roller),
+    ];
+    let (failed, kappa) = compare_built(&plate, 60);
+    assert!(
+        failed > 0 && kappa > 1e-3,
+        "the plate fails: {failed}, κ {kappa}"
+    );
+}

@@ -5,14 +5,15 @@ use crate::dimension::{Components, Dim, Dimension, Tensor};
 use crate::material::Point;
 use std::ops::Range;
 
-/// The fields at the real particles at time `time`, after `step` steps. The
-/// integrator is separate: a state can be saved and restored.
+/// The fields at the real particles at time `time`, after `step` steps: the
+/// physics of the body and nothing else. The integrator is separate: a state
+/// can be saved and restored.
 ///
 /// The fields are read through accessors and written through
-/// [`State::fields_mut`]: a state also keeps the material rates a step found
-/// at its particles, which the next step reads, and an edit
-/// of the fields makes them be found again.
-#[derive(Debug, Clone)]
+/// [`State::fields_mut`], which gives the state a new revision: a scheme
+/// keeps what it found at a state (the material rates) with the revision it
+/// found it at, and finds it again for a state of another.
+#[derive(Clone)]
 pub struct State<const D: usize> {
     /// Number of steps taken.
     pub step: u64,
@@ -24,13 +25,20 @@ pub struct State<const D: usize> {
     pub(crate) kappa: Vec<f64>,
     pub(crate) damage: Vec<f64>,
     pub(crate) failed: Vec<bool>,
-    pub(crate) rates: MaterialRates,
+    /// Which writing of the fields this is: unique to the fields written by
+    /// one step or one [`State::fields_mut`] (a copy keeps it).
+    pub(crate) revision: u64,
+}
+
+/// A revision that no state has had before.
+pub(crate) fn new_revision() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 /// Whether κ and D are +0 (their bits all zero: -0 and NaN are not) and none
-/// has failed at every particle: none has ever flowed there
-/// ([`MaterialRates::pristine`]). Folds of the bits with `|`, which
-/// vectorise.
+/// has failed at every particle: none has ever flowed there. Folds of the
+/// bits with `|`, which vectorise.
 pub(crate) fn pristine(kappa: &[f64], damage: &[f64], failed: &[bool]) -> bool {
     let bits = |values: &[f64]| values.iter().fold(0u64, |bits, x| bits | x.to_bits());
     bits(kappa) | bits(damage) == 0 && !failed.contains(&true)
@@ -54,26 +62,25 @@ pub struct FieldsMut<'a, const D: usize> {
     pub failed: &'a mut [bool],
 }
 
-/// The material rates of a state, as the step that wrote the state found them:
-/// at the particles of `active` (one range per block of that step), the source
-/// S and κ̇ of the material at each particle (zero at a failed one); every other
-/// particle is at rest, with no rates. `known` is false until a step has found
-/// them for the present fields.
-#[derive(Debug, Clone, Default)]
-pub(crate) struct MaterialRates {
-    pub(crate) known: bool,
-    pub(crate) source: Vec<Vec<f64>>,
-    pub(crate) kappa: Vec<f64>,
-    pub(crate) active: Vec<Range<usize>>,
-    /// Per block of that step, of an inelastic body: whether κ and D are +0
-    /// and no particle has failed at every particle of the block
-    /// ([`pristine`]), so that its internal variables need not be read, nor
-    /// written again where they stay so. All `false` for an elastic body.
-    pub(crate) pristine: Vec<bool>,
+impl<const D: usize> std::fmt::Debug for State<D> {
+    /// The step, time and fields (the revision aside: two states of equal
+    /// fields print alike).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("State")
+            .field("step", &self.step)
+            .field("time", &self.time)
+            .field("velocity", &self.velocity)
+            .field("stress", &self.stress)
+            .field("strain", &self.strain)
+            .field("kappa", &self.kappa)
+            .field("damage", &self.damage)
+            .field("failed", &self.failed)
+            .finish()
+    }
 }
 
 impl<const D: usize> PartialEq for State<D> {
-    /// The same step, time and fields (the rates kept for the next step aside).
+    /// The same step, time and fields (the revision aside).
     fn eq(&self, other: &Self) -> bool {
         self.step == other.step
             && self.time == other.time
@@ -102,7 +109,7 @@ where
             kappa: vec![0.0; n],
             damage: vec![0.0; n],
             failed: vec![false; n],
-            rates: MaterialRates::default(),
+            revision: new_revision(),
         }
     }
 
@@ -169,10 +176,9 @@ impl<const D: usize> State<D> {
         &self.failed
     }
 
-    /// The fields, to write; the material rates kept for the next step are
-    /// found again by it.
+    /// The fields, to write, under a new revision.
     pub fn fields_mut(&mut self) -> FieldsMut<'_, D> {
-        self.rates.known = false;
+        self.revision = new_revision();
         FieldsMut {
             velocity: &mut self.velocity,
             stress: &mut self.stress,
@@ -183,7 +189,7 @@ impl<const D: usize> State<D> {
         }
     }
 
-    /// Bytes held on the heap by the fields and the rates kept.
+    /// Bytes held on the heap by the fields.
     pub fn heap_bytes(&self) -> usize {
         let arrays = |v: &[Vec<f64>]| v.iter().map(|a| a.capacity() * 8).sum::<usize>();
         arrays(&self.velocity)
@@ -191,8 +197,6 @@ impl<const D: usize> State<D> {
             + arrays(&self.strain)
             + (self.kappa.capacity() + self.damage.capacity()) * 8
             + self.failed.capacity()
-            + arrays(&self.rates.source)
-            + self.rates.kappa.capacity() * 8
     }
 }
 

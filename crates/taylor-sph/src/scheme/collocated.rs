@@ -235,7 +235,6 @@ where
                 newly_failed.push(Failed::of(state, i));
             }
         }
-        next.rates.known = false;
         let t_next = (state.step + 1) as f64 * dt;
         end_step(&self.problem, (state, next, t_next), true, newly_failed)
     }

@@ -325,7 +325,6 @@ where
     impose(&problem.prescribed, &mut next, t_next);
     next.step = now.step + 1;
     next.time = t_next;
-    next.rates = Default::default();
     next
 }
 

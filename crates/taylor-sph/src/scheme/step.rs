@@ -214,6 +214,7 @@ where
     }
     next.step = step;
     next.time = t_next;
+    next.revision = crate::state::new_revision();
     std::mem::swap(state, next);
     Ok(StepInfo {
         step,

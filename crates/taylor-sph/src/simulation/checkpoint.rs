@@ -1,11 +1,12 @@
 //! Checkpoints: the whole state of a run as bytes, and back.
 //!
-//! A checkpoint holds everything that the next step and the records read:
-//! the fields and internal variables at the real particles, the material
-//! rates that the last step found, the step count and the time, and the
-//! recorder's records, energy account and place among the snapshots. The
-//! rest (particles, operators, scheme, material) is rebuilt from the
-//! scenario, which the checkpoint names by its fingerprint. A simulation
+//! A checkpoint holds the physics of the run and what its records read: the
+//! fields and internal variables at the real particles, the step count and
+//! the time, and the recorder's records, energy account and place among the
+//! snapshots. The rest (particles, operators, scheme, material) is rebuilt
+//! from the scenario, which the checkpoint names by its fingerprint, and what
+//! the scheme keeps from step to step (the material rates) is found again
+//! from the fields: nothing in it depends on how a step is blocked. A simulation
 //! restored from a checkpoint goes on as the run that wrote it would have,
 //! to the bit, on any number of threads (the blocks of a step do not depend
 //! on the threads).
@@ -22,17 +23,17 @@ use super::Simulation;
 use crate::dimension::{Components, Dim, Dimension, Strain, Tensor};
 use crate::energy::{EnergyAccount, Totals};
 use crate::records::{EdgeLoads, Errors, Event, Recorder, Records, Sample, Snapshot};
-use crate::scheme::block_len;
-use crate::state::{MaterialRates, State};
+use crate::state::State;
 use serde::{Deserialize, Serialize};
 
 /// The name of the format, first in every checkpoint.
 pub const FORMAT: &str = "taylor-sph checkpoint";
 
-/// The version of the format that this code writes and reads: 3, whose
-/// scenario fingerprint is the one form of a body of every dimension.
-/// Versions 1 and 2 (the bar's and the plane body's separate scenario types)
-/// are refused by number.
+/// The version of the format that this code writes and reads: 3, the physics
+/// of the run (no rates of the scheme's, nothing that depends on the step's
+/// blocks) with the scenario's fingerprint in the one form of a body of every
+/// dimension. Versions 1 and 2 (which kept the material rates, and the bar's
+/// and the plane body's separate scenario types) are refused by number.
 pub const VERSION: u32 = 3;
 
 /// Why a checkpoint cannot be read or restored.
@@ -97,19 +98,7 @@ struct Saved {
     kappa: Vec<f64>,
     damage: Vec<f64>,
     failed: Vec<bool>,
-    rates: SavedRates,
     recorder: Option<SavedRecorder>,
-}
-
-/// [`MaterialRates`], with the active ranges as pairs, each within its block
-/// of `block` real particles.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-struct SavedRates {
-    known: bool,
-    source: Vec<Vec<f64>>,
-    kappa: Vec<f64>,
-    block: u64,
-    active: Vec<(u64, u64)>,
 }
 
 /// What a [`Recorder`] has taken and will read: samples flat (t, position,
@@ -319,10 +308,9 @@ where
     Dim<D>: Dimension<D>,
 {
     /// A checkpoint of the run as it stands, with the caller's `note`: the
-    /// state, the rates the next step reads and the records so far.
+    /// state and the records so far.
     pub fn checkpoint(&self, note: &str) -> Checkpoint {
         let s = &self.state;
-        let rates = &s.rates;
         let saved = Saved {
             fingerprint: self.fingerprint.to_string(),
             note: note.to_string(),
@@ -335,17 +323,6 @@ where
             kappa: s.kappa.clone(),
             damage: s.damage.clone(),
             failed: s.failed.clone(),
-            rates: SavedRates {
-                known: rates.known,
-                source: rates.source.clone(),
-                kappa: rates.kappa.clone(),
-                block: block_len::<D>() as u64,
-                active: rates
-                    .active
-                    .iter()
-                    .map(|r| (r.start as u64, r.end as u64))
-                    .collect(),
-            },
             recorder: self.recorder.as_deref().map(saved_recorder),
         };
         Checkpoint {
@@ -403,41 +380,8 @@ where
         if !fields {
             return Err(mismatch("fields of other sizes than the body's"));
         }
-        let r = &c.rates;
-        let len = block_len::<D>();
-        let blocks = n.div_ceil(len);
-        let ranges = r.active.len() <= blocks
-            && r.active.iter().enumerate().all(|(b, &(start, end))| {
-                start <= end && end <= len as u64 && (b * len) as u64 + end <= n as u64
-            });
-        let rates = if r.known {
-            if r.block != len as u64 {
-                return Err(mismatch(format!(
-                    "material rates kept over blocks of {} particles; this build steps blocks of {len}",
-                    r.block
-                )));
-            }
-            if !(shaped(&r.source, stresses, n) && r.kappa.len() == n && ranges) {
-                return Err(mismatch("material rates of other sizes than the body's"));
-            }
-            MaterialRates {
-                known: true,
-                source: r.source.clone(),
-                kappa: r.kappa.clone(),
-                active: r
-                    .active
-                    .iter()
-                    .map(|&(start, end)| start as usize..end as usize)
-                    .collect(),
-                // Not saved: found again below, from the fields.
-                pristine: Vec::new(),
-            }
-        } else {
-            // Rates not known are found again by the next step.
-            MaterialRates::default()
-        };
         let mut velocity = c.velocity.iter().cloned();
-        let mut state = State {
+        Ok(State {
             step: c.step,
             time: c.time,
             velocity: std::array::from_fn(|_| velocity.next().unwrap_or_default()),
@@ -446,15 +390,8 @@ where
             kappa: c.kappa.clone(),
             damage: c.damage.clone(),
             failed: c.failed.clone(),
-            rates,
-        };
-        if state.rates.known {
-            // The pristine blocks, as the step that wrote the state found them.
-            state.rates.pristine = (0..blocks)
-                .map(|b| state.is_pristine(b * len..((b + 1) * len).min(n)))
-                .collect();
-        }
-        Ok(state)
+            revision: crate::state::new_revision(),
+        })
     }
 
     /// The recorder of `saved`, over a new one of this simulation at `state`.
@@ -603,9 +540,14 @@ mod tests {
 
     /// The bytes of a checkpoint with `body`, its header made to match.
     fn sealed(body: &[u8]) -> Vec<u8> {
+        sealed_as(VERSION, body)
+    }
+
+    /// `body` behind the header of format version `version`.
+    fn sealed_as(version: u32, body: &[u8]) -> Vec<u8> {
         let header = Header {
             format: FORMAT,
-            version: VERSION,
+            version,
             dimension: 1,
             length: body.len() as u64,
             checksum: crc32fast::hash(body),
@@ -654,24 +596,19 @@ mod tests {
         });
     }
 
-    /// Active ranges cut by blocks of another length than this build's would
-    /// say which points move in other particles than they name: refused, the
-    /// simulation unchanged.
+    /// The checkpoints of versions 1 and 2 (which kept the material rates
+    /// of the step's blocks) are refused by their number, before their body
+    /// is read.
     #[test]
-    fn rates_over_blocks_of_another_length_are_refused() {
-        GOOD.with(|(sim, body)| {
-            let mut c = Checkpoint::from_bytes(&sealed(body)).unwrap();
-            assert!(c.saved.rates.known);
-            c.saved.rates.block *= 4;
-            let mut restored = sim.clone();
-            let Err(CheckpointError::Mismatch(m)) = restored.restore(&c) else {
-                panic!("rates over blocks of 4096 restored into a bar of blocks of 1024");
-            };
-            assert!(m.contains("blocks of 4096 particles; this build steps blocks of 1024"));
-            assert_eq!(
-                format!("{:?}", restored.state()),
-                format!("{:?}", sim.state())
-            );
+    fn checkpoints_of_earlier_versions_are_refused_naming_their_version() {
+        GOOD.with(|(_, body)| {
+            for version in [1, 2] {
+                let err = Checkpoint::from_bytes(&sealed_as(version, body)).unwrap_err();
+                assert_eq!(err, CheckpointError::Version { found: version });
+                let text = err.to_string();
+                assert!(text.contains(&format!("version {version}")), "{text}");
+                assert!(text.contains("reads version 3 only"), "{text}");
+            }
         });
     }
 

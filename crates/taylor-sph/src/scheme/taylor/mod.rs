@@ -25,6 +25,7 @@
 
 mod blocks;
 mod kernel;
+mod rates;
 mod rest;
 mod scratch;
 
@@ -33,13 +34,13 @@ pub use blocks::block_len;
 use super::observe::{Observer, Unobserved};
 use super::step::{end_step, field_value, Failed, Problem, SchemeError, StepInfo, PARALLEL_MIN};
 use crate::dimension::{Dim, Dimension};
-use crate::material::{Linear, Material, Model, Models};
+use crate::material::{Linear, Material, Models};
 use crate::operators::Stencils;
 use crate::parallel::run_tasks;
-use crate::state::{MaterialRates, State};
+use crate::state::State;
 use blocks::{blocks, Block};
 use kernel::{advance, Constraint, Out, Outcome, PerStrain, PerStress, StepContext};
-use rest::moving_range;
+use rates::{KeptRates, MaterialRates};
 use scratch::Scratch;
 use std::sync::{Mutex, PoisonError};
 
@@ -79,6 +80,8 @@ struct Work<const D: usize> {
     prescribed_next: Vec<f64>,
     /// The next state at the real particles.
     next: State<D>,
+    /// The material rates of the state stepped and of the next.
+    rates: KeptRates,
 }
 
 impl<const D: usize> TaylorScheme<D>
@@ -109,16 +112,7 @@ where
             })
             .collect();
         order.sort_by_key(|&(i, _, _, _)| i);
-        let mut next = State::zeros(nr);
-        next.rates = if inelastic {
-            rates_arrays::<D>(nr, blocks.len())
-        } else {
-            MaterialRates {
-                active: vec![0..0; blocks.len()],
-                pristine: vec![false; blocks.len()],
-                ..MaterialRates::default()
-            }
-        };
+        let rates = KeptRates::new::<D>(nr, blocks.len(), inelastic);
         let work = Work {
             scratch: vec![Scratch::new::<D>(inelastic, scratch_len)],
             blocks,
@@ -126,7 +120,8 @@ where
             constraints: Vec::with_capacity(order.len()),
             prescribed_next: Vec::with_capacity(problem.prescribed.len()),
             order,
-            next,
+            next: State::zeros(nr),
+            rates,
         };
         Self {
             problem,
@@ -162,6 +157,8 @@ where
         let w = &self.work;
         let workers = rayon::current_num_threads().max(w.scratch.len());
         w.next.heap_bytes()
+            + w.rates.now.heap_bytes()
+            + w.rates.next.heap_bytes()
             + workers * w.scratch[0].bytes()
             + w.blocks.capacity() * std::mem::size_of::<Block>()
     }
@@ -233,14 +230,6 @@ where
         observer: Option<&O>,
     ) -> Result<(StepInfo<D>, Option<O::Summary>), SchemeError> {
         let t_next = (state.step + 1) as f64 * self.problem.dt;
-        if INELASTIC && !state.rates.known {
-            find_rates(material, state, &self.work.blocks);
-        }
-        // The state becomes the next step's work: one range of kept rates and
-        // one flag of a pristine block per block (an elastic body's, false).
-        let blocks = self.work.blocks.len();
-        state.rates.active.resize(blocks, 0..0);
-        state.rates.pristine.resize(blocks, false);
         self.constrain(state, t_next);
         let Work {
             blocks,
@@ -248,8 +237,17 @@ where
             scratch,
             next,
             constraints,
+            rates,
             ..
         } = &mut self.work;
+        if INELASTIC {
+            rates.of(material, state, blocks);
+        }
+        let KeptRates {
+            now: rates_now,
+            next: rates_next,
+            ..
+        } = rates;
         let context = StepContext {
             dt: self.problem.dt,
             horizon: self.problem.source.horizon(self.problem.dt),
@@ -258,6 +256,7 @@ where
             real_to_virtual: &self.real_to_virtual,
             virtual_to_real: &self.virtual_to_real,
             state,
+            rates: rates_now,
             constraints,
             bounds: self.problem.bounds,
             traction_rates: self.problem.traction_rates,
@@ -267,7 +266,7 @@ where
         let threads = rayon::current_num_threads();
         let outcome = if n >= PARALLEL_MIN && threads > 1 {
             let mut outcomes = vec![Outcome::<O::Summary>::default(); blocks.len()];
-            let mut outs: Vec<_> = cut(next).collect();
+            let mut outs: Vec<_> = cut(next, rates_next).collect();
             while scratch.len() < threads {
                 scratch.push(Scratch::new::<D>(INELASTIC, *scratch_len));
             }
@@ -300,7 +299,7 @@ where
             outcomes.into_iter().reduce(Outcome::then::<D, O>)
         } else {
             // Block after block, with no vectors: a short body's step allocates nothing.
-            cut(next)
+            cut(next, rates_next)
                 .zip(blocks.iter())
                 .map(|(mut out, block)| {
                     advance::<D, INELASTIC, Z, O>(&context, block, &mut scratch[0], &mut out)
@@ -319,63 +318,17 @@ where
         };
         let suspect = !outcome.finite;
         let summary = observer.map(|_| outcome.summary);
-        next.rates.known = INELASTIC;
         let info = end_step(&self.problem, (state, next, t_next), suspect, newly_failed)?;
+        self.work.rates.advance(state.revision);
         Ok((info, summary))
     }
 }
 
-/// Arrays for the material rates of `n` particles in `blocks` blocks, all zero.
-fn rates_arrays<const D: usize>(n: usize, blocks: usize) -> MaterialRates
-where
-    Dim<D>: Dimension<D>,
-{
-    MaterialRates {
-        known: false,
-        source: (0..Dim::<D>::STRESS.len()).map(|_| vec![0.0; n]).collect(),
-        kappa: vec![0.0; n],
-        active: vec![0..0; blocks],
-        pristine: vec![false; blocks],
-    }
-}
-
-/// Finds the material rates of `state` where no step has: the particles that
-/// are not at rest, block by block, the rates of those that have not failed,
-/// and which blocks are pristine.
-fn find_rates<const D: usize, Z: Models>(models: &Z, state: &mut State<D>, blocks: &[Block])
-where
-    Dim<D>: Dimension<D>,
-{
-    let mut rates = rates_arrays::<D>(state.len(), blocks.len());
-    let mut rest = Vec::new();
-    for (b, block) in blocks.iter().enumerate() {
-        let reals = block.reals.clone();
-        rest.clear();
-        rest.extend(
-            reals
-                .clone()
-                .map(|i| u8::from(!state.failed[i] & models.real(i).at_rest(&state.point(i)))),
-        );
-        let moving = moving_range(&rest);
-        for m in moving.clone() {
-            let i = reals.start + m;
-            if rest[m] == 0 && !state.failed[i] {
-                let r = models.real(i).rates(&state.point(i));
-                rates.kappa[i] = r.kappa;
-                for (c, source) in rates.source.iter_mut().enumerate() {
-                    source[i] = r.source[c];
-                }
-            }
-        }
-        rates.active[b] = moving;
-        rates.pristine[b] = state.is_pristine(reals);
-    }
-    rates.known = true;
-    state.rates = rates;
-}
-
-/// `next` cut into the blocks' parts, in order.
-fn cut<const D: usize>(next: &mut State<D>) -> impl Iterator<Item = Out<'_, D>>
+/// `next` and its rates `rates` cut into the blocks' parts, in order.
+fn cut<'a, const D: usize>(
+    next: &'a mut State<D>,
+    rates: &'a mut MaterialRates,
+) -> impl Iterator<Item = Out<'a, D>>
 where
     Dim<D>: Dimension<D>,
 {
@@ -387,7 +340,6 @@ where
         kappa,
         damage,
         failed,
-        rates,
         ..
     } = next;
     let len = block_len::<D>();

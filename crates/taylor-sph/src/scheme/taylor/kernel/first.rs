@@ -51,9 +51,9 @@ where
         return first;
     }
     // The sources that are not at rest at t^n, from the rates the state keeps.
-    first.active = kept_active::<D>(&cx.state.rates.active, block.sources.clone());
+    first.active = kept_active::<D>(&cx.rates.active, block.sources.clone());
     let read = hull(block.sources.clone(), block.reals.clone());
-    first.pristine = first.active.is_empty() && all_pristine::<D>(&cx.state.rates.pristine, read);
+    first.pristine = first.active.is_empty() && all_pristine::<D>(&cx.rates.pristine, read);
     // A pristine block needs no κ at its virtual particles (they are +0, a
     // gather of +0s) unless a point there flows or is stiff.
     if first.pristine && quiet_half_step::<D, Z, O, true>(cx, block, scratch) {
@@ -193,7 +193,8 @@ fn gather_internal<const D: usize, Z, O>(
 where
     Dim<D>: Dimension<D>,
 {
-    let (state, rv, sources) = (cx.state, cx.real_to_virtual, block.sources.clone());
+    let (state, rates, rv) = (cx.state, cx.rates, cx.real_to_virtual);
+    let sources = block.sources.clone();
     let (s0, v0, nv) = (sources.start, block.virtuals.start, block.virtuals.len());
     let near = reading(active, block.reach[0], block.virtuals.clone());
     let near_local = near.start - v0..near.end - v0;
@@ -208,14 +209,14 @@ where
         s0,
         [
             &state.damage[sources.clone()],
-            &state.rates.kappa[sources.clone()],
+            &rates.kappa[sources.clone()],
         ],
         [
             &mut damage[near_local.clone()],
             &mut kappa_rate[near_local.clone()],
         ],
     );
-    for (field, source) in state.rates.source.iter().zip(scratch.source.iter_mut()) {
+    for (field, source) in rates.source.iter().zip(scratch.source.iter_mut()) {
         values(
             rv,
             near.clone(),

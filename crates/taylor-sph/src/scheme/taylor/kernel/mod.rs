@@ -30,6 +30,7 @@ use crate::material::Models;
 use crate::operators::Stencils;
 use crate::scheme::observe::Observer;
 use crate::state::State;
+use super::rates::MaterialRates;
 use finish::{check, constrain, keep_rates};
 use first::first_step;
 use second::second_step;
@@ -134,6 +135,8 @@ where
     pub(super) real_to_virtual: &'a Stencils<D>,
     pub(super) virtual_to_real: &'a Stencils<D>,
     pub(super) state: &'a State<D>,
+    /// The material rates of `state`.
+    pub(super) rates: &'a MaterialRates,
     /// The prescribed fields, sorted by particle.
     pub(super) constraints: &'a [Constraint],
     pub(super) bounds: (f64, f64),

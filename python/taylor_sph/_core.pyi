@@ -1,7 +1,7 @@
 """Type stubs of the extension module ``taylor_sph._core``."""
 
 from os import PathLike
-from typing import Any, Optional, Union
+from typing import Any, Callable, Optional, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -45,14 +45,23 @@ class Scenario:
 class Simulation:
     """A scenario built into particles, operators and a state, ready to run."""
 
-    def __init__(self, scenario: Scenario, *, allow_unstable: bool = False) -> None:
+    def __init__(
+        self, scenario: Scenario, *, allow_unstable: bool = False, spin: bool = False
+    ) -> None:
         """Builds the scenario with the checks of ``tsph run`` (C <= 1 unless
         ``allow_unstable``); raises ``ScenarioError``."""
-    def run(self, *, progress: bool = False) -> None:
-        """Runs to the end time, the GIL released; KeyboardInterrupt stops it
-        after a whole step; a diverged run raises ``RunError``."""
-    def advance(self, steps: int) -> None:
-        """Advances ``steps`` steps (fewer at the end time)."""
+    def run(
+        self, *, progress: bool | Callable[[int, int], object] | None = None
+    ) -> None:
+        """Runs to the end time, the GIL released. ``progress=True`` draws a
+        bar on stderr; a callable is called as ``progress(step, total_steps)``
+        after every step, from the stepping thread. KeyboardInterrupt, or an
+        exception of the callable, stops it after a whole step; a diverged
+        run raises ``RunError``."""
+    def advance(
+        self, steps: int, *, progress: bool | Callable[[int, int], object] | None = None
+    ) -> None:
+        """Advances ``steps`` steps (fewer at the end time), as ``run``."""
     @property
     def t(self) -> float:
         """The time of the current state (s)."""

@@ -4,9 +4,10 @@ same records as `tsph run`, the GIL released, Ctrl-C at a whole step."""
 from __future__ import annotations
 
 import _thread
+import faulthandler
 import json
+import signal
 import threading
-import time
 
 import numpy as np
 import pytest
@@ -183,53 +184,97 @@ def test_a_save_replaces_a_checkpoint_whole_and_leaves_no_other_file(tmp_path, m
         sim.save(tmp_path / "no such directory" / "run.tsph")
 
 
-def long_run(scenario_path):
-    """A bar of 4001 particles: about a second of steps."""
-    s = dyka(scenario_path, **{"bar.particles": 4001, "time.end": 5.0e-4})
-    return ts.Simulation(s)
+def stepped_run(scenario_path):
+    """A bar of 401 particles and its run of 400 steps or more."""
+    sim = ts.Simulation(dyka(scenario_path, **{"bar.particles": 401}))
+    assert sim.total_steps >= 400
+    return sim
 
 
-def test_the_gil_is_released_while_a_run_steps(scenario_path):
-    sim = long_run(scenario_path)
-    ticks = []
-    running = threading.Event()
+@pytest.fixture
+def sigint_seen():
+    """An event set by SIGINT's handler in the calling thread, which then
+    raises KeyboardInterrupt as Python's own handler does."""
+    seen = threading.Event()
 
-    def count():
-        while not running.is_set():
-            time.sleep(0.001)
-        while running.is_set():
-            ticks.append(time.perf_counter())
-            time.sleep(0.001)
+    def handler(signum, frame):
+        seen.set()
+        raise KeyboardInterrupt
 
-    counter = threading.Thread(target=count)
-    counter.start()
-    running.set()
-    start = time.perf_counter()
-    sim.advance(sim.total_steps // 4)
-    end = time.perf_counter()
-    running.clear()
-    counter.join()
-    during = [t for t in ticks if start < t < end]
-    # A thread that sleeps 1 ms between ticks gets in many times a second if,
-    # and only if, the run does not hold the GIL.
-    assert end - start > 0.1, "the run is too short to tell"
-    assert len(during) >= 0.25 * (end - start) / 0.001, (len(during), end - start)
+    previous = signal.signal(signal.SIGINT, handler)
+    yield seen
+    signal.signal(signal.SIGINT, previous)
 
 
-def test_ctrl_c_stops_a_run_at_a_whole_step_and_run_goes_on(scenario_path):
-    sim = long_run(scenario_path)
-    timer = threading.Timer(0.3, _thread.interrupt_main)
-    timer.start()
+@pytest.fixture
+def no_hang():
+    """A test that hangs fails after five minutes, with the threads' stacks."""
+    faulthandler.dump_traceback_later(300, exit=True)
+    yield
+    faulthandler.cancel_dump_traceback_later()
+
+
+def test_a_progress_callable_sees_every_step_and_its_exception_stops_the_run(scenario_path):
+    sim = stepped_run(scenario_path)
+    seen = []
+
+    def stop_at_50(step, total):
+        seen.append((step, total))
+        if step == 50:
+            raise ValueError("enough")
+
+    with pytest.raises(ValueError, match="enough"):
+        sim.run(progress=stop_at_50)
+    assert seen == [(k, sim.total_steps) for k in range(1, 51)]
+    assert sim.steps == 50 and not sim.done
+    sim.advance(10, progress=lambda step, total: seen.append((step, total)))
+    assert seen[50:] == [(k, sim.total_steps) for k in range(51, 61)]
+    with pytest.raises(TypeError, match="progress: expected True, False or a callable"):
+        sim.run(progress="yes")
+
+
+def test_the_gil_is_released_while_a_run_steps(scenario_path, no_hang):
+    # The stepping thread takes the GIL for the callable at every step, which
+    # it could not while the calling thread held it; at step 10 the callable
+    # waits for another thread, which runs meanwhile.
+    sim = stepped_run(scenario_path)
+    go, ran = threading.Event(), threading.Event()
+    waited = []
+
+    def other():
+        go.wait()
+        ran.set()
+
+    def at_step_10(step, total):
+        if step == 10:
+            go.set()
+            waited.append(ran.wait(timeout=60))
+
+    thread = threading.Thread(target=other)
+    thread.start()
+    sim.run(progress=at_step_10)
+    thread.join()
+    assert waited == [True]
+    assert sim.done
+
+
+def test_ctrl_c_stops_a_run_at_a_whole_step_and_run_goes_on(scenario_path, sigint_seen, no_hang):
+    sim = stepped_run(scenario_path)
+    at = sim.total_steps // 3
+
+    def ctrl_c_at(step, total):
+        # Ctrl-C at a known step, held until the calling thread has seen it.
+        if step == at:
+            _thread.interrupt_main()
+            assert sigint_seen.wait(timeout=60), "the calling thread never looked"
+
     with pytest.raises(KeyboardInterrupt):
-        sim.run()
-    timer.join()
-    stopped = sim.steps
-    assert 0 < stopped < sim.total_steps
-    assert not sim.done
-    assert sim.t == pytest.approx(stopped * sim.dt, rel=1e-9)
+        sim.run(progress=ctrl_c_at)
+    assert sim.steps == at and not sim.done
+    assert sim.t == pytest.approx(at * sim.dt, rel=1e-9)
     sim.run()
     assert sim.done
-    whole = long_run(scenario_path)
+    whole = stepped_run(scenario_path)
     whole.run()
     for name, column in whole.fields().items():
         np.testing.assert_array_equal(sim.fields()[name], column, err_msg=name)

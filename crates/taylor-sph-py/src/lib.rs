@@ -7,6 +7,7 @@
 mod buffers;
 mod columns;
 mod errors;
+mod progress;
 mod scenario;
 mod simulation;
 mod sweep;

@@ -4,6 +4,7 @@
 use crate::buffers::Buffers;
 use crate::columns;
 use crate::errors::{checkpoint_error, run_error, scenario_error};
+use crate::progress::{Line, Progress};
 use crate::scenario::PyScenario;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -12,9 +13,11 @@ use std::borrow::Cow;
 use std::ops::ControlFlow;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 use taylor_sph::dimension::{ByDimension, Dim, Dimension};
-use taylor_sph::{with_dimension, Checkpoint, Records, RunError, Simulation};
+use taylor_sph::parallel::Waiting;
+use taylor_sph::{with_dimension, Checkpoint, Records, RunError, RunFailure, Simulation};
 use taylor_sph_io::checkpoints::Note;
 use taylor_sph_io::output::OutputDir;
 use taylor_sph_io::records::Summary;
@@ -26,45 +29,6 @@ use taylor_sph_io::scenario_file::ScenarioFile;
 /// a moment: every 50 ms cost a run on two threads about 5 % (docs/python.md,
 /// "Speed").
 const SIGNALS: Duration = Duration::from_millis(200);
-
-/// A progress line on stderr, for runs started with `progress=True`: from a
-/// second into the run, redrawn at each look for Ctrl-C, only on a terminal.
-struct Line {
-    total: u64,
-    start: Instant,
-    drawn: bool,
-}
-
-impl Line {
-    fn new(total: u64) -> Self {
-        Self {
-            total,
-            start: Instant::now(),
-            drawn: false,
-        }
-    }
-
-    /// Shows `step` of the total, once the run has lasted a second.
-    fn show(&mut self, step: u64) {
-        use std::io::{IsTerminal, Write};
-        let mut err = std::io::stderr().lock();
-        if self.start.elapsed() < Duration::from_secs(1) || !err.is_terminal() {
-            return;
-        }
-        let elapsed = self.start.elapsed().as_secs_f64();
-        let _ = write!(err, "\r{step}/{} steps ({elapsed:.0} s)", self.total);
-        let _ = err.flush();
-        self.drawn = true;
-    }
-
-    /// Removes the line.
-    fn clear(self) {
-        use std::io::Write;
-        if self.drawn {
-            let _ = write!(std::io::stderr(), "\r\x1b[2K");
-        }
-    }
-}
 
 /// A simulation of `D` dimensions and what its run has come to.
 struct Run<const D: usize>
@@ -114,34 +78,78 @@ where
     }
 
     /// Advances `steps` steps, or to the end if `None`, with the GIL
-    /// released; a progress bar on stderr if `progress`. The steps run on a
-    /// thread of their own while this one, every [`SIGNALS`], looks for
-    /// Ctrl-C: a KeyboardInterrupt stops the run after a whole step. A run
-    /// that diverges raises `RunError` with its last good state, which the
-    /// simulation keeps.
+    /// released, reporting as `progress` says. The steps run on a thread of
+    /// their own while this one looks for Ctrl-C every [`SIGNALS`]: a Ctrl-C
+    /// stops the run after a whole step and is raised by this call, and so
+    /// is an exception of a `progress` callable. (A Ctrl-C after the last
+    /// look is raised by Python as this call returns.) A run that diverges raises
+    /// `RunError` with its last good state, which the simulation keeps.
     fn advance(
         &mut self,
         py: Python<'_>,
         path: &str,
         steps: Option<u64>,
-        progress: bool,
+        progress: &Progress,
     ) -> PyResult<()> {
         if self.over() || steps == Some(0) {
             return Ok(());
         }
+        let started = Instant::now();
+        let (result, raised) = self.step_watched(py, steps, progress);
+        self.wall_seconds += started.elapsed().as_secs_f64();
+        let diverged = match result {
+            Ok(records) => {
+                self.records = Some(records);
+                None
+            }
+            Err(f) => match f.error {
+                RunError::Interrupted { .. } => None,
+                RunError::Diverged(e) => Some(e),
+            },
+        };
+        if let Some(e) = raised {
+            return Err(e);
+        }
+        match diverged {
+            None => Ok(()),
+            Some(e) => {
+                self.failure = Some(e.to_string());
+                let state = self.sim.state();
+                let message = format!("{path}: {e}; the last good state is in the error's `state`");
+                let fields = columns::state(py, &self.sim, &self.buffers)?;
+                Err(run_error(py, message, fields, state.step, state.time))
+            }
+        }
+    }
+
+    /// Runs the steps of [`Run::advance`] on a thread of their own, this one
+    /// looking for Ctrl-C meanwhile. The run's outcome, and the exception it
+    /// was stopped by: a Ctrl-C's, or the `progress` callable's.
+    fn step_watched(
+        &mut self,
+        py: Python<'_>,
+        steps: Option<u64>,
+        progress: &Progress,
+    ) -> (Result<Records<D>, RunFailure<D>>, Option<PyErr>) {
         let until = steps.map(|n| self.sim.state().step.saturating_add(n));
         let total = self.sim.plan().steps;
         let (stop, done) = (AtomicBool::new(false), AtomicBool::new(false));
-        let shown = AtomicU64::new(0);
-        let started = Instant::now();
+        let reached = AtomicU64::new(self.sim.state().step);
+        let called = Mutex::new(None);
         let sim = &mut self.sim;
-        let (result, interrupt) = std::thread::scope(|scope| {
+        std::thread::scope(|scope| {
             let caller = std::thread::current();
-            let (stop, done) = (&stop, &done);
-            let reached = &shown;
+            let (stop, done, reached, called) = (&stop, &done, &reached, &called);
+            let call = progress.call();
             let worker = scope.spawn(move || {
-                let result = sim.run_until(|step, _| {
+                let result = sim.run_until(|step, total| {
                     reached.store(step, Ordering::Relaxed);
+                    if let Some(Err(e)) =
+                        call.map(|f| Python::attach(|py| f.call1(py, (step, total))))
+                    {
+                        *called.lock().unwrap_or_else(|p| p.into_inner()) = Some(e);
+                        return ControlFlow::Break(());
+                    }
                     if stop.load(Ordering::Relaxed) || until.is_some_and(|u| step >= u) {
                         ControlFlow::Break(())
                     } else {
@@ -157,11 +165,11 @@ where
             // wake-up preempts it), and would then sleep a whole `SIGNALS`
             // more. `is_finished` ends the wait if the worker panicked.
             let mut interrupt = None;
-            let mut line = progress.then(|| Line::new(total));
+            let mut line = matches!(progress, Progress::Line).then(|| Line::new(total));
             while !(done.load(Ordering::Acquire) || worker.is_finished()) {
                 py.detach(|| std::thread::park_timeout(SIGNALS));
                 if let Some(line) = &mut line {
-                    line.show(shown.load(Ordering::Relaxed));
+                    line.show(reached.load(Ordering::Relaxed));
                 }
                 if interrupt.is_none() {
                     if let Err(e) = py.check_signals() {
@@ -170,38 +178,15 @@ where
                     }
                 }
             }
-            let result = worker
-                .join()
+            let result = py
+                .detach(|| worker.join())
                 .unwrap_or_else(|panic| std::panic::resume_unwind(panic));
             if let Some(line) = line {
                 line.clear();
             }
-            (result, interrupt)
-        });
-        self.wall_seconds += started.elapsed().as_secs_f64();
-        let diverged = match result {
-            Ok(records) => {
-                self.records = Some(records);
-                None
-            }
-            Err(f) => match f.error {
-                RunError::Interrupted { .. } => None,
-                RunError::Diverged(e) => Some(e),
-            },
-        };
-        if let Some(e) = interrupt {
-            return Err(e);
-        }
-        match diverged {
-            None => Ok(()),
-            Some(e) => {
-                self.failure = Some(e.to_string());
-                let state = self.sim.state();
-                let message = format!("{path}: {e}; the last good state is in the error's `state`");
-                let fields = columns::state(py, &self.sim, &self.buffers)?;
-                Err(run_error(py, message, fields, state.step, state.time))
-            }
-        }
+            let called = called.lock().unwrap_or_else(|p| p.into_inner()).take();
+            (result, interrupt.or(called))
+        })
     }
 
     /// The exact solution at the real particles now, if the problem has one.
@@ -297,27 +282,43 @@ impl PySimulation {
 #[pymethods]
 impl PySimulation {
     /// Builds the scenario: particles, stencils, the first state. The
-    /// stability limit C <= 1 is enforced unless `allow_unstable`.
+    /// stability limit C <= 1 is enforced unless `allow_unstable`. With
+    /// `spin`, the idle workers spin through the steps of a body large
+    /// enough to step in parallel (faster on a machine of one's own; by
+    /// default they sleep).
     #[new]
-    #[pyo3(signature = (scenario, *, allow_unstable = false))]
-    fn new(scenario: &PyScenario, allow_unstable: bool) -> PyResult<Self> {
-        Self::build(scenario.file.clone(), allow_unstable)
+    #[pyo3(signature = (scenario, *, allow_unstable = false, spin = false))]
+    fn new(scenario: &PyScenario, allow_unstable: bool, spin: bool) -> PyResult<Self> {
+        let mut me = Self::build(scenario.file.clone(), allow_unstable)?;
+        let waiting = if spin { Waiting::Spin } else { Waiting::Sleep };
+        with_dimension!(&mut me.runs, r => r.sim.set_waiting(waiting));
+        Ok(me)
     }
 
-    /// Runs to the end time, with a progress bar on stderr if `progress` (on
-    /// a terminal, for runs longer than a second). Releases the GIL; Ctrl-C
-    /// stops the run after a whole step (KeyboardInterrupt) and `run()` goes
-    /// on from there. A diverged run raises `RunError`.
-    #[pyo3(signature = (*, progress = false))]
-    fn run(&mut self, py: Python<'_>, progress: bool) -> PyResult<()> {
+    /// Runs to the end time. `progress`: `True` draws a progress bar on
+    /// stderr (on a terminal, for runs longer than a second); a callable is
+    /// called as `progress(step, total_steps)` after every step, from the
+    /// thread that steps. Releases the GIL; Ctrl-C stops the run after a
+    /// whole step (KeyboardInterrupt), as does an exception of the callable,
+    /// and `run()` goes on from there. A diverged run raises `RunError`.
+    #[pyo3(signature = (*, progress = None))]
+    fn run(&mut self, py: Python<'_>, progress: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+        let progress = progress.map_or(Ok(Progress::Quiet), Progress::from_arg)?;
         let path = self.scenario.path.clone();
-        with_dimension!(&mut self.runs, r => r.advance(py, &path, None, progress))
+        with_dimension!(&mut self.runs, r => r.advance(py, &path, None, &progress))
     }
 
     /// Advances `steps` steps (fewer at the end time), as `run()` does.
-    fn advance(&mut self, py: Python<'_>, steps: u64) -> PyResult<()> {
+    #[pyo3(signature = (steps, *, progress = None))]
+    fn advance(
+        &mut self,
+        py: Python<'_>,
+        steps: u64,
+        progress: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let progress = progress.map_or(Ok(Progress::Quiet), Progress::from_arg)?;
         let path = self.scenario.path.clone();
-        with_dimension!(&mut self.runs, r => r.advance(py, &path, Some(steps), false))
+        with_dimension!(&mut self.runs, r => r.advance(py, &path, Some(steps), &progress))
     }
 
     /// The time of the current state (s).

@@ -1,21 +1,33 @@
-//! Keeping a rayon pool's workers awake through a run of steps.
+//! How the workers of a rayon pool wait through a run of parallel steps.
 //!
-//! A step of a long bar is one fork-join on the caller's rayon pool. A rayon
-//! worker with nothing to do, or waiting for a job another worker took, goes
-//! to sleep after a few dozen rounds of looking for work, and waking it takes
-//! tens of microseconds on a virtual machine, a sixth of a step at N = 1e5
-//! (`docs/performance.md`). So no thread sleeps while a run of steps goes on:
+//! A step of a long body is one fork-join on the caller's rayon pool. A
+//! rayon worker with nothing to do, or waiting for a job another worker took,
+//! goes to sleep after a few dozen rounds of looking for work, and waking it
+//! takes tens of microseconds on a virtual machine (`docs/performance.md`).
+//! By default they sleep, as rayon has them: a library embedded in Python,
+//! under MPI or on a shared node must not burn idle cores. Where the caller
+//! asks ([`Waiting::Spin`]), no thread sleeps while a run of steps goes on:
 //! - between two steps: [`with_workers_awake`] keeps the other workers busy
 //!   looking for the steps' jobs;
-//! - at the end of a step: `run_tasks` waits for the last task by spinning;
+//! - at the end of a step: [`run_tasks`] waits for the last task by spinning;
 //! - for a run called from outside any pool: [`with_workers_awake`] runs it on
 //!   a worker of the global pool, so that its steps are not handed over one by
 //!   one.
 //!
-//! Both change which thread runs a job, never what a job computes: the results
-//! stay bit-identical.
+//! Either way changes which thread runs a job, never what a job computes: the
+//! results stay bit-identical.
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+/// How idle workers wait while a run of parallel steps goes on.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub enum Waiting {
+    /// As rayon has them: they sleep, and are woken for the next job.
+    #[default]
+    Sleep,
+    /// They spin, looking for the next job, and burn their cores meanwhile.
+    Spin,
+}
 
 /// Runs `f` on a worker of the current rayon pool while every other worker runs
 /// the pool's pending jobs as soon as they appear, instead of sleeping. The
@@ -75,11 +87,23 @@ pub fn with_workers_awake_if<R: Send>(awake: bool, f: impl FnOnce() -> R + Send)
 
 /// Runs every task of `tasks` on the current rayon pool (the global pool when
 /// called from outside one), the calling worker among the others, and returns
-/// when all have run. The calling worker waits for the last tasks by spinning:
-/// a rayon join would let it sleep if another worker's task ended a few tens of
-/// microseconds after its own, and the wake-up would then add as much to the
-/// step. A panic in a task propagates once every task has ended.
-pub(crate) fn run_tasks<F: FnOnce() + Send>(tasks: impl Iterator<Item = F> + Send) {
+/// when all have run. Where `waiting` spins, the calling worker waits for the
+/// last tasks by spinning: a rayon join would let it sleep if another worker's
+/// task ended a few tens of microseconds after its own, and the wake-up would
+/// then add as much to the step. A panic in a task propagates once every task
+/// has ended.
+pub(crate) fn run_tasks<F: FnOnce() + Send>(
+    waiting: Waiting,
+    tasks: impl Iterator<Item = F> + Send,
+) {
+    if waiting == Waiting::Sleep {
+        rayon::scope(|s| {
+            for task in tasks {
+                s.spawn(move |_| task());
+            }
+        });
+        return;
+    }
     /// Counts a task ended however it ends.
     struct Ended<'a>(&'a AtomicUsize);
     impl Drop for Ended<'_> {
@@ -138,23 +162,29 @@ mod tests {
             .build()
             .unwrap();
         // Adds to each value one more than the number of its chunk of 7.
-        let fill = |slots: &mut [u64]| {
+        let fill = |slots: &mut [u64], waiting| {
             run_tasks(
+                waiting,
                 slots
                     .chunks_mut(7)
                     .enumerate()
                     .map(|(k, chunk)| move || chunk.iter_mut().for_each(|x| *x += k as u64 + 1)),
             )
         };
-        for inside in [true, false] {
+        for (inside, waiting) in [
+            (true, Waiting::Spin),
+            (false, Waiting::Spin),
+            (true, Waiting::Sleep),
+            (false, Waiting::Sleep),
+        ] {
             let mut slots = vec![0u64; 1000];
             if inside {
-                pool.install(|| with_workers_awake(|| fill(&mut slots)));
+                pool.install(|| with_workers_awake(|| fill(&mut slots, waiting)));
             } else {
-                fill(&mut slots);
+                fill(&mut slots, waiting);
             }
             let want: Vec<u64> = (0..1000).map(|i| i as u64 / 7 + 1).collect();
-            assert_eq!(slots, want, "inside a pool: {inside}");
+            assert_eq!(slots, want, "inside a pool: {inside}, {waiting:?}");
         }
     }
 
@@ -167,15 +197,18 @@ mod tests {
         let ran = AtomicUsize::new(0);
         let caught = pool.install(|| {
             std::panic::catch_unwind(|| {
-                run_tasks((0..20).map(|k| {
-                    let ran = &ran;
-                    move || {
-                        if k == 3 {
-                            panic!("task 3");
+                run_tasks(
+                    Waiting::Spin,
+                    (0..20).map(|k| {
+                        let ran = &ran;
+                        move || {
+                            if k == 3 {
+                                panic!("task 3");
+                            }
+                            ran.fetch_add(1, Ordering::Relaxed);
                         }
-                        ran.fetch_add(1, Ordering::Relaxed);
-                    }
-                }))
+                    }),
+                )
             })
         });
         assert!(caught.is_err());

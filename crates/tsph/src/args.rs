@@ -35,3 +35,14 @@ pub struct OutputArgs {
 pub fn at_least(min: u64) -> clap::builder::RangedU64ValueParser<usize> {
     clap::builder::RangedU64ValueParser::new().range(min..)
 }
+
+/// How idle workers wait through a run's parallel steps: `--spin` keeps them
+/// spinning (faster on a machine of one's own, docs/performance.md), else
+/// they sleep.
+pub fn waiting(spin: bool) -> taylor_sph::parallel::Waiting {
+    if spin {
+        taylor_sph::parallel::Waiting::Spin
+    } else {
+        taylor_sph::parallel::Waiting::Sleep
+    }
+}

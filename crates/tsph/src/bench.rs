@@ -12,7 +12,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::material::Material;
-use taylor_sph::parallel::with_workers_awake_if;
+use taylor_sph::parallel::{with_workers_awake_if, Waiting};
 use taylor_sph::problems::{
     damage_bar, flowing_plane_square, interval, plane_square, resting_plate_material,
     smooth_pulse_bar,
@@ -42,6 +42,10 @@ pub struct BenchArgs {
     /// Print the measurements as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Keep the idle workers spinning through the steps, as `tsph run
+    /// --spin` does (they sleep by default).
+    #[arg(long)]
+    pub spin: bool,
     /// Measure only these rows (repeatable; default all): the elastic, damage
     /// and flowing bars, and the elastic, damaging (at rest) and flowing
     /// plane-strain bodies.
@@ -231,7 +235,7 @@ fn plane_scenario(case: &str, particles: usize) -> Scenario<2> {
 /// steps.
 fn measure<const D: usize>(
     (case, particles, h_over_dx, threads): (&'static str, usize, f64, usize),
-    (steps, repeat): (u64, usize),
+    (steps, repeat, waiting): (u64, usize, Waiting),
     build: impl FnOnce() -> Result<Simulation<D>, taylor_sph::scenario::InputError> + Send,
 ) -> anyhow::Result<Measurement>
 where
@@ -241,11 +245,12 @@ where
         let before = resident_bytes();
         let start = Instant::now();
         let mut sim = build().map_err(|e| anyhow::anyhow!("{case}, {particles} particles: {e}"))?;
+        sim.set_waiting(waiting);
         let particles = sim.state().len();
         let build_seconds = start.elapsed().as_secs_f64();
-        // As a run does it (`Simulation::run_until`): the other workers stay
-        // awake through the steps of a long bar.
-        let awake = sim.steps_in_parallel();
+        // As a run does it (`Simulation::run_until`): where they spin, the
+        // other workers stay awake through the steps of a long body.
+        let awake = sim.steps_in_parallel() && waiting == Waiting::Spin;
         // The warm-up: a tenth of the steps, and at least WARM_UP, which the
         // first steps on two threads need to reach their pace on this machine
         // (`docs/performance.md`).
@@ -399,6 +404,7 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
         );
     }
     let wanted = |case: &str| args.cases.is_empty() || args.cases.iter().any(|c| c == case);
+    let waiting = crate::args::waiting(args.spin);
     let mut bars = Vec::new();
     // Largest first, so that the memory of a bar is measured on a fresh heap.
     for &particles in sizes.iter().rev() {
@@ -411,7 +417,7 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
                         .unwrap_or(((3e7 / particles as f64) as u64).clamp(5, 20_000));
                     let m = measure(
                         (case, particles, h_over_dx, threads),
-                        (steps, repeat),
+                        (steps, repeat, waiting),
                         || Simulation::try_from(&scenario(case, particles, h_over_dx)),
                     )?;
                     report(&m, args.json)?;
@@ -430,7 +436,7 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
                 let steps = args
                     .steps
                     .unwrap_or(((3e7 / n as f64) as u64).clamp(5, 20_000));
-                let m = measure((case, n, 0.6, threads), (steps, repeat), || {
+                let m = measure((case, n, 0.6, threads), (steps, repeat, waiting), || {
                     Simulation::try_from(&body)
                 })?;
                 report(&m, args.json)?;

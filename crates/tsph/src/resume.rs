@@ -22,6 +22,9 @@ pub struct ResumeArgs {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Keep the idle workers spinning through the steps (`tsph run --spin`).
+    #[arg(long)]
+    pub spin: bool,
     /// Write checkpoints this often from now on (default: as the run did).
     #[arg(long, value_name = "N|DURATION", value_parser = checkpoints::parse_cadence)]
     pub checkpoint_every: Option<Cadence>,
@@ -81,6 +84,7 @@ pub fn resume(args: ResumeArgs) -> anyhow::Result<()> {
     with_dimension!(&file.scenario, s => {
         let mut sim = Simulation::build(s, &checks).map_err(|e| file.place(&e))?;
         sim.restore(&checkpoint).map_err(restore)?;
+        sim.set_waiting(crate::args::waiting(args.spin));
         out.remove_temporaries(&strays)?;
         crate::run::complete(&file, s, sim, &out, note, (args.quiet, args.plot))
     })

@@ -28,6 +28,11 @@ pub struct RunArgs {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
+    /// Keep the pool's idle workers spinning through the steps of a body
+    /// large enough to step in parallel: faster on a machine of one's own,
+    /// a waste of the cores where others want them (docs/performance.md).
+    #[arg(long)]
+    pub spin: bool,
     /// Write a checkpoint every N steps (500) or every so long (30s, 10m,
     /// 2h) into the output directory, the last two kept; `tsph resume`
     /// continues from the last. Ctrl-C writes one whatever this says.
@@ -40,7 +45,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         ScenarioFile::read(&args.scenario.scenario)?.with_overrides(&args.scenario.overrides)?;
     let checks = checks(stability(args.scenario.allow_unstable), 1);
     with_dimension!(&file.scenario, s => {
-        let sim = Simulation::build(s, &checks).map_err(|e| file.place(&e))?;
+        let mut sim = Simulation::build(s, &checks).map_err(|e| file.place(&e))?;
+        sim.set_waiting(crate::args::waiting(args.spin));
         let out = checkpoints::prepare_run(&args.output.out, args.output.force)?;
         let note = start(&out, &file, &args)?;
         complete(&file, s, sim, &out, note, (args.quiet, args.plot))

@@ -86,6 +86,14 @@ where
         }
     }
 
+    /// How idle workers wait for the last tasks of a parallel step (the
+    /// collocated baselines' steps are not parallel).
+    pub fn set_waiting(&mut self, waiting: crate::parallel::Waiting) {
+        if let Scheme::Taylor(s) = self {
+            s.set_waiting(waiting);
+        }
+    }
+
     /// What the scheme solves.
     pub fn problem(&self) -> &Problem<D> {
         match self {

@@ -154,6 +154,7 @@ where
             exact: crate::exact::of(s),
             fingerprint: format!("{s:?}").into(),
             recorder: None,
+            waiting: Default::default(),
         })
     }
 }

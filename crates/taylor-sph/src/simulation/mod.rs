@@ -14,6 +14,7 @@ use crate::exact::Exact;
 use crate::geometry::Lattice;
 use crate::material::Material;
 use crate::norms::{relative_energy, relative_l2};
+use crate::parallel::Waiting;
 use crate::particles::Body;
 use crate::records::{Errors, Recorder, Records, Sample};
 use crate::scenario::{first_step_at_or_after, AnyScenario, InputError, Plan};
@@ -90,6 +91,8 @@ where
     /// The records of the run so far: started by the first run from the state
     /// then current, kept across runs that stop early.
     recorder: Option<Box<Recorder<D>>>,
+    /// How idle workers wait through a run of parallel steps.
+    waiting: Waiting,
 }
 
 impl<const D: usize> Simulation<D>
@@ -191,27 +194,35 @@ where
 
     /// Whether this body is large enough (2^14 real particles or more) for its
     /// steps to run in parallel, on a caller's rayon pool of two threads or
-    /// more; a run of such steps keeps the pool's workers awake
-    /// ([`crate::parallel::with_workers_awake`]).
+    /// more.
     pub fn steps_in_parallel(&self) -> bool {
         self.state.len() >= PARALLEL_MIN
+    }
+
+    /// How the idle workers of the caller's pool wait while a run of
+    /// parallel steps goes on: they sleep ([`Waiting::Sleep`], the default),
+    /// or spin ([`Waiting::Spin`]: faster on a machine of its own, where no
+    /// one else wants the cores; `docs/performance.md`).
+    pub fn set_waiting(&mut self, waiting: Waiting) {
+        self.waiting = waiting;
+        self.scheme.set_waiting(waiting);
     }
 
     /// As [`Simulation::run`], but `progress` may stop the run after any step by
     /// returning `ControlFlow::Break`: the run then fails with
     /// [`RunError::Interrupted`] and the last state is kept.
     ///
-    /// A body large enough for parallel steps runs on a worker of the caller's
-    /// rayon pool (the global pool when called from outside one) and keeps the
-    /// other workers awake for the whole run
+    /// Where the workers spin ([`Simulation::set_waiting`]), a body large
+    /// enough for parallel steps runs on a worker of the caller's rayon pool
+    /// (the global pool when called from outside one) and keeps the other
+    /// workers awake for the whole run
     /// ([`crate::parallel::with_workers_awake`]).
     pub fn run_until(
         &mut self,
         progress: impl FnMut(u64, u64) -> ControlFlow<()> + Send,
     ) -> Result<Records<D>, RunFailure<D>> {
-        crate::parallel::with_workers_awake_if(self.steps_in_parallel(), || {
-            self.run_steps(progress)
-        })
+        let awake = self.steps_in_parallel() && self.waiting == Waiting::Spin;
+        crate::parallel::with_workers_awake_if(awake, || self.run_steps(progress))
     }
 
     /// The loop of [`Simulation::run_until`]: after every step the recorder

@@ -3,6 +3,7 @@
 
 use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::initial::InitialRegion;
+use taylor_sph::parallel::Waiting;
 use taylor_sph::problems::interval;
 use taylor_sph::problems::{damage_bar, flowing_plane_square, smooth_pulse_bar};
 use taylor_sph::state::State;
@@ -19,9 +20,10 @@ fn long(mut s: Scenario<1>, steps: f64) -> Scenario<1> {
 }
 
 /// The records and last state of the simulation `build` makes, run on a pool
-/// of `threads`.
+/// of `threads` whose idle workers wait as `waiting` says.
 fn run_built_on<const D: usize>(
     threads: usize,
+    waiting: Waiting,
     build: impl Fn() -> Simulation<D> + Send + Sync,
 ) -> (Records<D>, State<D>)
 where
@@ -33,14 +35,15 @@ where
         .unwrap();
     pool.install(|| {
         let mut sim = build();
+        sim.set_waiting(waiting);
         let r = sim.run(|_, _| {}).unwrap();
         (r, sim.state().clone())
     })
 }
 
 /// Runs the simulation `build` makes on one thread, on two, and on two
-/// again: the states and the records are the same bits. The state of the
-/// first run.
+/// again with the idle worker spinning: the states and the records are the
+/// same bits. The state of the first run.
 fn same_bits_on_one_and_two_threads<const D: usize>(
     name: &str,
     build: impl Fn() -> Simulation<D> + Send + Sync + Copy,
@@ -48,18 +51,18 @@ fn same_bits_on_one_and_two_threads<const D: usize>(
 where
     Dim<D>: Dimension<D>,
 {
-    let (r1, s1) = run_built_on(1, build);
-    let (r2, s2) = run_built_on(2, build);
+    let (r1, s1) = run_built_on(1, Waiting::Sleep, build);
+    let (r2, s2) = run_built_on(2, Waiting::Sleep, build);
     assert_eq!(s1, s2, "{name}: states differ");
     assert_eq!(r1.probes, r2.probes, "{name}");
     assert_eq!(r1.snapshots, r2.snapshots, "{name}");
     assert_eq!(r1.energy, r2.energy, "{name}");
     assert_eq!(r1.peak_damage, r2.peak_damage, "{name}");
-    let (r3, s3) = run_built_on(2, build);
+    let (r3, s3) = run_built_on(2, Waiting::Spin, build);
     assert_eq!(
         (&s2, r2.energy),
         (&s3, r3.energy),
-        "{name}: two runs on 2 threads differ"
+        "{name}: a run on 2 threads spinning differs"
     );
     s1
 }

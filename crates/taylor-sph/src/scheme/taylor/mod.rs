@@ -36,7 +36,7 @@ use super::step::{end_step, field_value, Failed, Problem, SchemeError, StepInfo,
 use crate::dimension::{Dim, Dimension};
 use crate::material::{Linear, Material, Models};
 use crate::operators::Stencils;
-use crate::parallel::run_tasks;
+use crate::parallel::{run_tasks, Waiting};
 use crate::state::State;
 use blocks::{blocks, Block};
 use kernel::{advance, Constraint, Out, Outcome, PerStrain, PerStress, StepContext};
@@ -82,6 +82,8 @@ struct Work<const D: usize> {
     next: State<D>,
     /// The material rates of the state stepped and of the next.
     rates: KeptRates,
+    /// How idle workers wait for a parallel step's last tasks.
+    waiting: Waiting,
 }
 
 impl<const D: usize> TaylorScheme<D>
@@ -122,6 +124,7 @@ where
             order,
             next: State::zeros(nr),
             rates,
+            waiting: Waiting::default(),
         };
         Self {
             problem,
@@ -129,6 +132,12 @@ where
             virtual_to_real,
             work,
         }
+    }
+
+    /// How idle workers wait for the last tasks of a parallel step (they
+    /// sleep unless asked to spin).
+    pub fn set_waiting(&mut self, waiting: Waiting) {
+        self.work.waiting = waiting;
     }
 
     /// The problem: time step, material, prescribed fields.
@@ -238,8 +247,10 @@ where
             next,
             constraints,
             rates,
+            waiting,
             ..
         } = &mut self.work;
+        let waiting = *waiting;
         if INELASTIC {
             rates.of(material, state, blocks);
         }
@@ -276,6 +287,7 @@ where
             let (context, slots) = (&context, &slots);
             let per_task = (TASK_LEN / block_len::<D>()).max(1);
             run_tasks(
+                waiting,
                 outs.chunks_mut(per_task)
                     .zip(blocks.chunks(per_task))
                     .zip(outcomes.chunks_mut(per_task))

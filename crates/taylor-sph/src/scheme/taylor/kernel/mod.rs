@@ -22,6 +22,7 @@ mod second;
 mod slices;
 
 use super::blocks::Block;
+use super::rates::MaterialRates;
 use super::scratch::Scratch;
 use crate::balance::Balance;
 use crate::boundary::Field;
@@ -30,7 +31,6 @@ use crate::material::Models;
 use crate::operators::Stencils;
 use crate::scheme::observe::Observer;
 use crate::state::State;
-use super::rates::MaterialRates;
 use finish::{check, constrain, keep_rates};
 use first::first_step;
 use second::second_step;

@@ -20,6 +20,7 @@ mod first;
 mod model;
 mod second;
 mod slices;
+mod traction;
 
 use super::blocks::Block;
 use super::rates::MaterialRates;

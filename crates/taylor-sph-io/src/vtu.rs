@@ -6,7 +6,7 @@
 
 use std::fmt::Write as _;
 use taylor_sph::dimension::{Dim, Dimension};
-use taylor_sph::Snapshot;
+use taylor_sph::{Sample, Snapshot};
 
 /// VTK's cell type of a cell of D dimensions, and the order of its corners
 /// (by the lattice's corner numbering, bit a: +1 along axis a): a line, a
@@ -44,8 +44,6 @@ where
     Dim<D>: Dimension<D>,
 {
     let samples = &snapshot.samples;
-    let padded =
-        |v: &[f64; D]| std::array::from_fn::<f64, 3, _>(|a| if a < D { v[a] } else { 0.0 });
     let mut out = String::new();
     out.push_str("<?xml version=\"1.0\"?>\n");
     out.push_str(
@@ -62,46 +60,54 @@ where
         samples.len(),
         cells.len()
     );
-    out.push_str("      <PointData Vectors=\"velocity\">\n");
-    data_array(
-        &mut out,
-        "velocity",
-        3,
-        samples.iter().flat_map(|s| padded(&s.velocity)),
-    );
-    for (c, name) in Dim::<D>::STRESS.iter().enumerate() {
-        data_array(
-            &mut out,
-            name,
-            1,
-            samples.iter().map(|s| s.stress.as_ref()[c]),
-        );
-    }
-    for (c, name) in Dim::<D>::STRAIN.iter().enumerate() {
-        data_array(
-            &mut out,
-            name,
-            1,
-            samples.iter().map(|s| s.strain.as_ref()[c]),
-        );
-    }
-    data_array(&mut out, "kappa", 1, samples.iter().map(|s| s.kappa));
-    data_array(&mut out, "damage", 1, samples.iter().map(|s| s.damage));
-    // A failed particle, and only it, has D = 1.
-    let failed = samples.iter().map(|s| f64::from(u8::from(s.damage == 1.0)));
-    data_array(&mut out, "failed", 1, failed);
-    let mises = samples.iter().map(|s| Dim::<D>::von_mises(&s.stress));
-    data_array(&mut out, "mises", 1, mises);
-    let pressure = samples.iter().map(|s| Dim::<D>::pressure(&s.stress));
-    data_array(&mut out, "pressure", 1, pressure);
-    out.push_str("      </PointData>\n      <Points>\n");
+    point_data(&mut out, samples);
+    out.push_str("      <Points>\n");
     data_array(
         &mut out,
         "position",
         3,
         samples.iter().flat_map(|s| padded(&s.position)),
     );
-    out.push_str("      </Points>\n      <Cells>\n");
+    out.push_str("      </Points>\n");
+    cell_data::<D>(&mut out, cells);
+    out.push_str("    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
+    out.into_bytes()
+}
+
+/// A vector of D components with zeros to three, as VTK's vectors are.
+fn padded<const D: usize>(v: &[f64; D]) -> [f64; 3] {
+    std::array::from_fn(|a| if a < D { v[a] } else { 0.0 })
+}
+
+/// The `PointData` of the samples: the fields of [`vtu`].
+fn point_data<const D: usize>(out: &mut String, samples: &[Sample<D>])
+where
+    Dim<D>: Dimension<D>,
+{
+    out.push_str("      <PointData Vectors=\"velocity\">\n");
+    let velocity = samples.iter().flat_map(|s| padded(&s.velocity));
+    data_array(out, "velocity", 3, velocity);
+    for (c, name) in Dim::<D>::STRESS.iter().enumerate() {
+        data_array(out, name, 1, samples.iter().map(|s| s.stress.as_ref()[c]));
+    }
+    for (c, name) in Dim::<D>::STRAIN.iter().enumerate() {
+        data_array(out, name, 1, samples.iter().map(|s| s.strain.as_ref()[c]));
+    }
+    data_array(out, "kappa", 1, samples.iter().map(|s| s.kappa));
+    data_array(out, "damage", 1, samples.iter().map(|s| s.damage));
+    // A failed particle, and only it, has D = 1.
+    let failed = samples.iter().map(|s| f64::from(u8::from(s.damage == 1.0)));
+    data_array(out, "failed", 1, failed);
+    let mises = samples.iter().map(|s| Dim::<D>::von_mises(&s.stress));
+    data_array(out, "mises", 1, mises);
+    let pressure = samples.iter().map(|s| Dim::<D>::pressure(&s.stress));
+    data_array(out, "pressure", 1, pressure);
+    out.push_str("      </PointData>\n");
+}
+
+/// The `Cells`: lines, quads or hexahedra of the lattice's cells
+/// ([`cell_type`]).
+fn cell_data<const D: usize>(out: &mut String, cells: &[Vec<usize>]) {
     let ints =
         |out: &mut String, name: &str, kind: &str, values: &mut dyn Iterator<Item = usize>| {
             let _ = write!(
@@ -114,26 +120,18 @@ where
             out.push_str("\n        </DataArray>\n");
         };
     let (kind, order) = cell_type(D);
+    out.push_str("      <Cells>\n");
+    let connectivity = &mut cells.iter().flat_map(|c| order.iter().map(move |&k| c[k]));
+    ints(out, "connectivity", "Int64", connectivity);
+    let offsets = &mut (1..=cells.len()).map(|k| order.len() * k);
+    ints(out, "offsets", "Int64", offsets);
     ints(
-        &mut out,
-        "connectivity",
-        "Int64",
-        &mut cells.iter().flat_map(|c| order.iter().map(move |&k| c[k])),
-    );
-    ints(
-        &mut out,
-        "offsets",
-        "Int64",
-        &mut (1..=cells.len()).map(|k| order.len() * k),
-    );
-    ints(
-        &mut out,
+        out,
         "types",
         "UInt8",
         &mut cells.iter().map(|_| usize::from(kind)),
     );
-    out.push_str("      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n");
-    out.into_bytes()
+    out.push_str("      </Cells>\n");
 }
 
 /// The collection of `files` (time, path relative to the `.pvd`).

@@ -366,7 +366,6 @@ fn report(m: &Measurement, json: bool) -> anyhow::Result<()> {
 }
 
 pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
-    let repeat = args.repeat;
     let mut sizes = Vec::new();
     let mut n = 1_000usize;
     while n <= args.max_particles {
@@ -379,21 +378,8 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
             .plan(&scenario("damage", largest, 1.0))
             .map_err(|e| BadInput::new(format!("--max-particles {}: {e}", args.max_particles)))?;
     }
-    let mut triads = Vec::new();
-    for threads in [1, 2] {
-        let t = triad(args.triad_elements, threads, 5 * repeat)?;
-        if !args.json {
-            say!(
-                "triad    {:>9} elements  {} thread{}  {:>8.2} GB/s",
-                t.elements,
-                threads,
-                if threads == 1 { " " } else { "s" },
-                t.bytes_per_second / 1e9
-            );
-        }
-        triads.push(t);
-    }
-    let section = section_4_3(5 * repeat)?;
+    let triads = triads(&args)?;
+    let section = section_4_3(5 * args.repeat)?;
     if !args.json {
         say!(
             "section 4.3  {} particles, {} steps, 1 thread:  solver {:.3} ms, whole run with records {:.3} ms",
@@ -403,47 +389,8 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
             1e3 * section.run_seconds
         );
     }
-    let wanted = |case: &str| args.cases.is_empty() || args.cases.iter().any(|c| c == case);
-    let waiting = crate::args::waiting(args.spin);
-    let mut bars = Vec::new();
-    // Largest first, so that the memory of a bar is measured on a fresh heap.
-    for &particles in sizes.iter().rev() {
-        for case in CASES.into_iter().filter(|&c| wanted(c)) {
-            for h_over_dx in [0.6, 1.0] {
-                for threads in [1, 2] {
-                    // About 3e7 particle-steps per repetition, at least 5 steps.
-                    let steps = args
-                        .steps
-                        .unwrap_or(((3e7 / particles as f64) as u64).clamp(5, 20_000));
-                    let m = measure(
-                        (case, particles, h_over_dx, threads),
-                        (steps, repeat, waiting),
-                        || Simulation::try_from(&scenario(case, particles, h_over_dx)),
-                    )?;
-                    report(&m, args.json)?;
-                    bars.push(m);
-                }
-            }
-        }
-    }
-    // The plane-strain bodies, from 1e4 real particles up.
-    let plane_sizes = sizes.iter().rev().filter(|&&n| n > 10_000);
-    for &particles in plane_sizes {
-        for case in PLANE_CASES.into_iter().filter(|&c| wanted(c)) {
-            for threads in [1, 2] {
-                let body = plane_scenario(case, particles - 1);
-                let n = body.body.particles[0] * body.body.particles[1];
-                let steps = args
-                    .steps
-                    .unwrap_or(((3e7 / n as f64) as u64).clamp(5, 20_000));
-                let m = measure((case, n, 0.6, threads), (steps, repeat, waiting), || {
-                    Simulation::try_from(&body)
-                })?;
-                report(&m, args.json)?;
-                bars.push(m);
-            }
-        }
-    }
+    let mut bars = bar_rows(&args, &sizes)?;
+    bars.extend(plane_rows(&args, &sizes)?);
     if let Some(dir) = &args.plot {
         std::fs::create_dir_all(dir)
             .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", dir.display()))?;
@@ -461,6 +408,82 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
         say!("{}", serde_json::to_string_pretty(&report)?);
     }
     Ok(())
+}
+
+/// The memory bandwidth of the triad on one thread and on two.
+fn triads(args: &BenchArgs) -> anyhow::Result<Vec<Triad>> {
+    let mut triads = Vec::new();
+    for threads in [1, 2] {
+        let t = triad(args.triad_elements, threads, 5 * args.repeat)?;
+        if !args.json {
+            say!(
+                "triad    {:>9} elements  {} thread{}  {:>8.2} GB/s",
+                t.elements,
+                threads,
+                if threads == 1 { " " } else { "s" },
+                t.bytes_per_second / 1e9
+            );
+        }
+        triads.push(t);
+    }
+    Ok(triads)
+}
+
+/// Whether the case `case` is asked for (`--case`; every case if none).
+fn wanted(args: &BenchArgs, case: &str) -> bool {
+    args.cases.is_empty() || args.cases.iter().any(|c| c == case)
+}
+
+/// The steps of a row of `particles`: about 3e7 particle-steps per
+/// repetition, from 5 to 20000, unless `--steps`.
+fn steps_of(args: &BenchArgs, particles: usize) -> u64 {
+    args.steps
+        .unwrap_or(((3e7 / particles as f64) as u64).clamp(5, 20_000))
+}
+
+/// The bars' rows: every case of `sizes`, both kernel widths, one thread and
+/// two; largest first, so that the memory of a bar is measured on a fresh
+/// heap.
+fn bar_rows(args: &BenchArgs, sizes: &[usize]) -> anyhow::Result<Vec<Measurement>> {
+    let waiting = crate::args::waiting(args.spin);
+    let mut rows = Vec::new();
+    for &particles in sizes.iter().rev() {
+        for case in CASES.into_iter().filter(|&c| wanted(args, c)) {
+            for h_over_dx in [0.6, 1.0] {
+                for threads in [1, 2] {
+                    let m = measure(
+                        (case, particles, h_over_dx, threads),
+                        (steps_of(args, particles), args.repeat, waiting),
+                        || Simulation::try_from(&scenario(case, particles, h_over_dx)),
+                    )?;
+                    report(&m, args.json)?;
+                    rows.push(m);
+                }
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// The plane-strain bodies' rows, from 1e4 real particles up.
+fn plane_rows(args: &BenchArgs, sizes: &[usize]) -> anyhow::Result<Vec<Measurement>> {
+    let waiting = crate::args::waiting(args.spin);
+    let mut rows = Vec::new();
+    for &particles in sizes.iter().rev().filter(|&&n| n > 10_000) {
+        for case in PLANE_CASES.into_iter().filter(|&c| wanted(args, c)) {
+            for threads in [1, 2] {
+                let body = plane_scenario(case, particles - 1);
+                let n = body.body.particles[0] * body.body.particles[1];
+                let steps = (steps_of(args, n), args.repeat, waiting);
+                let m = measure((case, n, 0.6, threads), steps, || {
+                    Simulation::try_from(&body)
+                })?;
+                report(&m, args.json)?;
+                rows.push(m);
+            }
+        }
+    }
+    Ok(rows)
 }
 
 #[cfg(test)]

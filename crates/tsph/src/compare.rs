@@ -2,7 +2,7 @@
 //! collocated SPH baselines, with the same particles, kernel and end conditions.
 
 use crate::args::{OutputArgs, ScenarioArgs};
-use crate::figures::plot::{Figure, Panel, Series, Stroke};
+use crate::figures::compare::figures;
 use clap::Args;
 use std::fmt::Write as _;
 use std::sync::Arc;
@@ -47,7 +47,10 @@ where
 }
 
 /// The samples of the first probe's particle.
-fn first_probe<const D: usize>(records: &Records<D>, probes: &[[f64; D]]) -> Vec<Sample<D>>
+pub(crate) fn first_probe<const D: usize>(
+    records: &Records<D>,
+    probes: &[[f64; D]],
+) -> Vec<Sample<D>>
 where
     Dim<D>: Dimension<D>,
 {
@@ -103,7 +106,12 @@ where
 }
 
 /// The exact σ_c at `x` and `t`.
-fn exact_stress<const D: usize>(exact: &dyn Exact<D>, x: &[f64; D], t: f64, c: usize) -> f64
+pub(crate) fn exact_stress<const D: usize>(
+    exact: &dyn Exact<D>,
+    x: &[f64; D],
+    t: f64,
+    c: usize,
+) -> f64
 where
     Dim<D>: Dimension<D>,
 {
@@ -189,7 +197,10 @@ where
 /// The samples of `snapshot` on the line through the first probe's particle
 /// along x (all of them on a bar, whose positions have no other coordinate),
 /// in increasing x.
-fn along_x<const D: usize>(samples: &[Sample<D>], through: Option<[f64; D]>) -> Vec<Sample<D>>
+pub(crate) fn along_x<const D: usize>(
+    samples: &[Sample<D>],
+    through: Option<[f64; D]>,
+) -> Vec<Sample<D>>
 where
     Dim<D>: Dimension<D>,
 {
@@ -198,142 +209,6 @@ where
         .copied()
         .filter(|s| through.is_none_or(|p| s.position[1..] == p[1..]))
         .collect()
-}
-
-/// Overlaid figures: the compared stress component at the first probe, and
-/// along x (through the first probe on a body) at the last snapshot.
-pub fn figures<const D: usize>(
-    base: &Scenario<D>,
-    outcomes: &[Outcome<D>],
-    exact: Option<&dyn Exact<D>>,
-    component: usize,
-) -> (Figure, Figure)
-where
-    Dim<D>: Dimension<D>,
-{
-    let probes = &base.output.probes;
-    let stress = |p: &Sample<D>| p.stress.as_ref()[component];
-    let mut probe_series = Vec::new();
-    let mut snap_series = Vec::new();
-    for (k, o) in outcomes.iter().enumerate() {
-        let probe = first_probe(&o.records, probes);
-        let through = probe.first().map(|p| p.position);
-        probe_series.push(Series {
-            label: o.scheme.name().into(),
-            points: probe.iter().map(|p| (p.t, stress(p))).collect(),
-            stroke: Stroke::Solid,
-            colour: Some(k),
-        });
-        if let Some(s) = o.records.snapshots.last() {
-            snap_series.push(Series {
-                label: format!("{}, t = {:.4e} s", o.scheme.name(), s.time),
-                points: along_x(&s.samples, through)
-                    .iter()
-                    .map(|p| (p.position[0], stress(p)))
-                    .collect(),
-                stroke: Stroke::Solid,
-                colour: Some(k),
-            });
-        }
-    }
-    if let (Some(e), Some(o)) = (exact, outcomes.first()) {
-        let probe = first_probe(&o.records, probes);
-        let through = probe.first().map(|p| p.position);
-        probe_series.push(Series {
-            label: "exact".into(),
-            points: probe
-                .iter()
-                .map(|p| (p.t, exact_stress(e, &p.position, p.t, component)))
-                .collect(),
-            stroke: Stroke::Dashed,
-            colour: Some(outcomes.len()),
-        });
-        if let Some(s) = o.records.snapshots.last() {
-            snap_series.push(Series {
-                label: "exact".into(),
-                points: along_x(&s.samples, through)
-                    .iter()
-                    .map(|p| {
-                        let exact = exact_stress(e, &p.position, s.time, component);
-                        (p.position[0], exact)
-                    })
-                    .collect(),
-                stroke: Stroke::Dashed,
-                colour: Some(outcomes.len()),
-            });
-        }
-    }
-    let name = base.name.as_deref().unwrap_or("scenario").to_string();
-    let (place, along, symbol) = if D == 1 {
-        let x = probes.first().map_or(0.0, |p| p[0]);
-        (
-            format!("x = {x} m"),
-            "along the bar".to_string(),
-            "stress".to_string(),
-        )
-    } else {
-        let p = probes.first().copied();
-        let place = p.map_or("no probe".into(), |p| format!("({}, {}) m", p[0], p[1]));
-        let y = p.map_or(String::new(), |p| format!(" through y = {} m", p[1]));
-        let symbol = Dim::<D>::STRESS[component].to_string();
-        (place, format!("along x{y}"), symbol)
-    };
-    // A scheme that diverged, or that ran away without diverging (values
-    // beyond a hundred times the exact solution's, or Taylor-SPH's where
-    // there is none), would set the axis to its runaway values: the axis
-    // then keeps to the range of the other series.
-    let diverged: Vec<bool> = outcomes.iter().map(|o| o.status != "completed").collect();
-    let reference = if exact.is_some() { outcomes.len() } else { 0 };
-    let limits = |series: &[Series]| {
-        let largest = |s: &Series| s.points.iter().map(|p| p.1.abs()).fold(0.0, f64::max);
-        let scale = series
-            .iter()
-            .find(|s| s.colour == Some(reference))
-            .map_or(f64::INFINITY, largest);
-        // A series' colour is its scheme's index; the exact solution's is past them.
-        let runaway = |s: &Series| {
-            let k = s.colour.unwrap_or(usize::MAX);
-            diverged.get(k).copied().unwrap_or(false) || (scale > 0.0 && largest(s) > 100.0 * scale)
-        };
-        let finite = series
-            .iter()
-            .filter(|s| !runaway(s))
-            .flat_map(|s| s.points.iter().map(|p| p.1));
-        let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), y| {
-            (a.min(y), b.max(y))
-        });
-        let pad = 0.1 * (hi - lo).max(hi.abs().max(lo.abs()) * 1e-6);
-        (series.iter().any(runaway) && lo.is_finite()).then_some((lo - pad, hi + pad))
-    };
-    let y_label = if D == 1 {
-        "stress (Pa)".to_string()
-    } else {
-        format!("{symbol} (Pa)")
-    };
-    let panel = |title: String, x_label: &str, series: Vec<Series>| Panel {
-        title,
-        x_label: x_label.into(),
-        y_label: y_label.clone(),
-        y_limits: limits(&series),
-        series,
-        log_y: false,
-    };
-    (
-        Figure {
-            panels: vec![panel(
-                format!("{name}: {symbol} at {place}, every scheme"),
-                "t (s)",
-                probe_series,
-            )],
-        },
-        Figure {
-            panels: vec![panel(
-                format!("{name}: {symbol} {along} at the last snapshot"),
-                "x (m)",
-                snap_series,
-            )],
-        },
-    )
 }
 
 /// The comparison as a Markdown table; `wall` adds the wall times (left out
@@ -420,6 +295,27 @@ where
             measure(o, s, component);
         }
     }
+    out.write("compare.csv", &csv(&outcomes)?)?;
+    let md = format!(
+        "# {} under every scheme\n\n{}",
+        file.path,
+        table(&outcomes, true, component)
+    );
+    out.write("compare.md", md.as_bytes())?;
+    out.write("scenario.toml", file.text.as_bytes())?;
+    let (probe, snapshot) = figures(s, &outcomes, exact.as_deref(), component);
+    probe.write(out.path(), "compare_probe")?;
+    snapshot.write(out.path(), "compare_snapshot")?;
+    say!("{}", table(&outcomes, true, component).trim_end());
+    Ok(())
+}
+
+/// `compare.csv`: a row per scheme and snapshot where errors were measured,
+/// one per scheme otherwise.
+fn csv<const D: usize>(outcomes: &[Outcome<D>]) -> anyhow::Result<Vec<u8>>
+where
+    Dim<D>: Dimension<D>,
+{
     let header = [
         "scheme",
         "status",
@@ -433,7 +329,7 @@ where
     ]
     .map(String::from);
     let mut rows = Vec::new();
-    for o in &outcomes {
+    for o in outcomes {
         let errors: Vec<(Option<f64>, Option<f64>, Option<f64>)> = if o.errors.is_empty() {
             vec![(None, None, None)]
         } else {
@@ -453,17 +349,5 @@ where
             ]);
         }
     }
-    out.write("compare.csv", &table_csv(&header, &rows)?)?;
-    let md = format!(
-        "# {} under every scheme\n\n{}",
-        file.path,
-        table(&outcomes, true, component)
-    );
-    out.write("compare.md", md.as_bytes())?;
-    out.write("scenario.toml", file.text.as_bytes())?;
-    let (probe, snapshot) = figures(s, &outcomes, exact.as_deref(), component);
-    probe.write(out.path(), "compare_probe")?;
-    snapshot.write(out.path(), "compare_snapshot")?;
-    say!("{}", table(&outcomes, true, component).trim_end());
-    Ok(())
+    table_csv(&header, &rows)
 }

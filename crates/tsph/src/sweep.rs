@@ -57,54 +57,13 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         .collect::<Result<_, _>>()?;
     let out = OutputDir::prepare(&args.output.out, args.output.force)?;
     catch_interrupts();
-    let progress = Mutex::new(Progress::new(files.len() as u64, "runs", args.quiet));
     let snapshots = base.scenario.snapshot_times().to_vec();
     let dimension = base.scenario.dimension();
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(args.jobs.unwrap_or(0))
-        .build()?;
-    let allow_unstable = args.scenario.allow_unstable;
-    let rows: Vec<Option<Row>> = pool.install(|| {
-        files
-            .par_iter()
-            .zip(&combos)
-            .map(|(file, values)| {
-                if interrupted() {
-                    return None;
-                }
-                let row = with_dimension!(&file.scenario, s => {
-                    run_one(s, values.clone(), allow_unstable, &snapshots)
-                });
-                if let Ok(mut p) = progress.lock() {
-                    p.inc();
-                }
-                Some(row)
-            })
-            .collect()
-    });
-    if let Ok(p) = progress.lock() {
-        p.finish();
-    }
+    let rows = run_all(&args, &files, &combos, &snapshots)?;
     if interrupted() || rows.iter().any(Option::is_none) {
         return Err(Interrupted("sweep interrupted; nothing was written".into()).into());
     }
-    let mut header: Vec<String> = varies.iter().map(|v| v.key.clone()).collect();
-    header.push("status".into());
-    header.extend(numeric_columns(&snapshots, dimension));
-    let records: Vec<Vec<String>> = rows
-        .into_iter()
-        .flatten()
-        .map(|row| {
-            let mut record = row.values;
-            record.push(row.status);
-            record.extend(row.numbers.iter().enumerate().map(|(j, n)| match n {
-                // The step count is a whole number.
-                Some(v) if j == STEPS_COLUMN => format!("{}", *v as u64),
-                v => cell(*v),
-            }));
-            record
-        })
-        .collect();
+    let table = table(&varies, &snapshots, dimension, rows.into_iter().flatten())?;
     for name in ["sweep.csv", "sweep.json", "scenario.toml"] {
         out.remove_stale(name)?;
     }
@@ -116,6 +75,69 @@ pub fn sweep(args: SweepArgs) -> anyhow::Result<()> {
         "snapshots": snapshots,
     });
     out.write("sweep.json", &serde_json::to_vec_pretty(&meta)?)?;
-    out.write("sweep.csv", &table_csv(&header, &records)?)?;
+    out.write("sweep.csv", &table)?;
     crate::figures::plot_sweep(out.path())
+}
+
+/// Runs every file of the sweep (its values `combos`) on a pool of
+/// `--jobs` threads, each run on one; a row each, or none for a run not
+/// started because of Ctrl-C.
+fn run_all(
+    args: &SweepArgs,
+    files: &[ScenarioFile],
+    combos: &[Vec<String>],
+    snapshots: &[f64],
+) -> anyhow::Result<Vec<Option<Row>>> {
+    let progress = Mutex::new(Progress::new(files.len() as u64, "runs", args.quiet));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()?;
+    let allow_unstable = args.scenario.allow_unstable;
+    let rows = pool.install(|| {
+        files
+            .par_iter()
+            .zip(combos)
+            .map(|(file, values)| {
+                if interrupted() {
+                    return None;
+                }
+                let row = with_dimension!(&file.scenario, s => {
+                    run_one(s, values.clone(), allow_unstable, snapshots)
+                });
+                if let Ok(mut p) = progress.lock() {
+                    p.inc();
+                }
+                Some(row)
+            })
+            .collect()
+    });
+    if let Ok(p) = progress.lock() {
+        p.finish();
+    }
+    Ok(rows)
+}
+
+/// `sweep.csv`: the varied keys, the status and the numbers of each run.
+fn table(
+    varies: &[Vary],
+    snapshots: &[f64],
+    dimension: usize,
+    rows: impl Iterator<Item = Row>,
+) -> anyhow::Result<Vec<u8>> {
+    let mut header: Vec<String> = varies.iter().map(|v| v.key.clone()).collect();
+    header.push("status".into());
+    header.extend(numeric_columns(snapshots, dimension));
+    let records: Vec<Vec<String>> = rows
+        .map(|row| {
+            let mut record = row.values;
+            record.push(row.status);
+            record.extend(row.numbers.iter().enumerate().map(|(j, n)| match n {
+                // The step count is a whole number.
+                Some(v) if j == STEPS_COLUMN => format!("{}", *v as u64),
+                v => cell(*v),
+            }));
+            record
+        })
+        .collect();
+    table_csv(&header, &records)
 }

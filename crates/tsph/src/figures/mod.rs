@@ -5,6 +5,7 @@
 //! (`sweep.rs`). `plot.rs` and `colour_map.rs` draw them.
 
 pub mod colour_map;
+pub mod compare;
 mod maps;
 pub mod plot;
 mod profiles;

@@ -10,7 +10,8 @@ use taylor_sph::Simulation;
 /// The comparison of the schemes into `report`.
 pub(super) fn reproduce(report: &mut Report) -> anyhow::Result<()> {
     let (claims, figures, body) = (&mut report.claims, &mut report.figures, &mut report.body);
-    use crate::compare::{figures as compare_figures, run_scheme, table};
+    use crate::compare::{run_scheme, table};
+    use crate::figures::compare::figures as compare_figures;
     use taylor_sph::scheme::SchemeKind;
     use taylor_sph::stability::{collocated_amplification, stability_limit, taylor_amplification};
     let s = {

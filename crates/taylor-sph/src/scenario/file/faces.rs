@@ -71,6 +71,26 @@ pub(super) fn face_entry<const D: usize>(
     index: usize,
 ) -> Result<FaceBoundary<D>, InputError> {
     let canonical = format!("boundary[{index}]");
+    let face = entry_face::<D>(key, b, &canonical, spelling)?;
+    let patch = entry_patch::<D>(key, b, face, &canonical, spelling)?;
+    let patch = patch.map(|given: [Option<[f64; 2]>; D]| {
+        std::array::from_fn(|a| given[a].unwrap_or([0.0, size[a]]))
+    });
+    let condition = condition::<D>(key, &b.condition, face)?;
+    Ok(FaceBoundary {
+        face,
+        patch,
+        condition,
+    })
+}
+
+/// The face of entry `b`: its `face`, or a 2D body's `edge`.
+fn entry_face<const D: usize>(
+    key: &str,
+    b: &BoundaryDoc,
+    canonical: &str,
+    spelling: &mut Spelling,
+) -> Result<Face, InputError> {
     let named = match (b.face, b.edge) {
         (Some(_), Some(_)) => {
             return Err(invalid(
@@ -97,7 +117,7 @@ pub(super) fn face_entry<const D: usize>(
         }
     };
     let field = if b.face.is_some() { "face" } else { "edge" };
-    let face = Face::named(named.name(), D).ok_or_else(|| {
+    Face::named(named.name(), D).ok_or_else(|| {
         invalid(
             format!("{key}.{field}"),
             format!(
@@ -107,36 +127,41 @@ pub(super) fn face_entry<const D: usize>(
                 Face::names(D).join(", ")
             ),
         )
-    })?;
-    let patch = match (&b.patch, b.segment) {
-        (Some(_), Some(_)) => {
-            return Err(invalid(
-                format!("{key}.segment"),
-                "give `patch` or `segment`, not both",
-            ))
-        }
+    })
+}
+
+/// The ranges along `face` of entry `b`'s part of it, as given (its `patch`,
+/// or a 2D body's `segment`); none for the whole face.
+fn entry_patch<const D: usize>(
+    key: &str,
+    b: &BoundaryDoc,
+    face: Face,
+    canonical: &str,
+    spelling: &mut Spelling,
+) -> Result<Option<[Option<[f64; 2]>; D]>, InputError> {
+    match (&b.patch, b.segment) {
+        (Some(_), Some(_)) => Err(invalid(
+            format!("{key}.segment"),
+            "give `patch` or `segment`, not both",
+        )),
         (Some(p), None) => {
             let given = ranges::<D>(&format!("{key}.patch"), p, |_| None)?;
-            if let Some(a) = given
-                .iter()
-                .position(Option::is_some)
-                .filter(|&a| a == face.axis)
-            {
+            if given[face.axis].is_some() {
+                let along: Vec<&str> = (0..D)
+                    .filter(|&b| b != face.axis)
+                    .map(|b| AXES[b])
+                    .collect();
                 return Err(invalid(
-                    format!("{key}.patch.{}", AXES[a]),
+                    format!("{key}.patch.{}", AXES[face.axis]),
                     format!(
                         "the {} face lies across {}: a patch gives ranges along the face ({})",
                         face.name(),
-                        AXES[a],
-                        (0..D)
-                            .filter(|&b| b != face.axis)
-                            .map(|b| AXES[b])
-                            .collect::<Vec<_>>()
-                            .join(", ")
+                        AXES[face.axis],
+                        along.join(", ")
                     ),
                 ));
             }
-            Some(given)
+            Ok(Some(given))
         }
         (None, Some(segment)) if D == 2 => {
             let along = 1 - face.axis;
@@ -144,23 +169,16 @@ pub(super) fn face_entry<const D: usize>(
                 format!("{canonical}.patch.{}", AXES[along]),
                 format!("{key}.segment"),
             );
-            Some(std::array::from_fn(|a| (a == along).then_some(segment)))
+            Ok(Some(std::array::from_fn(|a| {
+                (a == along).then_some(segment)
+            })))
         }
-        (None, Some(_)) => return Err(invalid(
+        (None, Some(_)) => Err(invalid(
             format!("{key}.segment"),
             "`segment` is part of an edge in 2D; give `patch = { x = [..], y = [..], z = [..] }`",
         )),
-        (None, None) => None,
-    };
-    let patch = patch.map(|given: [Option<[f64; 2]>; D]| {
-        std::array::from_fn(|a| given[a].unwrap_or([0.0, size[a]]))
-    });
-    let condition = condition::<D>(key, &b.condition, face)?;
-    Ok(FaceBoundary {
-        face,
-        patch,
-        condition,
-    })
+        (None, None) => Ok(None),
+    }
 }
 
 /// The condition of an entry on `face`, its components by direction.

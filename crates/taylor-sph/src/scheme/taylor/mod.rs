@@ -273,42 +273,13 @@ where
             traction_rates: self.problem.traction_rates,
             observer,
         };
-        let n = state.len();
-        let threads = rayon::current_num_threads();
+        let (n, threads) = (state.len(), rayon::current_num_threads());
         let outcome = if n >= PARALLEL_MIN && threads > 1 {
-            let mut outcomes = vec![Outcome::<O::Summary>::default(); blocks.len()];
-            let mut outs: Vec<_> = cut(next, rates_next).collect();
             while scratch.len() < threads {
                 scratch.push(Scratch::new::<D>(INELASTIC, *scratch_len));
             }
-            // One scratch per worker, found by the worker's index in the pool; the
-            // lock is never contended, it only proves that to the compiler.
-            let slots: Vec<Mutex<&mut Scratch>> = scratch.iter_mut().map(Mutex::new).collect();
-            let (context, slots) = (&context, &slots);
-            let per_task = (TASK_LEN / block_len::<D>()).max(1);
-            run_tasks(
-                waiting,
-                outs.chunks_mut(per_task)
-                    .zip(blocks.chunks(per_task))
-                    .zip(outcomes.chunks_mut(per_task))
-                    .map(|((outs, blocks), outcomes)| {
-                        move || {
-                            let worker = rayon::current_thread_index().unwrap_or(0) % slots.len();
-                            let mut scratch =
-                                slots[worker].lock().unwrap_or_else(PoisonError::into_inner);
-                            for ((out, block), outcome) in outs.iter_mut().zip(blocks).zip(outcomes)
-                            {
-                                *outcome = advance::<D, INELASTIC, Z, O>(
-                                    context,
-                                    block,
-                                    &mut scratch,
-                                    out,
-                                );
-                            }
-                        }
-                    }),
-            );
-            outcomes.into_iter().reduce(Outcome::then::<D, O>)
+            let outs = cut(next, rates_next).collect();
+            advance_in_tasks::<D, INELASTIC, Z, O>(&context, blocks, outs, scratch, waiting)
         } else {
             // Block after block, with no vectors: a short body's step allocates nothing.
             cut(next, rates_next)
@@ -334,6 +305,45 @@ where
         self.work.rates.advance(state.revision);
         Ok((info, summary))
     }
+}
+
+/// [`advance`] of every block into its part of `outs`, in parallel tasks of
+/// [`TASK_LEN`] particles on the current pool, each worker with a scratch of
+/// its own; the outcomes reduced in the order of the blocks, so that the
+/// result does not depend on which worker ran which task.
+fn advance_in_tasks<const D: usize, const INELASTIC: bool, Z: Models, O: Observer<D>>(
+    context: &StepContext<'_, D, Z, O>,
+    blocks: &[Block],
+    mut outs: Vec<Out<'_, D>>,
+    scratch: &mut [Scratch],
+    waiting: Waiting,
+) -> Option<Outcome<O::Summary>>
+where
+    Dim<D>: Dimension<D>,
+{
+    let mut outcomes = vec![Outcome::<O::Summary>::default(); blocks.len()];
+    // One scratch per worker, found by the worker's index in the pool; the
+    // lock is never contended, it only proves that to the compiler.
+    let slots: Vec<Mutex<&mut Scratch>> = scratch.iter_mut().map(Mutex::new).collect();
+    let slots = &slots;
+    let per_task = (TASK_LEN / block_len::<D>()).max(1);
+    let tasks = outs
+        .chunks_mut(per_task)
+        .zip(blocks.chunks(per_task))
+        .zip(outcomes.chunks_mut(per_task));
+    run_tasks(
+        waiting,
+        tasks.map(|((outs, blocks), outcomes)| {
+            move || {
+                let worker = rayon::current_thread_index().unwrap_or(0) % slots.len();
+                let mut scratch = slots[worker].lock().unwrap_or_else(PoisonError::into_inner);
+                for ((out, block), outcome) in outs.iter_mut().zip(blocks).zip(outcomes) {
+                    *outcome = advance::<D, INELASTIC, Z, O>(context, block, &mut scratch, out);
+                }
+            }
+        }),
+    );
+    outcomes.into_iter().reduce(Outcome::then::<D, O>)
 }
 
 /// `next` and its rates `rates` cut into the blocks' parts, in order.

@@ -274,6 +274,18 @@ fn refused_edit(name: &str, find: &str, replace: &str, expected: &[&str]) {
     refused(&file, &all);
 }
 
+/// A body of 2D `size` given three counts of particles is refused, naming
+/// `body.particles` at its line, before anything is written.
+#[test]
+fn particles_of_another_length_than_the_size_are_refused() {
+    refused_edit(
+        "plane_p_wave.toml",
+        "particles = [101, 11]",
+        "particles = [101, 11, 5]",
+        &["`body.particles`", "has 3 entries and `body.size` 2"],
+    );
+}
+
 #[test]
 fn every_class_of_physically_invalid_value_is_refused_with_its_key_and_range() {
     let s = "stability_bar.toml";

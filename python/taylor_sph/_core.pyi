@@ -31,7 +31,7 @@ class Scenario:
         """The scenario as TOML text: what ``tsph run`` writes as ``scenario.toml``."""
     @property
     def dimension(self) -> int:
-        """1 for a bar, 2 for a body in plane strain."""
+        """1 for a bar, 2 for a body in plane strain, 3 for a solid."""
     @property
     def path(self) -> str:
         """The file it was read from, or ``<dict>``, ``<string>``."""

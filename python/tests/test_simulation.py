@@ -94,7 +94,7 @@ def read_csv(path):
     return {name: data[:, j] for j, name in enumerate(names)}
 
 
-@pytest.mark.parametrize("name", ["damage_bar.toml", "plane_p_wave.toml"])
+@pytest.mark.parametrize("name", ["damage_bar.toml", "plane_p_wave.toml", "solid_p_wave.toml"])
 def test_probes_snapshots_and_summary_are_those_tsph_run_writes(tmp_path, tsph, scenario_path, name):
     out = tmp_path / "out"
     tsph("run", scenario_path(name), "--quiet", "--out", out)
@@ -113,6 +113,30 @@ def test_probes_snapshots_and_summary_are_those_tsph_run_writes(tmp_path, tsph, 
     for d in (expected, summary):
         d.pop("wall_seconds")
     assert summary == expected
+
+
+def test_a_solid_gives_the_z_columns_and_its_p_wave_is_the_planes(scenario_path):
+    """A body of 3 dimensions: `fields()` has z, vz, szz, sxz, syz and the
+    strains; its P wave along x is the plane P wave's, line by line, to
+    round-off (both are the bar of the P-wave modulus)."""
+    scenario = ts.Scenario.from_toml(scenario_path("solid_p_wave.toml"))
+    assert scenario.dimension == 3
+    solid = ts.Simulation(scenario)
+    plane = ts.Simulation(ts.Scenario.from_toml(scenario_path("plane_p_wave.toml")))
+    solid.advance(60)
+    plane.advance(60)
+    s, p = solid.fields(), plane.fields()
+    assert list(s)[:13] == "t x y z vx vy vz sxx syy szz sxy sxz syz".split()
+    assert len(s["z"]) == 101 * 11 * 11
+    line = (s["y"] == 0.05) & (s["z"] == 0.05)
+    row = p["y"] == 0.05
+    np.testing.assert_array_equal(s["x"][line], p["x"][row])
+    scale = np.abs(p["sxx"]).max()
+    assert scale > 1e4
+    np.testing.assert_allclose(s["sxx"][line], p["sxx"][row], rtol=0, atol=1e-12 * scale)
+    np.testing.assert_allclose(s["vx"][line], p["vx"][row], rtol=0, atol=1e-12)
+    for across in ["vy", "vz", "sxy", "sxz", "syz"]:
+        assert np.abs(s[across]).max() <= 1e-12 * max(scale, 1.0), across
 
 
 def test_advance_takes_steps_and_stops_at_the_end(scenario_path):

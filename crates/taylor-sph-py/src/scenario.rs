@@ -90,7 +90,7 @@ impl PyScenario {
         &self.file.text
     }
 
-    /// 1 for a bar, 2 for a body in plane strain.
+    /// 1 for a bar, 2 for a body in plane strain, 3 for a solid.
     #[getter]
     pub fn dimension(&self) -> usize {
         self.file.scenario.dimension()

@@ -17,7 +17,9 @@ use std::sync::Mutex;
 use std::time::{Duration, Instant};
 use taylor_sph::dimension::{ByDimension, Dim, Dimension};
 use taylor_sph::parallel::Waiting;
-use taylor_sph::{with_dimension, Checkpoint, Records, RunError, RunFailure, Simulation};
+use taylor_sph::{
+    map_dimension, with_dimension, Checkpoint, Records, RunError, RunFailure, Simulation,
+};
 use taylor_sph_io::checkpoints::Note;
 use taylor_sph_io::output::OutputDir;
 use taylor_sph_io::records::Summary;
@@ -47,7 +49,7 @@ where
 }
 
 /// A run of a bar or of a body.
-type Runs = ByDimension<Run<1>, Run<2>>;
+type Runs = ByDimension<Run<1>, Run<2>, Run<3>>;
 
 impl<const D: usize> Run<D>
 where
@@ -245,14 +247,9 @@ impl PySimulation {
     fn build(scenario: ScenarioFile, allow_unstable: bool) -> PyResult<Self> {
         let checks = checks(stability(allow_unstable), 1);
         let build = || -> Result<Runs, taylor_sph_io::BadInput> {
-            Ok(match &scenario.scenario {
-                ByDimension::One(s) => ByDimension::One(Run::new(
-                    Simulation::build(s, &checks).map_err(|e| scenario.place(&e))?,
-                )),
-                ByDimension::Two(s) => ByDimension::Two(Run::new(
-                    Simulation::build(s, &checks).map_err(|e| scenario.place(&e))?,
-                )),
-            })
+            Ok(map_dimension!(&scenario.scenario, s => Run::new(
+                Simulation::build(s, &checks).map_err(|e| scenario.place(&e))?,
+            )))
         };
         // Built on a thread of its own: the allocator then serves the
         // solver's work arrays from a heap that Python's objects have not
@@ -274,6 +271,7 @@ impl PySimulation {
         match (&self.runs, &self.scenario.scenario) {
             (ByDimension::One(r), ByDimension::One(s)) => r.summary(s),
             (ByDimension::Two(r), ByDimension::Two(s)) => r.summary(s),
+            (ByDimension::Three(r), ByDimension::Three(s)) => r.summary(s),
             _ => anyhow::bail!("a simulation of another dimension than its scenario"),
         }
     }

@@ -3,7 +3,7 @@
 
 use crate::boundary::{FaceBoundary, FaceCondition, History};
 use crate::formula::{Formula, Value};
-use crate::geometry::{Face, Shape};
+use crate::geometry::{Face, Shape, Side};
 use crate::initial::{Faces, InitialRegion};
 use crate::material::{
     Elastic, Material, Model, Perzyna, ViscoplasticDamage, ZoneSpec, ZoneValues,
@@ -544,4 +544,50 @@ pub fn compression_band_rate_independent(nx: usize) -> Scenario<2> {
         m.fluidity = 5.0e4;
     }
     scenario
+}
+
+/// The plane P wave of [`plane_p_wave`] in a solid (`../shared/design/3d.md`):
+/// a box 1 m long along `axis` and 0.1 m across (101 by 11 by 11 particles),
+/// pushed on its low face along `axis` by the 1 m/s pulse of 1 ms, free at
+/// the far face, with rollers on the four faces along it. Nothing depends on
+/// the two other coordinates: line by line it is [`plane_p_wave_bar`].
+pub fn solid_p_wave(axis: usize) -> Scenario<3> {
+    let along =
+        |long: f64, across: f64| std::array::from_fn(|a| if a == axis { long } else { across });
+    let pulse = History::Pulse {
+        amplitude: 1.0,
+        duration: 1.0e-3,
+    };
+    let pushed =
+        FaceCondition::Velocity(std::array::from_fn(|d| (d == axis).then(|| pulse.clone())));
+    let mut boundary = vec![FaceBoundary::whole(Face::new(axis, Side::Low), pushed)];
+    for other in (0..3).filter(|&a| a != axis) {
+        for side in [Side::Low, Side::High] {
+            boundary.push(FaceBoundary::whole(
+                Face::new(other, side),
+                FaceCondition::Roller,
+            ));
+        }
+    }
+    let probe = |at: f64| along(at, 0.05);
+    Scenario {
+        name: Some("solid-p-wave".into()),
+        scheme: SchemeKind::Taylor,
+        body: body(along(1.0, 0.1), along(101.0, 11.0).map(|n| n as usize)),
+        kernel: kernel(0.6),
+        material: Material::Elastic(Elastic {
+            density: 2000.0,
+            young_modulus: 8.0e7,
+            poisson_ratio: Some(0.3),
+        }),
+        zone: Vec::new(),
+        time: courant(1.0, 6.0e-3),
+        initial: vec![],
+        boundary,
+        output: OutputSpec {
+            probes: vec![probe(0.5), probe(1.0)],
+            snapshots: vec![2.0e-3, 6.0e-3],
+        },
+        spelling: Default::default(),
+    }
 }

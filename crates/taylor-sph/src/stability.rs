@@ -150,10 +150,37 @@ fn eigenvalues(m: &DMatrix<C64>) -> Vec<C64> {
             z
         }
     });
-    nalgebra::linalg::Schur::try_new(cleaned, f64::EPSILON, SCHUR_ITERATIONS)
-        .and_then(|s| s.eigenvalues())
-        .map(|e| e.iter().copied().collect())
+    let schur = |m: DMatrix<C64>, eps: f64| {
+        nalgebra::linalg::Schur::try_new(m, eps, SCHUR_ITERATIONS)
+            .and_then(|s| s.eigenvalues())
+            .map(|e| e.iter().copied().collect::<Vec<_>>())
+    };
+    // The exact zeros of a structured matrix (a 3D mode's decoupled shear
+    // components) can stall it at the tightest tolerance: then a tolerance
+    // of a few roundings, and a unitary similarity Q* M Q, which has the same
+    // eigenvalues and none of the structure.
+    let loose = 4.0 * f64::EPSILON;
+    schur(cleaned.clone(), f64::EPSILON)
+        .or_else(|| schur(cleaned.clone(), loose))
+        .or_else(|| {
+            let q = mixing(cleaned.nrows());
+            schur(q.adjoint() * &cleaned * &q, loose)
+        })
         .unwrap_or_else(|| panic!("the Schur form of {m} does not converge"))
+}
+
+/// A unitary matrix of order `n` with no structure: the Q of the QR
+/// factorisation of a matrix of fixed pseudo-random entries.
+fn mixing(n: usize) -> DMatrix<C64> {
+    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = || {
+        seed = seed
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    let entries = DMatrix::from_fn(n, n, |_, _| C64::new(next(), next()));
+    entries.qr().q()
 }
 
 /// The most QR sweeps of a Schur decomposition before it counts as stalled.
@@ -390,12 +417,44 @@ pub fn free_corner_limit(nu: f64, side: usize) -> f64 {
         .find(|(s, _)| *s <= side)
         .unwrap_or(&FREE_CORNER_LIMITS[0])
         .1;
-    let last = FREE_CORNER_NU.len() - 1;
-    if nu > FREE_CORNER_NU[last] {
-        let slope = (row[last - 1] - row[last]) / (FREE_CORNER_NU[last] - FREE_CORNER_NU[last - 1]);
-        return row[last] - slope * (nu - FREE_CORNER_NU[last]);
+    lowest_up_to(&FREE_CORNER_NU, &row, nu)
+}
+
+/// The Poisson ratios at which [`FREE_CORNER_LIMITS_3D`] is measured.
+pub const FREE_CORNER_NU_3D: [f64; 6] = [0.0, 0.2, 0.3, 0.3975, 0.45, 0.49];
+
+/// The Courant numbers up to which a solid with free corners is stable with
+/// nearest-neighbour stencils: the largest C, bisected to 1/1024 on
+/// [0.5, 1], at which no eigenvalue of one elastic step of the free cube of
+/// 2 by 2 by 2 particles lies outside the unit disc, at the ratios of
+/// [`FREE_CORNER_NU_3D`] (test `print_free_corner_limits_3d`). A corner of
+/// three free faces lowers the limit more than one of two: 0.7334 at ν = 0.3
+/// against the square's 0.8359. It is the only side measured so far, and the
+/// guard takes it for every solid: in plane strain the smallest square has
+/// the lowest limits, which rise with the side.
+pub const FREE_CORNER_LIMITS_3D: [f64; 6] = [1.0, 0.8164, 0.7334, 0.6562, 0.6152, 0.5850];
+
+/// The guard's Courant limit of a body of D dimensions with free corners at
+/// Poisson's ratio `nu` whose shorter side has `side` particles: in plane
+/// strain [`free_corner_limit`], in 3D from [`FREE_CORNER_LIMITS_3D`] alike.
+pub fn free_corner_limit_of(d: usize, nu: f64, side: usize) -> f64 {
+    if d == 3 {
+        lowest_up_to(&FREE_CORNER_NU_3D, &FREE_CORNER_LIMITS_3D, nu)
+    } else {
+        free_corner_limit(nu, side)
     }
-    let upto = FREE_CORNER_NU.iter().position(|&n| nu <= n).unwrap_or(last);
+}
+
+/// The lowest of `row` (limits at the ratios `nus`) up to the first ratio at
+/// or above `nu`; above the last, its limit less the drop between the last
+/// two ratios, scaled to the distance.
+fn lowest_up_to(nus: &[f64], row: &[f64], nu: f64) -> f64 {
+    let last = nus.len() - 1;
+    if nu > nus[last] {
+        let slope = (row[last - 1] - row[last]) / (nus[last] - nus[last - 1]);
+        return row[last] - slope * (nu - nus[last]);
+    }
+    let upto = nus.iter().position(|&n| nu <= n).unwrap_or(last);
     row[..=upto].iter().copied().fold(f64::INFINITY, f64::min)
 }
 

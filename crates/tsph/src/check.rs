@@ -184,8 +184,9 @@ where
     } else {
         let mu = elastic.young_modulus / (2.0 * (1.0 + elastic.poisson()));
         say!(
-            "material   {}, plane strain: rho = {} kg/m^3, E = {:e} Pa, nu = {}, c_p = {:.4} m/s, c_s = {:.4} m/s",
+            "material   {}, {}: rho = {} kg/m^3, E = {:e} Pa, nu = {}, c_p = {:.4} m/s, c_s = {:.4} m/s",
             model_name(m),
+            if D == 2 { "plane strain" } else { "3D" },
             elastic.density,
             elastic.young_modulus,
             elastic.poisson(),
@@ -308,8 +309,13 @@ where
     } else if limit < 1.0 {
         format!(
             "the limit of a body with free corners at nu = {nu} and {} particles across \
-             (docs/plane-strain.md)",
-            s.body.shorter_side()
+             ({})",
+            s.body.shorter_side(),
+            if D == 3 {
+                "docs/verification-3d.md"
+            } else {
+                "docs/plane-strain.md"
+            }
         )
     } else {
         let h = s.kernel.h_over_dx;

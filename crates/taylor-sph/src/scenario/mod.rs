@@ -60,31 +60,22 @@ pub struct Scenario<const D: usize> {
 
 /// A scenario of one of the dimensions a body can have: the dimension of a
 /// scenario file, found once where it is read.
-pub type AnyScenario = ByDimension<Scenario<1>, Scenario<2>>;
+pub type AnyScenario = ByDimension<Scenario<1>, Scenario<2>, Scenario<3>>;
 
 impl AnyScenario {
     /// The number of dimensions.
     pub fn dimension(&self) -> usize {
-        match self {
-            ByDimension::One(_) => 1,
-            ByDimension::Two(_) => 2,
-        }
+        crate::with_dimension!(self, s => s.body.size.len())
     }
 
     /// Its label, if any.
     pub fn name(&self) -> Option<&str> {
-        match self {
-            ByDimension::One(s) => s.name.as_deref(),
-            ByDimension::Two(s) => s.name.as_deref(),
-        }
+        crate::with_dimension!(self, s => s.name.as_deref())
     }
 
     /// Its snapshot times (s).
     pub fn snapshot_times(&self) -> &[f64] {
-        match self {
-            ByDimension::One(s) => &s.output.snapshots,
-            ByDimension::Two(s) => &s.output.snapshots,
-        }
+        crate::with_dimension!(self, s => &s.output.snapshots)
     }
 }
 

@@ -354,13 +354,14 @@ where
                     &key("poisson_ratio"),
                     nu,
                     "a bar is in uniaxial stress, where Poisson's ratio has no effect: remove the \
-                     key (it is read for bodies in two dimensions)",
+                     key (it is read for bodies in two and three dimensions)",
                 ))
             }
             None if D > 1 => {
                 return Err(InputError::Invalid {
                     key: "material".into(),
-                    message: "a body in plane strain needs `poisson_ratio`, in (-1, 0.5)".into(),
+                    message: "a body in plane strain or 3D needs `poisson_ratio`, in (-1, 0.5)"
+                        .into(),
                 })
             }
             Some(nu) if !(nu > -1.0 && nu < 0.5) => {

@@ -7,7 +7,7 @@
 //! the sums are unrolled, free of bounds checks and of index loads, and the loop
 //! over the targets is a plain one the compiler can vectorise. The runs of a
 //! lattice (one per row) read their K sources through fixed shifts, K a
-//! constant for the stencils of h/dx = 0.6 and 1.0. Both paths add the terms in
+//! constant for the stencils of h/dx = 0.6 and 1.0 in 2D and 3D. Both paths add the terms in
 //! the order of the stencil, so they give the same bits as the general one, by
 //! which every other target (the ends of a bar, the edges of a lattice) reads
 //! its own stencil.
@@ -16,14 +16,15 @@ use crate::operators::{OneRun, Stencils};
 use std::ops::Range;
 
 /// Runs `$body` with `$w` a constant equal to `$len` for the widths of the
-/// common smoothing lengths (h/dx up to 3), else `$fallback`; with `plane`,
-/// for the stencil sizes of a lattice in plane strain at h/dx = 0.6 and 1.0.
+/// common smoothing lengths (h/dx up to 3), else `$fallback`; with `lattice`,
+/// for the stencil sizes of a lattice at h/dx = 0.6 and 1.0: 4 and 12 in
+/// plane strain, 8 and 32 in 3D.
 macro_rules! with_width {
     ($len:expr, $w:ident => $body:expr, _ => $fallback:expr) => {
         with_width!(@ $len, $w, $body, $fallback, 1 2 3 4 5 6 7 8 9 10 11 12)
     };
-    (plane $len:expr, $w:ident => $body:expr, _ => $fallback:expr) => {
-        with_width!(@ $len, $w, $body, $fallback, 4 12)
+    (lattice $len:expr, $w:ident => $body:expr, _ => $fallback:expr) => {
+        with_width!(@ $len, $w, $body, $fallback, 4 8 12 32)
     };
     (@ $len:expr, $w:ident, $body:expr, $fallback:expr, $($n:literal)*) => {
         match $len {
@@ -133,7 +134,7 @@ fn inlined_value_and_gradient<const D: usize>(
         let first = part.start as isize + delta;
         let n = hi - lo;
         let sources = |k: usize| &field[(first + shift[k]) as usize - base..][..n];
-        with_width!(plane w.len(), K => {
+        with_width!(lattice w.len(), K => {
             let sources: [&[f64]; K] = std::array::from_fn(sources);
             let mut out: [&mut [f64]; D] = {
                 let mut parts = gradient.iter_mut();
@@ -207,7 +208,7 @@ pub(super) fn values<const D: usize, const F: usize>(
         let u = stencils.uniform_stencil().expect("a uniform stencil");
         let (shift, w) = (u.shift, u.value);
         let first = part.start as isize + delta;
-        with_width!(plane w.len(), K => {
+        with_width!(lattice w.len(), K => {
             let w: &[f64; K] = w.try_into().expect("width");
             for (value, field) in values.iter_mut().zip(&fields) {
                 let sources: [&[f64]; K] =

@@ -16,7 +16,7 @@ use crate::operators::{OperatorError, Stencils};
 use crate::particles::{Body, ParticleSet};
 use crate::scenario::{check_relaxation, InputError, KernelSpec, Plan, Scenario, Stability};
 use crate::scheme::{CollocatedScheme, Problem, RungeKutta, Scheme, SchemeKind, TaylorScheme};
-use crate::stability::{boundary_cautions, free_corner_limit};
+use crate::stability::{boundary_cautions, free_corner_limit_of};
 use crate::state::State;
 use std::collections::BTreeSet;
 use std::sync::Arc;
@@ -103,7 +103,7 @@ where
         let cautions = boundary_cautions(&lattice, &moved, cut, s.kernel.h_over_dx);
         plan.slow_growth = cautions.slow_growth;
         if let Some(corner) = cautions.free_corner {
-            plan.courant_limit = free_corner_limit(nu, s.body.shorter_side());
+            plan.courant_limit = free_corner_limit_of(D, nu, s.body.shorter_side());
             check_free_corner(s, &plan, checks.stability, body.real.positions[corner])?;
         }
         let material = s.material.clone();
@@ -248,7 +248,7 @@ fn moved(prescribed: &[Prescribed]) -> BTreeSet<usize> {
 }
 
 /// Refuses a Courant number above the limit of a body with free corners
-/// ([`free_corner_limit`]), unless `stability` allows it; `corner` is where
+/// ([`free_corner_limit_of`]), unless `stability` allows it; `corner` is where
 /// the first free corner is (m).
 fn check_free_corner<const D: usize>(
     s: &Scenario<D>,
@@ -266,12 +266,17 @@ fn check_free_corner<const D: usize>(
         message: format!(
             "gives C = {:.4}, above {limit:.4}, the limit of a body with free corners at nu = {} \
              and {} particles across (corners where no velocity is prescribed, the first at ({}) \
-             m): a mode of the edges grows there (docs/plane-strain.md, Stability); use \
-             `time.courant` <= {limit:.4} or `time.dt` <= {:.6e} s, or --allow-unstable",
+             m): a mode of the edges grows there ({}, Stability); use `time.courant` <= \
+             {limit:.4} or `time.dt` <= {:.6e} s, or --allow-unstable",
             plan.courant,
             s.material.elastic().poisson(),
             s.body.shorter_side(),
             at.join(", "),
+            if D == 3 {
+                "docs/verification-3d.md"
+            } else {
+                "docs/plane-strain.md"
+            },
             limit * plan.dt / plan.courant
         ),
     })

@@ -24,15 +24,12 @@ use std::ops::ControlFlow;
 use std::sync::Arc;
 
 /// A simulation of one of the dimensions a body can have.
-pub type AnySimulation = ByDimension<Simulation<1>, Simulation<2>>;
+pub type AnySimulation = ByDimension<Simulation<1>, Simulation<2>, Simulation<3>>;
 
 impl AnySimulation {
     /// The simulation of `scenario`, built with every check of `checks`.
     pub fn build(scenario: &AnyScenario, checks: &Checks) -> Result<Self, InputError> {
-        Ok(match scenario {
-            ByDimension::One(s) => ByDimension::One(Simulation::build(s, checks)?),
-            ByDimension::Two(s) => ByDimension::Two(Simulation::build(s, checks)?),
-        })
+        Ok(crate::map_dimension!(scenario, s => Simulation::build(s, checks)?))
     }
 }
 

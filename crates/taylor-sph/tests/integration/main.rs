@@ -13,6 +13,7 @@ mod plane;
 mod plane_materials;
 mod schemes;
 mod shear_band;
+mod solid;
 mod step_eigenvalues;
 mod support;
 mod validation;

@@ -12,25 +12,49 @@
 
 use faer::Mat;
 use taylor_sph::boundary::{FaceBoundary, FaceCondition};
+use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::geometry::Face;
-use taylor_sph::problems::plane_p_wave;
+use taylor_sph::problems::{plane_p_wave, solid_p_wave};
 use taylor_sph::scenario::{Scenario, Stability};
 use taylor_sph::{Checks, Simulation};
 
-/// The unknowns a step reads: the two velocity components and the three
-/// in-plane stress components (σzz, index 3, is passive).
-const UNKNOWNS: usize = 5;
+/// The stress components a step of D dimensions reads: in plane strain the
+/// three in-plane ones (σzz, index 3, is passive), in 3D all six.
+fn stresses_read(d: usize) -> Vec<usize> {
+    if d == 2 {
+        vec![0, 1, 2]
+    } else {
+        (0..6).collect()
+    }
+}
 
 /// A square of `side` by `side` particles, 0.01 m apart, of the shipped
 /// plane P wave's material with Poisson's ratio `nu`, at Courant number
 /// `courant` and h/dx = `h_over_dx`, with the edges not named in `rollers`
 /// free.
 fn square(side: usize, nu: f64, courant: f64, h_over_dx: f64, rollers: &[Face]) -> Scenario<2> {
-    let mut s = plane_p_wave();
+    small(plane_p_wave(), side, nu, courant, h_over_dx, rollers)
+}
+
+/// The cube of `side` particles along each axis of the same kind.
+fn cube(side: usize, nu: f64, courant: f64, rollers: &[Face]) -> Scenario<3> {
+    small(solid_p_wave(0), side, nu, courant, 0.6, rollers)
+}
+
+/// `s` made a box of `side` particles along each axis, 0.01 m apart, at rest,
+/// with Poisson's ratio `nu`, Courant number `courant`, h/dx = `h_over_dx`,
+/// and free faces but for `rollers`.
+fn small<const D: usize>(
+    mut s: Scenario<D>,
+    side: usize,
+    nu: f64,
+    courant: f64,
+    h_over_dx: f64,
+    rollers: &[Face],
+) -> Scenario<D> {
     s.kernel.h_over_dx = h_over_dx;
-    let length = 0.01 * (side - 1) as f64;
-    s.body.size = [length, length];
-    s.body.particles = [side, side];
+    s.body.size = [0.01 * (side - 1) as f64; D];
+    s.body.particles = [side; D];
     s.initial.clear();
     s.output = Default::default();
     s.boundary = rollers
@@ -38,7 +62,7 @@ fn square(side: usize, nu: f64, courant: f64, h_over_dx: f64, rollers: &[Face]) 
         .map(|&face| FaceBoundary::whole(face, FaceCondition::Roller))
         .collect();
     let taylor_sph::material::Material::Elastic(elastic) = &mut s.material else {
-        panic!("the plane P wave is elastic");
+        panic!("the P waves are elastic");
     };
     elastic.poisson_ratio = Some(nu);
     s.time.courant = Some(courant);
@@ -49,9 +73,13 @@ fn square(side: usize, nu: f64, courant: f64, h_over_dx: f64, rollers: &[Face]) 
 /// homogeneous boundary conditions), column by column: the step of the state
 /// with one unknown at one particle set to 2^-20, divided by it (exactly: the
 /// step is linear and powers of 2 scale without round-off), small so that the
-/// runaway check, whose bound the scenario's load sets, lets it pass. Rows and
-/// columns are ordered particle-major, `UNKNOWNS * particle + unknown`.
-fn step_matrix(scenario: &Scenario<2>) -> Mat<f64> {
+/// runaway check, whose bound the scenario's load sets, lets it pass. The
+/// unknowns are the D velocity components and [`stresses_read`]; rows and
+/// columns are ordered particle-major, `unknowns * particle + unknown`.
+fn step_matrix<const D: usize>(scenario: &Scenario<D>) -> Mat<f64>
+where
+    Dim<D>: Dimension<D>,
+{
     let checks = Checks {
         stability: Stability::AllowUnstable,
         memory: None,
@@ -59,31 +87,32 @@ fn step_matrix(scenario: &Scenario<2>) -> Mat<f64> {
     let sim = Simulation::build(scenario, &checks).expect("a valid body");
     let n = sim.state().len();
     let mut scheme = sim.scheme().clone();
-    let stress_of = |unknown: usize| [0, 1, 2][unknown - 2];
+    let stresses = stresses_read(D);
+    let unknowns = D + stresses.len();
     let unit = (-20.0f64).exp2();
-    let mut a = Mat::<f64>::zeros(UNKNOWNS * n, UNKNOWNS * n);
-    for column in 0..UNKNOWNS * n {
-        let (particle, unknown) = (column / UNKNOWNS, column % UNKNOWNS);
+    let mut a = Mat::<f64>::zeros(unknowns * n, unknowns * n);
+    for column in 0..unknowns * n {
+        let (particle, unknown) = (column / unknowns, column % unknowns);
         let mut state = sim.state().clone();
         {
             let fields = state.fields_mut();
-            if unknown < 2 {
+            if unknown < D {
                 fields.velocity[unknown][particle] = unit;
             } else {
-                fields.stress[stress_of(unknown)][particle] = unit;
+                fields.stress[stresses[unknown - D]][particle] = unit;
             }
         }
         scheme
             .step(&mut state)
             .expect("a linear step does not fail");
         for i in 0..n {
-            for u in 0..UNKNOWNS {
-                let value = if u < 2 {
+            for u in 0..unknowns {
+                let value = if u < D {
                     state.velocity()[u][i]
                 } else {
-                    state.stress()[stress_of(u)][i]
+                    state.stress()[stresses[u - D]][i]
                 };
-                a[(UNKNOWNS * i + u, column)] = value / unit;
+                a[(unknowns * i + u, column)] = value / unit;
             }
         }
     }
@@ -91,7 +120,10 @@ fn step_matrix(scenario: &Scenario<2>) -> Mat<f64> {
 }
 
 /// The largest modulus of the eigenvalues of one step of `scenario`.
-fn spectral_radius(scenario: &Scenario<2>) -> f64 {
+fn spectral_radius<const D: usize>(scenario: &Scenario<D>) -> f64
+where
+    Dim<D>: Dimension<D>,
+{
     step_matrix(scenario)
         .eigenvalues()
         .expect("the eigenvalues converge")
@@ -277,5 +309,58 @@ fn print_boundary_growth() {
             .map(|&c| format!("{:.1e}", spectral_radius(&scenario(c)) - 1.0))
             .collect();
         println!("{name}: {}", rates.join(" | "));
+    }
+}
+
+/// The largest Courant number, to 1/1024 from 0.5 up to 1, at which the
+/// cube of `side` particles with Poisson's ratio `nu` (h/dx = 0.6, faces
+/// other than `rollers` free) has no eigenvalue outside the unit disc.
+fn cube_limit(side: usize, nu: f64, rollers: &[Face]) -> f64 {
+    let stable = |c: f64| spectral_radius(&cube(side, nu, c, rollers)) <= 1.0 + ON_THE_CIRCLE;
+    taylor_sph::stability::bisect_limit(stable, [0.5, 1.0], 9)
+}
+
+/// The free-corner limits of cubes, for the guard of a solid's free corners
+/// (`stability::FREE_CORNER_LIMITS_3D`; on the cube of 3 by 3 by 3, faer's
+/// eigenvalues do not converge in minutes, nor nalgebra's Schur form):
+/// `cargo test --release -p taylor-sph --test integration print_free_corner_limits_3d -- --ignored --nocapture`.
+#[test]
+#[ignore = "prints the free-corner limits of cubes (minutes)"]
+fn print_free_corner_limits_3d() {
+    let nus = [0.0, 0.2, 0.3, 0.3975, 0.45, 0.49];
+    println!("nu: {nus:?}");
+    let sides: Vec<usize> = std::env::var("SIDES")
+        .map(|s| s.split(',').map(|n| n.parse().unwrap()).collect())
+        .unwrap_or_else(|_| vec![2]);
+    for side in sides {
+        let start = std::time::Instant::now();
+        let limits: Vec<String> = nus
+            .iter()
+            .map(|&nu| format!("{:.4}", cube_limit(side, nu, &[])))
+            .collect();
+        println!(
+            "free cube {side}: {} ({:.0?})",
+            limits.join(" | "),
+            start.elapsed()
+        );
+    }
+}
+
+/// The guard of `stability::FREE_CORNER_LIMITS_3D` holds on the free cube of
+/// 2 by 2 by 2 particles: at every measured ν the step's eigenvalues stay in
+/// the unit disc at the guard's C and leave it 1 % above (but at ν = 0,
+/// whose limit is the interior's, 1). A corner of three free faces lowers
+/// the limit below that of a free square of the same side.
+#[test]
+fn the_eigenvalues_of_the_step_of_a_free_cube_stay_in_the_unit_disc_at_the_guard() {
+    use taylor_sph::stability::{free_corner_limit, FREE_CORNER_LIMITS_3D, FREE_CORNER_NU_3D};
+    for (&nu, &guard) in FREE_CORNER_NU_3D.iter().zip(&FREE_CORNER_LIMITS_3D) {
+        let radius = |c: f64| spectral_radius(&cube(2, nu, c, &[]));
+        assert!(radius(guard) <= 1.0 + ON_THE_CIRCLE, "nu = {nu}");
+        if guard < 1.0 {
+            let above = radius(1.01 * guard);
+            assert!(above > 1.0 + 1e-3, "nu = {nu}: spectral radius {above}");
+            assert!(guard < free_corner_limit(nu, 2), "nu = {nu}");
+        }
     }
 }

@@ -57,11 +57,18 @@ impl TryFrom<ScenarioDoc> for AnyScenario {
                 spelling,
             )
             .map(AnyScenario::Two),
+            3 => typed::<3>(
+                doc,
+                [size[0], size[1], size[2]],
+                [particles[0], particles[1], particles[2]],
+                spelling,
+            )
+            .map(AnyScenario::Three),
             n => Err(invalid(
                 "body.size",
                 format!(
-                    "has {n} entries: a body of 1 (a bar) or 2 dimensions (plane strain) has one \
-                     size per axis"
+                    "has {n} entries: a body of 1 (a bar), 2 (plane strain) or 3 dimensions (a \
+                     solid) has one size per axis"
                 ),
             )),
         }

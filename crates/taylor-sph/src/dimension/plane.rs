@@ -105,6 +105,43 @@ pub(super) fn normal_tractions<const D: usize>(
     }
 }
 
+/// The items of [`Dimension`] that read the isotropic moduli alike in plane
+/// strain and in a solid: the stiffness of E and ν, its scaling by 1 - D and
+/// differences, the P-wave modulus λ + 2μ, the flow modulus 3μ and the
+/// impedance ρ sqrt(m / ρ).
+macro_rules! isotropic_moduli {
+    () => {
+        fn stiffness(young_modulus: f64, poisson_ratio: f64) -> Lame {
+            Lame::isotropic(young_modulus, poisson_ratio)
+        }
+
+        #[inline(always)]
+        fn scaled(stiffness: &Lame, intact: f64) -> Lame {
+            stiffness.scaled(intact)
+        }
+
+        #[inline(always)]
+        fn difference(a: &Lame, b: &Lame) -> Lame {
+            a.minus(b)
+        }
+
+        #[inline(always)]
+        fn p_wave_modulus(stiffness: &Lame) -> f64 {
+            stiffness.lambda + 2.0 * stiffness.mu
+        }
+
+        #[inline(always)]
+        fn flow_modulus(stiffness: &Lame) -> f64 {
+            3.0 * stiffness.mu
+        }
+
+        fn impedance(density: f64, modulus: f64) -> f64 {
+            density * (modulus / density).sqrt()
+        }
+    };
+}
+pub(super) use isotropic_moduli;
+
 /// D = 2: plane strain.
 impl Dimension<2> for Dim<2> {
     type Tensor = [f64; 4];
@@ -129,33 +166,7 @@ impl Dimension<2> for Dim<2> {
         }
     }
 
-    fn stiffness(young_modulus: f64, poisson_ratio: f64) -> Lame {
-        Lame::isotropic(young_modulus, poisson_ratio)
-    }
-
-    #[inline(always)]
-    fn scaled(stiffness: &Lame, intact: f64) -> Lame {
-        stiffness.scaled(intact)
-    }
-
-    #[inline(always)]
-    fn difference(a: &Lame, b: &Lame) -> Lame {
-        a.minus(b)
-    }
-
-    #[inline(always)]
-    fn p_wave_modulus(stiffness: &Lame) -> f64 {
-        stiffness.lambda + 2.0 * stiffness.mu
-    }
-
-    #[inline(always)]
-    fn flow_modulus(stiffness: &Lame) -> f64 {
-        3.0 * stiffness.mu
-    }
-
-    fn impedance(density: f64, modulus: f64) -> f64 {
-        density * (modulus / density).sqrt()
-    }
+    isotropic_moduli!();
 
     #[inline(always)]
     fn stress_rate(k: &Lame, g: &[[f64; 2]; 2]) -> [f64; 4] {

@@ -1,7 +1,7 @@
 //! D = 3: a solid, every component of the stress and the strain an unknown
 //! (`../shared/design/3d.md`).
 
-use super::plane::{normal_tractions, shear_traction};
+use super::plane::{isotropic_moduli, normal_tractions, shear_traction};
 use super::{Dim, Dimension, Lame};
 use std::fmt::Debug;
 
@@ -53,33 +53,7 @@ impl Dimension<3> for Dim<3> {
         }
     }
 
-    fn stiffness(young_modulus: f64, poisson_ratio: f64) -> Lame {
-        Lame::isotropic(young_modulus, poisson_ratio)
-    }
-
-    #[inline(always)]
-    fn scaled(stiffness: &Lame, intact: f64) -> Lame {
-        stiffness.scaled(intact)
-    }
-
-    #[inline(always)]
-    fn difference(a: &Lame, b: &Lame) -> Lame {
-        a.minus(b)
-    }
-
-    #[inline(always)]
-    fn p_wave_modulus(stiffness: &Lame) -> f64 {
-        stiffness.lambda + 2.0 * stiffness.mu
-    }
-
-    #[inline(always)]
-    fn flow_modulus(stiffness: &Lame) -> f64 {
-        3.0 * stiffness.mu
-    }
-
-    fn impedance(density: f64, modulus: f64) -> f64 {
-        density * (modulus / density).sqrt()
-    }
+    isotropic_moduli!();
 
     #[inline(always)]
     fn stress_rate(k: &Lame, g: &[[f64; 3]; 3]) -> [f64; 6] {

@@ -40,6 +40,15 @@ fn courant(courant: f64, end: f64) -> TimeSpec {
     }
 }
 
+/// The material of the plane P waves: ρ = 2000 kg/m³, E = 8e7 Pa, ν = 0.3.
+fn p_wave_material() -> Material {
+    Material::Elastic(Elastic {
+        density: 2000.0,
+        young_modulus: 8.0e7,
+        poisson_ratio: Some(0.3),
+    })
+}
+
 /// The condition `condition` on the whole face `name`.
 fn face<const D: usize>(name: &str, condition: FaceCondition<D>) -> FaceBoundary<D> {
     FaceBoundary::whole(Face::named(name, D).expect("a face of the body"), condition)
@@ -287,11 +296,7 @@ pub fn plane_p_wave() -> Scenario<2> {
         scheme: SchemeKind::Taylor,
         body: body([1.0, 0.1], [101, 11]),
         kernel: kernel(0.6),
-        material: Material::Elastic(Elastic {
-            density: 2000.0,
-            young_modulus: 8.0e7,
-            poisson_ratio: Some(0.3),
-        }),
+        material: p_wave_material(),
         zone: Vec::new(),
         time: courant(1.0, 6.0e-3),
         initial: vec![],
@@ -575,11 +580,7 @@ pub fn solid_p_wave(axis: usize) -> Scenario<3> {
         scheme: SchemeKind::Taylor,
         body: body(along(1.0, 0.1), along(101.0, 11.0).map(|n| n as usize)),
         kernel: kernel(0.6),
-        material: Material::Elastic(Elastic {
-            density: 2000.0,
-            young_modulus: 8.0e7,
-            poisson_ratio: Some(0.3),
-        }),
+        material: p_wave_material(),
         zone: Vec::new(),
         time: courant(1.0, 6.0e-3),
         initial: vec![],

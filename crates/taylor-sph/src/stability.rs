@@ -155,32 +155,20 @@ fn eigenvalues(m: &DMatrix<C64>) -> Vec<C64> {
             .and_then(|s| s.eigenvalues())
             .map(|e| e.iter().copied().collect::<Vec<_>>())
     };
-    // The exact zeros of a structured matrix (a 3D mode's decoupled shear
-    // components) can stall it at the tightest tolerance: then a tolerance
-    // of a few roundings, and a unitary similarity Q* M Q, which has the same
-    // eigenvalues and none of the structure.
-    let loose = 4.0 * f64::EPSILON;
+    // A 3D mode's step (decoupled shear components, exact zeros) can stall
+    // it at the tightest tolerance; a tolerance of a few roundings converges.
     schur(cleaned.clone(), f64::EPSILON)
-        .or_else(|| schur(cleaned.clone(), loose))
-        .or_else(|| {
-            let q = mixing(cleaned.nrows());
-            schur(q.adjoint() * &cleaned * &q, loose)
-        })
+        .or_else(|| schur(cleaned, 4.0 * f64::EPSILON))
         .unwrap_or_else(|| panic!("the Schur form of {m} does not converge"))
 }
 
-/// A unitary matrix of order `n` with no structure: the Q of the QR
-/// factorisation of a matrix of fixed pseudo-random entries.
-fn mixing(n: usize) -> DMatrix<C64> {
-    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
-    let mut next = || {
-        seed = seed
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
-    let entries = DMatrix::from_fn(n, n, |_, _| C64::new(next(), next()));
-    entries.qr().q()
+/// The page that states the stability limits of a body of `d` dimensions.
+pub fn stability_doc(d: usize) -> &'static str {
+    if d == 3 {
+        "docs/verification-3d.md"
+    } else {
+        "docs/plane-strain.md"
+    }
 }
 
 /// The most QR sweeps of a Schur decomposition before it counts as stalled.

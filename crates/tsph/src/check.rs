@@ -311,11 +311,7 @@ where
             "the limit of a body with free corners at nu = {nu} and {} particles across \
              ({})",
             s.body.shorter_side(),
-            if D == 3 {
-                "docs/verification-3d.md"
-            } else {
-                "docs/plane-strain.md"
-            }
+            taylor_sph::stability::stability_doc(D)
         )
     } else {
         let h = s.kernel.h_over_dx;

@@ -272,11 +272,7 @@ fn check_free_corner<const D: usize>(
             s.material.elastic().poisson(),
             s.body.shorter_side(),
             at.join(", "),
-            if D == 3 {
-                "docs/verification-3d.md"
-            } else {
-                "docs/plane-strain.md"
-            },
+            crate::stability::stability_doc(D),
             limit * plan.dt / plan.courant
         ),
     })

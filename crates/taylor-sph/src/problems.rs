@@ -592,3 +592,46 @@ pub fn solid_p_wave(axis: usize) -> Scenario<3> {
         spelling: Default::default(),
     }
 }
+
+/// The plane S wave of `../shared/design/3d.md` in a solid: the box of
+/// [`solid_p_wave`] along `axis`, its low face along `axis` moved along
+/// `motion` by the 1 m/s pulse of 1 ms (the other components free of
+/// traction), the faces normal to `motion` sliding (no velocity along `axis`,
+/// free of traction otherwise), rollers on the faces normal to the third axis
+/// and the far face free. Only the velocity along `motion` and the shear
+/// stress of `axis` and `motion` are not zero, and they depend on the
+/// coordinate along `axis` alone: line by line it is the bar of E = μ at the
+/// same time step.
+pub fn solid_s_wave(axis: usize, motion: usize) -> Scenario<3> {
+    assert!(
+        axis < 3 && motion < 3 && axis != motion,
+        "two different axes"
+    );
+    let mut s = solid_p_wave(axis);
+    s.name = Some("solid-s-wave".into());
+    let pulse = History::Pulse {
+        amplitude: 1.0,
+        duration: 1.0e-3,
+    };
+    let only = |d: usize, history: History| {
+        FaceCondition::Velocity(std::array::from_fn(|c| (c == d).then(|| history.clone())))
+    };
+    let mut boundary = vec![FaceBoundary::whole(
+        Face::new(axis, Side::Low),
+        only(motion, pulse),
+    )];
+    for side in [Side::Low, Side::High] {
+        boundary.push(FaceBoundary::whole(
+            Face::new(motion, side),
+            only(axis, History::zero()),
+        ));
+    }
+    for side in [Side::Low, Side::High] {
+        boundary.push(FaceBoundary::whole(
+            Face::new(3 - axis - motion, side),
+            FaceCondition::Roller,
+        ));
+    }
+    s.boundary = boundary;
+    s
+}

@@ -14,6 +14,7 @@ mod plane_materials;
 mod schemes;
 mod shear_band;
 mod solid;
+mod solid_materials;
 mod step_eigenvalues;
 mod support;
 mod validation;

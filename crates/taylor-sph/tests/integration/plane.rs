@@ -579,3 +579,21 @@ fn the_collocated_baselines_run_on_a_body_and_miss_its_exact_solution() {
     // Its dispersion rounds the pulse's edges: tens of per cent, as in 1D.
     assert!(first > 0.1, "{first}");
 }
+
+/// Prints the errors of both standing modes at h/dx = 0.6 and 1.0 up to
+/// nx = 321 (`docs/verification-2d.md`).
+#[test]
+#[ignore = "prints figures for the docs, about a minute"]
+fn print_standing_modes_of_a_rectangle_on_finer_grids() {
+    for (p, name) in [(true, "P"), (false, "S")] {
+        for h_over_dx in [0.6, 1.0] {
+            let errors: Vec<f64> = [21, 41, 81, 161, 321]
+                .iter()
+                .map(|&nx| Mode { p }.error(nx, h_over_dx))
+                .collect();
+            let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
+            let errors: Vec<String> = errors.iter().map(|e| format!("{e:.3e}")).collect();
+            println!("{name} mode, h/dx {h_over_dx}: errors {errors:?}, orders {orders:.2?}");
+        }
+    }
+}

@@ -56,7 +56,7 @@ fn with_fluidity(material: Material, fluidity: f64) -> Material {
 
 /// The softening material with the hardening H = +E/10 instead, and
 /// fluidity `fluidity`.
-fn hardening_material(fluidity: f64) -> Material {
+pub(crate) fn hardening_material(fluidity: f64) -> Material {
     let Material::Viscoplastic(m) = softening_material() else {
         unreachable!()
     };
@@ -258,7 +258,7 @@ fn a_body_in_homogeneous_deformation_equals_one_material_point_to_round_off() {
     }
 }
 
-fn material_name(m: &Material) -> &'static str {
+pub(crate) fn material_name(m: &Material) -> &'static str {
     match m {
         Material::Elastic(_) => "elastic",
         Material::Viscoplastic(_) => "viscoplastic",

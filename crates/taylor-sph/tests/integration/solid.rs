@@ -110,3 +110,173 @@ fn an_s_wave_along_each_axis_is_the_bar_of_the_shear_modulus_line_by_line() {
 fn scale_of(v: &[f64]) -> f64 {
     v.iter().fold(1e-30f64, |m, x| m.max(x.abs()))
 }
+
+/// A standing mode of the box [0, 1] x [0, 0.5] x [0, 0.5] with rollers on
+/// every face, wave numbers k_d = π / L_d: u_d = a_d sin(k_d x_d)
+/// Π_{e≠d} cos(k_e x_e) cos ωt, started at rest with the stress of u. The P
+/// mode has a along k and ω = |k| c_p; the S mode has a = k × e_z (no
+/// divergence) and ω = |k| c_s. Rollers hold both: u_d and the shears of d
+/// vanish on the faces normal to d.
+struct BoxMode {
+    p: bool,
+}
+
+impl BoxMode {
+    const SIZE: [f64; 3] = [1.0, 0.5, 0.5];
+    const AMPLITUDE: f64 = 1e-4;
+
+    /// ρ, λ and μ of E = 8e7 Pa, ν = 0.3.
+    fn material() -> (f64, f64, f64) {
+        let (rho, e, nu) = (2000.0, 8.0e7, 0.3);
+        let lambda = e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+        (rho, lambda, e / (2.0 * (1.0 + nu)))
+    }
+
+    fn wave_numbers() -> [f64; 3] {
+        Self::SIZE.map(|l| std::f64::consts::PI / l)
+    }
+
+    /// The amplitudes a and ω.
+    fn shape(&self) -> ([f64; 3], f64) {
+        let (rho, lambda, mu) = Self::material();
+        let k = Self::wave_numbers();
+        let q = k.iter().map(|k| k * k).sum::<f64>().sqrt();
+        let (direction, speed) = if self.p {
+            (k, ((lambda + 2.0 * mu) / rho).sqrt())
+        } else {
+            ([k[1], -k[0], 0.0], (mu / rho).sqrt())
+        };
+        let norm = direction.iter().map(|a| a * a).sum::<f64>().sqrt();
+        (direction.map(|a| Self::AMPLITUDE * a / norm), q * speed)
+    }
+
+    /// The product of sines along `sines` and cosines along the other axes,
+    /// as a formula of x, y and z.
+    fn pattern(sines: &[usize]) -> String {
+        let k = Self::wave_numbers();
+        (0..3)
+            .map(|e| {
+                let f = if sines.contains(&e) { "sin" } else { "cos" };
+                format!("{f}({:?} * {})", k[e], ["x", "y", "z"][e])
+            })
+            .collect::<Vec<_>>()
+            .join(" * ")
+    }
+
+    fn scenario(&self, nx: usize, h_over_dx: f64) -> taylor_sph::Scenario<3> {
+        use taylor_sph::boundary::FaceBoundary;
+        use taylor_sph::formula::{Formula, Value};
+        use taylor_sph::geometry::Face;
+        use taylor_sph::initial::InitialRegion;
+        let (a, omega) = self.shape();
+        let (_, lambda, mu) = Self::material();
+        let k = Self::wave_numbers();
+        let trace: f64 = (0..3).map(|d| a[d] * k[d]).sum();
+        let mut s = solid_p_wave(0);
+        s.body.size = Self::SIZE;
+        let across = (nx - 1) / 2 + 1;
+        s.body.particles = [nx, across, across];
+        s.kernel.h_over_dx = h_over_dx;
+        s.time.courant = Some(0.5);
+        s.time.end = 0.125 * 2.0 * std::f64::consts::PI / omega;
+        let mut stresses = Vec::new();
+        for d in 0..3 {
+            for e in d..3 {
+                let (coefficient, sines) = if d == e {
+                    (lambda * trace + 2.0 * mu * a[d] * k[d], vec![])
+                } else {
+                    (-mu * (a[d] * k[e] + a[e] * k[d]), vec![d, e])
+                };
+                let formula = format!("{coefficient:?} * {}", Self::pattern(&sines));
+                let key = Dim::<3>::STRESS[Dim::<3>::component(d, e)];
+                stresses.push((key, Value::Formula(Formula::parse(&formula).unwrap())));
+            }
+        }
+        s.initial = vec![InitialRegion::with(&stresses)];
+        s.boundary = Face::all(3)
+            .map(|face| FaceBoundary::whole(face, FaceCondition::Roller))
+            .collect();
+        s.output = Default::default();
+        s
+    }
+
+    /// The relative L2 errors of the velocity at the end of the run with nx
+    /// particles along x: over the body, and over its boundary particles
+    /// alone (faces, edges and corners), where a boundary treatment of lower
+    /// order would show first.
+    fn errors(&self, nx: usize, h_over_dx: f64) -> [f64; 2] {
+        let mut sim = Simulation::try_from(&self.scenario(nx, h_over_dx)).expect("valid body");
+        sim.run(|_, _| {}).expect("stable");
+        let (a, omega) = self.shape();
+        let k = Self::wave_numbers();
+        let t = sim.state().time;
+        // (error, norm) over the body and over the boundary.
+        let mut sums = [[0.0; 2]; 2];
+        for (i, p) in sim.body().real.positions.iter().enumerate() {
+            let w = sim.body().weights[i];
+            let boundary = (0..3).any(|e| p[e].min(Self::SIZE[e] - p[e]) < 1e-9);
+            for (d, amplitude) in a.iter().enumerate() {
+                let shape: f64 = (0..3)
+                    .map(|e| {
+                        if e == d {
+                            (k[e] * p[e]).sin()
+                        } else {
+                            (k[e] * p[e]).cos()
+                        }
+                    })
+                    .product();
+                let exact = -omega * (omega * t).sin() * amplitude * shape;
+                let square = (sim.state().velocity()[d][i] - exact).powi(2);
+                sums[0][0] += w * square;
+                sums[0][1] += w * exact * exact;
+                if boundary {
+                    sums[1][0] += square;
+                    sums[1][1] += exact * exact;
+                }
+            }
+        }
+        sums.map(|[error, norm]| (error / norm).sqrt())
+    }
+}
+
+/// The standing P and S modes of a roller-bounded box converge at second
+/// order at h/dx = 0.6 over the body and over its boundary particles alone
+/// (faces, edges and corners), at C = 0.5 over nx = 21, 41, 81 (up to 81 x 41
+/// x 41 particles). The error is taken an
+/// eighth of a period in, where the phase error shows: at a quarter period
+/// the velocity is at its peak, the phase error enters at fourth order and
+/// the order measured depends on how far the last whole step overshoots.
+#[test]
+fn standing_modes_of_a_roller_bounded_box_converge_at_second_order() {
+    for (mode, name) in [(BoxMode { p: true }, "P"), (BoxMode { p: false }, "S")] {
+        let errors: Vec<[f64; 2]> = [21, 41, 81]
+            .iter()
+            .map(|&nx| mode.errors(nx, 0.6))
+            .collect();
+        for (part, where_) in ["body", "boundary"].iter().enumerate() {
+            let e: Vec<f64> = errors.iter().map(|e| e[part]).collect();
+            let orders: Vec<f64> = e.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
+            println!("{name} mode, {where_}: errors {e:?}, orders {orders:?}");
+            assert!(e[2] < 1e-2, "{name}, {where_}: {e:?}");
+            for order in &orders {
+                assert!(
+                    *order >= 1.9,
+                    "{name} mode, {where_}: orders {orders:?}, errors {e:?}"
+                );
+            }
+        }
+    }
+}
+
+/// Prints the errors of both standing modes at h/dx = 1.0, where the
+/// boundary particles fall behind (`docs/verification-3d.md`).
+#[test]
+#[ignore = "prints figures for the docs, about five minutes"]
+fn print_standing_modes_of_a_box_at_h_over_dx_one() {
+    for (mode, name) in [(BoxMode { p: true }, "P"), (BoxMode { p: false }, "S")] {
+        for nx in [21, 41, 81, 161] {
+            let [body, boundary] = mode.errors(nx, 1.0);
+            println!("{name} mode, h/dx 1.0, nx {nx}: body {body:.3e}, boundary {boundary:.3e}");
+        }
+    }
+}

@@ -1,12 +1,17 @@
 //! Checkpoints: a run stopped, saved to bytes, restored into a new simulation
 //! of the same scenario and run on ends with the same bits as the run that was
-//! never stopped, in 1D and 2D, elastic and damaging, on any number of threads;
+//! never stopped, in 1D, 2D and 3D, elastic and damaging, on any number of threads;
 //! bytes that are not a good checkpoint of the simulation are refused.
 
 use proptest::prelude::*;
 use std::ops::ControlFlow;
+use taylor_sph::boundary::{FaceCondition, History};
 use taylor_sph::dimension::{Dim, Dimension};
-use taylor_sph::problems::{compression_band, damage_bar, damage_plate, smooth_pulse_bar};
+use taylor_sph::material::Material;
+use taylor_sph::problems::{
+    compression_band, damage_bar, damage_plate, section_4_3_material, smooth_pulse_bar,
+    solid_p_wave,
+};
 use taylor_sph::scheme::SchemeKind;
 use taylor_sph::{Checkpoint, CheckpointError, Simulation};
 
@@ -133,6 +138,44 @@ fn a_restored_body_ends_with_the_bits_of_the_whole_run() {
             s.name
         );
     }
+}
+
+/// A box in 3D, its far end pushed along z by a 6 m/s pulse into section
+/// 4.3's damaging material: it flows and damages, and a run stopped twice,
+/// saved and restored on one and two threads ends with the bits of the whole
+/// run.
+#[test]
+fn a_restored_solid_ends_with_the_bits_of_the_whole_run() {
+    let mut solid = solid_p_wave(2);
+    solid.body.particles = [7, 7, 61];
+    solid.body.size = [0.06, 0.06, 0.6];
+    let mut material = section_4_3_material();
+    material.viscoplastic.elastic.poisson_ratio = Some(0.2);
+    solid.material = Material::ViscoplasticDamage(material);
+    solid.time.end = 2.0e-4;
+    solid.output.probes = vec![[0.03, 0.03, 0.3]];
+    solid.output.snapshots = vec![1.0e-4, 2.0e-4];
+    let FaceCondition::Velocity(pushed) = &mut solid.boundary[0].condition else {
+        unreachable!("the pushed face comes first")
+    };
+    pushed[2] = Some(History::Pulse {
+        amplitude: 6.0,
+        duration: 1.0e-4,
+    });
+    let build = || Simulation::build(&solid, &Default::default()).unwrap();
+    let steps = build().plan().steps;
+    let mut sim = build();
+    sim.run(|_, _| {}).unwrap();
+    let kappa = sim.state().kappa().iter().fold(0.0f64, |m, k| m.max(*k));
+    let damage = sim.state().damage().iter().fold(0.0f64, |m, d| m.max(*d));
+    assert!(
+        kappa > 0.0 && damage > 0.0,
+        "flows and damages: {kappa}, {damage}"
+    );
+    assert_eq!(
+        pieced(build, &[steps / 3, 2 * steps / 3], &[1, 2]),
+        whole(build(), 2)
+    );
 }
 
 /// A checkpoint of the damage bar a third of the way through, and its bytes.

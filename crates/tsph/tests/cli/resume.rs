@@ -1,7 +1,7 @@
 //! Checkpoints and `tsph resume`: a run killed at random steps (SIGKILL) and
 //! resumed ends with the files of the run never stopped, byte for byte
 //! (summary.json's wall time aside), for section 4.3's bar, a bar on two
-//! threads resumed on one, and a 2D impact; the states a kill during the
+//! threads resumed on one, a 2D impact and a 3D wave (VTU series included); the states a kill during the
 //! writing of a checkpoint can leave resume as well; a directory that cannot
 //! resume is refused with exit code 2 and left as it was.
 
@@ -181,6 +181,17 @@ fn a_2d_impact_killed_and_resumed_equals_the_whole_run() {
         "20",
         ("2", "1"),
         &[30, 200, 600],
+    );
+}
+
+#[test]
+fn a_3d_wave_killed_and_resumed_equals_the_whole_run() {
+    let solid = scenario("solid_p_wave.toml");
+    killed_and_resumed(
+        &[solid.to_str().unwrap()],
+        "10",
+        ("2", "1"),
+        &[20, 200, 500],
     );
 }
 

@@ -1,6 +1,7 @@
 //! The elastic body in plane strain against the exact solutions of
 //! `../shared/design/2d.md`.
 
+use crate::support::{assert_second_order, orders};
 use taylor_sph::material::Model;
 use taylor_sph::problems::{plane_p_wave, plane_p_wave_bar};
 use taylor_sph::Simulation;
@@ -167,15 +168,8 @@ fn standing_modes_of_a_roller_bounded_rectangle_converge_at_second_order() {
             .iter()
             .map(|&nx| mode.error(nx, h_over_dx))
             .collect();
-        let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
-        println!("{name} mode: errors {errors:?}, orders {orders:?}");
+        assert_second_order(&format!("{name} mode"), &errors);
         assert!(errors[2] < 1e-2, "{name}: {errors:?}");
-        for order in &orders {
-            assert!(
-                *order >= 1.9,
-                "{name} mode: orders {orders:?}, errors {errors:?}"
-            );
-        }
     }
 }
 
@@ -495,17 +489,9 @@ fn an_oblique_plane_wave_converges_at_second_order_at_every_angle() {
             .map(|&n| oblique_wave(degrees.to_radians(), n))
             .collect();
         let errors: Vec<f64> = runs.iter().map(|r| r.0).collect();
-        let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
         let lags: Vec<f64> = runs.iter().map(|r| r.1).collect();
-        println!(
-            "oblique {degrees} deg: errors {errors:?}, orders {orders:?}, position errors {lags:?}"
-        );
-        for order in &orders {
-            assert!(
-                *order >= 1.9,
-                "{degrees} deg: orders {orders:?}, errors {errors:?}"
-            );
-        }
+        println!("oblique {degrees} deg: position errors {lags:?}");
+        assert_second_order(&format!("oblique {degrees} deg"), &errors);
         for pair in lags.windows(2) {
             assert!(pair[0] < 0.0 && pair[1] < 0.0, "{degrees} deg: {lags:?}");
             assert!((pair[0] / pair[1]).log2() >= 1.9, "{degrees} deg: {lags:?}");
@@ -591,7 +577,7 @@ fn print_standing_modes_of_a_rectangle_on_finer_grids() {
                 .iter()
                 .map(|&nx| Mode { p }.error(nx, h_over_dx))
                 .collect();
-            let orders: Vec<f64> = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
+            let orders = orders(&errors);
             let errors: Vec<String> = errors.iter().map(|e| format!("{e:.3e}")).collect();
             println!("{name} mode, h/dx {h_over_dx}: errors {errors:?}, orders {orders:.2?}");
         }

@@ -1,6 +1,7 @@
 //! Bodies in 3D (`../shared/design/3d.md`): D = 3 of the code that runs the
 //! bar and plane strain.
 
+use crate::support::assert_second_order;
 use taylor_sph::boundary::{FaceCondition, History};
 use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::material::{Elastic, Material, Model};
@@ -255,15 +256,8 @@ fn standing_modes_of_a_roller_bounded_box_converge_at_second_order() {
             .collect();
         for (part, where_) in ["body", "boundary"].iter().enumerate() {
             let e: Vec<f64> = errors.iter().map(|e| e[part]).collect();
-            let orders: Vec<f64> = e.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
-            println!("{name} mode, {where_}: errors {e:?}, orders {orders:?}");
+            assert_second_order(&format!("{name} mode, {where_}"), &e);
             assert!(e[2] < 1e-2, "{name}, {where_}: {e:?}");
-            for order in &orders {
-                assert!(
-                    *order >= 1.9,
-                    "{name} mode, {where_}: orders {orders:?}, errors {e:?}"
-                );
-            }
         }
     }
 }

@@ -20,6 +20,8 @@ pub struct ColourMap {
     pub title: String,
     /// The field and its unit, e.g. `sxx (Pa)`.
     pub label: String,
+    /// The labels of the horizontal and vertical axes, e.g. `x (m)`.
+    pub axes: [String; 2],
     /// Each particle's position (m) and value.
     pub points: Vec<([f64; 2], f64)>,
     /// The lattice spacing (dx, dy) (m): the size of each particle's cell.
@@ -33,14 +35,23 @@ enum Scale {
     Diverging { bound: f64 },
     /// Viridis from `lo` to `hi`.
     Sequential { lo: f64, hi: f64 },
+    /// A field uniform to round-off: one colour, the middle of viridis, on
+    /// the range `lo` to `hi` around it.
+    Uniform { lo: f64, hi: f64 },
 }
+
+/// The spread, relative to the values, below which a one-signed field counts
+/// as uniform: a thousand times the round-off of sums of a few hundred terms.
+const UNIFORM: f64 = 1e-10;
 
 const BLUE_END: RGBColor = RGBColor(59, 76, 192);
 const RED_END: RGBColor = RGBColor(180, 4, 38);
 
 impl Scale {
     /// The scale of `values`: diverging where they take both signs, else
-    /// sequential over their range (widened where it is empty).
+    /// sequential over their range, widened where it is empty or round-off
+    /// ([`UNIFORM`] of the values' size): a field uniform but for its last
+    /// bits is drawn in one colour, not as noise.
     fn of(values: impl Iterator<Item = f64>) -> Self {
         let (lo, hi) = values
             .filter(|v| v.is_finite())
@@ -55,11 +66,11 @@ impl Scale {
                 bound: lo.abs().max(hi),
             };
         }
-        if hi > lo {
+        if hi - lo > UNIFORM * lo.abs().max(hi.abs()) {
             Scale::Sequential { lo, hi }
         } else {
             let pad = if lo == 0.0 { 1.0 } else { 0.05 * lo.abs() };
-            Scale::Sequential {
+            Scale::Uniform {
                 lo: lo - pad,
                 hi: hi + pad,
             }
@@ -69,7 +80,7 @@ impl Scale {
     fn range(self) -> (f64, f64) {
         match self {
             Scale::Diverging { bound } => (-bound, bound),
-            Scale::Sequential { lo, hi } => (lo, hi),
+            Scale::Sequential { lo, hi } | Scale::Uniform { lo, hi } => (lo, hi),
         }
     }
 
@@ -82,6 +93,7 @@ impl Scale {
                 DerivedColorMap::new(&[BLUE_END, WHITE, RED_END]).get_color_normalized(v, lo, hi)
             }
             Scale::Sequential { .. } => ViridisRGB.get_color_normalized(v, lo, hi),
+            Scale::Uniform { .. } => ViridisRGB.get_color(0.5),
         }
     }
 }
@@ -128,8 +140,8 @@ impl ColourMap {
         chart
             .configure_mesh()
             .disable_mesh()
-            .x_desc("x (m)")
-            .y_desc("y (m)")
+            .x_desc(&self.axes[0])
+            .y_desc(&self.axes[1])
             .label_style(("sans-serif", 14))
             .draw()?;
         // Grey where the body has no particle: its holes and notches.
@@ -228,12 +240,20 @@ mod tests {
     fn a_one_signed_field_spans_viridis_over_its_range() {
         let scale = Scale::of([1.0, 3.0, 2.0].into_iter());
         assert_eq!(scale, Scale::Sequential { lo: 1.0, hi: 3.0 });
+        // Uniform to round-off: one colour on a range widened by 5 %.
+        let flat = Scale::of([2.0, 2.0 + 1e-14, 2.0 - 1e-14].into_iter());
+        let Scale::Uniform { lo, hi } = flat else {
+            panic!("{flat:?}")
+        };
+        assert!((lo - 1.9).abs() < 1e-12 && (hi - 2.1).abs() < 1e-12);
+        assert_eq!(flat.colour(2.0 + 1e-14), flat.colour(2.0 - 1e-14));
+        assert_eq!(flat.colour(2.0), ViridisRGB.get_color(0.5));
         assert_eq!(scale.colour(1.0), ViridisRGB.get_color(0.0));
         assert_eq!(scale.colour(3.0), ViridisRGB.get_color(1.0));
         // A constant field gets a range about its value.
         assert_eq!(
             Scale::of([0.0, 0.0].into_iter()),
-            Scale::Sequential { lo: -1.0, hi: 1.0 }
+            Scale::Uniform { lo: -1.0, hi: 1.0 }
         );
     }
 
@@ -246,6 +266,7 @@ mod tests {
         let map = ColourMap {
             title: "sxx at t = 1 ms".into(),
             label: "sxx (Pa)".into(),
+            axes: ["x (m)".into(), "y (m)".into()],
             points,
             cell: [0.1, 0.1],
         };

@@ -11,7 +11,7 @@ pub mod plot;
 mod profiles;
 mod sweep;
 
-pub use maps::{Maps, DEFAULT_FIELDS};
+pub use maps::{Maps, Slice, DEFAULT_FIELDS};
 pub use sweep::plot_sweep;
 
 use clap::Args;
@@ -34,6 +34,11 @@ pub struct PlotArgs {
     /// (repeatable; default every snapshot).
     #[arg(long = "snapshot", value_name = "K")]
     pub snapshots: Vec<usize>,
+    /// A solid's run: the plane of the colour maps, as AXIS=VALUE in m, e.g.
+    /// z=0.05; the lattice plane nearest it is drawn (repeatable; default the
+    /// three mid-planes).
+    #[arg(long = "slice", value_name = "AXIS=VALUE")]
+    pub slices: Vec<Slice>,
 }
 
 /// Items grouped by a key, in the order the keys first appear.
@@ -59,6 +64,7 @@ pub fn plot_dir(args: &PlotArgs) -> anyhow::Result<()> {
     let maps = Maps {
         fields: &args.fields,
         snapshots: &args.snapshots,
+        slices: &args.slices,
     };
     if dir.join("sweep.csv").is_file() {
         plot_sweep(dir)
@@ -80,10 +86,10 @@ pub fn plot_run(dir: &Path, maps: &Maps) -> anyhow::Result<()> {
     let path = dir.join("scenario.toml");
     let file = ScenarioFile::read(&path)
         .map_err(|e| BadInput::new(format!("{}: not a tsph run directory: {e}", dir.display())))?;
-    let chosen = !maps.fields.is_empty() || !maps.snapshots.is_empty();
+    let chosen = !maps.fields.is_empty() || !maps.snapshots.is_empty() || !maps.slices.is_empty();
     if chosen && file.scenario.dimension() == 1 {
         return Err(BadInput::new(format!(
-            "{}: --field and --snapshot choose the colour maps of a body's run; this is a bar's",
+            "{}: --field, --snapshot and --slice choose the colour maps of a body's run; this is a bar's",
             dir.display()
         ))
         .into());

@@ -9,6 +9,7 @@ mod plane_studies;
 mod resume;
 mod run;
 mod scenarios;
+mod solid;
 
 use assert_cmd::Command;
 use std::path::PathBuf;

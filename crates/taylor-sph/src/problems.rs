@@ -481,6 +481,35 @@ pub fn flowing_plane_square(side: usize) -> Scenario<2> {
     s
 }
 
+/// The solid of `tsph bench`'s solid rows: the load and faces of
+/// [`solid_p_wave`] along x on a 1 m cube of `side` particles along each
+/// axis, C = 0.9, h/dx = 0.6, no outputs.
+pub fn solid_cube(side: usize) -> Scenario<3> {
+    let mut s = solid_p_wave(0);
+    s.body.size = [1.0; 3];
+    s.body.particles = [side; 3];
+    s.time.courant = Some(0.9);
+    s.output = Default::default();
+    s
+}
+
+/// [`solid_cube`] of the material of [`damage_plate`] with κ0 = 0, at σxx =
+/// -15 MPa everywhere from t = 0, past the yield stress, and its right face
+/// on rollers, as [`flowing_plane_square`]: the model runs at every point,
+/// which flows and damages from the first step.
+pub fn flowing_solid_cube(side: usize) -> Scenario<3> {
+    let mut s = solid_cube(side);
+    s.material = damage_plate().material;
+    if let Material::ViscoplasticDamage(m) = &mut s.material {
+        m.damage_threshold = 0.0;
+    }
+    let mut stressed = InitialRegion::zero(6);
+    stressed.stress[0] = Value::Number(-1.5e7);
+    s.initial = vec![stressed];
+    s.boundary.push(face("right", FaceCondition::Roller));
+    s
+}
+
 /// The plane-strain compression specimen of `scenarios/compression_band.toml`:
 /// 0.1 m by 0.2 m of a softening Perzyna material (ρ = 2400 kg/m³, E = 36 GPa,
 /// ν = 0.2, f0 = 10 MPa, H = -E/100 down to a residual 2 MPa, γ = 50 1/s,

@@ -14,8 +14,8 @@ use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::material::Material;
 use taylor_sph::parallel::{with_workers_awake_if, Waiting};
 use taylor_sph::problems::{
-    damage_bar, flowing_plane_square, interval, plane_square, resting_plate_material,
-    smooth_pulse_bar,
+    damage_bar, flowing_plane_square, flowing_solid_cube, interval, plane_square,
+    resting_plate_material, smooth_pulse_bar, solid_cube,
 };
 use taylor_sph::{Scenario, Simulation};
 use taylor_sph_io::BadInput;
@@ -48,8 +48,8 @@ pub struct BenchArgs {
     pub spin: bool,
     /// Measure only these rows (repeatable; default all): the elastic, damage
     /// and flowing bars, and the elastic, damaging (at rest) and flowing
-    /// plane-strain bodies.
-    #[arg(long = "case", value_parser = ["elastic", "damage", "flowing", "plane", "plane-damage", "plane-flowing"])]
+    /// plane-strain bodies and solids.
+    #[arg(long = "case", value_parser = ["elastic", "damage", "flowing", "plane", "plane-damage", "plane-flowing", "solid", "solid-damage", "solid-flowing"])]
     pub cases: Vec<String>,
 }
 
@@ -231,6 +231,35 @@ fn plane_scenario(case: &str, particles: usize) -> Scenario<2> {
     }
 }
 
+/// The solids of the solid rows, cubes of `side` particles along each axis
+/// in 3D at C = 0.9 and h/dx = 0.6, the plane rows' bodies one dimension up:
+/// `solid`, the elastic cube pushed on its left face, rollers on the four
+/// faces along x, free on the right (`problems::solid_cube`); `solid-damage`,
+/// that cube of the damaging plate's material at rest (its yield stress
+/// raised as in `plane-damage`); `solid-flowing`, the cube flowing and
+/// damaging at every point (`problems::flowing_solid_cube`).
+const SOLID_CASES: [&str; 3] = ["solid", "solid-damage", "solid-flowing"];
+
+/// The side of the solid row of about `particles` real particles: the cube
+/// of `particles - 1` cells' worth, one more particle than its cube root,
+/// so that the row of 1e6 is the 101 x 101 x 101 body of
+/// `docs/performance.md`.
+fn solid_side(particles: usize) -> usize {
+    ((particles.saturating_sub(1) as f64).cbrt().round() as usize + 1).max(2)
+}
+
+fn solid_scenario(case: &str, side: usize) -> Scenario<3> {
+    match case {
+        "solid" => solid_cube(side),
+        "solid-damage" => {
+            let mut s = solid_cube(side);
+            s.material = resting_plate_material();
+            s
+        }
+        _ => flowing_solid_cube(side),
+    }
+}
+
 /// One body: built, warmed up, then `repeat` timed repetitions of `steps`
 /// steps.
 fn measure<const D: usize>(
@@ -297,6 +326,7 @@ fn scaling_figure(bars: &[Measurement]) -> Figure {
     let panels = CASES
         .iter()
         .chain(&PLANE_CASES)
+        .chain(&SOLID_CASES)
         .map(|&case| {
             let mut series = Vec::new();
             for h_over_dx in [0.6, 1.0] {
@@ -391,6 +421,7 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
     }
     let mut bars = bar_rows(&args, &sizes)?;
     bars.extend(plane_rows(&args, &sizes)?);
+    bars.extend(solid_rows(&args, &sizes)?);
     if let Some(dir) = &args.plot {
         std::fs::create_dir_all(dir)
             .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", dir.display()))?;
@@ -486,6 +517,27 @@ fn plane_rows(args: &BenchArgs, sizes: &[usize]) -> anyhow::Result<Vec<Measureme
     Ok(rows)
 }
 
+/// The solids' rows, from 1e4 real particles up, as the plane rows.
+fn solid_rows(args: &BenchArgs, sizes: &[usize]) -> anyhow::Result<Vec<Measurement>> {
+    let waiting = crate::args::waiting(args.spin);
+    let mut rows = Vec::new();
+    for &particles in sizes.iter().rev().filter(|&&n| n > 10_000) {
+        for case in SOLID_CASES.into_iter().filter(|&c| wanted(args, c)) {
+            for threads in [1, 2] {
+                let body = solid_scenario(case, solid_side(particles));
+                let n = body.body.particles.iter().product();
+                let steps = (steps_of(args, n), args.repeat, waiting);
+                let m = measure((case, n, 0.6, threads), steps, || {
+                    Simulation::try_from(&body)
+                })?;
+                report(&m, args.json)?;
+                rows.push(m);
+            }
+        }
+    }
+    Ok(rows)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -518,6 +570,30 @@ mod tests {
         let state = resting.state();
         assert!(state.kappa().iter().all(|&k| k == 0.0));
         assert!(state.damage().iter().all(|&d| d == 0.0));
+        assert!(state.velocity()[0].iter().any(|&v| v != 0.0));
+    }
+
+    /// The solid rows are the cubes of 47 and 101 particles along each axis
+    /// for the sizes 1e5 + 1 and 1e6 + 1; the flowing cube flows and damages
+    /// at every particle, faces, edges and corners included, and the resting
+    /// one stays at rest for as many steps as its row of 1e5 takes (a
+    /// warm-up and three repetitions of 300 steps).
+    #[test]
+    fn the_solid_rows_are_the_cubes_they_name_at_rest_or_flowing() {
+        assert_eq!([100_001, 1_000_001].map(solid_side), [47, 101]);
+        let mut sim = Simulation::try_from(&solid_scenario("solid-flowing", 11)).unwrap();
+        sim.step().unwrap();
+        let state = sim.state();
+        assert_eq!(state.len(), 11 * 11 * 11);
+        assert!(state.kappa().iter().all(|&k| k > 0.0));
+        assert!(state.damage().iter().all(|&d| d > 0.0));
+        assert!(state.failed().iter().all(|&f| !f));
+        let mut resting = Simulation::try_from(&solid_scenario("solid-damage", 47)).unwrap();
+        for _ in 0..4 * 300 {
+            resting.step().unwrap();
+        }
+        let state = resting.state();
+        assert!(state.kappa().iter().all(|&k| k == 0.0));
         assert!(state.velocity()[0].iter().any(|&v| v != 0.0));
     }
 

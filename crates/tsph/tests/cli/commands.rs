@@ -356,3 +356,37 @@ fn bench_reports_bandwidth_section_4_3_steps_per_second_and_memory_as_json() {
         assert!(r["particle_steps_per_second"].as_f64().unwrap() > 0.0);
     }
 }
+
+/// `--case solid` measures the elastic cube alone: at `--max-particles
+/// 10000` the cube of 23 particles along each axis, on one thread and two.
+#[test]
+fn bench_measures_the_solid_rows_it_is_asked_for() {
+    let out = tsph()
+        .args([
+            "bench",
+            "--case",
+            "solid",
+            "--max-particles",
+            "10000",
+            "--steps",
+            "5",
+            "--repeat",
+            "1",
+            "--triad-elements",
+            "100000",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let rows = report["bars"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    for (r, threads) in rows.iter().zip([1, 2]) {
+        assert_eq!(
+            (&r["case"], &r["particles"], &r["threads"]),
+            (&"solid".into(), &(23 * 23 * 23).into(), &threads.into())
+        );
+        assert!(r["particle_steps_per_second"].as_f64().unwrap() > 0.0);
+    }
+}

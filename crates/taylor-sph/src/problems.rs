@@ -2,6 +2,7 @@
 //! the benchmarks, the examples and the shipped scenario files.
 
 use crate::boundary::{FaceBoundary, FaceCondition, History};
+use crate::dimension::{Dim, Dimension};
 use crate::formula::{Formula, Value};
 use crate::geometry::{Face, Shape, Side};
 use crate::initial::{Faces, InitialRegion};
@@ -469,12 +470,21 @@ pub fn resting_plate_material() -> Material {
 /// on rollers (free, its σxx = 0 would not flow): the model runs at every
 /// point, which flows and damages from the first step.
 pub fn flowing_plane_square(side: usize) -> Scenario<2> {
-    let mut s = plane_square(side);
+    flowing(plane_square(side))
+}
+
+/// `s` of the material of [`damage_plate`] with κ0 = 0, at σxx = -15 MPa
+/// everywhere from t = 0 and its right face on rollers: the bodies of
+/// [`flowing_plane_square`] and [`flowing_solid_cube`].
+fn flowing<const D: usize>(mut s: Scenario<D>) -> Scenario<D>
+where
+    Dim<D>: Dimension<D>,
+{
     s.material = damage_plate().material;
     if let Material::ViscoplasticDamage(m) = &mut s.material {
         m.damage_threshold = 0.0;
     }
-    let mut stressed = InitialRegion::zero(4);
+    let mut stressed = InitialRegion::zero(Dim::<D>::STRESS.len());
     stressed.stress[0] = Value::Number(-1.5e7);
     s.initial = vec![stressed];
     s.boundary.push(face("right", FaceCondition::Roller));
@@ -498,16 +508,7 @@ pub fn solid_cube(side: usize) -> Scenario<3> {
 /// on rollers, as [`flowing_plane_square`]: the model runs at every point,
 /// which flows and damages from the first step.
 pub fn flowing_solid_cube(side: usize) -> Scenario<3> {
-    let mut s = solid_cube(side);
-    s.material = damage_plate().material;
-    if let Material::ViscoplasticDamage(m) = &mut s.material {
-        m.damage_threshold = 0.0;
-    }
-    let mut stressed = InitialRegion::zero(6);
-    stressed.stress[0] = Value::Number(-1.5e7);
-    s.initial = vec![stressed];
-    s.boundary.push(face("right", FaceCondition::Roller));
-    s
+    flowing(solid_cube(side))
 }
 
 /// The plane-strain compression specimen of `scenarios/compression_band.toml`:

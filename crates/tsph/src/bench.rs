@@ -420,8 +420,12 @@ pub fn bench(args: BenchArgs) -> anyhow::Result<()> {
         );
     }
     let mut bars = bar_rows(&args, &sizes)?;
-    bars.extend(plane_rows(&args, &sizes)?);
-    bars.extend(solid_rows(&args, &sizes)?);
+    bars.extend(body_rows(&args, &sizes, PLANE_CASES, |case, n| {
+        plane_scenario(case, n - 1)
+    })?);
+    bars.extend(body_rows(&args, &sizes, SOLID_CASES, |case, n| {
+        solid_scenario(case, solid_side(n))
+    })?);
     if let Some(dir) = &args.plot {
         std::fs::create_dir_all(dir)
             .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", dir.display()))?;
@@ -496,35 +500,24 @@ fn bar_rows(args: &BenchArgs, sizes: &[usize]) -> anyhow::Result<Vec<Measurement
     Ok(rows)
 }
 
-/// The plane-strain bodies' rows, from 1e4 real particles up.
-fn plane_rows(args: &BenchArgs, sizes: &[usize]) -> anyhow::Result<Vec<Measurement>> {
+/// The rows of the bodies of `cases` (the plane-strain squares or the
+/// solids), from 1e4 real particles up: `body(case, N)` the body of the row
+/// of about N real particles.
+fn body_rows<const D: usize>(
+    args: &BenchArgs,
+    sizes: &[usize],
+    cases: [&'static str; 3],
+    body: impl Fn(&str, usize) -> Scenario<D>,
+) -> anyhow::Result<Vec<Measurement>>
+where
+    Dim<D>: Dimension<D>,
+{
     let waiting = crate::args::waiting(args.spin);
     let mut rows = Vec::new();
     for &particles in sizes.iter().rev().filter(|&&n| n > 10_000) {
-        for case in PLANE_CASES.into_iter().filter(|&c| wanted(args, c)) {
+        for case in cases.into_iter().filter(|&c| wanted(args, c)) {
             for threads in [1, 2] {
-                let body = plane_scenario(case, particles - 1);
-                let n = body.body.particles[0] * body.body.particles[1];
-                let steps = (steps_of(args, n), args.repeat, waiting);
-                let m = measure((case, n, 0.6, threads), steps, || {
-                    Simulation::try_from(&body)
-                })?;
-                report(&m, args.json)?;
-                rows.push(m);
-            }
-        }
-    }
-    Ok(rows)
-}
-
-/// The solids' rows, from 1e4 real particles up, as the plane rows.
-fn solid_rows(args: &BenchArgs, sizes: &[usize]) -> anyhow::Result<Vec<Measurement>> {
-    let waiting = crate::args::waiting(args.spin);
-    let mut rows = Vec::new();
-    for &particles in sizes.iter().rev().filter(|&&n| n > 10_000) {
-        for case in SOLID_CASES.into_iter().filter(|&c| wanted(args, c)) {
-            for threads in [1, 2] {
-                let body = solid_scenario(case, solid_side(particles));
+                let body = body(case, particles);
                 let n = body.body.particles.iter().product();
                 let steps = (steps_of(args, n), args.repeat, waiting);
                 let m = measure((case, n, 0.6, threads), steps, || {

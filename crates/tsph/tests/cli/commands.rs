@@ -314,14 +314,13 @@ fn an_unknown_scheme_lists_the_accepted_ones() {
         .stderr(contains("unknown variant `leapfrog`").and(contains("sph-rk4")));
 }
 
-#[test]
-fn bench_reports_bandwidth_section_4_3_steps_per_second_and_memory_as_json() {
-    const CASES: [&str; 3] = ["elastic", "damage", "flowing"];
+/// The JSON report of a short `tsph bench` (5 steps, one repetition, a
+/// triad of 1e5 elements) with `args` besides, which must succeed.
+fn bench_json(args: &[&str]) -> serde_json::Value {
     let out = tsph()
+        .arg("bench")
+        .args(args)
         .args([
-            "bench",
-            "--max-particles",
-            "1000",
             "--steps",
             "5",
             "--repeat",
@@ -333,7 +332,13 @@ fn bench_reports_bandwidth_section_4_3_steps_per_second_and_memory_as_json() {
         .output()
         .unwrap();
     assert!(out.status.success());
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+#[test]
+fn bench_reports_bandwidth_section_4_3_steps_per_second_and_memory_as_json() {
+    const CASES: [&str; 3] = ["elastic", "damage", "flowing"];
+    let report = bench_json(&["--max-particles", "1000"]);
     let triad = report["triad"].as_array().unwrap();
     assert_eq!(triad.len(), 2);
     assert!(triad
@@ -361,25 +366,7 @@ fn bench_reports_bandwidth_section_4_3_steps_per_second_and_memory_as_json() {
 /// 10000` the cube of 23 particles along each axis, on one thread and two.
 #[test]
 fn bench_measures_the_solid_rows_it_is_asked_for() {
-    let out = tsph()
-        .args([
-            "bench",
-            "--case",
-            "solid",
-            "--max-particles",
-            "10000",
-            "--steps",
-            "5",
-            "--repeat",
-            "1",
-            "--triad-elements",
-            "100000",
-            "--json",
-        ])
-        .output()
-        .unwrap();
-    assert!(out.status.success());
-    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let report = bench_json(&["--case", "solid", "--max-particles", "10000"]);
     let rows = report["bars"].as_array().unwrap();
     assert_eq!(rows.len(), 2);
     for (r, threads) in rows.iter().zip([1, 2]) {

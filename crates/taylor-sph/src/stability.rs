@@ -457,8 +457,6 @@ pub enum SlowGrowth {
     /// traction edge) read by stencils wider than the nearest neighbours
     /// (h/dx above 0.8).
     FreeEdgeWithWideStencils,
-    /// The staircase of the faces of a hole or notch.
-    Cutout,
 }
 
 impl SlowGrowth {
@@ -470,11 +468,6 @@ impl SlowGrowth {
                  grows at every C: by 3.8e-4 per step at C = 0.9 on a free square of 11 by 11 at \
                  h/dx = 1 (e-folding in 2600 steps), 1.4e-4 on 21 by 21, 5.5e-3 at h/dx = 1.5; \
                  h/dx <= 0.8 has none"
-            }
-            SlowGrowth::Cutout => {
-                "the staircase of a hole's faces can carry a mode that grows at every C: by up to \
-                 1.6e-4 per step at C = 0.9 on the small bodies measured (e-folding in 6000 \
-                 steps)"
             }
         }
     }
@@ -497,14 +490,13 @@ pub struct Cautions {
 }
 
 /// The cautions of a body of D >= 2 dimensions on `lattice` with the velocity
-/// prescribed at `moved`, `cut` by cut-outs, read by stencils of `h_over_dx`
-/// (none for a bar, whose ends are exact at C = 1 and carry no slow mode).
-/// Slow growth: a cut-out, or a boundary particle with no velocity prescribed
-/// read by stencils wider than the nearest neighbours.
+/// prescribed at `moved`, read by stencils of `h_over_dx` (none for a bar,
+/// whose ends are exact at C = 1 and carry no slow mode). Slow growth: a
+/// boundary particle with no velocity prescribed (of the box's faces or a
+/// cut-out's) read by stencils wider than the nearest neighbours.
 pub fn boundary_cautions<const D: usize>(
     lattice: &Lattice<D>,
     moved: &BTreeSet<usize>,
-    cut: bool,
     h_over_dx: f64,
 ) -> Cautions {
     if D < 2 {
@@ -512,12 +504,8 @@ pub fn boundary_cautions<const D: usize>(
     }
     let free = |i: &usize| !moved.contains(i);
     let free_edge = (0..lattice.around.len()).any(|i| lattice.on_boundary(i) && free(&i));
-    let slow_growth = if cut {
-        Some(SlowGrowth::Cutout)
-    } else {
-        (free_edge && h_over_dx > NEAREST_NEIGHBOURS)
-            .then_some(SlowGrowth::FreeEdgeWithWideStencils)
-    };
+    let slow_growth = (free_edge && h_over_dx > NEAREST_NEIGHBOURS)
+        .then_some(SlowGrowth::FreeEdgeWithWideStencils);
     Cautions {
         slow_growth,
         free_corner: lattice.corners().find(free),

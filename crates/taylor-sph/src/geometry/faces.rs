@@ -165,7 +165,11 @@ impl<const D: usize> Lattice<D> {
     }
 
     /// The faces of the holes, one set per way they look (those that have
-    /// particles), in the order of [`Face::all`].
+    /// particles), in the order of [`Face::all`]: the particles with a cell
+    /// whose neighbour on the side of `like` is a cell of the box the body
+    /// lacks, each with the measure of the face its cells show there (1/2^(D-1)
+    /// of a cell's side for each such cell). Concave corners of a staircase,
+    /// which lack one cell, are on the faces of every side it shows them.
     pub fn openings(&self) -> Vec<Opening> {
         Face::all(D)
             .filter_map(|like| {
@@ -175,10 +179,16 @@ impl<const D: usize> Lattice<D> {
                 let cells = f64::from(1u32 << (D - 1));
                 let lacking = cells_on(D, like.axis, like.side);
                 let (particles, measures): (Vec<usize>, Vec<f64>) = (0..self.sites.len())
-                    .filter(|&i| {
-                        self.around[i] & lacking == 0 && !self.on_face(self.sites[i], like)
+                    .filter_map(|i| {
+                        let missing = self.in_box(self.sites[i]) & lacking & !self.around[i];
+                        let showing = (0..1usize << D)
+                            .filter(|&k| {
+                                self.around[i] >> k & 1 == 1
+                                    && missing >> (k ^ 1 << like.axis) & 1 == 1
+                            })
+                            .count();
+                        (showing != 0).then(|| (i, showing as f64 * across / cells))
                     })
-                    .map(|i| (i, f64::from(self.around[i].count_ones()) * across / cells))
                     .unzip();
                 (!particles.is_empty()).then_some(Opening {
                     like,
@@ -187,6 +197,16 @@ impl<const D: usize> Lattice<D> {
                 })
             })
             .collect()
+    }
+
+    /// The cells about `site` that lie in the box (bits as [`cells_on`]): on
+    /// a face of the box, those on its inward side.
+    fn in_box(&self, site: [usize; D]) -> u8 {
+        Face::all(D)
+            .filter(|&face| self.on_face(site, face))
+            .fold(u8::MAX >> (8 - (1 << D)), |cells, face| {
+                cells & cells_on(D, face.axis, opposite(face.side))
+            })
     }
 }
 
@@ -241,13 +261,31 @@ mod tests {
                 .map(|&k| body.real.positions[k])
                 .collect()
         };
-        // Faces that look left: the notch's at (5, 0), with one cell, and
-        // the hole's at (5, 4), with two; the hole's corners keep three cells.
+        // Faces that look left: the notch's at (5, 0), with one cell, and its
+        // concave corner (5, 1), which keeps three; the hole's at (5, 4),
+        // with two, and its concave corners (5, 3) and (5, 5). Each shows
+        // half a side per cell whose left neighbour is missing.
         let left = find("left");
-        assert_eq!(at(left), [[5.0, 0.0], [5.0, 4.0]]);
-        assert_eq!(left.measures, [0.5, 1.0]);
+        assert_eq!(
+            at(left),
+            [[5.0, 0.0], [5.0, 1.0], [5.0, 3.0], [5.0, 4.0], [5.0, 5.0]]
+        );
+        assert_eq!(left.measures, [0.5, 0.5, 0.5, 1.0, 0.5]);
         assert_eq!(left.key(), "holes (normal -x)");
-        assert_eq!(at(find("bottom")), [[4.0, 1.0], [4.0, 5.0]]);
+        // The notch's top and the hole's, each with its two concave corners.
+        assert_eq!(
+            at(find("bottom")),
+            [
+                [3.0, 1.0],
+                [4.0, 1.0],
+                [5.0, 1.0],
+                [3.0, 5.0],
+                [4.0, 5.0],
+                [5.0, 5.0]
+            ]
+        );
+        // A concave corner is on the faces of both sides it lacks a cell on.
+        assert!(at(find("right")).contains(&[3.0, 1.0]));
         // The bottom edge stops at (3, 0) and goes on at (5, 0).
         let bottom = &lattice.faces([8.0, 8.0], &body)[2];
         assert_eq!(bottom.particles.len(), 8);

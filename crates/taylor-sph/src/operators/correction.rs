@@ -30,6 +30,34 @@ fn diagonal_inverse<const D: usize>(m: &SMatrix<f64, D, D>) -> Option<SMatrix<f6
         .then(|| SMatrix::<f64, D, D>::from_diagonal(&m.diagonal().map(|d| 1.0 / d)))
 }
 
+/// Whether `sources` neighbours at distances from `nearest` to `farthest` are
+/// some of the 2^D corners (or cell centres) of the lattice about a target,
+/// all at one distance, in a set with the `correction` matrix that
+/// is not symmetric along every axis: a concave corner of a cut-out's
+/// staircase, which keeps 3 of its 4 cells (7, 6 or 5 of 8 in 3D). Its
+/// correction matrix is then not diagonal, and its full inverse weighs the
+/// cells unevenly (-1, 0.8 and 0.2 of 1/dx along x for three cells of a
+/// square), so that the divergence of the cells' stress at the corner is not
+/// the transpose of the cells' gradient of the velocities: it pushes the
+/// mode that alternates from particle to particle, which the cells cannot
+/// see and so no stress resists (`tests/integration/hourglass.rs`). The
+/// inverse of the diagonal gives each cell 2 / (n dx_a) along axis a, n the
+/// cells kept: the summation by parts of the cells' gradient over the
+/// particle's share of them, the rest of its boundary free of traction
+/// (`docs/theory.md`, section 4). Faces, convex corners and the interior have
+/// a diagonal matrix already and keep their weights to the bit.
+fn lopsided_cells<const D: usize>(
+    sources: usize,
+    [nearest, farthest]: [f64; 2],
+    correction: &SMatrix<f64, D, D>,
+) -> bool {
+    let one_ring = sources < 1 << D && farthest - nearest <= 1e-9 * farthest;
+    let scale = |a: usize, b: usize| correction[(a, a)].abs().max(correction[(b, b)].abs());
+    let diagonal =
+        (0..D).all(|a| (0..D).all(|b| a == b || correction[(a, b)].abs() <= 1e-12 * scale(a, b)));
+    one_ring && !diagonal
+}
+
 impl<const D: usize> Stencils<D> {
     /// Appends the corrected stencil of `target` at `x_i` from the sources
     /// `found`, with the kernel, its smoothing length h and its support radius.
@@ -44,12 +72,15 @@ impl<const D: usize> Stencils<D> {
         let start = self.neighbours.len();
         let mut shepard = 0.0;
         let mut correction = SMatrix::<f64, D, D>::zeros();
+        let mut distances = [f64::INFINITY, 0.0f64];
         for &j in found {
             let j_us = j as usize;
             let x_j = sources.positions[j_us];
             let omega = sources.volumes[j_us];
             let x_ij: [f64; D] = std::array::from_fn(|a| x_i[a] - x_j[a]);
-            let w = omega * kernel.value(norm(x_ij), h);
+            let r = norm(x_ij);
+            distances = [distances[0].min(r), distances[1].max(r)];
+            let w = omega * kernel.value(r, h);
             let grad_w = SVector::<f64, D>::from(kernel.gradient(x_ij, h)) * omega;
             let x_ji = -SVector::<f64, D>::from(x_ij);
             correction += grad_w * x_ji.transpose();
@@ -66,7 +97,12 @@ impl<const D: usize> Stencils<D> {
                 radius,
             });
         }
-        let inverse = full_inverse(&correction)
+        let full = if lopsided_cells(found.len(), distances, &correction) {
+            None
+        } else {
+            full_inverse(&correction)
+        };
+        let inverse = full
             .or_else(|| diagonal_inverse(&correction))
             .ok_or_else(|| OperatorError::SingularCorrection {
                 target,

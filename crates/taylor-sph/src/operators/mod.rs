@@ -196,6 +196,51 @@ mod tests {
         assert!(g.iter().all(|c| c.abs() < 1e-12), "{g:?}");
     }
 
+    /// A concave corner of a staircase: the particle (0.1, 0.1) of a 3 by 3
+    /// lattice with the cell at (0.05, 0.15) removed reads three cells. Each
+    /// takes 2 / (3 dx) along each axis, signed by its side, and the self
+    /// weight the rest: with the boundary value 0 of a traction-free face the
+    /// derivative along an axis is the summation by parts of the cells'
+    /// (`docs/theory.md`, section 4), exact for a linear field that vanishes
+    /// on the corner's faces across that axis, as a traction does.
+    #[test]
+    fn a_concave_corner_weighs_its_cells_evenly() {
+        let corners = ParticleSet::<2>::lattice([0.1, 0.1], 0.1, [1, 1]);
+        let mut cells = ParticleSet::<2>::lattice([0.05, 0.05], 0.1, [2, 2]);
+        cells.positions.remove(2);
+        cells.volumes.remove(2);
+        let st =
+            Stencils::build(&corners, &cells, CubicBSpline, 0.06, Interpolation::Shepard).unwrap();
+        let corner = 0;
+        let mut weights = Vec::new();
+        let own = st.for_each_neighbour(corner, |j, _, w| weights.push((j, *w)));
+        let k = 2.0 / (3.0 * 0.1);
+        // Cells (0.05, 0.05), (0.15, 0.05), (0.15, 0.15).
+        let expected = [[-k, -k], [k, -k], [k, k]];
+        assert_eq!(weights.len(), 3);
+        for (j, w) in weights {
+            for a in 0..2 {
+                assert!((w[a] - expected[j][a]).abs() < 1e-12 * k, "{j}: {w:?}");
+            }
+        }
+        assert!((own[0] + k).abs() < 1e-12 * k && (own[1] - k).abs() < 1e-12 * k);
+        // 3 (x - 0.1) vanishes on the face x = 0.1 (0.1 <= y <= 0.15), and
+        // -2 (y - 0.1) on the face y = 0.1 (0.05 <= x <= 0.1).
+        let along = |a: usize, slope: f64| -> Vec<f64> {
+            cells
+                .positions
+                .iter()
+                .map(|p| slope * (p[a] - 0.1))
+                .collect()
+        };
+        let gx = st.gradient_at(corner, &along(0, 3.0), 0.0)[0];
+        let gy = st.gradient_at(corner, &along(1, -2.0), 0.0)[1];
+        assert!(
+            (gx - 3.0).abs() < 1e-12 && (gy + 2.0).abs() < 1e-12,
+            "{gx} {gy}"
+        );
+    }
+
     #[test]
     fn neighbours_on_one_line_cannot_correct_a_2d_gradient() {
         let sources = ParticleSet::<2>::lattice([0.0, 0.0], 0.1, [5, 1]);

@@ -99,8 +99,7 @@ where
         let prescribed = regions.prescribed();
         let moved = moved(&prescribed);
         let nu = s.material.elastic().poisson();
-        let cut = !s.body.remove.is_empty();
-        let cautions = boundary_cautions(&lattice, &moved, cut, s.kernel.h_over_dx);
+        let cautions = boundary_cautions(&lattice, &moved, s.kernel.h_over_dx);
         plan.slow_growth = cautions.slow_growth;
         if let Some(corner) = cautions.free_corner {
             plan.courant_limit = free_corner_limit_of(D, nu, s.body.shorter_side());

@@ -6,6 +6,7 @@ mod determinism;
 mod energy;
 mod exactness;
 mod fused_step;
+mod hourglass;
 mod materials;
 mod operators;
 mod paper_bars;

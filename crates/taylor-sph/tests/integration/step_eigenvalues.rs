@@ -175,15 +175,17 @@ fn the_eigenvalues_of_the_step_of_a_free_square_stay_in_the_unit_disc_at_the_gua
     assert!(spectral_radius(&square(11, 0.45, 1.0, 0.6, &rollers)) <= 1.0 + ON_THE_CIRCLE);
 }
 
-/// The boundary modes that no time step removes, as
-/// `stability::SlowGrowth` describes them (ν = 0.3): a free square read by
-/// stencils wider than the nearest neighbours grows at small and large C
-/// (by 3.8e-4 per step at C = 0.9 on 11 by 11 at h/dx = 1), and the staircase
-/// of a hole of radius 3.5 dx in a square of 15 by 15 with rollers outside
-/// grows by 1.6e-4 per step at C = 0.9. The body's plan names each, and
-/// neither is there with nearest-neighbour stencils and no cut-out.
+/// The boundary mode that no time step removes, as `stability::SlowGrowth`
+/// describes it (ν = 0.3): a free square read by stencils wider than the
+/// nearest neighbours grows at small and large C (by 3.8e-4 per step at
+/// C = 0.9 on 11 by 11 at h/dx = 1), and the body's plan names it. With
+/// nearest-neighbour stencils neither a free square nor the staircase of a
+/// hole (radius 3.5 dx in a square of 15 by 15 with rollers outside) has it:
+/// the hole's concave corners take the summation-by-parts weights of their
+/// cells (`docs/theory.md`, section 4), and its eigenvalues lie on the unit
+/// circle to the round-off of their clusters (measured: 3.4e-6 above it).
 #[test]
-fn free_edges_with_wide_stencils_and_hole_faces_grow_slowly_at_every_courant_number() {
+fn free_edges_with_wide_stencils_grow_slowly_at_every_courant_number_and_holes_do_not() {
     use taylor_sph::geometry::Shape;
     use taylor_sph::stability::SlowGrowth;
     let growth = |s: &Scenario<2>| spectral_radius(s) - 1.0;
@@ -212,9 +214,13 @@ fn free_edges_with_wide_stencils_and_hole_faces_grow_slowly_at_every_courant_num
         radius: 0.035,
     }];
     let hole = growth(&holed);
-    assert!(hole > 1.3e-4 && hole < 1.9e-4, "{hole}");
-    assert_eq!(plan(&holed).slow_growth, Some(SlowGrowth::Cutout));
-    assert_eq!(plan(&square(15, 0.3, 0.9, 1.0, &rollers)).slow_growth, None);
+    assert!(hole < 1e-5, "{hole}");
+    assert_eq!(plan(&holed).slow_growth, None);
+    holed.kernel.h_over_dx = 1.0;
+    assert_eq!(
+        plan(&holed).slow_growth,
+        Some(SlowGrowth::FreeEdgeWithWideStencils)
+    );
 }
 
 /// The table of free-corner limits in `docs/plane-strain.md` and
@@ -244,9 +250,9 @@ fn print_free_corner_limits() {
 }
 
 /// The growth per step, max |z| - 1 over the eigenvalues z of the step, of
-/// the bodies in `docs/plane-strain.md` whose boundary carries a mode that
-/// grows at every Courant number (ν = 0.3): free edges with wider stencils,
-/// and the staircase of a hole's faces;
+/// the bodies of the table in `docs/plane-strain.md` (ν = 0.3): free edges
+/// with wider stencils, which carry a mode that grows at every Courant
+/// number, and the staircase of a hole's faces, which does not;
 /// `cargo test --release -p taylor-sph --test integration print_boundary_growth -- --ignored --nocapture`.
 #[test]
 #[ignore = "prints the boundary growth rates of docs/plane-strain.md (minutes)"]

@@ -60,9 +60,7 @@ fn check_names_the_free_corner_limit_and_cautions_on_slowly_growing_boundaries()
          particles across"
     ));
     assert!(!cantilever.contains("caution"));
-    assert!(
-        check("plate_with_hole.toml", &[]).contains("caution    the staircase of a hole's faces")
-    );
+    assert!(!check("plate_with_hole.toml", &[]).contains("caution"));
     assert!(check("cantilever.toml", &["kernel.h_over_dx=1.0"])
         .contains("caution    free edges read by stencils wider than the nearest neighbours"));
     assert!(!check("plane_p_wave.toml", &[]).contains("caution"));

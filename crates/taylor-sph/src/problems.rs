@@ -581,6 +581,60 @@ pub fn compression_band_rate_independent(nx: usize) -> Scenario<2> {
     scenario
 }
 
+/// [`compression_band`] as a slab 0.02 m thick, as
+/// `scenarios/compression_band_solid.toml`: `nx` by 2 nx - 1 by (nx - 1)/5 + 1
+/// particles (41 ships: dx = 2.5 mm), the weak zone through the thickness,
+/// the faces across z free. Thin against its width, the slab is near plane
+/// stress, whose bands leave the zone at arctan(1/√2) = 35.26 degrees from the
+/// horizontal (plane strain's: 45).
+pub fn compression_band_solid(nx: usize) -> Scenario<3> {
+    let plane = compression_band(nx);
+    let thick = 0.02;
+    let layers = (nx - 1) / 5 + 1;
+    let [[x0, x1], [y0, y1]] = match &plane.zone[0].shape {
+        Shape::Box(b) => *b,
+        _ => unreachable!("the plane specimen's zone is a box"),
+    };
+    let [px, py] = plane.body.size;
+    Scenario {
+        name: Some("compression-band-solid".into()),
+        scheme: plane.scheme,
+        body: body([px, py, thick], [nx, 2 * nx - 1, layers]),
+        kernel: plane.kernel,
+        material: plane.material,
+        zone: vec![ZoneSpec {
+            shape: Shape::Box([[x0, x1], [y0, y1], [0.0, thick]]),
+            values: plane.zone[0].values.clone(),
+        }],
+        time: plane.time,
+        initial: vec![],
+        boundary: plane
+            .boundary
+            .iter()
+            .map(|b| {
+                let condition = match &b.condition {
+                    FaceCondition::Roller => FaceCondition::Roller,
+                    FaceCondition::Velocity([vx, vy]) => {
+                        FaceCondition::Velocity([vx.clone(), vy.clone(), None])
+                    }
+                    _ => unreachable!("the plane specimen has rollers and a velocity"),
+                };
+                FaceBoundary::whole(b.face, condition)
+            })
+            .collect(),
+        output: OutputSpec {
+            probes: plane
+                .output
+                .probes
+                .iter()
+                .map(|&[x, y]| [x, y, 0.5 * thick])
+                .collect(),
+            snapshots: plane.output.snapshots,
+        },
+        spelling: Default::default(),
+    }
+}
+
 /// The plane P wave of [`plane_p_wave`] in a solid (`../shared/design/3d.md`):
 /// a box 1 m long along `axis` and 0.1 m across (101 by 11 by 11 particles),
 /// pushed on its low face along `axis` by the 1 m/s pulse of 1 ms, free at

@@ -635,6 +635,27 @@ pub fn compression_band_solid(nx: usize) -> Scenario<3> {
     }
 }
 
+/// `scenarios/notched_band_solid.toml`: [`compression_band_solid`] with a
+/// notch through the thickness, a cylinder of radius 5 mm along z about the
+/// middle of the left side, cut out of the weak zone, so that the band leaves
+/// the notch's root. Its staircase meets the free faces across z at corners
+/// of three free faces, whose mode lowers the limit to C = 0.8164 at
+/// ν = 0.2 (`tsph check`): C = 0.8.
+pub fn notched_band_solid(nx: usize) -> Scenario<3> {
+    let mut s = compression_band_solid(nx);
+    s.name = Some("notched-band-solid".into());
+    s.body.remove = vec![Shape::Cylinder {
+        axis: 2,
+        centre: [0.0, 0.1, 0.0],
+        radius: 0.005,
+    }];
+    s.time.courant = Some(0.8);
+    // The probe of the weak zone at the notch's root, a spacing of the
+    // shipped lattice beside it.
+    s.output.probes[1] = [0.0075, 0.1, 0.01];
+    s
+}
+
 /// The plane P wave of [`plane_p_wave`] in a solid (`../shared/design/3d.md`):
 /// a box 1 m long along `axis` and 0.1 m across (101 by 11 by 11 particles),
 /// pushed on its low face along `axis` by the 1 m/s pulse of 1 ms, free at

@@ -21,7 +21,7 @@
 use crate::boundary::Region;
 use crate::dimension::{Components, Dim, Dimension, Tensor};
 use crate::material::{Material, Model, Zones};
-use crate::scheme::{block_len, BlockView, Failed, Observer, PARALLEL_MIN};
+use crate::scheme::{BlockView, Failed, Observer, PARALLEL_MIN};
 use crate::state::State;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -56,6 +56,9 @@ where
     Dim<D>: Dimension<D>,
 {
     weights: Vec<f64>,
+    /// Particles per partial sum: those of the step's blocks
+    /// ([`crate::scheme::Problem::block_len`]).
+    chunk: usize,
     /// The spacing dx when `weights` are the trapezoidal rule of a uniform bar
     /// (dx inside, dx/2 at the ends): the passes then need not read them.
     trapezoid: Option<f64>,
@@ -75,16 +78,18 @@ where
     Dim<D>: Dimension<D>,
 {
     /// Starts the account from the initial state, with the quadrature
-    /// `weights` of the real particles and the boundaries `regions`.
+    /// `weights` of the real particles and the boundaries `regions`, summed
+    /// in partial sums of the `chunk` particles of each of the step's blocks.
     pub fn new(
         material: &Material,
         state: &State<D>,
-        weights: Vec<f64>,
+        (weights, chunk): (Vec<f64>, usize),
         regions: Vec<Region<D>>,
     ) -> Self {
         let trapezoid = Weights::trapezoid_of(&weights);
         let mut meter = Self {
             weights,
+            chunk,
             trapezoid,
             account: EnergyAccount::default(),
             power: power(state, &regions),
@@ -92,7 +97,7 @@ where
             last: Totals::default(),
             zones: None,
         };
-        meter.last = totals(material, None, state, meter.weights());
+        meter.last = totals(material, None, state, meter.weights(), meter.chunk);
         meter.account.initial = meter.last.kinetic + meter.last.elastic;
         meter.update_totals();
         meter
@@ -101,7 +106,7 @@ where
     /// The meter of a body with `zones` of material, started from `state`:
     /// the dissipation of a point in a zone is its zone's.
     pub fn with_zones(mut self, material: &Material, state: &State<D>, zones: Arc<Zones>) -> Self {
-        self.last = totals(material, Some(&zones), state, self.weights());
+        self.last = totals(material, Some(&zones), state, self.weights(), self.chunk);
         self.zones = Some(zones);
         self.update_totals();
         self
@@ -120,7 +125,7 @@ where
         now: Option<Totals>,
     ) {
         let zones = self.zones.as_deref();
-        let now = now.unwrap_or_else(|| totals(material, zones, state, self.weights()));
+        let now = now.unwrap_or_else(|| totals(material, zones, state, self.weights(), self.chunk));
         let power = power(state, &self.regions);
         self.account.boundary_work += 0.5 * dt * (self.power + power);
         self.account.dissipated += 0.5 * dt * (self.last.dissipation + now.dissipation);
@@ -151,7 +156,7 @@ where
             return;
         }
         let zones = self.zones.as_deref();
-        let measured = pass(material, zones, state, self.weights(), false);
+        let measured = pass(material, zones, state, self.weights(), false, self.chunk);
         self.last.kinetic = measured.kinetic;
         self.last.elastic = measured.elastic;
         self.last.stored = true;
@@ -313,20 +318,21 @@ where
     }
 }
 
-/// The totals of `state` with the quadrature `weights`, in fixed chunks of the
-/// body combined in order (deterministic), the chunks in parallel for large
-/// bodies; the dissipation from the material's rates, called where a point is
+/// The totals of `state` with the quadrature `weights`, in fixed chunks of
+/// `chunk` particles of the body combined in order (deterministic), the
+/// chunks in parallel for large bodies; the dissipation from the material's rates, called where a point is
 /// neither at rest nor failed.
 fn totals<const D: usize>(
     material: &Material,
     zones: Option<&Zones>,
     state: &State<D>,
     weights: Weights<'_>,
+    chunk: usize,
 ) -> Totals
 where
     Dim<D>: Dimension<D>,
 {
-    pass(material, zones, state, weights, true)
+    pass(material, zones, state, weights, true, chunk)
 }
 
 /// [`totals`], with the dissipation rate (and the model's rates it needs)
@@ -337,6 +343,7 @@ fn pass<const D: usize>(
     state: &State<D>,
     weights: Weights<'_>,
     dissipating: bool,
+    len: usize,
 ) -> Totals
 where
     Dim<D>: Dimension<D>,
@@ -355,7 +362,6 @@ where
     // number of threads, and those of the step's blocks, so that a step can
     // take the sums of its blocks while their values are in cache, with the
     // same bits.
-    let len = block_len::<D>();
     let chunk = |c: usize| {
         let range = c * len..((c + 1) * len).min(n);
         let flowing = if dissipating { range.clone() } else { 0..0 };

@@ -92,7 +92,7 @@ fn one_pass_gives_the_sums_of_the_definitions_and_the_first_peak() {
         let (want, at_rest) = plain(&material, &state, w);
         assert!(at_rest > n / 4 && at_rest < n - n / 4, "{at_rest} at rest");
         assert!(want.dissipation > 0.0);
-        let got = totals(&material, None, &state, weigh(w));
+        let got = totals(&material, None, &state, weigh(w), 4096);
         assert_close("kinetic", got.kinetic, want.kinetic);
         assert_close("elastic", got.elastic, want.elastic);
         assert_close("dissipation", got.dissipation, want.dissipation);
@@ -110,7 +110,7 @@ fn one_pass_gives_the_sums_of_the_definitions_and_the_first_peak() {
             (*d, *f) = (0.0, false);
         }
     }
-    let got = totals(&material, None, &intact, weigh(&w));
+    let got = totals(&material, None, &intact, weigh(&w), 4096);
     assert_eq!(got.peak_damage, plain(&material, &intact, &w).0.peak_damage);
     assert_eq!(got.peak_damage, Some((5, 0.15)));
 }
@@ -126,7 +126,7 @@ fn an_elastic_bar_holds_kinetic_and_stored_energy_and_dissipates_nothing() {
     state.velocity[0][n - 1] = 3.0;
     for w in weight_sets(n, 1e-4) {
         let (want, _) = plain(&material, &state, &w);
-        let got = totals(&material, None, &state, weigh(&w));
+        let got = totals(&material, None, &state, weigh(&w), 4096);
         assert_close("kinetic", got.kinetic, want.kinetic);
         assert_close("elastic", got.elastic, want.elastic);
         assert_eq!((got.dissipation, got.peak_damage), (0.0, None));

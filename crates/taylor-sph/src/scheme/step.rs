@@ -52,6 +52,10 @@ where
     /// How the Taylor scheme integrates the source (the collocated baselines
     /// integrate theirs explicitly).
     pub source: SourceIntegration,
+    /// Real particles per block of the Taylor scheme's fused step, and per
+    /// partial sum of the energy account
+    /// ([`crate::scheme::block_len`] of the body's lattice).
+    pub block_len: usize,
 }
 
 impl<const D: usize> Problem<D>
@@ -79,6 +83,8 @@ where
             bounds: (bounds.0.min(f64::MAX), bounds.1.min(f64::MAX)),
             traction_rates: false,
             source: SourceIntegration::default(),
+            // Of a lattice whose planes are not known: runs of 4096 in 3D.
+            block_len: super::block_len::<D>([0; D]),
         }
     }
 }

@@ -15,7 +15,9 @@ use crate::material::{Material, Model, Zones};
 use crate::operators::{OperatorError, Stencils};
 use crate::particles::{Body, ParticleSet};
 use crate::scenario::{check_relaxation, InputError, KernelSpec, Plan, Scenario, Stability};
-use crate::scheme::{CollocatedScheme, Problem, RungeKutta, Scheme, SchemeKind, TaylorScheme};
+use crate::scheme::{
+    block_len, CollocatedScheme, Problem, RungeKutta, Scheme, SchemeKind, TaylorScheme,
+};
 use crate::stability::{boundary_cautions, free_corner_limit_of};
 use crate::state::State;
 use std::collections::BTreeSet;
@@ -131,6 +133,7 @@ where
             traction_rates: D > 1,
             zones,
             source: s.time.source,
+            block_len: block_len(lattice.counts),
             ..Problem::new(
                 plan.dt,
                 material.clone(),

@@ -296,7 +296,7 @@ where
         let mut meter = EnergyMeter::new(
             &self.material,
             state,
-            self.body.weights.clone(),
+            (self.body.weights.clone(), self.scheme.problem().block_len),
             self.regions.clone(),
         );
         if let Some(zones) = self.scheme.problem().zones.clone() {

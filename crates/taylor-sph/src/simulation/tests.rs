@@ -22,7 +22,15 @@ fn a_step_sums_explicit_weights_as_the_meter_does() {
     }
     let mut sim = Simulation::<1>::try_from(&s).unwrap();
     let w: Vec<f64> = (0..3_301).map(|i| 1e-3 * (1.0 + (i % 7) as f64)).collect();
-    let meter = || EnergyMeter::new(&s.material, &sim.state, w.clone(), sim.regions.clone());
+    let chunk = sim.scheme.problem().block_len;
+    let meter = || {
+        EnergyMeter::new(
+            &s.material,
+            &sim.state,
+            (w.clone(), chunk),
+            sim.regions.clone(),
+        )
+    };
     let (mut by_steps, mut by_passes) = (meter(), meter());
     let dt = sim.plan.dt;
     let (mut flowing, mut damaged) = (false, false);

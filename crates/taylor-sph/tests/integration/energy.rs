@@ -6,7 +6,7 @@ use std::ops::ControlFlow;
 use taylor_sph::energy::EnergyMeter;
 use taylor_sph::problems::interval;
 use taylor_sph::problems::{damage_bar, dyka_bar, ramped_viscoplastic_bar};
-use taylor_sph::scheme::SchemeKind;
+use taylor_sph::scheme::{block_len, SchemeKind};
 use taylor_sph::{Event, Scenario, Simulation};
 
 /// The account and the peak damage of `s`, step by step with the meter's own
@@ -21,7 +21,7 @@ fn by_the_meter_to(
     stop: u64,
 ) -> (taylor_sph::energy::EnergyAccount, Option<Event<1>>) {
     let mut sim = Simulation::try_from(s).unwrap();
-    let weights = sim.body().weights.clone();
+    let weights = (sim.body().weights.clone(), block_len([0]));
     let mut meter = EnergyMeter::new(&s.material, sim.state(), weights, sim.regions().to_vec());
     let mut peak: Option<Event<1>> = None;
     loop {

@@ -332,8 +332,12 @@ fn fixed_left(nx: usize, ny: usize) -> Region<2> {
 /// edge fixed.
 #[test]
 fn in_two_dimensions_the_fused_step_equals_the_reference_step() {
-    let (nx, ny) = (80usize, block_len::<2>() * 5 / 4 / 80);
-    assert_eq!(nx * ny, block_len::<2>() * 5 / 4, "a block and a quarter");
+    let (nx, ny) = (80usize, block_len::<2>([0, 0]) * 5 / 4 / 80);
+    assert_eq!(
+        nx * ny,
+        block_len::<2>([0, 0]) * 5 / 4,
+        "a block and a quarter"
+    );
     let (body, fixed) = (lattice(nx, ny), fixed_left(nx, ny));
     for (fluidity, source) in [
         (500.0, SourceIntegration::Explicit),
@@ -400,7 +404,7 @@ fn plane_body_takes_the_reference_steps(
 /// step's bits.
 #[test]
 fn in_two_dimensions_a_pristine_block_that_starts_to_flow_takes_the_reference_steps() {
-    let (nx, ny) = (block_len::<2>() / 32, 96usize);
+    let (nx, ny) = (block_len::<2>([0, 0]) / 32, 96usize);
     let (body, fixed) = (lattice(nx, ny), fixed_left(nx, ny));
     let mut m: ViscoplasticDamage = section_4_3_material();
     m.viscoplastic.fluidity = 500.0;
@@ -408,7 +412,7 @@ fn in_two_dimensions_a_pristine_block_that_starts_to_flow_takes_the_reference_st
     let material = Material::ViscoplasticDamage(m);
     let mut setup = setup(material, &body, std::slice::from_ref(&fixed), (1.0, 0.5));
     let mut state = State::<2>::zeros(nx * ny);
-    let middle = block_len::<2>()..2 * block_len::<2>();
+    let middle = block_len::<2>([0, 0])..2 * block_len::<2>([0, 0]);
     let f = state.fields_mut();
     for i in 10 * nx..14 * nx {
         f.stress[0][i] = 1.2e7;
@@ -443,13 +447,13 @@ fn in_two_dimensions_a_pristine_block_that_starts_to_flow_takes_the_reference_st
 /// next step must write the +0s over the κ its arrays held two steps back.
 #[test]
 fn a_block_made_pristine_by_an_edit_takes_the_reference_steps() {
-    let (nx, ny) = (block_len::<2>() / 32, 96usize);
+    let (nx, ny) = (block_len::<2>([0, 0]) / 32, 96usize);
     let body = lattice(nx, ny);
     let mut m: ViscoplasticDamage = section_4_3_material();
     m.viscoplastic.elastic.poisson_ratio = Some(0.25);
     let mut setup = setup(Material::ViscoplasticDamage(m), &body, &[], (1.0, 0.5));
     let mut state = State::<2>::zeros(nx * ny);
-    let middle = block_len::<2>()..2 * block_len::<2>();
+    let middle = block_len::<2>([0, 0])..2 * block_len::<2>([0, 0]);
     let f = state.fields_mut();
     for i in middle.clone() {
         f.kappa[i] = 1e-5;

@@ -7,7 +7,7 @@ use taylor_sph::boundary::{FaceBoundary, FaceCondition};
 use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::geometry::Face;
 use taylor_sph::problems::{
-    compression_band, compression_band_rate_independent, compression_band_solid,
+    compression_band, compression_band_rate_independent, compression_band_solid, notched_band_solid,
 };
 use taylor_sph::Scenario;
 use taylor_sph::{Records, Simulation};
@@ -325,7 +325,13 @@ fn plane_stress_angle() -> f64 {
 /// The thin solid specimen with free faces across z of `nx` particles across,
 /// its upper band across the rows y in [115, 150] mm on each layer, printed.
 fn thin_specimen(nx: usize) -> SolidRow {
-    let scenario = compression_band_solid(nx);
+    solid_specimen(compression_band_solid(nx), 2.5)
+}
+
+/// The run of a thin solid specimen, [`compression_band_solid`] or one cut
+/// from it: its upper band across the rows y in [115, 150] mm on each layer,
+/// printed, each at an angle `within` degrees of plane stress's.
+fn solid_specimen(scenario: Scenario<3>, within: f64) -> SolidRow {
     let dx = scenario.spacing()[0];
     let mut sim = Simulation::try_from(&scenario).expect("a valid specimen");
     let records = sim.run(|_, _| {}).expect("the run completes");
@@ -347,7 +353,7 @@ fn thin_specimen(nx: usize) -> SolidRow {
             b.width / dx,
             b.peak
         );
-        assert!((b.angle - plane_stress_angle()).abs() < 2.5, "{b:?}");
+        assert!((b.angle - plane_stress_angle()).abs() < within, "{b:?}");
         assert!(b.at_zone.abs() < 0.01, "the band leaves the zone: {b:?}");
     }
     println!(
@@ -369,8 +375,8 @@ fn thin_specimen(nx: usize) -> SolidRow {
 /// From `coarse` to `fine` (half the spacing), on the faces and at
 /// mid-thickness: the angle closer to plane stress's, the width a little
 /// narrower but not half, the peak κ higher; the force before localisation
-/// the same, the energy imbalance smaller by `imbalance_ratio` at least.
-fn refines(coarse: &SolidRow, fine: &SolidRow, imbalance_ratio: f64) {
+/// the same, its peak within `peak_within` (relative).
+fn refines(coarse: &SolidRow, fine: &SolidRow, peak_within: f64) {
     let mid = |bands: &[Band]| bands[bands.len() / 2];
     for (c, f) in [(coarse.0[0], fine.0[0]), (mid(&coarse.0), mid(&fine.0))] {
         let off = |b: Band| (b.angle - plane_stress_angle()).abs();
@@ -380,13 +386,14 @@ fn refines(coarse: &SolidRow, fine: &SolidRow, imbalance_ratio: f64) {
         assert!(f.peak > c.peak);
     }
     assert!((fine.1 / coarse.1 - 1.0).abs() < 1e-3);
-    assert!((fine.2 / coarse.2 - 1.0).abs() < 1e-3);
-    assert!(
-        fine.3 < imbalance_ratio * coarse.3,
-        "{} {}",
-        fine.3,
-        coarse.3
-    );
+    assert!((fine.2 / coarse.2 - 1.0).abs() < peak_within);
+}
+
+/// [`refines`], the peak force within 1e-3, and the energy imbalance
+/// smaller by `ratio` at least.
+fn refines_and_balances(coarse: &SolidRow, fine: &SolidRow, ratio: f64) {
+    refines(coarse, fine, 1e-3);
+    assert!(fine.3 < ratio * coarse.3, "{} {}", fine.3, coarse.3);
 }
 
 /// The thin solid specimen with free faces across z at dx = 5 and 2.5 mm: on
@@ -402,7 +409,7 @@ fn refines(coarse: &SolidRow, fine: &SolidRow, imbalance_ratio: f64) {
 fn a_thin_solid_specimen_forms_the_plane_stress_band_through_its_thickness() {
     let coarse = thin_specimen(21);
     let fine = thin_specimen(41);
-    refines(&coarse, &fine, 0.6);
+    refines_and_balances(&coarse, &fine, 0.6);
 }
 
 /// [`a_thin_solid_specimen_forms_the_plane_stress_band_through_its_thickness`]
@@ -413,9 +420,27 @@ fn a_thin_solid_specimen_forms_the_plane_stress_band_through_its_thickness() {
 #[ignore = "dx = 1.25 mm: a quarter of an hour"]
 fn the_thin_solid_band_at_three_resolutions_converges_on_plane_stress() {
     let rows: Vec<SolidRow> = [21, 41, 81].into_iter().map(thin_specimen).collect();
-    refines(&rows[0], &rows[1], 0.6);
-    refines(&rows[1], &rows[2], 0.6);
+    refines_and_balances(&rows[0], &rows[1], 0.6);
+    refines_and_balances(&rows[1], &rows[2], 0.6);
     let width = |r: &SolidRow| r.0[r.0.len() / 2].width;
     // The width changes less at the second halving.
     assert!((width(&rows[2]) - width(&rows[1])).abs() < (width(&rows[1]) - width(&rows[0])).abs());
+}
+
+/// The thin specimen notched through its thickness at the weak zone
+/// ([`notched_band_solid`]) at dx = 5 and 2.5 mm (the notch's radius one and
+/// two spacings): on every layer the band leaves the notch's root (x = 5
+/// mm) toward the top near the angle of plane stress, as one sheet, and
+/// refines as the specimen without the notch does (measured: 37.95-38.04
+/// then 36.02-36.38 degrees, crossing y = 0.1 m at x = 7.6-7.8 then 3.1-4.3
+/// mm). The peak force moves with the notch's staircase (0.4 %). Its energy
+/// imbalance is not asserted (`docs/verification-3d.md`).
+#[test]
+fn a_notched_solid_specimen_forms_its_band_from_the_notch_through_the_thickness() {
+    let coarse = solid_specimen(notched_band_solid(21), 3.0);
+    let fine = solid_specimen(notched_band_solid(41), 1.5);
+    for b in coarse.0.iter().chain(&fine.0) {
+        assert!((b.at_zone - 0.005).abs() < 0.003, "from the root: {b:?}");
+    }
+    refines(&coarse, &fine, 0.01);
 }

@@ -5,7 +5,9 @@
 use crate::operators::Stencils;
 use std::ops::Range;
 
-/// Real particles per block of the fused step in `D` dimensions.
+/// Real particles per block of the fused step in `D` dimensions, on a
+/// lattice of `counts` sites along its axes (a bar's and a plane body's
+/// blocks do not depend on them).
 ///
 /// In 1D, 1024: a block's fields at its virtual particles (up to 13 arrays of
 /// about 1024 values) stay in the core's cache. In 2D, 4096: a block of a
@@ -18,11 +20,22 @@ use std::ops::Range;
 /// particle-step than those of 1024 on a body 300 wide, 25 % fewer on one 1000
 /// wide, and run `tsph bench`'s 2D rows at 1e6 particles 1.16-1.41 times as
 /// fast (`docs/performance.md`, "The plane-strain body").
-pub const fn block_len<const D: usize>() -> usize {
-    if D == 1 {
-        1024
-    } else {
-        4096
+///
+/// In 3D, whole planes of the lattice across z, as many as make 4096 real
+/// particles at least: a block's real particles read the cells of the planes
+/// below and above, so that a block of m planes takes its half step at m + 1
+/// planes of virtual particles. A run of 4096 indices, under half a plane of
+/// a 101³ lattice, read two planes of cells (24 500 virtual particles, six
+/// per real one); one plane reads two, and `tsph bench` ran the 101³ cube
+/// 1.5-1.9 times as fast (`docs/performance.md`, "The solid").
+pub fn block_len<const D: usize>(counts: [usize; D]) -> usize {
+    match D {
+        1 => 1024,
+        2 => 4096,
+        _ => {
+            let plane = counts[..2].iter().product::<usize>().max(1);
+            plane * 4096usize.div_ceil(plane)
+        }
     }
 }
 
@@ -84,13 +97,13 @@ fn extent<const D: usize>(stencils: &Stencils<D>, targets: Range<usize>) -> (Ran
     (span, Reach { behind, ahead })
 }
 
-/// The blocks of `nr` real particles.
+/// The blocks of `nr` real particles, `len` to a block.
 pub(super) fn blocks<const D: usize>(
     nr: usize,
+    len: usize,
     real_to_virtual: &Stencils<D>,
     virtual_to_real: &Stencils<D>,
 ) -> Vec<Block> {
-    let len = block_len::<D>();
     (0..nr)
         .step_by(len)
         .map(|a| {

@@ -97,7 +97,7 @@ where
         (real_to_virtual, virtual_to_real): (Stencils<D>, Stencils<D>),
     ) -> Self {
         let nr = virtual_to_real.len();
-        let blocks = blocks(nr, &real_to_virtual, &virtual_to_real);
+        let blocks = blocks(nr, problem.block_len, &real_to_virtual, &virtual_to_real);
         let scratch_len = blocks.iter().fold((0, 0), |(v, r), b| {
             (v.max(b.virtuals.len()), r.max(b.reals.len()))
         });
@@ -259,8 +259,10 @@ where
             next: rates_next,
             ..
         } = rates;
+        let len = self.problem.block_len;
         let context = StepContext {
             dt: self.problem.dt,
+            block_len: len,
             horizon: self.problem.source.horizon(self.problem.dt),
             material,
             balance: &self.problem.balance,
@@ -278,11 +280,11 @@ where
             while scratch.len() < threads {
                 scratch.push(Scratch::new::<D>(INELASTIC, *scratch_len));
             }
-            let outs = cut(next, rates_next).collect();
+            let outs = cut(next, rates_next, len).collect();
             advance_in_tasks::<D, INELASTIC, Z, O>(&context, blocks, outs, scratch, waiting)
         } else {
             // Block after block, with no vectors: a short body's step allocates nothing.
-            cut(next, rates_next)
+            cut(next, rates_next, len)
                 .zip(blocks.iter())
                 .map(|(mut out, block)| {
                     advance::<D, INELASTIC, Z, O>(&context, block, &mut scratch[0], &mut out)
@@ -326,7 +328,7 @@ where
     // lock is never contended, it only proves that to the compiler.
     let slots: Vec<Mutex<&mut Scratch>> = scratch.iter_mut().map(Mutex::new).collect();
     let slots = &slots;
-    let per_task = (TASK_LEN / block_len::<D>()).max(1);
+    let per_task = (TASK_LEN / context.block_len).max(1);
     let tasks = outs
         .chunks_mut(per_task)
         .zip(blocks.chunks(per_task))
@@ -346,10 +348,11 @@ where
     outcomes.into_iter().reduce(Outcome::then::<D, O>)
 }
 
-/// `next` and its rates `rates` cut into the blocks' parts, in order.
+/// `next` and its rates `rates` cut into the blocks' parts of `len`, in order.
 fn cut<'a, const D: usize>(
     next: &'a mut State<D>,
     rates: &'a mut MaterialRates,
+    len: usize,
 ) -> impl Iterator<Item = Out<'a, D>>
 where
     Dim<D>: Dimension<D>,
@@ -364,7 +367,6 @@ where
         failed,
         ..
     } = next;
-    let len = block_len::<D>();
     let blocks = kappa.len().div_ceil(len);
     let mut v: [_; D] = {
         let mut arrays = velocity.iter_mut();

@@ -9,7 +9,6 @@ use crate::dimension::{Components, Dim, Dimension, Tensor};
 use crate::material::{Model, Models, Point};
 use crate::scheme::gather::values;
 use crate::scheme::observe::Observer;
-use crate::scheme::taylor::block_len;
 use crate::scheme::taylor::blocks::{hull, reading, Block};
 use crate::scheme::taylor::rest::{moving_range, moving_runs};
 use crate::scheme::taylor::scratch::Scratch;
@@ -51,9 +50,10 @@ where
         return first;
     }
     // The sources that are not at rest at t^n, from the rates the state keeps.
-    first.active = kept_active::<D>(&cx.rates.active, block.sources.clone());
+    first.active = kept_active(&cx.rates.active, block.sources.clone(), cx.block_len);
     let read = hull(block.sources.clone(), block.reals.clone());
-    first.pristine = first.active.is_empty() && all_pristine::<D>(&cx.rates.pristine, read);
+    first.pristine =
+        first.active.is_empty() && all_pristine(&cx.rates.pristine, read, cx.block_len);
     // A pristine block needs no κ at its virtual particles (they are +0, a
     // gather of +0s) unless a point there flows or is stiff.
     if first.pristine && quiet_half_step::<D, Z, O, true>(cx, block, scratch) {
@@ -421,22 +421,21 @@ fn half_step_inelastic<const D: usize, Z: Models, const NEAR: bool, const STIFF:
     }
 }
 
-/// Whether every block that holds a particle of `particles` (not empty) is
-/// pristine by the flags `pristine` of a state's blocks.
-fn all_pristine<const D: usize>(pristine: &[bool], particles: Range<usize>) -> bool {
-    let len = block_len::<D>();
+/// Whether every block (of `len` particles) that holds a particle of
+/// `particles` (not empty) is pristine by the flags `pristine` of a state's
+/// blocks.
+fn all_pristine(pristine: &[bool], particles: Range<usize>, len: usize) -> bool {
     let blocks = particles.start / len..(particles.end - 1) / len + 1;
     !pristine[blocks].contains(&false)
 }
 
 /// The particles of `sources` that the kept rates say are not at rest: the
-/// hull of the blocks' active ranges that meet them, clipped to them (empty
-/// if none).
-fn kept_active<const D: usize>(active: &[Range<usize>], sources: Range<usize>) -> Range<usize> {
+/// hull of the active ranges of the blocks (of `len` particles) that meet
+/// them, clipped to them (empty if none).
+fn kept_active(active: &[Range<usize>], sources: Range<usize>, len: usize) -> Range<usize> {
     if sources.is_empty() {
         return 0..0;
     }
-    let len = block_len::<D>();
     let first = sources.start / len;
     let last = (sources.end - 1) / len;
     let mut hulled = 0..0;

@@ -126,6 +126,8 @@ where
     Dim<D>: Dimension<D>,
 {
     pub(super) dt: f64,
+    /// Real particles per block ([`crate::scheme::Problem::block_len`]).
+    pub(super) block_len: usize,
     /// The horizon of [`crate::material::Model::stiff`]: where a point's
     /// relaxation time is shorter, its source is integrated by backward Euler
     /// ([`crate::material::SourceIntegration::horizon`]).

@@ -24,10 +24,11 @@ use std::ops::Range;
 /// In 3D, whole planes of the lattice across z, as many as make 4096 real
 /// particles at least: a block's real particles read the cells of the planes
 /// below and above, so that a block of m planes takes its half step at m + 1
-/// planes of virtual particles. A run of 4096 indices, under half a plane of
-/// a 101³ lattice, read two planes of cells (24 500 virtual particles, six
-/// per real one); one plane reads two, and `tsph bench` ran the 101³ cube
-/// 1.5-1.9 times as fast (`docs/performance.md`, "The solid").
+/// planes of virtual particles (with cut-outs, which leave planes short of
+/// particles, runs of a whole plane's length). A run of 4096 indices, under
+/// half a plane of a 101³ lattice, read two planes of cells (24 500 virtual
+/// particles, six per real one); one plane reads two, and `tsph bench` ran the 101³ cube up
+/// to 1.9 times as fast (`docs/performance.md`, "The solid").
 pub fn block_len<const D: usize>(counts: [usize; D]) -> usize {
     match D {
         1 => 1024,

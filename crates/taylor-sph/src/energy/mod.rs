@@ -319,9 +319,9 @@ where
 }
 
 /// The totals of `state` with the quadrature `weights`, in fixed chunks of
-/// `chunk` particles of the body combined in order (deterministic), the
-/// chunks in parallel for large bodies; the dissipation from the material's rates, called where a point is
-/// neither at rest nor failed.
+/// `chunk` particles of the body combined in order (deterministic), the chunks
+/// in parallel for large bodies; the dissipation from the material's rates,
+/// called where a point is neither at rest nor failed.
 fn totals<const D: usize>(
     material: &Material,
     zones: Option<&Zones>,

@@ -27,8 +27,8 @@ use std::ops::Range;
 /// planes of virtual particles (with cut-outs, which leave planes short of
 /// particles, runs of a whole plane's length). A run of 4096 indices, under
 /// half a plane of a 101³ lattice, read two planes of cells (24 500 virtual
-/// particles, six per real one); one plane reads two, and `tsph bench` ran the 101³ cube up
-/// to 1.9 times as fast (`docs/performance.md`, "The solid").
+/// particles, six per real one); one plane reads two, and `tsph bench` ran the
+/// 101³ cube up to 1.9 times as fast (`docs/performance.md`, "The solid").
 pub fn block_len<const D: usize>(counts: [usize; D]) -> usize {
     match D {
         1 => 1024,

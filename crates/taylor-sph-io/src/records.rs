@@ -290,14 +290,34 @@ where
             let failed = sim.state().failed().iter().filter(|&&f| f).count();
             map.serialize_entry("failed_particles", &failed)?;
         }
-        let energy: &EnergyAccount = &self.records.energy;
-        map.serialize_entry("energy", energy)?;
+        map.serialize_entry("energy", &Account(&self.records.energy))?;
         if bar {
             map.serialize_entry(
                 "jump_convention",
                 "a particle exactly on a jump of the exact solution takes the mean of both sides",
             )?;
         }
+        map.end()
+    }
+}
+
+/// The energy account as `summary.json` writes it: the hourglass control's
+/// term only where the control took energy.
+struct Account<'a>(&'a EnergyAccount);
+
+impl Serialize for Account<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let a = self.0;
+        let mut map = serializer.serialize_map(None)?;
+        map.serialize_entry("kinetic", &a.kinetic)?;
+        map.serialize_entry("elastic", &a.elastic)?;
+        map.serialize_entry("dissipated", &a.dissipated)?;
+        if a.hourglass != 0.0 {
+            map.serialize_entry("hourglass", &a.hourglass)?;
+        }
+        map.serialize_entry("boundary_work", &a.boundary_work)?;
+        map.serialize_entry("initial", &a.initial)?;
+        map.serialize_entry("relative_imbalance", &a.relative_imbalance)?;
         map.end()
     }
 }

@@ -28,6 +28,7 @@ fn kernel(h_over_dx: f64) -> KernelSpec {
     KernelSpec {
         h_over_dx,
         interpolation: Interpolation::Shepard,
+        hourglass: 0.0,
     }
 }
 
@@ -739,4 +740,45 @@ pub fn solid_s_wave(axis: usize, motion: usize) -> Scenario<3> {
     }
     s.boundary = boundary;
     s
+}
+
+/// An impact on part of a face (`docs/verification-3d.md`, An impact on a
+/// patch): a block 0.2 m by 0.1 m by 0.2 m of the shipped P waves' material
+/// (`nx` by (nx + 1) / 2 by `nx` particles), fixed on its bottom face, its
+/// top pressed down on the square patch of 4 cm by 4 cm at its centre by a
+/// velocity of sin⁴ history, 3 m/s at its peak, over 1 ms; vx and vz on the
+/// patch free of traction, the rest of the top and the four sides free. The
+/// hourglass control damps the mode the patch's edges fill
+/// (`kernel.hourglass` = 1); C = 0.7, under the limit of the free corners.
+pub fn patch_impact_solid(nx: usize) -> Scenario<3> {
+    let impact = History::SmoothPulse {
+        amplitude: -3.0,
+        duration: 1.0e-3,
+    };
+    let patch = FaceBoundary {
+        face: Face::new(1, Side::High),
+        patch: Some([[0.08, 0.12], [0.0, 0.1], [0.08, 0.12]]),
+        condition: FaceCondition::Velocity([None, Some(impact), None]),
+    };
+    Scenario {
+        name: Some("patch-impact-solid".into()),
+        scheme: SchemeKind::Taylor,
+        body: body([0.2, 0.1, 0.2], [nx, nx.div_ceil(2), nx]),
+        kernel: KernelSpec {
+            hourglass: 1.0,
+            ..kernel(0.6)
+        },
+        material: p_wave_material(),
+        zone: Vec::new(),
+        time: courant(0.7, 2.0e-3),
+        initial: vec![],
+        boundary: vec![patch, face("bottom", FaceCondition::Fixed)],
+        output: OutputSpec {
+            // Under the patch's centre, 1 cm and 5 cm deep, and on the free
+            // top 2 cm beyond the patch's edge.
+            probes: vec![[0.1, 0.09, 0.1], [0.1, 0.05, 0.1], [0.14, 0.1, 0.1]],
+            snapshots: vec![1.0e-3, 2.0e-3],
+        },
+        spelling: Default::default(),
+    }
 }

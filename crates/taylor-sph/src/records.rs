@@ -309,6 +309,12 @@ where
         self.records.energy = self.meter.account();
     }
 
+    /// Counts the kinetic energy the hourglass control took out in the step
+    /// about to be added.
+    pub fn damp(&mut self, taken: f64) {
+        self.meter.damp(taken);
+    }
+
     /// Adds the step to `state` (time step dt), in which the particles
     /// `failed` failed, with the totals of the new state if the step took them.
     pub fn step(

@@ -117,6 +117,14 @@ where
         h * plan.dx,
         2.0 * h
     );
+    let eps = s.kernel.hourglass;
+    if eps > 0.0 {
+        say!(
+            "hourglass  control at {eps}: {:.4} of each cell's hourglass velocity and stress \
+             taken per step (docs/theory.md, section 4)",
+            eps * plan.courant
+        );
+    }
     say!("scheme     {}", s.scheme.name());
     let stencils = sim.scheme().stencils();
     let counts: Vec<String> = stencils

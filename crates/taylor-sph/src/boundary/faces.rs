@@ -121,6 +121,13 @@ pub struct FaceRegions<const D: usize> {
     /// For each region and direction, the particles of the region where its
     /// condition in that direction holds.
     pub holds: Vec<[Vec<usize>; D]>,
+    /// For each region, the factor on its prescribed velocities at each of
+    /// its particles: the part of the face the particle represents that the
+    /// region covers. 1 inside a patch and on a whole face; 1/2 on a patch's
+    /// edge inside the face, 1/4 at its corners: the particle moves with the
+    /// mean, over its share of the face, of the patch's velocity and of 0
+    /// beyond the patch (`docs/theory.md`, section 6, Velocity patches).
+    pub scales: Vec<Vec<f64>>,
 }
 
 /// Two entries on one face whose patches overlap, by their indices.
@@ -195,13 +202,36 @@ where
                 measures,
             ));
         }
+        let mut scales: Vec<Vec<f64>> = regions
+            .iter()
+            .map(|r| vec![1.0; r.particles.len()])
+            .collect();
         for (key, b) in entries {
             let f = faces.iter().find(|f| f.face == b.face).expect("every face");
             let (particles, weights) = f.within(&b.extent(f.size));
+            let (all, whole) = f.within(&f.size.map(|l| [0.0, l]));
+            scales.push(
+                particles
+                    .iter()
+                    .zip(&weights)
+                    .map(|(i, w)| {
+                        let k = all.binary_search(i).expect("on the face");
+                        if b.patch.is_some() && whole[k] > 0.0 {
+                            (w / whole[k]).min(1.0)
+                        } else {
+                            1.0
+                        }
+                    })
+                    .collect(),
+            );
             regions.push(region(b.face, &b.condition, key, particles, weights));
         }
         let holds = resolve(&regions);
-        Ok(Self { regions, holds })
+        Ok(Self {
+            regions,
+            holds,
+            scales,
+        })
     }
 
     /// The fields the regions prescribe, each at the particles where it
@@ -216,15 +246,33 @@ where
                 }
             }
         }
+        // Where two velocity regions meet at a particle, the one that holds
+        // there prescribes its whole velocity.
+        let mut movers = BTreeMap::new();
+        for region in &self.regions {
+            for d in (0..D).filter(|&d| matches!(region.field(d), Field::Velocity(_))) {
+                for &i in &region.particles {
+                    *movers.entry((i, d)).or_insert(0u32) += 1;
+                }
+            }
+        }
         let mut all = Vec::new();
-        for (region, holds) in self.regions.iter().zip(&self.holds) {
+        for ((region, holds), scales) in self.regions.iter().zip(&self.holds).zip(&self.scales) {
             for (d, particles) in holds.iter().enumerate() {
                 if !particles.is_empty() {
                     let field = region.field(d);
+                    let scale = |i: usize| {
+                        let k = region.particles.binary_search(&i);
+                        match (field, k) {
+                            (Field::Velocity(_), Ok(k)) if movers[&(i, d)] == 1 => scales[k],
+                            _ => 1.0,
+                        }
+                    };
                     all.push(Prescribed {
                         field,
                         particles: particles.clone(),
                         axes: particles.iter().map(|&i| claims[&(i, field)]).collect(),
+                        scale: particles.iter().map(|&i| scale(i)).collect(),
                         history: region.conditions[d].history().clone(),
                     });
                 }
@@ -363,6 +411,38 @@ mod tests {
                 (Field::Stress(2), 3)
             ]
         );
+    }
+
+    /// The factor on the velocity of `field` prescribed at particle i.
+    fn scale_at(regions: &FaceRegions<2>, field: Field, i: usize) -> Option<f64> {
+        regions.prescribed().iter().rev().find_map(|p| {
+            let k = p.particles.iter().position(|&j| j == i)?;
+            (p.field == field).then(|| p.scale[k])
+        })
+    }
+
+    #[test]
+    fn a_velocity_patch_moves_its_ends_inside_the_face_with_half_its_velocity() {
+        let moved = || FaceCondition::Velocity([None, Some(History::Constant { value: 1.0 })]);
+        let vy = Field::Velocity(1);
+        // The top edge (particles 6, 7, 8 at x = 0, 1, 2): a patch from its
+        // corner to its middle moves the corner whole and the middle by half.
+        let r = regions(&[entry("top", Some([0.0, 1.0]), moved())]).unwrap();
+        assert_eq!(scale_at(&r, vy, 6), Some(1.0));
+        assert_eq!(scale_at(&r, vy, 7), Some(0.5));
+        // Two patches meeting at the middle: it is held whole, by the later.
+        let r = regions(&[
+            entry("top", Some([0.0, 1.0]), moved()),
+            entry("top", Some([1.0, 2.0]), moved()),
+        ])
+        .unwrap();
+        assert_eq!(scale_at(&r, vy, 7), Some(1.0));
+        // A whole edge, and a traction patch, take the factor 1.
+        let r = regions(&[entry("top", None, moved())]).unwrap();
+        assert_eq!([6, 7, 8].map(|i| scale_at(&r, vy, i)), [Some(1.0); 3]);
+        let pressed = FaceCondition::Traction([None, Some(History::Constant { value: 1.0 })]);
+        let r = regions(&[entry("top", Some([0.0, 1.0]), pressed)]).unwrap();
+        assert_eq!(scale_at(&r, Field::Stress(1), 7), Some(1.0));
     }
 
     #[test]

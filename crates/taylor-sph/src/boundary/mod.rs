@@ -78,8 +78,18 @@ pub struct Prescribed {
     /// value as the particle's own), along the others even (the interpolated
     /// value).
     pub axes: Vec<u8>,
+    /// For each particle, the factor on the history's value there (1 but on
+    /// a velocity patch's edges, [`FaceRegions::scales`]).
+    pub scale: Vec<f64>,
     /// Its value as a function of time.
     pub history: History,
+}
+
+impl Prescribed {
+    /// Its value at its `k`-th particle at time `t`.
+    pub fn value_at(&self, k: usize, t: f64) -> f64 {
+        self.history.value(t) * self.scale[k]
+    }
 }
 
 impl<const D: usize> Region<D>
@@ -111,6 +121,7 @@ where
                 field: self.field(d),
                 particles: self.particles.clone(),
                 axes: vec![1 << self.axis; self.particles.len()],
+                scale: vec![1.0; self.particles.len()],
                 history: condition.history().clone(),
             })
     }

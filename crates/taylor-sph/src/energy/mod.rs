@@ -40,11 +40,14 @@ pub struct EnergyAccount {
     pub elastic: f64,
     /// Energy dissipated by viscoplastic flow and damage, and released by failures.
     pub dissipated: f64,
+    /// Kinetic and elastic energy taken out by the hourglass control
+    /// (`kernel.hourglass`).
+    pub hourglass: f64,
     /// Work done on the body through its boundaries.
     pub boundary_work: f64,
     /// Kinetic plus elastic energy at t = 0.
     pub initial: f64,
-    /// (kinetic + elastic + dissipated - initial - boundary_work) divided by the
+    /// (kinetic + elastic + dissipated + hourglass - initial - boundary_work) divided by the
     /// largest of initial + boundary_work and the total energy; 0 where all vanish.
     pub relative_imbalance: f64,
 }
@@ -147,6 +150,12 @@ where
         }
     }
 
+    /// Counts `taken`, the kinetic energy the hourglass control took out in
+    /// the step about to be added ([`EnergyMeter::step`]).
+    pub fn damp(&mut self, taken: f64) {
+        self.account.hourglass += taken;
+    }
+
     /// Measures the kinetic and stored energies of `state`, the state of the
     /// last step, if that step left them unmeasured: the account is then the
     /// state's, with the bits that a step measuring them would have given
@@ -214,7 +223,7 @@ where
         a.kinetic = self.last.kinetic;
         a.elastic = self.last.elastic;
         let supplied = a.initial + a.boundary_work;
-        let held = a.kinetic + a.elastic + a.dissipated;
+        let held = a.kinetic + a.elastic + a.dissipated + a.hourglass;
         let scale = supplied.abs().max(held.abs());
         a.relative_imbalance = if scale > 0.0 {
             (held - supplied) / scale

@@ -139,7 +139,7 @@ pub struct OutputSpec<const D: usize> {
 }
 
 /// The smoothing kernel (cubic B-spline, eq. 25).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct KernelSpec {
     /// Smoothing length h in units of the real-particle spacing dx; the support is 2h.
@@ -147,6 +147,30 @@ pub struct KernelSpec {
     /// Correction of the interpolation: Shepard's (eq. 27-28, the paper's) or linear.
     #[serde(default)]
     pub interpolation: Interpolation,
+    /// The damping of the hourglass velocities, ε in [0, 1]: the fraction
+    /// of them taken out per time a P wave takes to cross a cell
+    /// ([`crate::scheme::HourglassControl`]); 0 (the default) takes none.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub hourglass: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
+}
+
+/// As derived, with `hourglass` left out where it is 0: a scenario's
+/// `{:?}` is the fingerprint its checkpoints carry, and a scenario without
+/// the key keeps the fingerprint it had before the key existed.
+impl std::fmt::Debug for KernelSpec {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let mut s = f.debug_struct("KernelSpec");
+        s.field("h_over_dx", &self.h_over_dx)
+            .field("interpolation", &self.interpolation);
+        if self.hourglass != 0.0 {
+            s.field("hourglass", &self.hourglass);
+        }
+        s.finish()
+    }
 }
 
 /// The time step and the end of the run.

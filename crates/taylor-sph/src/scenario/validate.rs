@@ -257,6 +257,36 @@ where
                 ),
             ));
         }
+        self.check_hourglass()
+    }
+
+    /// `kernel.hourglass`: in [0, 1], and only where there is a mode to damp
+    /// (a body of the Taylor scheme).
+    fn check_hourglass(&self) -> Result<(), InputError> {
+        let eps = self.kernel.hourglass;
+        if !(0.0..=1.0).contains(&eps) {
+            return Err(out_of_range(
+                "kernel.hourglass",
+                eps,
+                "must be in [0, 1]: the fraction of the hourglass velocities taken out per \
+                 time a P wave takes to cross a cell",
+            ));
+        }
+        let invalid = |message: &str| InputError::Invalid {
+            key: "kernel.hourglass".to_string(),
+            message: message.to_string(),
+        };
+        if eps > 0.0 && D == 1 {
+            return Err(invalid(
+                "a bar has no hourglass mode (a cell has two particles); leave the key out",
+            ));
+        }
+        if eps > 0.0 && self.scheme != SchemeKind::Taylor {
+            return Err(invalid(
+                "damps the mode of the Taylor scheme's two particle sets; \
+                 use `scheme` = \"taylor\" or leave the key out",
+            ));
+        }
         Ok(())
     }
 

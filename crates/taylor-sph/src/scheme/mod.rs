@@ -4,12 +4,14 @@
 
 mod collocated;
 mod gather;
+mod hourglass;
 mod observe;
 mod reference;
 mod step;
 mod taylor;
 
 pub use collocated::{CollocatedScheme, RungeKutta};
+pub use hourglass::HourglassControl;
 pub use observe::{BlockView, Observer, Unobserved};
 pub use reference::reference_step;
 pub(crate) use step::PARALLEL_MIN;

@@ -215,7 +215,7 @@ where
         let k = p.particles.iter().position(|&j| j == i)?;
         (p.field == field).then(|| PrescribedAt {
             now: field_value(now, field, i),
-            next: p.history.value(t_next),
+            next: p.value_at(k, t_next),
             axes: p.axes[k],
         })
     })

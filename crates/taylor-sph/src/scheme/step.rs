@@ -2,6 +2,7 @@
 //! returns, why it fails, and how it ends (the prescribed fields at t^{n+1},
 //! the divergence check).
 
+use super::hourglass::HourglassControl;
 use crate::balance::Balance;
 use crate::boundary::{Field, Prescribed};
 use crate::dimension::{Components, Dim, Dimension, Tensor};
@@ -56,6 +57,9 @@ where
     /// partial sum of the energy account
     /// ([`crate::scheme::block_len`] of the body's lattice).
     pub block_len: usize,
+    /// The damping of the hourglass velocities after each step, if the
+    /// scenario asks for it (`kernel.hourglass`).
+    pub hourglass: Option<Arc<HourglassControl>>,
 }
 
 impl<const D: usize> Problem<D>
@@ -85,6 +89,7 @@ where
             source: SourceIntegration::default(),
             // Of a lattice whose planes are not known: runs of 4096 in 3D.
             block_len: super::block_len::<D>([0; D]),
+            hourglass: None,
         }
     }
 }
@@ -101,6 +106,9 @@ where
     pub time: f64,
     /// Real particles that failed during this step.
     pub failed: Vec<Failed<D>>,
+    /// The kinetic energy the hourglass control took out in it (J per unit
+    /// of the dimensions left out).
+    pub damped: f64,
 }
 
 /// A real particle that failed in a step, with its stress and damage before it.
@@ -193,14 +201,15 @@ pub(crate) fn impose<const D: usize>(prescribed: &[Prescribed], state: &mut Stat
             Field::Velocity(d) => &mut state.velocity[d],
             Field::Stress(c) => &mut state.stress[c],
         };
-        for &i in &p.particles {
-            field[i] = value;
+        for (&i, scale) in p.particles.iter().zip(&p.scale) {
+            field[i] = value * scale;
         }
     }
 }
 
 /// Ends a step from `state` to `next`, whose fields hold the scheme's results
-/// for time `t_next`: sets the prescribed fields there, checks for divergence
+/// for time `t_next`: sets the prescribed fields there, damps the hourglass
+/// velocities where the problem asks for it, checks for divergence
 /// where `suspect` (a scheme that has not checked its values itself passes
 /// `true`), and makes `next` the state. On divergence `state` is left as it
 /// was.
@@ -214,6 +223,7 @@ where
     Dim<D>: Dimension<D>,
 {
     impose(&problem.prescribed, next, t_next);
+    let damped = problem.hourglass.as_ref().map_or(0.0, |h| h.apply(next));
     let step = state.step + 1;
     if suspect {
         check_finite(problem, next, (step, t_next), state.time)?;
@@ -226,6 +236,7 @@ where
         step,
         time: t_next,
         failed,
+        damped,
     })
 }
 

@@ -16,7 +16,8 @@ use crate::operators::{OperatorError, Stencils};
 use crate::particles::{Body, ParticleSet};
 use crate::scenario::{check_relaxation, InputError, KernelSpec, Plan, Scenario, Stability};
 use crate::scheme::{
-    block_len, CollocatedScheme, Problem, RungeKutta, Scheme, SchemeKind, TaylorScheme,
+    block_len, CollocatedScheme, HourglassControl, Problem, RungeKutta, Scheme, SchemeKind,
+    TaylorScheme,
 };
 use crate::stability::{boundary_cautions, free_corner_limit_of};
 use crate::state::State;
@@ -127,6 +128,17 @@ where
             check_relaxation(s.time.key(), plan.dt, plan.relaxation_rate)?;
         }
         let bounds = (RUNAWAY_FACTOR * load, RUNAWAY_FACTOR * load / impedance(s));
+        let hourglass = (s.kernel.hourglass > 0.0).then(|| {
+            Arc::new(HourglassControl::new(
+                &lattice.cells(),
+                (&body.weights, material.density(), {
+                    let elastic = material.elastic();
+                    (elastic.young_modulus, elastic.poisson())
+                }),
+                held_fields(&prescribed, body.real.len()),
+                s.kernel.hourglass * plan.courant,
+            ))
+        });
         let problem = Problem {
             // A bar's ends keep the one-sided gradient of the paper, whose
             // only reader there is the end particle's strain (`NOTES.md`).
@@ -134,6 +146,7 @@ where
             zones,
             source: s.time.source,
             block_len: block_len(lattice.counts),
+            hourglass,
             ..Problem::new(
                 plan.dt,
                 material.clone(),
@@ -159,6 +172,22 @@ where
             waiting: Default::default(),
         })
     }
+}
+
+/// For each of `n` real particles, bit a set where its velocity component
+/// a is prescribed, bit 8 + c where its stress component c is.
+fn held_fields(prescribed: &[Prescribed], n: usize) -> Vec<u16> {
+    let mut held = vec![0u16; n];
+    for p in prescribed {
+        let bit = match p.field {
+            Field::Velocity(a) => a,
+            Field::Stress(c) => 8 + c,
+        };
+        for &i in &p.particles {
+            held[i] |= 1 << bit;
+        }
+    }
+    held
 }
 
 /// The boundary regions of the body's faces, the holes' faces free.
@@ -417,7 +446,12 @@ where
             s[i] = value;
         }
     }
-    for (region, holds) in regions.regions.iter().zip(&regions.holds) {
+    for ((region, holds), scales) in regions
+        .regions
+        .iter()
+        .zip(&regions.holds)
+        .zip(&regions.scales)
+    {
         let (a, sign) = (region.axis, -region.outward);
         let along: [[f64; D]; D] = std::array::from_fn(|x| {
             std::array::from_fn(|y| if x == a && y == a { 1.0 } else { 0.0 })
@@ -438,6 +472,10 @@ where
             let g = condition.history().value_after(0.0);
             let velocity_prescribed = matches!(condition, Condition::Velocity(_));
             for &i in particles {
+                let g = match region.particles.binary_search(&i) {
+                    Ok(k) if velocity_prescribed => g * scales[k],
+                    _ => g,
+                };
                 let (sigma, v) = (f.stress[c][i], f.velocity[d][i]);
                 let (sigma_end, v_end) = after_start(sign, z, (sigma, v), g, velocity_prescribed);
                 let new = 0.5 * (sigma + sigma_end);

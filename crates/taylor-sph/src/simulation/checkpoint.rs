@@ -29,12 +29,14 @@ use serde::{Deserialize, Serialize};
 /// The name of the format, first in every checkpoint.
 pub const FORMAT: &str = "taylor-sph checkpoint";
 
-/// The version of the format that this code writes and reads: 3, the physics
+/// The version of the format that this code writes and reads: 4, the physics
 /// of the run (no rates of the scheme's, nothing that depends on the step's
 /// blocks) with the scenario's fingerprint in the one form of a body of every
-/// dimension. Versions 1 and 2 (which kept the material rates, and the bar's
-/// and the plane body's separate scenario types) are refused by number.
-pub const VERSION: u32 = 3;
+/// dimension, and the energy the hourglass control took in the account.
+/// Versions 1 to 3 (1 and 2 kept the material rates, and the bar's and the
+/// plane body's separate scenario types; 3 an account without the hourglass
+/// term) are refused by number.
+pub const VERSION: u32 = 4;
 
 /// Why a checkpoint cannot be read or restored.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -596,18 +598,18 @@ mod tests {
         });
     }
 
-    /// The checkpoints of versions 1 and 2 (which kept the material rates
-    /// of the step's blocks) are refused by their number, before their body
-    /// is read.
+    /// The checkpoints of versions 1 to 3 (1 and 2 kept the material rates
+    /// of the step's blocks, 3 an account without the hourglass term) are
+    /// refused by their number, before their body is read.
     #[test]
     fn checkpoints_of_earlier_versions_are_refused_naming_their_version() {
         GOOD.with(|(_, body)| {
-            for version in [1, 2] {
+            for version in [1, 2, 3] {
                 let err = Checkpoint::from_bytes(&sealed_as(version, body)).unwrap_err();
                 assert_eq!(err, CheckpointError::Version { found: version });
                 let text = err.to_string();
                 assert!(text.contains(&format!("version {version}")), "{text}");
-                assert!(text.contains("reads version 3 only"), "{text}");
+                assert!(text.contains("reads version 4 only"), "{text}");
             }
         });
     }

@@ -251,6 +251,9 @@ where
                 Ok(step) => step,
                 Err(error) => return Err(self.stopped(recorder, error.into())),
             };
+            if info.damped != 0.0 {
+                recorder.damp(info.damped);
+            }
             recorder.step(&self.state, dt, &info.failed, totals);
             self.record(&mut recorder);
             if progress(self.state.step, steps).is_break() {

@@ -17,6 +17,7 @@ use taylor_sph::dimension::{Dim, Dimension};
 use taylor_sph::geometry::Face;
 use taylor_sph::problems::{plane_p_wave, solid_p_wave};
 use taylor_sph::scenario::Scenario;
+use taylor_sph::state::State;
 use taylor_sph::Simulation;
 
 /// A box of 9 particles along each axis, 0.01 m apart, of the shipped P
@@ -43,6 +44,16 @@ fn box_free_along_y<const D: usize>(mut s: Scenario<D>, h_over_dx: f64) -> Scena
     s
 }
 
+/// ±1 alternating from each real particle of `sim` to the next along every
+/// axis, (-1)^(i + j (+ k)).
+fn alternating<const D: usize>(sim: &Simulation<D>) -> Vec<f64>
+where
+    Dim<D>: Dimension<D>,
+{
+    let sign = |site: &[usize; D]| 1.0 - 2.0 * (site.iter().sum::<usize>() % 2) as f64;
+    sim.lattice().sites.iter().map(sign).collect()
+}
+
 /// The velocity along y of the state after `steps` steps of `scenario` from
 /// rest with vy = ±1 m/s alternating from particle to particle along every
 /// axis, its largest change, and the largest stress (Pa).
@@ -53,18 +64,7 @@ where
     let sim = Simulation::try_from(scenario).expect("a valid box");
     let mut scheme = sim.scheme().clone();
     let mut state = sim.state().clone();
-    let pattern: Vec<f64> = sim
-        .lattice()
-        .sites
-        .iter()
-        .map(|site| {
-            if site.iter().sum::<usize>() % 2 == 0 {
-                1.0
-            } else {
-                -1.0
-            }
-        })
-        .collect();
+    let pattern = alternating(&sim);
     state.fields_mut().velocity[1].copy_from_slice(&pattern);
     for _ in 0..steps {
         scheme.step(&mut state).expect("a linear step");
@@ -112,6 +112,114 @@ fn a_velocity_alternating_from_particle_to_particle_is_a_steady_state_of_the_ste
         println!("{what}: velocity changed by {change:.1e} m/s, stress {stress:.1e} Pa");
         assert!(change < 1e-12 && stress < 1e-12 * impedance, "{what}");
     }
+}
+
+/// The kinetic energy of `state` with quadrature `weights` and density `rho`.
+fn kinetic<const D: usize>(state: &State<D>, weights: &[f64], rho: f64) -> f64
+where
+    Dim<D>: Dimension<D>,
+{
+    state
+        .velocity()
+        .iter()
+        .flat_map(|v| v.iter().zip(weights))
+        .map(|(v, w)| 0.5 * rho * w * v * v)
+        .sum()
+}
+
+/// The hourglass control with `kernel.hourglass` = 0.5 on the box of
+/// [`box_free_along_y`] started with vy = ±1 m/s alternating: after
+/// `steps` steps, the largest departure of vy from the pattern times
+/// (1 - α)^steps (α = 0.5 C), and the energy the steps say they took
+/// against the kinetic energy lost, relative to the first.
+fn damped_alternating_vy<const D: usize>(mut scenario: Scenario<D>, steps: i32) -> (f64, f64)
+where
+    Dim<D>: Dimension<D>,
+{
+    scenario.kernel.hourglass = 0.5;
+    let sim = Simulation::try_from(&scenario).expect("a valid box");
+    let alpha = 0.5 * sim.plan().courant;
+    let (weights, rho) = (&sim.body().weights, sim.material().density());
+    let mut scheme = sim.scheme().clone();
+    let mut state = sim.state().clone();
+    let pattern = alternating(&sim);
+    state.fields_mut().velocity[1].copy_from_slice(&pattern);
+    let first = kinetic(&state, weights, rho);
+    let mut taken = 0.0;
+    for _ in 0..steps {
+        taken += scheme.step(&mut state).expect("a linear step").damped;
+    }
+    let left = (1.0 - alpha).powi(steps);
+    let departure = state.velocity()[1]
+        .iter()
+        .zip(&pattern)
+        .map(|(v, p)| (v - left * p).abs())
+        .fold(0.0, f64::max);
+    let lost = first - kinetic(&state, weights, rho);
+    (departure, (taken - lost).abs() / first)
+}
+
+/// The hourglass control takes the fraction α = ε C of the alternating
+/// velocity at every step, at every particle (those of the faces and
+/// corners, with fewer cells, too), and the energy it says it took is the
+/// kinetic energy the body lost: after 20 steps at ε = 0.5, C = 0.9 the
+/// pattern is (0.55)^20 = 6.3e-6 of itself to 1e-12 m/s, and the account of
+/// the energy taken closes to 1e-12 of the first (measured: 3e-17 m/s and
+/// 1e-15 in plane strain, 6e-18 m/s and 6e-15 in 3D).
+#[test]
+fn the_hourglass_control_takes_its_fraction_of_the_alternating_velocity_every_step() {
+    let cases = [
+        (
+            "plane strain",
+            damped_alternating_vy(box_free_along_y(plane_p_wave(), 0.6), 20),
+        ),
+        (
+            "3D",
+            damped_alternating_vy(box_free_along_y(solid_p_wave(0), 0.6), 20),
+        ),
+    ];
+    for (what, (departure, account)) in cases {
+        println!("{what}: departure {departure:.1e} m/s, energy taken against lost {account:.1e}");
+        assert!(departure < 1e-12 && account < 1e-12, "{what}");
+    }
+}
+
+/// A field of one coordinate has no hourglass part: the shipped plane P
+/// wave in a solid runs with the control at its strongest as without it, but
+/// for the round-off by which its lines differ (a field constant to the bit
+/// along an axis of a mode has no hourglass velocity at all), and the
+/// control takes the energy of that round-off only (measured: 2.3e-15 m/s
+/// and 1.7e-9 Pa apart, -6.9e-16 J of 4.6 J of work).
+#[test]
+fn the_hourglass_control_leaves_a_plane_wave_as_it_was() {
+    let plain = solid_p_wave(0);
+    let mut damped = plain.clone();
+    damped.kernel.hourglass = 1.0;
+    let run = |s: &Scenario<3>| {
+        let mut sim = Simulation::try_from(s).expect("the shipped wave");
+        let records = sim.run(|_, _| {}).expect("the run completes");
+        (sim.state().clone(), records.energy)
+    };
+    let ((a, plain), (b, damped)) = (run(&plain), run(&damped));
+    let apart = |x: &[Vec<f64>], y: &[Vec<f64>]| {
+        x.iter()
+            .flatten()
+            .zip(y.iter().flatten())
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    let (velocity, stress) = (
+        apart(a.velocity(), b.velocity()),
+        apart(a.stress(), b.stress()),
+    );
+    println!(
+        "apart by {velocity:.1e} m/s and {stress:.1e} Pa; the control took {:.1e} J of {:.3e} J",
+        damped.hourglass, damped.boundary_work
+    );
+    // 1e-12 of the pulse's 1 m/s and of the 4.6e5 Pa ρ c_p makes of it.
+    assert!(velocity < 1e-12 && stress < 1e-12 * 2000.0 * 232.0);
+    assert!(damped.hourglass.abs() < 1e-12 * damped.boundary_work);
+    assert_eq!(plain.hourglass, 0.0);
 }
 
 /// What a cut-out does to the energy of a block under a sustained load: the

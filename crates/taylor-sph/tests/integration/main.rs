@@ -7,6 +7,7 @@ mod energy;
 mod exactness;
 mod fused_step;
 mod hourglass;
+mod impact;
 mod materials;
 mod operators;
 mod paper_bars;

@@ -132,6 +132,7 @@ impl Path {
             kernel: KernelSpec {
                 h_over_dx: 0.6,
                 interpolation: Default::default(),
+                hourglass: 0.0,
             },
             material,
             time: TimeSpec {

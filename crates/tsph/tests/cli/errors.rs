@@ -552,3 +552,43 @@ fn available_kb(meminfo: &str) -> f64 {
         .and_then(|v| v.split_whitespace().next()?.parse().ok())
         .unwrap_or(0.0)
 }
+
+/// `kernel.hourglass` outside [0, 1], in a bar (no hourglass mode) and with
+/// a collocated scheme (no two particle sets) is refused at its line.
+#[test]
+fn an_hourglass_control_that_cannot_be_is_refused_at_its_line() {
+    refused_edit(
+        "patch_impact_solid.toml",
+        "hourglass = 1.0 ",
+        "hourglass = 1.5 ",
+        &["`kernel.hourglass` = 1.5", "must be in [0, 1]"],
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let bar = edited(
+        dir.path(),
+        "stability_bar.toml",
+        "h_over_dx = 1.5",
+        "hourglass = 0.5\nh_over_dx = 1.5",
+    );
+    let line = line_of("stability_bar.toml", "h_over_dx = 1.5");
+    refused(
+        &bar,
+        &[
+            &format!("stability_bar.toml:{line}:"),
+            "`kernel.hourglass`",
+            "a bar has no hourglass mode",
+        ],
+    );
+    let collocated = edited(
+        dir.path(),
+        "plane_p_wave.toml",
+        "h_over_dx = 0.6",
+        "hourglass = 0.5\nh_over_dx = 0.6",
+    );
+    let text = std::fs::read_to_string(&collocated).unwrap();
+    std::fs::write(&collocated, format!("scheme = \"sph-rk2\"\n{text}")).unwrap();
+    refused(
+        &collocated,
+        &["`kernel.hourglass`", "use `scheme` = \"taylor\""],
+    );
+}

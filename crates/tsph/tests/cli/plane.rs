@@ -253,6 +253,19 @@ fn check_prints_the_plan_of_a_body() {
         "{stdout}"
     );
     assert!(stdout.contains("140 steps"), "{stdout}");
+    // The hourglass control at ε = 1 and C = 0.7: 0.7 of the mode per step.
+    let assert = tsph()
+        .args([
+            "check",
+            scenario("patch_impact_solid.toml").to_str().unwrap(),
+        ])
+        .assert()
+        .success();
+    let stdout = String::from_utf8_lossy(&assert.get_output().stdout).to_string();
+    assert!(
+        stdout.contains("hourglass  control at 1: 0.7000 of each cell's hourglass velocity"),
+        "{stdout}"
+    );
     // A zone of 10 mm by 10 mm at dx = 2.5 mm: 5 by 5 sites, 4 by 4 cells.
     let assert = tsph()
         .args(["check", scenario("compression_band.toml").to_str().unwrap()])

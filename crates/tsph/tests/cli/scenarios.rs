@@ -5,7 +5,8 @@ use crate::scenario;
 use taylor_sph::problems::{
     cantilever, compression_band, compression_band_rate_independent, compression_band_solid,
     damage_bar, damage_bar_elastic, damage_bar_viscoplastic, damage_plate, dyka_bar,
-    notched_band_solid, plane_p_wave, smooth_pulse_bar, solid_p_wave, solid_s_wave, stability_bar,
+    notched_band_solid, patch_impact_solid, plane_p_wave, smooth_pulse_bar, solid_p_wave,
+    solid_s_wave, stability_bar,
 };
 use taylor_sph::scenario::ScenarioDoc;
 use taylor_sph::AnyScenario;
@@ -54,6 +55,10 @@ fn shipped_scenarios_are_the_papers_problems() {
     assert_eq!(
         read("notched_band_solid.toml"),
         AnyScenario::Three(notched_band_solid(41))
+    );
+    assert_eq!(
+        read("patch_impact_solid.toml"),
+        AnyScenario::Three(patch_impact_solid(41))
     );
     assert_eq!(
         read("solid_s_wave.toml"),

@@ -72,8 +72,8 @@ struct Work<const D: usize> {
     /// One per worker.
     scratch: Vec<Scratch>,
     /// The prescribed fields, sorted by particle: (particle, field, which
-    /// entry of `Problem::prescribed`).
-    order: Vec<(usize, crate::boundary::Field, usize, u8)>,
+    /// entry of `Problem::prescribed` and its factor there, the axes).
+    order: Vec<(usize, crate::boundary::Field, (usize, f64), u8)>,
     /// The prescribed fields of the step being taken, in the order of `order`.
     constraints: Vec<Constraint>,
     /// The value of each entry of `Problem::prescribed` at the step's end.
@@ -110,7 +110,8 @@ where
                 p.particles
                     .iter()
                     .zip(&p.axes)
-                    .map(move |(&i, &axes)| (i, p.field, k, axes))
+                    .zip(&p.scale)
+                    .map(move |((&i, &axes), &scale)| (i, p.field, (k, scale), axes))
             })
             .collect();
         order.sort_by_key(|&(i, _, _, _)| i);
@@ -216,14 +217,15 @@ where
         );
         let constraints = &mut self.work.constraints;
         constraints.clear();
-        constraints.extend(self.work.order.iter().map(|&(i, field, k, axes)| {
+        constraints.extend(self.work.order.iter().map(|&(i, field, (k, scale), axes)| {
             let now = field_value(state, field, i);
+            let next = next[k] * scale;
             Constraint {
                 particle: i,
                 field,
-                centred: 0.5 * (now + next[k]),
-                next: next[k],
-                rate: (next[k] - now) / dt,
+                centred: 0.5 * (now + next),
+                next,
+                rate: (next - now) / dt,
                 axes,
             }
         }));
@@ -302,7 +304,11 @@ where
             Vec::new()
         };
         let suspect = !outcome.finite;
-        let summary = observer.map(|_| outcome.summary);
+        // The hourglass control changes the velocities after the blocks
+        // were watched: the observer then makes its own pass.
+        let summary = observer
+            .filter(|_| self.problem.hourglass.is_none())
+            .map(|_| outcome.summary);
         let info = end_step(&self.problem, (state, next, t_next), suspect, newly_failed)?;
         self.work.rates.advance(state.revision);
         Ok((info, summary))

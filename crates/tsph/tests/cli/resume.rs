@@ -209,8 +209,9 @@ fn killed_bar(root: &Path) -> (PathBuf, BTreeMap<String, Vec<u8>>) {
         .success();
     let cut = root.join("cut");
     // Killed soon after the second checkpoint; again if the kill fell between
-    // the renames of a checkpoint (then only one of the two is there).
-    for ms in [20, 5, 0, 50, 10] {
+    // the renames of a checkpoint (then only one of the two is there), or
+    // came after the run ended (a loaded machine's timings vary).
+    for ms in [20, 5, 0, 50, 10, 2, 30, 1, 15, 0] {
         let _ = std::fs::remove_dir_all(&cut);
         if killed_after(
             "checkpoint.previous.tsph",

@@ -121,13 +121,15 @@ pub struct FaceRegions<const D: usize> {
     /// For each region and direction, the particles of the region where its
     /// condition in that direction holds.
     pub holds: Vec<[Vec<usize>; D]>,
-    /// For each region, the factor on its prescribed velocities at each of
-    /// its particles: the part of the face the particle represents that the
-    /// region covers. 1 inside a patch and on a whole face; 1/2 on a patch's
-    /// edge inside the face, 1/4 at its corners: the particle moves with the
-    /// mean, over its share of the face, of the patch's velocity and of 0
-    /// beyond the patch (`docs/theory.md`, section 6, Velocity patches).
-    pub scales: Vec<Vec<f64>>,
+    /// For each region and direction, the factor on its prescribed value at
+    /// each particle of `holds`: for a velocity, the part of the face the
+    /// particle represents that the region covers. 1 inside a patch and on
+    /// a whole face; 1/2 on a patch's edge inside the face, 1/4 at its
+    /// corners: the particle moves with the mean, over its share of the
+    /// face, of the patch's velocity and of 0 beyond the patch
+    /// (`docs/theory.md`, section 6, Velocity patches). 1 for a stress, and
+    /// where two velocity regions meet.
+    pub scales: Vec<[Vec<f64>; D]>,
 }
 
 /// Two entries on one face whose patches overlap, by their indices.
@@ -147,6 +149,8 @@ where
         openings: &[Opening],
     ) -> Result<Self, Overlap> {
         let mut regions = Vec::new();
+        // Each face's particles and the measure of the face each represents.
+        let mut wholes = Vec::with_capacity(faces.len());
         for f in faces {
             let size = f.size;
             let mine: Vec<(usize, [[f64; 2]; D])> = entries
@@ -169,6 +173,7 @@ where
             // The free rest: the particles, and the measure of each, outside
             // every entry.
             let (particles, mut weights) = f.within(&size.map(|l| [0.0, l]));
+            wholes.push((particles.clone(), weights.clone()));
             for (_, patch) in &mine {
                 let (covered, measures) = f.within(patch);
                 for (i, m) in covered.into_iter().zip(measures) {
@@ -202,15 +207,20 @@ where
                 measures,
             ));
         }
-        let mut scales: Vec<Vec<f64>> = regions
+        // The part of each particle's share of the face its region covers.
+        let mut fractions: Vec<Vec<f64>> = regions
             .iter()
             .map(|r| vec![1.0; r.particles.len()])
             .collect();
         for (key, b) in entries {
-            let f = faces.iter().find(|f| f.face == b.face).expect("every face");
+            let at = faces
+                .iter()
+                .position(|f| f.face == b.face)
+                .expect("every face");
+            let f = &faces[at];
             let (particles, weights) = f.within(&b.extent(f.size));
-            let (all, whole) = f.within(&f.size.map(|l| [0.0, l]));
-            scales.push(
+            let (all, whole) = &wholes[at];
+            fractions.push(
                 particles
                     .iter()
                     .zip(&weights)
@@ -227,6 +237,33 @@ where
             regions.push(region(b.face, &b.condition, key, particles, weights));
         }
         let holds = resolve(&regions);
+        // Where two velocity regions meet at a particle, the one that holds
+        // there prescribes its whole velocity.
+        let mut movers = BTreeMap::new();
+        for region in &regions {
+            for d in (0..D).filter(|&d| matches!(region.field(d), Field::Velocity(_))) {
+                for &i in &region.particles {
+                    *movers.entry((i, d)).or_insert(0u32) += 1;
+                }
+            }
+        }
+        let scales = regions
+            .iter()
+            .zip(&holds)
+            .zip(&fractions)
+            .map(|((region, holds), fractions)| {
+                std::array::from_fn(|d| {
+                    let scale = |i: usize| match region.field(d) {
+                        Field::Velocity(_) if movers[&(i, d)] == 1 => {
+                            let k = region.particles.binary_search(&i).expect("its own");
+                            fractions[k]
+                        }
+                        _ => 1.0,
+                    };
+                    holds[d].iter().map(|&i| scale(i)).collect()
+                })
+            })
+            .collect();
         Ok(Self {
             regions,
             holds,
@@ -246,33 +283,16 @@ where
                 }
             }
         }
-        // Where two velocity regions meet at a particle, the one that holds
-        // there prescribes its whole velocity.
-        let mut movers = BTreeMap::new();
-        for region in &self.regions {
-            for d in (0..D).filter(|&d| matches!(region.field(d), Field::Velocity(_))) {
-                for &i in &region.particles {
-                    *movers.entry((i, d)).or_insert(0u32) += 1;
-                }
-            }
-        }
         let mut all = Vec::new();
         for ((region, holds), scales) in self.regions.iter().zip(&self.holds).zip(&self.scales) {
             for (d, particles) in holds.iter().enumerate() {
                 if !particles.is_empty() {
                     let field = region.field(d);
-                    let scale = |i: usize| {
-                        let k = region.particles.binary_search(&i);
-                        match (field, k) {
-                            (Field::Velocity(_), Ok(k)) if movers[&(i, d)] == 1 => scales[k],
-                            _ => 1.0,
-                        }
-                    };
                     all.push(Prescribed {
                         field,
                         particles: particles.clone(),
                         axes: particles.iter().map(|&i| claims[&(i, field)]).collect(),
-                        scale: particles.iter().map(|&i| scale(i)).collect(),
+                        scale: scales[d].clone(),
                         history: region.conditions[d].history().clone(),
                     });
                 }

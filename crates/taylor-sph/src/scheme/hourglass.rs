@@ -44,12 +44,10 @@ pub struct HourglassControl {
     held: Vec<u16>,
     /// The fraction α of the hourglass velocity taken per step.
     fraction: f64,
-    /// The quadrature weight of each real particle times ρ / 2, for the
-    /// kinetic energy taken.
-    half_mass: Vec<f64>,
-    /// The quadrature weight of each real particle, for the elastic energy
-    /// taken.
+    /// The quadrature weight of each real particle, for the energy taken.
     weights: Vec<f64>,
+    /// The density, for the kinetic energy taken.
+    density: f64,
     /// Young's modulus and Poisson's ratio, for the elastic energy taken.
     elastic: (f64, f64),
 }
@@ -84,8 +82,8 @@ impl HourglassControl {
                 .collect(),
             held,
             fraction,
-            half_mass: weights.iter().map(|w| 0.5 * density * w).collect(),
             weights: weights.to_vec(),
+            density,
             elastic,
         }
     }
@@ -93,7 +91,7 @@ impl HourglassControl {
     /// Bytes held on the heap.
     pub fn heap_bytes(&self) -> usize {
         self.cells.capacity() * 4
-            + (self.share.capacity() + self.half_mass.capacity() + self.weights.capacity()) * 8
+            + (self.share.capacity() + self.weights.capacity()) * 8
             + self.held.capacity() * 2
     }
 
@@ -114,7 +112,7 @@ impl HourglassControl {
                     continue;
                 }
                 let after = *v - self.fraction * self.share[i] * change[i];
-                taken += self.half_mass[i] * (*v * *v - after * after);
+                taken += 0.5 * self.density * self.weights[i] * (*v * *v - after * after);
                 *v = after;
             }
         }

@@ -106,8 +106,8 @@ where
     pub time: f64,
     /// Real particles that failed during this step.
     pub failed: Vec<Failed<D>>,
-    /// The kinetic energy the hourglass control took out in it (J per unit
-    /// of the dimensions left out).
+    /// The kinetic and elastic energy the hourglass control took out in it
+    /// (J per unit of the dimensions left out).
     pub damped: f64,
 }
 

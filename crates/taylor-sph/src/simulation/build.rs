@@ -471,11 +471,8 @@ where
             let condition = &region.conditions[d];
             let g = condition.history().value_after(0.0);
             let velocity_prescribed = matches!(condition, Condition::Velocity(_));
-            for &i in particles {
-                let g = match region.particles.binary_search(&i) {
-                    Ok(k) if velocity_prescribed => g * scales[k],
-                    _ => g,
-                };
+            for (&i, scale) in particles.iter().zip(&scales[d]) {
+                let g = g * scale;
                 let (sigma, v) = (f.stress[c][i], f.velocity[d][i]);
                 let (sigma_end, v_end) = after_start(sign, z, (sigma, v), g, velocity_prescribed);
                 let new = 0.5 * (sigma + sigma_end);

@@ -149,7 +149,13 @@ where
         // Positions and volumes of both sets, and the scheme's copy of the positions.
         let point = std::mem::size_of::<[f64; D]>();
         let particles = (nr + nv) * (point + 8) + nr * point;
-        stencils + particles + self.state.heap_bytes() + self.scheme.work_bytes()
+        let hourglass = self
+            .scheme
+            .problem()
+            .hourglass
+            .as_ref()
+            .map_or(0, |h| h.heap_bytes());
+        stencils + particles + self.state.heap_bytes() + self.scheme.work_bytes() + hourglass
     }
 
     /// The exact solution, where the problem has one (a linear elastic bar).

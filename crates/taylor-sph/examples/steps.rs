@@ -11,13 +11,14 @@
 //! `bar-damage`, that bar of section 4.3's damage model with the bar's
 //! elastic constants, its stress at most a twelfth of the yield stress, at
 //! rest; `plane` or `plane-damage`, the plane-strain square of `tsph bench`,
-//! at rest in the damage model), its particles (a bar's, or a square's
+//! at rest in the damage model; `solid` or `solid-damage`, the cube of
+//! `tsph bench`), its particles (a bar's, or a square's or a cube's
 //! side), h/dx (bars only) and the steps timed, after a tenth as many
 //! untimed. Prints real particle-steps per second.
 
 use taylor_sph::material::Material;
 use taylor_sph::problems::{
-    plane_square, resting_plate_material, section_4_3_material, smooth_pulse_bar,
+    plane_square, resting_plate_material, section_4_3_material, smooth_pulse_bar, solid_cube,
 };
 use taylor_sph::Simulation;
 
@@ -45,7 +46,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let [case, particles, h_over_dx, steps] = &args[..] else {
         return Err(
-            "usage: steps elastic|bar-damage|plane|plane-damage PARTICLES H_OVER_DX STEPS".into(),
+            "usage: steps elastic|bar-damage|plane|plane-damage|solid|solid-damage PARTICLES H_OVER_DX STEPS".into(),
         );
     };
     let (particles, steps): (usize, usize) = (particles.parse()?, steps.parse()?);
@@ -66,6 +67,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "plane" | "plane-damage" => {
             let mut s = plane_square(particles);
             if case == "plane-damage" {
+                s.material = resting_plate_material();
+            }
+            rate(Simulation::try_from(&s)?, steps)
+        }
+        "solid" | "solid-damage" => {
+            let mut s = solid_cube(particles);
+            if case == "solid-damage" {
                 s.material = resting_plate_material();
             }
             rate(Simulation::try_from(&s)?, steps)

@@ -7,6 +7,7 @@
 use crate::output::OutputDir;
 use crate::records::{edges_csv, samples_csv, Summary};
 use taylor_sph::dimension::{Dim, Dimension};
+use taylor_sph::geometry::Lattice;
 use taylor_sph::{Records, Scenario, Simulation, Snapshot};
 
 /// The files a run writes besides `snapshots/`; a failed run writes
@@ -43,7 +44,7 @@ pub fn write_results<const D: usize>(
 where
     Dim<D>: Dimension<D>,
 {
-    let files = write_vtk(out, &records.snapshots, &sim.lattice().cells())?;
+    let files = write_vtk(out, &records.snapshots, sim.lattice())?;
     let mut summary = Summary::new(scenario, sim, records, &files);
     summary.wall_seconds = ending.wall_seconds;
     summary.error = ending.failure.clone();
@@ -71,13 +72,14 @@ fn snapshot_file(k: usize, count: usize) -> String {
     format!("snapshot_{k:0width$}.vtu")
 }
 
-/// Writes the VTK files of `snapshots` on `cells` into `snapshots/` of
-/// `out`, in place of any there, and returns their times and paths relative
-/// to `out`.
+/// Writes the VTK files of `snapshots` on the cells of `lattice` into
+/// `snapshots/` of `out`, in place of any there, and returns their times and
+/// paths relative to `out`. The cells are listed only if there is a snapshot
+/// (64 bytes a cell in 3D).
 fn write_vtk<const D: usize>(
     out: &OutputDir,
     snapshots: &[Snapshot<D>],
-    cells: &[Vec<usize>],
+    lattice: &Lattice<D>,
 ) -> anyhow::Result<Vec<(f64, String)>>
 where
     Dim<D>: Dimension<D>,
@@ -94,9 +96,13 @@ where
     }
     std::fs::create_dir_all(&dir)?;
     let mut files = Vec::new();
+    if snapshots.is_empty() {
+        return Ok(files);
+    }
+    let cells = lattice.cells();
     for (k, snapshot) in snapshots.iter().enumerate() {
         let name = snapshot_file(k, snapshots.len());
-        vtk.write(&name, &crate::vtu::vtu(snapshot, cells))?;
+        vtk.write(&name, &crate::vtu::vtu(snapshot, &cells))?;
         files.push((snapshot.time, format!("snapshots/{name}")));
     }
     Ok(files)

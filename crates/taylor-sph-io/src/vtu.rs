@@ -6,6 +6,7 @@
 
 use std::fmt::Write as _;
 use taylor_sph::dimension::{Dim, Dimension};
+use taylor_sph::geometry::Cells;
 use taylor_sph::{Sample, Snapshot};
 
 /// VTK's cell type of a cell of D dimensions, and the order of its corners
@@ -39,7 +40,7 @@ fn data_array(out: &mut String, name: &str, components: usize, values: impl Iter
 /// strain components (tensor strain) by their names, `kappa`, `damage`,
 /// `failed` (1 for a failed particle, whose damage is set to 1, else 0), and
 /// the von Mises stress `mises` and the pressure `pressure` (Pa).
-pub fn vtu<const D: usize>(snapshot: &Snapshot<D>, cells: &[Vec<usize>]) -> Vec<u8>
+pub fn vtu<const D: usize>(snapshot: &Snapshot<D>, cells: &Cells) -> Vec<u8>
 where
     Dim<D>: Dimension<D>,
 {
@@ -107,7 +108,7 @@ where
 
 /// The `Cells`: lines, quads or hexahedra of the lattice's cells
 /// ([`cell_type`]).
-fn cell_data<const D: usize>(out: &mut String, cells: &[Vec<usize>]) {
+fn cell_data<const D: usize>(out: &mut String, cells: &Cells) {
     let ints =
         |out: &mut String, name: &str, kind: &str, values: &mut dyn Iterator<Item = usize>| {
             let _ = write!(

@@ -96,7 +96,7 @@ where
     /// ∂v/∂t = div σ / ρ (eq. 13).
     #[inline(always)]
     pub fn acceleration(&self, div_stress: &[f64; D]) -> [f64; D] {
-        div_stress.map(|d| self.inv_rho * d)
+        std::array::from_fn(|a| self.inv_rho * div_stress[a])
     }
 
     /// ∂σ/∂t = (1 - D) C : sym(∇v) + S (eq. 12), with the damaged stiffness

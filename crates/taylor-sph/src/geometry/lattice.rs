@@ -38,6 +38,50 @@ pub struct Lattice<const D: usize> {
     kept: Vec<bool>,
 }
 
+/// The cells of a lattice, each by the real particles at its `2^D` corners
+/// ([`Lattice::cells`]), in one array: a 3D body's cost 64 bytes each, where
+/// one array per cell cost about 100.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cells {
+    corners: Vec<usize>,
+    per_cell: usize,
+}
+
+impl Cells {
+    /// How many cells.
+    pub fn len(&self) -> usize {
+        self.corners.len() / self.per_cell
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.corners.is_empty()
+    }
+
+    /// The corners of each cell, in order.
+    pub fn iter(&self) -> std::slice::ChunksExact<'_, usize> {
+        self.corners.chunks_exact(self.per_cell)
+    }
+}
+
+impl<'a> IntoIterator for &'a Cells {
+    type Item = &'a [usize];
+    type IntoIter = std::slice::ChunksExact<'a, usize>;
+
+    fn into_iter(self) -> Self::IntoIter {
+        self.iter()
+    }
+}
+
+impl std::ops::Index<usize> for Cells {
+    type Output = [usize];
+
+    /// The corners of cell `c`.
+    fn index(&self, c: usize) -> &[usize] {
+        &self.corners[c * self.per_cell..][..self.per_cell]
+    }
+}
+
 /// The flat index of `index` in a grid of `counts` (the first axis fastest).
 fn flat<const D: usize>(index: [usize; D], counts: [usize; D]) -> usize {
     (0..D).rev().fold(0, |f, a| f * counts[a] + index[a])
@@ -124,8 +168,8 @@ impl<const D: usize> Body<D> {
             counts,
             spacing,
             site_particle: vec![None; sites],
-            sites: Vec::new(),
-            around: Vec::new(),
+            sites: Vec::with_capacity(sites),
+            around: Vec::with_capacity(sites),
             kept,
         };
         let mut real = Vec::with_capacity(sites);
@@ -219,21 +263,19 @@ impl<const D: usize> Lattice<D> {
     /// The cells the body keeps, each by the real particles at its `2^D`
     /// corners, corner k at the offset of k's bits (bit a: +1 along axis a),
     /// in the order of the virtual particles.
-    pub fn cells(&self) -> Vec<Vec<usize>> {
+    pub fn cells(&self) -> Cells {
         let cell_counts = self.counts.map(|n| n - 1);
-        (0..self.kept.len())
-            .filter(|&c| self.kept[c])
-            .map(|c| {
-                let cell = unflat(c, cell_counts);
-                (0..1usize << D)
-                    .map(|k| {
-                        let site = std::array::from_fn(|a| cell[a] + (k >> a & 1));
-                        self.particle_at(site)
-                            .expect("a kept cell keeps its corners")
-                    })
-                    .collect()
-            })
-            .collect()
+        let per_cell = 1usize << D;
+        let mut corners = Vec::with_capacity(self.kept.iter().filter(|&&k| k).count() * per_cell);
+        for c in (0..self.kept.len()).filter(|&c| self.kept[c]) {
+            let cell = unflat(c, cell_counts);
+            corners.extend((0..per_cell).map(|k| {
+                let site = std::array::from_fn(|a| cell[a] + (k >> a & 1));
+                self.particle_at(site)
+                    .expect("a kept cell keeps its corners")
+            }));
+        }
+        Cells { corners, per_cell }
     }
 
     /// The real particles with one cell of the `2^D` around them: the convex

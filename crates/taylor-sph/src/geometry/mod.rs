@@ -9,7 +9,7 @@ mod lattice;
 mod shape;
 
 pub use faces::{FaceParticles, Opening};
-pub use lattice::{Lattice, Pinch};
+pub use lattice::{Cells, Lattice, Pinch};
 pub use shape::Shape;
 
 /// The names of the axes, in order.

@@ -14,6 +14,7 @@ mod stencils;
 mod uniform;
 
 pub use stencils::{Neighbour, OneRun, Segments, Stencils, UniformStencil, Window};
+pub use uniform::Corners;
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;

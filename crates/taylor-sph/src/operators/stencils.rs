@@ -1,7 +1,7 @@
 //! The stencils of a target set: storage and the queries the schemes make.
 
 use super::neighbours::CellGrid;
-use super::uniform::{Candidate, Run, Uniform};
+use super::uniform::{Candidate, Corners, Run, Uniform};
 use super::{Interpolation, OperatorError};
 use crate::kernel::Kernel;
 use crate::particles::ParticleSet;
@@ -152,6 +152,8 @@ pub struct UniformStencil<'a, const D: usize> {
     pub gradient: &'a [[f64; D]],
     /// The self weight of the gradient.
     pub self_gradient: [f64; D],
+    /// The stencil in the symmetric form of a cell's corners, where it has it.
+    pub corners: Option<&'a Corners<D>>,
 }
 
 /// Targets per task of [`Stencils::build`].
@@ -249,14 +251,16 @@ impl<const D: usize> Stencils<D> {
         } else {
             ranges.map(chunk).collect()
         };
+        let tolerances = matching.as_ref().map(Candidate::tolerances);
         let (mut stencils, mut runs) =
             Self::from_chunks(chunks, |st, target| one(st, target, &mut Vec::new()))?;
         stencils.len = n;
         stencils.shrink_to_fit();
         runs.shrink_to_fit();
         stencils.uniform = candidate
+            .zip(tolerances)
             .filter(|_| !runs.is_empty())
-            .map(|canonical| Uniform::new(runs, &canonical, middle));
+            .map(|(canonical, tolerances)| Uniform::new(runs, &canonical, middle, tolerances));
         Ok(stencils)
     }
 
@@ -415,6 +419,7 @@ impl<const D: usize> Stencils<D> {
             value: &u.value,
             gradient: &u.gradient,
             self_gradient: u.self_gradient,
+            corners: u.corners.as_ref(),
         })
     }
 

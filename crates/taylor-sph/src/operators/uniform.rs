@@ -36,6 +36,83 @@ pub(super) struct Uniform<const D: usize> {
     pub(super) value: Vec<f64>,
     pub(super) gradient: Vec<[f64; D]>,
     pub(super) self_gradient: [f64; D],
+    /// The stencil in the form of a cell's corners, where it has it.
+    pub(super) corners: Option<Corners<D>>,
+}
+
+/// A stencil of the `2^D` corners of a cell in its symmetric form: every
+/// neighbour has the interpolation weight `weight`, and along axis a the
+/// gradient weight `slope[a]` (> 0) where it lies above the target and
+/// `-slope[a]` where below, so that the self weight of the gradient is 0.
+/// Then the gathered value is `weight` times the sum of the corners' values,
+/// and the gradient along a `slope[a]` times the sum of the upper corners'
+/// values less that of the lower ones (`crate::scheme::gather`), in 18
+/// additions in 3D where the weights of each neighbour take 64 operations.
+///
+/// The corrected stencil of a cell's centre or of an interior site has this
+/// form exactly; computed from positions that carry round-off, its weights
+/// differ from it by round-off (up to 7e-14 relative on a 47³ lattice), as
+/// the stencils of a run differ from the one they share. The form takes the
+/// means of the weights and of the slopes, and is found where every weight
+/// lies within the tolerances of a run's stencil of them
+/// ([`Candidate::tolerances`]).
+///
+/// Found only in 3D: the interior stencils of a lattice at h/dx = 0.6 have
+/// this form in 2D too, but the 2D results are held to their bits (the
+/// golden tests), which the sums in another order change.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Corners<const D: usize> {
+    /// The neighbour at corner c: bit a of c set where it lies above the
+    /// target along axis a.
+    pub by_corner: Vec<usize>,
+    /// The interpolation weight of every neighbour.
+    pub weight: f64,
+    /// The magnitude of the gradient weights along each axis.
+    pub slope: [f64; D],
+}
+
+impl<const D: usize> Corners<D> {
+    /// The symmetric form of the stencil of interpolation weights `value`,
+    /// gradient weights `gradient` and self weight `self_gradient`, if it has
+    /// one within the tolerances `(value, gradient)` (in 3D).
+    fn of(
+        (value, gradient, self_gradient): (&[f64], &[[f64; D]], [f64; D]),
+        (value_tolerance, gradient_tolerance): (f64, f64),
+    ) -> Option<Self> {
+        let k = 1usize << D;
+        if D != 3 || value.len() != k {
+            return None;
+        }
+        let weight = value.iter().sum::<f64>() / k as f64;
+        let slope: [f64; D] =
+            std::array::from_fn(|a| gradient.iter().map(|g| g[a].abs()).sum::<f64>() / k as f64);
+        let mut by_corner = vec![usize::MAX; k];
+        for (m, (w, g)) in value.iter().zip(gradient).enumerate() {
+            let far =
+                (0..D).any(|a| g[a] == 0.0 || (g[a].abs() - slope[a]).abs() > gradient_tolerance);
+            if (w - weight).abs() > value_tolerance || far {
+                return None;
+            }
+            let c = (0..D).filter(|&a| g[a] > 0.0).fold(0, |c, a| c | 1 << a);
+            if by_corner[c] != usize::MAX {
+                return None;
+            }
+            by_corner[c] = m;
+        }
+        // The self weight of the symmetric form is 0; the stencil's must be
+        // within the round-off of the sum of its gradient weights.
+        if self_gradient
+            .iter()
+            .any(|s| s.abs() > k as f64 * gradient_tolerance)
+        {
+            return None;
+        }
+        Some(Corners {
+            by_corner,
+            weight,
+            slope,
+        })
+    }
 }
 
 /// Relative tolerance within which a stencil counts as the uniform one, beyond
@@ -48,7 +125,12 @@ impl<const D: usize> Uniform<D> {
 
     /// The shared stencil of the targets of `runs`, that of target `middle`,
     /// the only one of `canonical`.
-    pub(super) fn new(runs: Vec<Run>, canonical: &Stencils<D>, middle: usize) -> Self {
+    pub(super) fn new(
+        runs: Vec<Run>,
+        canonical: &Stencils<D>,
+        middle: usize,
+        tolerances: (f64, f64),
+    ) -> Self {
         let k = canonical.offsets[1];
         let shift: Vec<isize> = canonical.neighbours[..k]
             .iter()
@@ -59,9 +141,11 @@ impl<const D: usize> Uniform<D> {
             .all(|p| p[1] == p[0] + 1)
             .then(|| shift.first().copied())
             .flatten();
+        let (value, gradient) = (&canonical.value[..k], &canonical.gradient[..k]);
         Uniform {
             runs,
             window,
+            corners: Corners::of((value, gradient, canonical.self_gradient[0]), tolerances),
             gradient_x: canonical.gradient[..k].iter().map(|g| g[0]).collect(),
             shift,
             value: canonical.value[..k].to_vec(),
@@ -89,6 +173,12 @@ pub(super) struct Candidate<'a, const D: usize> {
 }
 
 impl<'a, const D: usize> Candidate<'a, D> {
+    /// The absolute tolerances within which an interpolation weight and a
+    /// gradient weight are those of the candidate.
+    pub(super) fn tolerances(&self) -> (f64, f64) {
+        (self.value_tolerance, self.gradient_tolerance)
+    }
+
     /// The candidate `canonical`, the stencil of target `middle`.
     pub(super) fn new(
         canonical: &'a Stencils<D>,

@@ -10,7 +10,11 @@
 //! constant for the stencils of h/dx = 0.6 and 1.0 in 2D and 3D. Both paths add the terms in
 //! the order of the stencil, so they give the same bits as the general one, by
 //! which every other target (the ends of a bar, the edges of a lattice) reads
-//! its own stencil.
+//! its own stencil. In 3D the runs of a stencil of a cell's 8 corners in its
+//! symmetric form ([`crate::operators::Corners`]) take the sums of the
+//! corners' values instead, in 18 additions and 4 products where the weights
+//! took 64 operations: bits of their own, which differ from the stencil's
+//! sums by round-off.
 
 use crate::operators::{OneRun, Stencils};
 use std::ops::Range;
@@ -134,12 +138,21 @@ fn inlined_value_and_gradient<const D: usize>(
         let first = part.start as isize + delta;
         let n = hi - lo;
         let sources = |k: usize| &field[(first + shift[k]) as usize - base..][..n];
+        let mut out: [&mut [f64]; D] = {
+            let mut parts = gradient.iter_mut();
+            std::array::from_fn(|_| &mut parts.next().expect("D axes")[lo..hi])
+        };
+        if let Some(corners) = u.corners.filter(|_| D == 3) {
+            corner_value_and_gradient(
+                (corners.weight, &corners.slope),
+                std::array::from_fn(|c| sources(corners.by_corner[c])),
+                &mut value[lo..hi],
+                &mut out,
+            );
+            continue;
+        }
         with_width!(lattice w.len(), K => {
             let sources: [&[f64]; K] = std::array::from_fn(sources);
-            let mut out: [&mut [f64]; D] = {
-                let mut parts = gradient.iter_mut();
-                std::array::from_fn(|_| &mut parts.next().expect("D axes")[lo..hi])
-            };
             shifted_value_and_gradient::<D, K>(
                 (w.try_into().expect("width"), g.try_into().expect("width"), s),
                 sources,
@@ -218,6 +231,46 @@ pub(super) fn values<const D: usize, const F: usize>(
         },
             _ => part.for_each(|i| explicit(i, &mut values))
         );
+    }
+}
+
+/// A run of a uniform stencil of the 8 corners of a cell in 3D in its
+/// symmetric form ([`crate::operators::Corners`]: `weight` and `slope`),
+/// target t reading `sources[c][t]` at corner c (bit a of c: above along
+/// axis a): the sum of the corners' values, and along each axis that of the
+/// upper corners less the lower ones, from the pairs along x, then along y,
+/// then z.
+#[inline(always)]
+fn corner_value_and_gradient(
+    (weight, slope): (f64, &[f64]),
+    sources: [&[f64]; 8],
+    value: &mut [f64],
+    gradient: &mut [&mut [f64]],
+) {
+    let n = value.len();
+    let [gx, gy, gz] = gradient else {
+        unreachable!("a cell of 8 corners has three axes")
+    };
+    let (gx, gy, gz) = (&mut gx[..n], &mut gy[..n], &mut gz[..n]);
+    let slope = &slope[..3];
+    let f = sources.map(|f| &f[..n]);
+    for t in 0..n {
+        // Along x, at each (y, z): sums and upper less lower.
+        let (s00, d00) = (f[1][t] + f[0][t], f[1][t] - f[0][t]);
+        let (s10, d10) = (f[3][t] + f[2][t], f[3][t] - f[2][t]);
+        let (s01, d01) = (f[5][t] + f[4][t], f[5][t] - f[4][t]);
+        let (s11, d11) = (f[7][t] + f[6][t], f[7][t] - f[6][t]);
+        // Along y, at each z.
+        let (s0, e0) = (s10 + s00, s10 - s00);
+        let (s1, e1) = (s11 + s01, s11 - s01);
+        let x = (d00 + d10) + (d01 + d11);
+        let y = e0 + e1;
+        let (sum, z) = (s1 + s0, s1 - s0);
+        let a = weight * sum;
+        value[t] = a;
+        gx[t] = slope[0] * x;
+        gy[t] = slope[1] * y;
+        gz[t] = slope[2] * z;
     }
 }
 
@@ -353,5 +406,133 @@ mod tests {
                 assert_eq!(v4, v[lo..hi]);
             }
         }
+    }
+
+    /// In 3D the interior runs at h/dx = 0.6 take the sums of a cell's
+    /// corners: within round-off of the stencil's own sums (its weights,
+    /// from positions that carry round-off, differ from the symmetric form by
+    /// up to 7e-14 relative on this 47 x 9 x 9 lattice, whose spacing is not
+    /// a binary fraction), a linear field's gradient within round-off of its
+    /// slope, and the pattern alternating from site to site exactly 0.
+    #[test]
+    fn the_corner_sums_of_a_solid_are_its_stencils_to_round_off() {
+        let body = Body::block([1.0, 0.17, 0.17], [47, 9, 9]);
+        let build = |targets, sources| {
+            Stencils::build(
+                targets,
+                sources,
+                CubicBSpline,
+                0.6 * body.spacing,
+                Interpolation::Shepard,
+            )
+            .unwrap()
+        };
+        let (rv, vr) = (
+            build(&body.virtual_, &body.real),
+            build(&body.real, &body.virtual_),
+        );
+        let plane = Body::block([1.0, 0.17], [47, 9]);
+        let plane_rv = Stencils::build(
+            &plane.virtual_,
+            &plane.real,
+            CubicBSpline,
+            0.6 * plane.spacing,
+            Interpolation::Shepard,
+        )
+        .unwrap();
+        assert!(
+            plane_rv.uniform_stencil().unwrap().corners.is_none(),
+            "2D keeps its bits"
+        );
+        for (stencils, sources, targets) in [
+            (&rv, &body.real, &body.virtual_),
+            (&vr, &body.virtual_, &body.real),
+        ] {
+            assert!(stencils.uniform_stencil().unwrap().corners.is_some());
+            let smooth: Vec<f64> = sources
+                .positions
+                .iter()
+                .map(|x| (3.0 * x[0]).sin() + (5.0 * x[1]).cos() * x[2] + 2.0)
+                .collect();
+            let linear: Vec<f64> = sources
+                .positions
+                .iter()
+                .map(|x| 1.0 + 2.0 * x[0] - 3.0 * x[1] + 0.5 * x[2])
+                .collect();
+            let n = targets.len();
+            let gather = |field: &[f64]| {
+                let (mut v, mut g) = (vec![0.0; n], [vec![0.0; n], vec![0.0; n], vec![0.0; n]]);
+                let [gx, gy, gz] = &mut g;
+                value_and_gradient(stencils, 0..n, 0, field, &mut v, [gx, gy, gz]);
+                (v, g)
+            };
+            let (v, g) = gather(&smooth);
+            let mut interior = 0;
+            for (i, x) in targets.positions.iter().enumerate() {
+                // The sums, and the sums of the terms' magnitudes: the
+                // symmetric weights lie within 1e-13 of the stencil's
+                // relative to the largest (`Candidate::tolerance`), so the
+                // two sums differ by less than 1e-12 of the magnitudes.
+                let (mut a, mut b, mut size) = (0.0, [0.0; 3], [0.0; 4]);
+                let s = stencils.for_each_neighbour(i, |j, w, gj| {
+                    a += w * smooth[j];
+                    size[3] += (w * smooth[j]).abs();
+                    for d in 0..3 {
+                        b[d] += gj[d] * smooth[j];
+                        size[d] += (gj[d] * smooth[j]).abs();
+                    }
+                });
+                assert!(
+                    (v[i] - a).abs() <= 1e-12 * size[3],
+                    "value at {x:?}: {} {a}",
+                    v[i]
+                );
+                for d in 0..3 {
+                    let exact = b[d] + s[d] * a;
+                    let within = 1e-12 * (size[d] + (s[d] * a).abs());
+                    assert!(
+                        (g[d][i] - exact).abs() <= within,
+                        "axis {d} at {x:?}: {} {exact}",
+                        g[d][i]
+                    );
+                }
+                interior += usize::from(v[i].to_bits() != a.to_bits());
+            }
+            assert!(interior > 0, "the corner sums ran");
+            // Linear exactness where a target reads a whole cell's corners
+            // (the faces' particles take their normal derivatives from the
+            // boundary conditions instead).
+            let (_, g) = gather(&linear);
+            for (i, x) in targets.positions.iter().enumerate() {
+                let mut count = 0;
+                stencils.for_each_neighbour(i, |_, _, _| count += 1);
+                if count < 8 {
+                    continue;
+                }
+                for (d, slope) in [2.0, -3.0, 0.5].into_iter().enumerate() {
+                    assert!(
+                        (g[d][i] - slope).abs() < 1e-12,
+                        "axis {d} at {x:?}: {}",
+                        g[d][i]
+                    );
+                }
+            }
+        }
+        // Alternating: the sums of each pair cancel exactly.
+        let sites = |i: usize| [i % 47, i / 47 % 9, i / 423];
+        let alternating: Vec<f64> = (0..body.real.len())
+            .map(|i| {
+                if sites(i).iter().sum::<usize>() % 2 == 0 {
+                    1.0
+                } else {
+                    -1.0
+                }
+            })
+            .collect();
+        let n = body.virtual_.len();
+        let (mut v, mut g) = (vec![1.0; n], [vec![1.0; n], vec![1.0; n], vec![1.0; n]]);
+        let [gx, gy, gz] = &mut g;
+        value_and_gradient(&rv, 0..n, 0, &alternating, &mut v, [gx, gy, gz]);
+        assert!(v.iter().chain(g.iter().flatten()).all(|x| *x == 0.0));
     }
 }

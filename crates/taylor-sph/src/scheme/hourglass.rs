@@ -28,6 +28,7 @@
 //! left as the undamped step makes them.
 
 use crate::dimension::{Components, Dim, Dimension, Tensor};
+use crate::geometry::Cells;
 use crate::state::State;
 
 /// The hourglass control of a body: its cells, its particles' shares and
@@ -60,14 +61,14 @@ impl HourglassControl {
     /// modulus and Poisson's ratio `elastic`; `fraction` is α, the part of
     /// the hourglass fields taken per step.
     pub fn new(
-        cells: &[Vec<usize>],
+        cells: &Cells,
         (weights, density, elastic): (&[f64], f64, (f64, f64)),
         held: Vec<u16>,
         fraction: f64,
     ) -> Self {
         let n = weights.len();
         let mut count = vec![0u32; n];
-        let mut flat = Vec::with_capacity(cells.iter().map(Vec::len).sum());
+        let mut flat = Vec::with_capacity(cells.iter().map(<[usize]>::len).sum());
         for cell in cells {
             for &i in cell {
                 count[i] += 1;

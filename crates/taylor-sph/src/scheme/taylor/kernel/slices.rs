@@ -36,9 +36,12 @@ pub(super) fn grid<const D: usize>(arrays: &[Vec<f64>], range: Range<usize>) -> 
 }
 
 /// The gradient at point k of a D x D grid of arrays.
+///
+/// By index, not by `array::map`: the compiler left the nested `map` out of
+/// line in the 3D half step, a call per point that kept its loop scalar.
 #[inline(always)]
 pub(super) fn at<const D: usize>(grid: &[[&[f64]; D]; D], k: usize) -> [[f64; D]; D] {
-    grid.map(|row| row.map(|g| g[k]))
+    std::array::from_fn(|a| std::array::from_fn(|b| grid[a][b][k]))
 }
 
 /// The stress and the velocity of the sources from `base`, with their

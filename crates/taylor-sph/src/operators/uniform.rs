@@ -51,8 +51,9 @@ pub(super) struct Uniform<const D: usize> {
 ///
 /// The corrected stencil of a cell's centre or of an interior site has this
 /// form exactly; computed from positions that carry round-off, its weights
-/// differ from it by round-off (up to 7e-14 relative on a 47³ lattice), as
-/// the stencils of a run differ from the one they share. The form takes the
+/// differ from it by round-off (by up to 4e-14 of the weight on the 47³ cube
+/// of `tsph bench`), as the stencils of a run differ from the one they
+/// share. The form takes the
 /// means of the weights and of the slopes, and is found where every weight
 /// lies within the tolerances of a run's stencil of them
 /// ([`Candidate::tolerances`]).

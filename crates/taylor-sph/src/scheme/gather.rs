@@ -411,9 +411,10 @@ mod tests {
     /// In 3D the interior runs at h/dx = 0.6 take the sums of a cell's
     /// corners: within round-off of the stencil's own sums (its weights,
     /// from positions that carry round-off, differ from the symmetric form by
-    /// up to 7e-14 relative on this 47 x 9 x 9 lattice, whose spacing is not
-    /// a binary fraction), a linear field's gradient within round-off of its
-    /// slope, and the pattern alternating from site to site exactly 0.
+    /// round-off on this 47 x 9 x 9 lattice, whose spacing is not a binary
+    /// fraction), a linear field's gradient within round-off of its slope
+    /// wherever a target reads 8 neighbours, and the pattern alternating from
+    /// site to site exactly 0. In 2D the stencil keeps its order.
     #[test]
     fn the_corner_sums_of_a_solid_are_its_stencils_to_round_off() {
         let body = Body::block([1.0, 0.17, 0.17], [47, 9, 9]);

@@ -53,10 +53,9 @@ pub(super) struct Uniform<const D: usize> {
 /// form exactly; computed from positions that carry round-off, its weights
 /// differ from it by round-off (by up to 4e-14 of the weight on the 47³ cube
 /// of `tsph bench`), as the stencils of a run differ from the one they
-/// share. The form takes the
-/// means of the weights and of the slopes, and is found where every weight
-/// lies within the tolerances of a run's stencil of them
-/// ([`Candidate::tolerances`]).
+/// share. The form takes the means of the weights and of the slopes, and is
+/// found where every weight lies within the tolerances of a run's stencil of
+/// them ([`Candidate::tolerances`]).
 ///
 /// Found only in 3D: the interior stencils of a lattice at h/dx = 0.6 have
 /// this form in 2D too, but the 2D results are held to their bits (the
